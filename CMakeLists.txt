@@ -1,0 +1,85 @@
+cmake_minimum_required(VERSION 3.16)
+project(online_coverage)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+find_package(catkin REQUIRED COMPONENTS pluginlib class_loader)
+find_package(Eigen3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_path(STB_INCLUDE_DIR stb/stb_image.h REQUIRED)
+find_library(STB_LIBRARY stb REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES online_coverage_core
+  CATKIN_DEPENDS pluginlib class_loader
+  DEPENDS EIGEN3
+)
+
+# ---- The ROS-free core: model, map loading, sensing, coverage loop, planners, run records ----
+add_library(online_coverage_core
+  src/core/backtracking_points.cpp
+  src/core/coverage.cpp
+  src/core/coverage_model.cpp
+  src/core/grid_search.cpp
+  src/core/map_io.cpp
+  src/core/map_generator.cpp
+  src/core/planners.cpp
+  src/core/astar.cpp
+  src/core/dstar_lite.cpp
+  src/core/twps.cpp
+  src/core/run.cpp
+  src/core/sensor.cpp
+)
+target_include_directories(online_coverage_core PUBLIC include ${EIGEN3_INCLUDE_DIR} ${STB_INCLUDE_DIR})
+target_link_libraries(online_coverage_core PUBLIC ${STB_LIBRARY} yaml-cpp PRIVATE nlohmann_json::nlohmann_json)
+
+# ---- The pluginlib exports of the planners (loaded by pluginlib, linked by nobody) ----
+add_library(online_coverage_planner_plugins src/plugins/planner_plugins.cpp)
+target_include_directories(online_coverage_planner_plugins PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(online_coverage_planner_plugins online_coverage_core ${catkin_LIBRARIES})
+
+# ---- The benchmark CLI: runs without a ROS master ----
+add_executable(coverage_bench src/tools/coverage_bench.cpp src/tools/bench_table.cpp src/tools/bench_sensors.cpp)
+target_link_libraries(coverage_bench online_coverage_core)
+target_compile_definitions(coverage_bench PRIVATE ONLINE_COVERAGE_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps")
+
+install(TARGETS online_coverage_core online_coverage_planner_plugins
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS coverage_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+install(FILES planner_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ---- Tests (gtest; no roscore needed) ----
+if(CATKIN_ENABLE_TESTING)
+  set(OC_TEST_DEFS MAPS_DIR="${PROJECT_SOURCE_DIR}/maps" TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/data"
+      COVERAGE_BENCH="$<TARGET_FILE:coverage_bench>")
+  foreach(t test_map_io test_backtracking_points test_boustrophedon test_planners test_coverage test_run_json)
+    catkin_add_gtest(${t} test/${t}.cpp)
+    if(TARGET ${t})
+      target_link_libraries(${t} online_coverage_core)
+      target_compile_definitions(${t} PRIVATE ${OC_TEST_DEFS})
+    endif()
+  endforeach()
+  catkin_add_gtest(test_plugins test/test_plugins.cpp)
+  if(TARGET test_plugins)
+    target_include_directories(test_plugins PRIVATE ${catkin_INCLUDE_DIRS})
+    target_link_libraries(test_plugins online_coverage_core ${catkin_LIBRARIES})
+    add_dependencies(test_plugins online_coverage_planner_plugins)
+  endif()
+  catkin_add_gtest(test_bench_cli test/test_bench_cli.cpp)
+  if(TARGET test_bench_cli)
+    target_compile_definitions(test_bench_cli PRIVATE ${OC_TEST_DEFS})
+    add_dependencies(test_bench_cli coverage_bench)
+  endif()
+endif()

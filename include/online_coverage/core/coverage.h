@@ -1,0 +1,119 @@
+// The online complete coverage loop (the paper's Algorithm 3 around Algorithm 1), one step at a time.
+#pragma once
+
+#include <online_coverage/core/backtracking_planner.h>
+#include <online_coverage/core/backtracking_points.h>
+#include <online_coverage/core/coverage_model.h>
+
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+namespace online_coverage
+{
+/// One boustrophedon region: from its start S_i to its critical point E_i.
+struct Region
+{
+  int index = 0;            //!< 1-based, as S_1, E_1 in the paper
+  Tile start;               //!< S_i
+  Tile end;                 //!< E_i, the critical point (equal to start while the region grows)
+  std::vector<Tile> tiles;  //!< visit order from S_i to E_i; consecutive tiles are 4-neighbours
+};
+
+/// One backtrack: from E_k to S_{k+1}.
+struct Backtrack
+{
+  Tile from;
+  Tile to;
+  std::vector<Tile> waypoints;  //!< polyline vertices, from `from` to `to`
+  double length = 0.0;          //!< [tiles]
+  PlannerStats stats;
+  bool fallback = false;  //!< the target came from the completeness fallback, not from Eq. 2/5
+};
+
+enum class StepType
+{
+  kMove,       //!< a boustrophedon move to a 4-neighbour
+  kBacktrack,  //!< a critical point was reached; the robot follows `backtrack` to the next start
+  kComplete,   //!< no backtracking point is left: coverage is complete
+};
+
+/// What step() decided; the caller drives the robot to `to` and senses there before the next step.
+struct CoverageStep
+{
+  StepType type = StepType::kComplete;
+  Tile from;
+  Tile to;
+  double heading = 0.0;                  //!< direction of travel on arrival [rad], map frame
+  const Backtrack* backtrack = nullptr;  //!< set for kBacktrack; valid until the next step()
+};
+
+struct CoverageOptions
+{
+  Criterion criterion = Criterion::kEq5;  //!< backtracking-point detection (Eq. 2 or Eq. 5)
+  bool fallback = true;                   //!< use the completeness fallback when Eq. 2/5 find nothing
+};
+
+/**
+ * Online boustrophedon coverage with backtracking (Algorithms 1 and 3).
+ *
+ * Each step() either moves one tile (trying north, south, east, west in that order into the first free
+ * neighbour) or, at a critical point E_i (no free 4-neighbour), updates the backtracking list, picks
+ * the backtracking point nearest to E_i (Eq. 4), plans the path there with the planner, and starts region
+ * i+1 at that point. When Eq. 2/5 find no point but covered tiles still border free ones, those tiles
+ * serve as backtracking points (the completeness fallback, counted in fallbackPoints()).
+ *
+ * The model is only read, apart from marking tiles covered; a sensor updates it between steps.
+ */
+class OnlineCoverage
+{
+public:
+  OnlineCoverage(CoverageModel& model, BacktrackingPlanner& planner, CoverageOptions options = {});
+
+  /// Begins region 1 at s, which must be free in the model (sense before). @throws std::invalid_argument
+  void start(const Tile& s);
+
+  /// Decides and executes one step. @throws std::logic_error before start()
+  CoverageStep step();
+
+  bool started() const { return !regions_.empty(); }
+  bool complete() const { return complete_; }
+  const Tile& robot() const { return robot_; }
+  const std::vector<Region>& regions() const { return regions_; }
+  const std::vector<Backtrack>& backtracks() const { return backtracks_; }
+  const BacktrackingList& backtrackingList() const { return list_; }
+  const CoverageOptions& options() const { return options_; }
+  const BacktrackingPlanner& planner() const { return planner_; }
+
+  std::size_t boustrophedonSteps() const { return bm_steps_; }
+  std::size_t fallbackPoints() const { return fallback_points_; }
+  /// Candidates dropped because the planner found no path to them.
+  std::size_t unreachablePoints() const { return unreachable_points_; }
+  /// Tiles the backtracking list evaluated at critical points, in all (its incremental work).
+  std::size_t detectionWork() const { return detection_work_; }
+
+  /// The whole path: every region's tiles and every backtrack's waypoints, in order, without repeats.
+  std::vector<Tile> fullPath() const;
+
+private:
+  std::optional<Tile> nextBacktrackingPoint(bool& from_fallback);
+
+  CoverageModel& model_;
+  BacktrackingPlanner& planner_;
+  CoverageOptions options_;
+  BacktrackingList list_;
+  std::vector<Region> regions_;
+  std::vector<Backtrack> backtracks_;
+  Tile robot_;
+  double heading_ = 0.0;
+  bool complete_ = false;
+  std::size_t bm_steps_ = 0;
+  std::size_t fallback_points_ = 0;
+  std::size_t unreachable_points_ = 0;
+  std::size_t detection_work_ = 0;
+};
+
+/// Heading changes along a polyline of tile centres (collinear repeats and zero-length steps ignored).
+std::size_t countTurns(const std::vector<Tile>& path);
+
+}  // namespace online_coverage

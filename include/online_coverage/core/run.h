@@ -1,0 +1,85 @@
+// A whole coverage run: simulation against a ground truth, its metrics, and its JSON form.
+#pragma once
+
+#include <online_coverage/core/backtracking_planner.h>
+#include <online_coverage/core/coverage.h>
+#include <online_coverage/core/map_io.h>
+#include <online_coverage/core/sensor.h>
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace online_coverage
+{
+/// The metrics of a run (lengths in tiles, times in seconds); the JSON `metrics` object.
+struct CoverageMetrics
+{
+  double coverage_length = 0.0;      //!< boustrophedon + backtracking [tiles]
+  double boustrophedon_length = 0.0;  //!< boustrophedon steps [tiles]
+  double backtracking_length = 0.0;  //!< sum of backtrack polylines [tiles]
+  std::size_t regions = 0;
+  std::size_t backtracks = 0;
+  std::size_t covered_tiles = 0;
+  std::size_t reachable_tiles = 0;  //!< ground-truth free tiles 4-connected to the start
+  double coverage_rate = 0.0;       //!< covered reachable tiles / reachable tiles
+  std::size_t expanded = 0;         //!< tiles expanded by the planner, summed over backtracks
+  std::size_t peak_held = 0;        //!< the planner's peak tiles held, the largest over backtracks
+  double planner_seconds = 0.0;     //!< planner time, summed
+  double total_seconds = 0.0;       //!< wall time of the whole run
+  std::size_t turns = 0;            //!< heading changes of the whole path
+  std::size_t fallback_points = 0;  //!< backtracks whose target only the completeness fallback found
+  std::size_t unreachable_points = 0;  //!< candidates dropped because no path reached them
+
+  /// coverage_length / (reachable_tiles - 1): 1 is a path that never repeats a tile.
+  double lowerBoundRatio() const { return reachable_tiles > 1 ? coverage_length / (reachable_tiles - 1.0) : 0.0; }
+};
+
+/// Everything the JSON holds about one run.
+struct RunRecord
+{
+  std::string map;      //!< the map path as given
+  std::string planner;  //!< short planner name
+  std::string sensor = "neighbours";
+  Criterion criterion = Criterion::kEq5;
+  double robot_radius = 0.1;  //!< [m]
+  double tile_size = 0.2;     //!< [m]
+  Eigen::Vector2d grid_origin{ 0, 0 };
+  int cols = 0;
+  int rows = 0;
+  Tile start;
+  std::vector<Region> regions;
+  std::vector<Backtrack> backtracks;
+  CoverageMetrics metrics;
+};
+
+struct SimulationOptions
+{
+  CoverageOptions coverage;
+  /// Called after every step (progress, visualisation); may be empty.
+  std::function<void(const OnlineCoverage&, const CoverageStep&)> on_step;
+};
+
+/**
+ * Runs the online coverage to completion against a ground truth: the robot starts knowing nothing,
+ * senses at the start and after every step, and plans on what it sensed only.
+ * @throws std::invalid_argument when the start is not a free tile of the ground truth
+ */
+RunRecord simulateCoverage(const GroundTruth& truth, const std::string& map_name, Sensor& sensor,
+                           BacktrackingPlanner& planner, const Tile& start, const SimulationOptions& options = {});
+
+/// Fills the metrics of a finished engine (reachable tiles from the ground truth).
+CoverageMetrics computeMetrics(const OnlineCoverage& engine, const CoverageModel& model, const GroundTruth& truth,
+                               const Tile& start, double total_seconds);
+
+/// Writes runs as a JSON array (the schema of the core issue). @throws std::runtime_error naming the file
+void writeRunsJson(const std::string& path, const std::vector<RunRecord>& runs);
+/// The JSON text of runs, as writeRunsJson writes it.
+std::string runsToJson(const std::vector<RunRecord>& runs);
+/// Reads runs back (a JSON array or a single object). @throws std::runtime_error naming the file and field
+std::vector<RunRecord> readRunsJson(const std::string& path);
+
+}  // namespace online_coverage

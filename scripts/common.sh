@@ -1,0 +1,43 @@
+# Shared by scripts/demo.sh and scripts/test.sh: Debian packages, the build workspace, the build.
+# Sourced, not run. Needs bash.
+
+OC_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+OC_WS="${OC_WS:-$OC_ROOT/.build/ws}"   # ignored by git (.gitignore)
+OC_BUILD_TYPE="${OC_BUILD_TYPE:-Release}"
+
+# Everything the package needs from Debian 12 to build, run and test (see docs/ros-setup notes in README).
+OC_DEBS=(
+  g++ cmake make pkg-config python3 python3-catkin-pkg
+  catkin pluginlib-dev libclass-loader-dev rospack-tools
+  libeigen3-dev libyaml-cpp-dev libstb-dev nlohmann-json3-dev libgtest-dev
+)
+
+oc_log() { printf '[online_coverage] %s\n' "$*" >&2; }
+
+# Installs the packages of OC_DEBS that are missing (as root, from Debian's archive).
+oc_install_deps() {
+  local missing=() p
+  for p in "${OC_DEBS[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  if [ "$(id -u)" -ne 0 ]; then
+    oc_log "missing Debian packages: ${missing[*]}"
+    oc_log "install them as root: apt-get install --no-install-recommends ${missing[*]}"
+    return 1
+  fi
+  oc_log "installing ${#missing[@]} Debian packages: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -q >/dev/null || { oc_log "apt-get update failed"; return 1; }
+  apt-get install -y -q --no-install-recommends "${missing[@]}" >/dev/null || { oc_log "apt-get install failed"; return 1; }
+}
+
+# Builds the package into $OC_WS (a catkin workspace whose src/ links to the repository).
+oc_build() {
+  export PATH="/usr/bin:$PATH"   # catkin needs Debian's python3, not another one first on PATH
+  mkdir -p "$OC_WS/src"
+  ln -sfn "$OC_ROOT" "$OC_WS/src/online_coverage"
+  oc_log "building in $OC_WS ($OC_BUILD_TYPE)"
+  (cd "$OC_WS" && catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 \
+      -DCMAKE_BUILD_TYPE="$OC_BUILD_TYPE" -j"${OC_JOBS:-2}" "$@")
+}

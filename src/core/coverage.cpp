@@ -1,0 +1,157 @@
+#include <online_coverage/core/coverage.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace online_coverage
+{
+OnlineCoverage::OnlineCoverage(CoverageModel& model, BacktrackingPlanner& planner, CoverageOptions options)
+  : model_(model), planner_(planner), options_(options), list_(model, options.criterion)
+{
+}
+
+void OnlineCoverage::start(const Tile& s)
+{
+  if (started())
+    throw std::logic_error("coverage: start() called twice");
+  if (model_.state(s) != TileState::kFree)
+    throw std::invalid_argument("coverage: start tile (" + std::to_string(s.i) + ", " + std::to_string(s.j) + ") is " +
+                                toString(model_.state(s)) + ", not free");
+  model_.markCovered(s);
+  robot_ = s;
+  regions_.push_back({ 1, s, s, { s } });
+}
+
+std::optional<Tile> OnlineCoverage::nextBacktrackingPoint(bool& from_fallback)
+{
+  from_fallback = false;
+  if (auto v = list_.corners().nearest(robot_))
+    return v;
+  if (!options_.fallback)
+    return std::nullopt;
+  from_fallback = true;
+  return list_.fallback().nearest(robot_);
+}
+
+CoverageStep OnlineCoverage::step()
+{
+  if (!started())
+    throw std::logic_error("coverage: step() before start()");
+  CoverageStep out;
+  out.from = robot_;
+  if (complete_)
+  {
+    out.type = StepType::kComplete;
+    out.to = robot_;
+    return out;
+  }
+
+  // Algorithm 1: the first free neighbour in the order north, south, east, west.
+  for (const Tile& d : kBoustrophedonOrder)
+  {
+    const Tile n = robot_ + d;
+    if (model_.state(n) != TileState::kFree)
+      continue;
+    model_.markCovered(n);
+    robot_ = n;
+    heading_ = std::atan2(d.j, d.i);
+    Region& region = regions_.back();
+    region.tiles.push_back(n);
+    region.end = n;
+    ++bm_steps_;
+    out.type = StepType::kMove;
+    out.to = n;
+    out.heading = heading_;
+    return out;
+  }
+
+  // A critical point: bring the backtracking list up to date (incrementally) and pick the next start.
+  detection_work_ += list_.update();
+  while (true)
+  {
+    bool from_fallback = false;
+    const std::optional<Tile> target = nextBacktrackingPoint(from_fallback);
+    if (!target)
+    {
+      complete_ = true;
+      out.type = StepType::kComplete;
+      out.to = robot_;
+      out.heading = heading_;
+      return out;
+    }
+    PlanResult plan = planner_.plan(model_, robot_, *target);
+    if (!plan.solved())
+    {
+      ++unreachable_points_;
+      list_.discard(*target);
+      continue;
+    }
+    if (from_fallback)
+      ++fallback_points_;
+    Backtrack bt;
+    bt.from = robot_;
+    bt.to = *target;
+    bt.waypoints = std::move(plan.waypoints);
+    bt.length = plan.length;
+    bt.stats = plan.stats;
+    bt.fallback = from_fallback;
+    if (bt.waypoints.size() >= 2)
+    {
+      const Tile& a = bt.waypoints[bt.waypoints.size() - 2];
+      const Tile& b = bt.waypoints.back();
+      heading_ = std::atan2(b.j - a.j, b.i - a.i);
+    }
+    backtracks_.push_back(std::move(bt));
+    robot_ = *target;
+    regions_.push_back({ static_cast<int>(regions_.size()) + 1, robot_, robot_, { robot_ } });
+    out.type = StepType::kBacktrack;
+    out.to = robot_;
+    out.heading = heading_;
+    out.backtrack = &backtracks_.back();
+    return out;
+  }
+}
+
+std::vector<Tile> OnlineCoverage::fullPath() const
+{
+  std::vector<Tile> path;
+  auto append = [&](const std::vector<Tile>& part) {
+    for (const Tile& t : part)
+      if (path.empty() || path.back() != t)
+        path.push_back(t);
+  };
+  for (std::size_t k = 0; k < regions_.size(); ++k)
+  {
+    append(regions_[k].tiles);
+    if (k < backtracks_.size())
+      append(backtracks_[k].waypoints);
+  }
+  return path;
+}
+
+std::size_t countTurns(const std::vector<Tile>& path)
+{
+  std::size_t turns = 0;
+  bool have_dir = false;
+  long long di = 0, dj = 0;
+  for (std::size_t k = 1; k < path.size(); ++k)
+  {
+    const long long ei = path[k].i - path[k - 1].i, ej = path[k].j - path[k - 1].j;
+    if (ei == 0 && ej == 0)
+      continue;
+    if (have_dir)
+    {
+      const long long cross = di * ej - dj * ei;
+      const long long dot = di * ei + dj * ej;
+      if (cross != 0 || dot < 0)
+        ++turns;
+    }
+    di = ei;
+    dj = ej;
+    have_dir = true;
+  }
+  return turns;
+}
+
+}  // namespace online_coverage

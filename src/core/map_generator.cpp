@@ -1,0 +1,63 @@
+#include <online_coverage/core/map_generator.h>
+
+#include <random>
+#include <string>
+
+namespace online_coverage
+{
+GroundTruth generateRooms(int cols, int rows, std::uint32_t seed, int room_side, double tile_size)
+{
+  if (cols < 8 || rows < 8 || room_side < 6)
+    throw MapLoadError("generated rooms: " + std::to_string(cols) + " x " + std::to_string(rows) +
+                       " tiles with rooms of " + std::to_string(room_side) + " is too small");
+  std::mt19937 rng(seed);
+  auto uniform = [&](int lo, int hi) {  // inclusive, from raw draws so that it is the same everywhere
+    return lo + static_cast<int>(rng() % static_cast<std::uint32_t>(hi - lo + 1));
+  };
+  std::vector<std::uint8_t> free(static_cast<std::size_t>(cols) * rows, 1);
+  auto set = [&](int i, int j, std::uint8_t v) {
+    if (i >= 0 && j >= 0 && i < cols && j < rows)
+      free[static_cast<std::size_t>(j) * cols + i] = v;
+  };
+  // Outer walls and the inner wall lines.
+  for (int i = 0; i < cols; ++i)
+    for (int j = 0; j < rows; ++j)
+      if (i == 0 || j == 0 || i == cols - 1 || j == rows - 1 || i % room_side == 0 || j % room_side == 0)
+        set(i, j, 0);
+  // Doorways: one in every wall segment between two rooms.
+  for (int x0 = 0; x0 + 1 < cols - 1; x0 += room_side)
+    for (int y0 = 0; y0 + 1 < rows - 1; y0 += room_side)
+    {
+      const int x1 = std::min(x0 + room_side, cols - 1), y1 = std::min(y0 + room_side, rows - 1);
+      const int w = uniform(2, 4);
+      if (x1 < cols - 1 && y1 - y0 - 1 > w + 2)  // east wall of this room
+      {
+        const int d = uniform(y0 + 2, y1 - 1 - w);
+        for (int k = 0; k < w; ++k)
+          set(x1, d + k, 1);
+      }
+      if (y1 < rows - 1 && x1 - x0 - 1 > w + 2)  // north wall
+      {
+        const int d = uniform(x0 + 2, x1 - 1 - w);
+        for (int k = 0; k < w; ++k)
+          set(d + k, y1, 1);
+      }
+      // Furniture: a few rectangles, one tile away from the walls.
+      const int pieces = uniform(0, 4);
+      for (int p = 0; p < pieces; ++p)
+      {
+        const int fw = uniform(1, 4), fh = uniform(1, 4);
+        if (x1 - x0 - 4 - fw < 1 || y1 - y0 - 4 - fh < 1)
+          continue;
+        const int fx = uniform(x0 + 3, x1 - 2 - fw), fy = uniform(y0 + 3, y1 - 2 - fh);
+        for (int a = 0; a < fw; ++a)
+          for (int b = 0; b < fh; ++b)
+            set(fx + a, fy + b, 0);
+      }
+    }
+  GroundTruth gt = groundTruthFromTiles(cols, rows, std::move(free), tile_size);
+  gt.metadata.yaml_path = "generated:rooms:" + std::to_string(cols) + "x" + std::to_string(rows) + ":" + std::to_string(seed);
+  return gt;
+}
+
+}  // namespace online_coverage

@@ -1,0 +1,390 @@
+#include <online_coverage/core/map_io.h>
+
+#include <stb/stb_image.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <memory>
+
+namespace online_coverage
+{
+namespace
+{
+namespace fs = std::filesystem;
+
+// Slack for the floating-point tiling arithmetic [m]; the same as the independent validator's.
+constexpr double kTilingEpsilon = 1e-9;
+
+template <typename T>
+T readScalar(const YAML::Node& root, const std::string& key, const std::string& file)
+{
+  const YAML::Node node = root[key];
+  if (!node)
+    throw MapLoadError(file + ": missing key '" + key + "'");
+  try
+  {
+    return node.as<T>();
+  }
+  catch (const YAML::Exception&)
+  {
+    throw MapLoadError(file + ": key '" + key + "' has an invalid value '" + YAML::Dump(node) + "'");
+  }
+}
+
+}  // namespace
+
+MapMetadata loadMapMetadata(const std::string& yaml_path)
+{
+  if (!fs::exists(yaml_path))
+    throw MapLoadError(yaml_path + ": no such file");
+  YAML::Node root;
+  try
+  {
+    root = YAML::LoadFile(yaml_path);
+  }
+  catch (const YAML::Exception& e)
+  {
+    throw MapLoadError(yaml_path + ": not valid YAML (" + e.what() + ")");
+  }
+  if (!root.IsMap())
+    throw MapLoadError(yaml_path + ": not a map_server YAML (expected a mapping with 'image', 'resolution', ...)");
+
+  MapMetadata m;
+  m.yaml_path = yaml_path;
+  const auto image = readScalar<std::string>(root, "image", yaml_path);
+  fs::path image_path(image);
+  if (image_path.is_relative())
+    image_path = fs::path(yaml_path).parent_path() / image_path;
+  m.image_path = image_path.string();
+
+  m.resolution = readScalar<double>(root, "resolution", yaml_path);
+  if (!(m.resolution > 0.0) || !std::isfinite(m.resolution))
+    throw MapLoadError(yaml_path + ": resolution " + std::to_string(m.resolution) + " must be positive");
+
+  const YAML::Node origin = root["origin"];
+  if (!origin)
+    throw MapLoadError(yaml_path + ": missing key 'origin'");
+  if (!origin.IsSequence() || origin.size() != 3)
+    throw MapLoadError(yaml_path + ": 'origin' must be [x, y, yaw]");
+  try
+  {
+    for (int k = 0; k < 3; ++k)
+      m.origin[k] = origin[k].as<double>();
+  }
+  catch (const YAML::Exception&)
+  {
+    throw MapLoadError(yaml_path + ": 'origin' must hold three numbers");
+  }
+  if (!m.origin.allFinite())
+    throw MapLoadError(yaml_path + ": 'origin' must be finite");
+
+  const YAML::Node negate = root["negate"];
+  if (!negate)
+    throw MapLoadError(yaml_path + ": missing key 'negate'");
+  try
+  {
+    m.negate = negate.as<int>() != 0;
+  }
+  catch (const YAML::Exception&)
+  {
+    try
+    {
+      m.negate = negate.as<bool>();
+    }
+    catch (const YAML::Exception&)
+    {
+      throw MapLoadError(yaml_path + ": key 'negate' has an invalid value '" + YAML::Dump(negate) + "'");
+    }
+  }
+  m.occupied_thresh = readScalar<double>(root, "occupied_thresh", yaml_path);
+  m.free_thresh = readScalar<double>(root, "free_thresh", yaml_path);
+  if (!(m.free_thresh >= 0.0 && m.free_thresh <= m.occupied_thresh && m.occupied_thresh <= 1.0))
+    throw MapLoadError(yaml_path + ": thresholds must satisfy 0 <= free_thresh (" + std::to_string(m.free_thresh) +
+                       ") <= occupied_thresh (" + std::to_string(m.occupied_thresh) + ") <= 1");
+  if (const YAML::Node mode = root["mode"])
+  {
+    const auto s = readScalar<std::string>(root, "mode", yaml_path);
+    if (s == "trinary")
+      m.mode = MapMode::kTrinary;
+    else if (s == "scale")
+      m.mode = MapMode::kScale;
+    else if (s == "raw")
+      m.mode = MapMode::kRaw;
+    else
+      throw MapLoadError(yaml_path + ": mode '" + s + "' is not one of trinary, scale, raw");
+  }
+  return m;
+}
+
+OccupancyImage loadOccupancyImage(const MapMetadata& m)
+{
+  if (!fs::exists(m.image_path))
+    throw MapLoadError(m.yaml_path + ": image '" + m.image_path + "' does not exist");
+  int w = 0, h = 0, n = 0;
+  std::unique_ptr<unsigned char, void (*)(void*)> data(stbi_load(m.image_path.c_str(), &w, &h, &n, 0), stbi_image_free);
+  if (!data)
+  {
+    const char* why = stbi_failure_reason();
+    throw MapLoadError(m.image_path + ": cannot decode image (" + std::string(why ? why : "unknown reason") + ")");
+  }
+  if (w <= 0 || h <= 0 || n < 1 || n > 4)
+    throw MapLoadError(m.image_path + ": unsupported image layout");
+
+  const bool has_alpha = (n == 2 || n == 4);
+  const int colour_channels = has_alpha ? n - 1 : n;
+  OccupancyImage img;
+  img.width = w;
+  img.height = h;
+  img.cells.resize(static_cast<std::size_t>(w) * h);
+  const unsigned char* px = data.get();
+  for (std::size_t k = 0; k < img.cells.size(); ++k, px += n)
+  {
+    double sum = 0.0;
+    for (int c = 0; c < colour_channels; ++c)
+      sum += px[c];
+    const double avg = sum / colour_channels;
+    if (m.mode == MapMode::kRaw)
+    {
+      img.cells[k] = static_cast<std::int8_t>(avg >= 255.0 ? -1 : std::min(100.0, std::round(avg)));
+      continue;
+    }
+    const double occ = m.negate ? avg / 255.0 : (255.0 - avg) / 255.0;
+    const double alpha = has_alpha ? px[n - 1] / 255.0 : 1.0;
+    std::int8_t value;
+    if (occ > m.occupied_thresh)
+      value = 100;
+    else if (occ < m.free_thresh)
+      value = 0;
+    else if (m.mode == MapMode::kTrinary || alpha < 1.0)
+      value = -1;
+    else
+      value = static_cast<std::int8_t>(1 + 98 * (occ - m.free_thresh) / (m.occupied_thresh - m.free_thresh));
+    if (m.mode == MapMode::kScale && alpha <= 0.0)
+      value = -1;
+    img.cells[k] = value;
+  }
+  return img;
+}
+
+GroundTruth tileMap(const MapMetadata& m, OccupancyImage image, double tile_size)
+{
+  if (!(tile_size > 0.0) || !std::isfinite(tile_size))
+    throw MapLoadError(m.yaml_path + ": tile size " + std::to_string(tile_size) + " must be positive");
+  const double width_m = image.width * m.resolution;
+  const double height_m = image.height * m.resolution;
+  const double cols_d = std::ceil(width_m / tile_size - kTilingEpsilon);
+  const double rows_d = std::ceil(height_m / tile_size - kTilingEpsilon);
+  if (cols_d * rows_d > 1e9)
+    throw MapLoadError(m.yaml_path + ": tile size " + std::to_string(tile_size) + " m gives too many tiles");
+
+  GroundTruth gt;
+  gt.metadata = m;
+  gt.cols = static_cast<int>(cols_d);
+  gt.rows = static_cast<int>(rows_d);
+  gt.origin = m.origin.head<2>();
+  gt.tile_size = tile_size;
+
+  const std::size_t n_tiles = static_cast<std::size_t>(gt.cols) * gt.rows;
+  std::vector<std::uint32_t> centres(n_tiles, 0);
+  gt.free.assign(n_tiles, 1);
+
+  // Tile column of every pixel column and tile row of every pixel row, by pixel centre.
+  std::vector<int> tile_of_col(image.width), tile_of_row(image.height);
+  for (int c = 0; c < image.width; ++c)
+    tile_of_col[c] = static_cast<int>(std::floor((c + 0.5) * m.resolution / tile_size + kTilingEpsilon));
+  for (int r = 0; r < image.height; ++r)
+    tile_of_row[r] =
+        static_cast<int>(std::floor((image.height - 1 - r + 0.5) * m.resolution / tile_size + kTilingEpsilon));
+
+  for (int r = 0; r < image.height; ++r)
+  {
+    const int j = tile_of_row[r];
+    if (j < 0 || j >= gt.rows)
+      continue;
+    for (int c = 0; c < image.width; ++c)
+    {
+      const int i = tile_of_col[c];
+      if (i < 0 || i >= gt.cols)
+        continue;
+      const std::size_t t = static_cast<std::size_t>(j) * gt.cols + i;
+      ++centres[t];
+      if (!image.isFree(c, r))
+        gt.free[t] = 0;
+    }
+  }
+  for (int j = 0; j < gt.rows; ++j)
+  {
+    const bool past_y = (j + 1) * tile_size > height_m + kTilingEpsilon;
+    for (int i = 0; i < gt.cols; ++i)
+    {
+      const bool past_x = (i + 1) * tile_size > width_m + kTilingEpsilon;
+      const std::size_t t = static_cast<std::size_t>(j) * gt.cols + i;
+      if (past_x || past_y)
+        gt.free[t] = 0;
+      else if (centres[t] == 0)
+        throw MapLoadError(m.yaml_path + ": tile size " + std::to_string(tile_size) + " m is smaller than a pixel (" +
+                           std::to_string(m.resolution) + " m): tile (" + std::to_string(i) + ", " +
+                           std::to_string(j) + ") holds no pixel centre; use a larger robot radius");
+    }
+  }
+  gt.image = std::move(image);
+  return gt;
+}
+
+GroundTruth loadGroundTruth(const std::string& yaml_path, double robot_radius)
+{
+  if (!(robot_radius > 0.0) || !std::isfinite(robot_radius))
+    throw MapLoadError("robot radius " + std::to_string(robot_radius) + " m must be positive");
+  MapMetadata m = loadMapMetadata(yaml_path);
+  OccupancyImage img = loadOccupancyImage(m);
+  return tileMap(m, std::move(img), 2.0 * robot_radius);
+}
+
+GroundTruth groundTruthFromTiles(int cols, int rows, std::vector<std::uint8_t> free, double tile_size,
+                                 const Eigen::Vector2d& origin)
+{
+  if (cols <= 0 || rows <= 0 || free.size() != static_cast<std::size_t>(cols) * rows)
+    throw MapLoadError("tile pattern: size does not match " + std::to_string(cols) + " x " + std::to_string(rows));
+  GroundTruth gt;
+  gt.cols = cols;
+  gt.rows = rows;
+  gt.tile_size = tile_size;
+  gt.origin = origin;
+  gt.free = std::move(free);
+  gt.metadata.yaml_path = "<generated>";
+  gt.metadata.resolution = tile_size;
+  gt.metadata.origin = Eigen::Vector3d(origin.x(), origin.y(), 0.0);
+  // One pixel per tile, so that pixel-level consumers see the same world.
+  gt.image.width = cols;
+  gt.image.height = rows;
+  gt.image.cells.resize(gt.free.size());
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < cols; ++i)
+      gt.image.cells[static_cast<std::size_t>(rows - 1 - j) * cols + i] = gt.free[static_cast<std::size_t>(j) * cols + i] ? 0 : 100;
+  return gt;
+}
+
+GroundTruth groundTruthFromAscii(const std::vector<std::string>& rows, double tile_size)
+{
+  if (rows.empty() || rows.front().empty())
+    throw MapLoadError("ASCII map is empty");
+  const int h = static_cast<int>(rows.size());
+  const int w = static_cast<int>(rows.front().size());
+  std::vector<std::uint8_t> free(static_cast<std::size_t>(w) * h, 0);
+  for (int r = 0; r < h; ++r)
+  {
+    if (static_cast<int>(rows[r].size()) != w)
+      throw MapLoadError("ASCII map: row " + std::to_string(r) + " has a different width");
+    for (int c = 0; c < w; ++c)
+      free[static_cast<std::size_t>(h - 1 - r) * w + c] = rows[r][c] != '#';
+  }
+  return groundTruthFromTiles(w, h, std::move(free), tile_size);
+}
+
+Tile findMark(const std::vector<std::string>& rows, char mark)
+{
+  const int h = static_cast<int>(rows.size());
+  for (int r = 0; r < h; ++r)
+  {
+    const auto c = rows[r].find(mark);
+    if (c != std::string::npos)
+      return { static_cast<int>(c), h - 1 - r };
+  }
+  throw MapLoadError(std::string("ASCII map has no mark '") + mark + "'");
+}
+
+std::vector<std::uint8_t> reachableFrom(const GroundTruth& gt, const Tile& start)
+{
+  std::vector<std::uint8_t> seen(gt.free.size(), 0);
+  if (!gt.isFree(start))
+    return seen;
+  std::vector<Tile> stack{ start };
+  seen[static_cast<std::size_t>(start.j) * gt.cols + start.i] = 1;
+  while (!stack.empty())
+  {
+    const Tile t = stack.back();
+    stack.pop_back();
+    for (const Tile& d : kBoustrophedonOrder)
+    {
+      const Tile n = t + d;
+      if (!gt.isFree(n))
+        continue;
+      auto& s = seen[static_cast<std::size_t>(n.j) * gt.cols + n.i];
+      if (!s)
+      {
+        s = 1;
+        stack.push_back(n);
+      }
+    }
+  }
+  return seen;
+}
+
+Tile defaultStart(const GroundTruth& gt)
+{
+  std::vector<int> label(gt.free.size(), -1);
+  int best_label = -1;
+  std::size_t best_size = 0;
+  int next = 0;
+  for (int j = 0; j < gt.rows; ++j)
+    for (int i = 0; i < gt.cols; ++i)
+    {
+      const std::size_t k = static_cast<std::size_t>(j) * gt.cols + i;
+      if (!gt.free[k] || label[k] >= 0)
+        continue;
+      // Label the component by a flood fill from (i, j).
+      std::vector<Tile> stack{ { i, j } };
+      label[k] = next;
+      std::size_t size = 0;
+      while (!stack.empty())
+      {
+        const Tile t = stack.back();
+        stack.pop_back();
+        ++size;
+        for (const Tile& d : kBoustrophedonOrder)
+        {
+          const Tile n = t + d;
+          if (!gt.isFree(n))
+            continue;
+          int& l = label[static_cast<std::size_t>(n.j) * gt.cols + n.i];
+          if (l < 0)
+          {
+            l = next;
+            stack.push_back(n);
+          }
+        }
+      }
+      if (size > best_size)
+      {
+        best_size = size;
+        best_label = next;
+      }
+      ++next;
+    }
+  if (best_label < 0)
+    throw MapLoadError(gt.metadata.yaml_path + ": the map has no free tile");
+  // Nearest to the grid centre, in doubled units so that everything stays integral.
+  Tile best{ -1, -1 };
+  long long best_d = std::numeric_limits<long long>::max();
+  for (int j = 0; j < gt.rows; ++j)
+    for (int i = 0; i < gt.cols; ++i)
+    {
+      if (label[static_cast<std::size_t>(j) * gt.cols + i] != best_label)
+        continue;
+      const long long dx = 2LL * i + 1 - gt.cols;
+      const long long dy = 2LL * j + 1 - gt.rows;
+      const long long d = dx * dx + dy * dy;
+      if (d < best_d)
+      {
+        best_d = d;
+        best = { i, j };
+      }
+    }
+  return best;
+}
+
+}  // namespace online_coverage

@@ -1,0 +1,145 @@
+#include "bench_table.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <optional>
+
+namespace online_coverage
+{
+namespace bench
+{
+namespace
+{
+// The paper's Tables 1-3 (paper-notes.md): total coverage length [tiles], total time [s] and cells,
+// for A* (= D*), A*SPT and TWPS on its maps 1-8 (Matlab, Core i3).
+struct PaperRow
+{
+  double length_astar, length_aspt, length_twps;
+  double time_astar, time_aspt, time_twps;
+  double cells_astar, cells_aspt, cells_twps;
+};
+constexpr std::array<PaperRow, 8> kPaper = { {
+    { 3865.56, 3824.55, 3819.83, 61.81, 67.89, 4.10, 435, 473, 382 },
+    { 3497.27, 3421.83, 3417.06, 68.35, 76.03, 5.78, 427, 469, 348 },
+    { 3458.99, 3449.65, 3426.34, 164.68, 209.41, 20.78, 350, 394, 343 },
+    { 3833.13, 3740.30, 3692.23, 159.09, 223.93, 6.87, 947, 1028, 387 },
+    { 3750.71, 3491.48, 3462.49, 175.62, 190.68, 6.23, 883, 953, 345 },
+    { 3412.42, 3406.56, 3375.08, 69.76, 73.29, 42.11, 745, 791, 386 },
+    { 3450.00, 3450.00, 3424.14, 63.32, 77.82, 5.36, 398, 418, 345 },
+    { 3460.41, 3373.99, 3342.55, 350.00, 389.80, 9.78, 1260, 1375, 327 },
+} };
+
+std::string fmt(const char* f, double v)
+{
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+double percentile(std::vector<double> v, double p)
+{
+  if (v.empty())
+    return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = p * (v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const auto hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
+}
+
+}  // namespace
+
+std::string mapStem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
+
+void printRunTable(std::ostream& out, const std::vector<RunRecord>& runs)
+{
+  out << "| map | criterion | planner | length [tiles] | / lower bound | planner [s] | total [s] | expanded | "
+         "peak held | regions | backtracks | turns | coverage | fallback |\n"
+         "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const RunRecord& r : runs)
+  {
+    const CoverageMetrics& m = r.metrics;
+    out << "| " << mapStem(r.map) << " | " << toString(r.criterion) << " | " << r.planner << " | "
+        << fmt("%.2f", m.coverage_length) << " | " << fmt("%.4f", m.lowerBoundRatio()) << " | "
+        << fmt("%.4f", m.planner_seconds) << " | " << fmt("%.4f", m.total_seconds) << " | " << m.expanded << " | "
+        << m.peak_held << " | " << m.regions << " | " << m.backtracks << " | " << m.turns << " | "
+        << fmt("%.2f %%", 100.0 * m.coverage_rate) << " | " << m.fallback_points << " |\n";
+  }
+}
+
+void printPerBacktrackTable(std::ostream& out, const std::vector<RunRecord>& runs)
+{
+  std::map<std::string, std::vector<double>> times;
+  std::map<std::string, std::vector<double>> expanded;
+  for (const RunRecord& r : runs)
+    for (const Backtrack& b : r.backtracks)
+    {
+      times[r.planner].push_back(b.stats.seconds * 1e6);
+      expanded[r.planner].push_back(static_cast<double>(b.stats.expanded));
+    }
+  out << "| planner | backtracks | median [us] | p99 [us] | max [us] | median expanded | p99 expanded |\n"
+         "|---|---:|---:|---:|---:|---:|---:|\n";
+  for (const auto& [name, t] : times)
+    out << "| " << name << " | " << t.size() << " | " << fmt("%.1f", percentile(t, 0.5)) << " | "
+        << fmt("%.1f", percentile(t, 0.99)) << " | " << fmt("%.1f", percentile(t, 1.0)) << " | "
+        << fmt("%.0f", percentile(expanded[name], 0.5)) << " | " << fmt("%.0f", percentile(expanded[name], 0.99))
+        << " |\n";
+}
+
+void printPaperComparison(std::ostream& out, const std::vector<RunRecord>& runs)
+{
+  // (map stem, criterion) -> planner -> run
+  std::map<std::pair<std::string, std::string>, std::map<std::string, const RunRecord*>> by_map;
+  for (const RunRecord& r : runs)
+    by_map[{ mapStem(r.map), toString(r.criterion) }][r.planner] = &r;
+
+  out << "| map | criterion | length A* | A*SPT | TWPS | paper A* | A*SPT | TWPS | planner time A*SPT/TWPS | "
+         "total time A*SPT/TWPS | paper time A*SPT/TWPS | expanded A*SPT/TWPS | peak held A*SPT/TWPS | "
+         "paper cells A*SPT/TWPS |\n"
+         "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  int maps = 0, claim1 = 0, claim1b = 0, claim2 = 0, claim3 = 0;
+  for (const auto& [key, planners] : by_map)
+  {
+    const auto a = planners.find("AStar"), s = planners.find("AStarSPT"), t = planners.find("TWPS");
+    if (s == planners.end() || t == planners.end())
+      continue;
+    std::optional<PaperRow> paper;
+    if (key.first.size() == 4 && key.first.rfind("map", 0) == 0 && key.first[3] >= '1' && key.first[3] <= '8')
+      paper = kPaper[key.first[3] - '1'];
+    const CoverageMetrics& ms = s->second->metrics;
+    const CoverageMetrics& mt = t->second->metrics;
+    auto div = [](double x, double y) { return y > 0 ? x / y : std::nan(""); };
+    out << "| " << key.first << " | " << key.second << " | "
+        << (a != planners.end() ? fmt("%.2f", a->second->metrics.coverage_length) : "-") << " | "
+        << fmt("%.2f", ms.coverage_length) << " | " << fmt("%.2f", mt.coverage_length) << " | "
+        << (paper ? fmt("%.2f", paper->length_astar) : "-") << " | " << (paper ? fmt("%.2f", paper->length_aspt) : "-")
+        << " | " << (paper ? fmt("%.2f", paper->length_twps) : "-") << " | "
+        << fmt("%.2f", div(ms.planner_seconds, mt.planner_seconds)) << " | "
+        << fmt("%.2f", div(ms.total_seconds, mt.total_seconds)) << " | "
+        << (paper ? fmt("%.2f", paper->time_aspt / paper->time_twps) : "-") << " | "
+        << fmt("%.2f", div(static_cast<double>(ms.expanded), static_cast<double>(mt.expanded))) << " | "
+        << fmt("%.2f", div(static_cast<double>(ms.peak_held), static_cast<double>(mt.peak_held))) << " | "
+        << (paper ? fmt("%.2f", paper->cells_aspt / paper->cells_twps) : "-") << " |\n";
+    ++maps;
+    claim1 += mt.coverage_length < ms.coverage_length - 1e-9;
+    if (a != planners.end())
+      claim1b += ms.coverage_length < a->second->metrics.coverage_length - 1e-9;
+    claim2 += ms.total_seconds >= 10.0 * mt.total_seconds;
+    claim3 += ms.peak_held > mt.peak_held;
+  }
+  if (maps == 0)
+    return;
+  out << "\nThe paper's claims on these " << maps << " map/criterion pairs:\n"
+      << "1. TWPS shorter than A*SPT: held on " << claim1 << " of " << maps << "; A*SPT shorter than A*: held on "
+      << claim1b << " of " << maps << ".\n"
+      << "2. TWPS an order of magnitude (10x) faster than A*SPT in total time: held on " << claim2 << " of " << maps
+      << ".\n"
+      << "3. TWPS holds fewer tiles (peak) than A*SPT: held on " << claim3 << " of " << maps << ".\n";
+}
+
+}  // namespace bench
+}  // namespace online_coverage

@@ -1,0 +1,29 @@
+// Markdown tables of coverage_bench: the paper's Tables 1-3 side by side, and the comparison with the paper.
+#pragma once
+
+#include <online_coverage/core/run.h>
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace online_coverage
+{
+namespace bench
+{
+/// One row per run: length, ratio to the lower bound, times, tiles expanded and held, regions,
+/// backtracks, turns, coverage rate and fallback points.
+void printRunTable(std::ostream& out, const std::vector<RunRecord>& runs);
+
+/// Per planner: median and 99th percentile planner time per backtrack, over all runs.
+void printPerBacktrackTable(std::ostream& out, const std::vector<RunRecord>& runs);
+
+/// For maps named map1..map8: TWPS against A*SPT and A* in this run, next to the paper's figures,
+/// and whether each of the paper's three claims held.
+void printPaperComparison(std::ostream& out, const std::vector<RunRecord>& runs);
+
+/// "map3" for ".../maps/map3.yaml".
+std::string mapStem(const std::string& path);
+
+}  // namespace bench
+}  // namespace online_coverage

@@ -1,0 +1,287 @@
+// coverage_bench: runs the online coverage on maps with the backtracking planners and prints the
+// paper's Tables 1-3 side by side as Markdown. Needs no ROS master.
+#include "bench_sensors.h"
+#include "bench_table.h"
+
+#include <online_coverage/core/map_generator.h>
+#include <online_coverage/core/planners.h>
+#include <online_coverage/core/run.h>
+#include <online_coverage/core/sensor.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#ifndef ONLINE_COVERAGE_MAPS_DIR
+#define ONLINE_COVERAGE_MAPS_DIR "maps"
+#endif
+
+namespace oc = online_coverage;
+
+namespace
+{
+constexpr const char* kUsage = R"(usage: coverage_bench [options]
+
+Runs online boustrophedon coverage with backtracking on each map, planner and criterion, and prints
+the paper's Tables 1-3 side by side as Markdown (stdout); one progress line per run on stderr.
+
+  --map FILE          map_server YAML (repeatable; default: map1 ... map8 of the package)
+  --generate SPEC     a generated map instead: rooms:COLSxROWS[:SEED] (repeatable), e.g. rooms:1000x1000:1
+  --planner NAME|all  AStar, AStarSPT, DStarLite, TWPS or all (default all); repeatable
+  --criterion C       eq2, eq5 or both (default eq5)
+  --robot-radius M    robot radius [m] (default 0.1); tiles are 2 x radius
+  --start X,Y         start point in map-frame metres (default: the tile of the largest free
+                      component nearest the map centre)
+%s  --no-fallback       disable the completeness fallback (the paper's rule alone)
+  --json FILE         write every run as JSON (an array, the schema of the core issue)
+  --quiet             no progress lines
+  -h, --help          this text
+)";
+
+struct Options
+{
+  std::vector<std::string> maps;
+  std::vector<std::string> generated;
+  std::vector<std::string> planners;
+  std::vector<oc::Criterion> criteria{ oc::Criterion::kEq5 };
+  double robot_radius = 0.1;
+  std::optional<Eigen::Vector2d> start;
+  oc::bench::SensorOptions sensor;
+  bool fallback = true;
+  std::string json;
+  bool quiet = false;
+};
+
+[[noreturn]] void fail(const std::string& message)
+{
+  std::cerr << "coverage_bench: " << message << "\n";
+  std::exit(2);
+}
+
+double parseDouble(const std::string& flag, const std::string& value)
+{
+  try
+  {
+    std::size_t used = 0;
+    const double v = std::stod(value, &used);
+    if (used != value.size() || !std::isfinite(v))
+      throw std::invalid_argument(value);
+    return v;
+  }
+  catch (const std::exception&)
+  {
+    fail(flag + ": '" + value + "' is not a number");
+  }
+}
+
+Options parse(int argc, char** argv)
+{
+  Options o;
+  auto value = [&](int& k) -> std::string {
+    if (k + 1 >= argc)
+      fail(std::string(argv[k]) + " needs a value (see --help)");
+    return argv[++k];
+  };
+  for (int k = 1; k < argc; ++k)
+  {
+    const std::string a = argv[k];
+    if (a == "-h" || a == "--help")
+    {
+      std::printf(kUsage, oc::bench::sensorUsage());
+      std::exit(0);
+    }
+    else if (a == "--map")
+      o.maps.push_back(value(k));
+    else if (a == "--generate")
+      o.generated.push_back(value(k));
+    else if (a == "--planner")
+    {
+      const std::string p = value(k);
+      if (p == "all")
+        o.planners.insert(o.planners.end(), oc::plannerNames().begin(), oc::plannerNames().end());
+      else
+      {
+        try
+        {
+          o.planners.push_back(oc::makePlanner(p)->name());
+        }
+        catch (const std::invalid_argument& e)
+        {
+          fail(std::string("--planner: ") + e.what());
+        }
+      }
+    }
+    else if (a == "--criterion")
+    {
+      const std::string c = value(k);
+      if (c == "both")
+        o.criteria = { oc::Criterion::kEq2, oc::Criterion::kEq5 };
+      else if (auto parsed = oc::parseCriterion(c))
+        o.criteria = { *parsed };
+      else
+        fail("--criterion: '" + c + "' is not eq2, eq5 or both");
+    }
+    else if (a == "--robot-radius")
+    {
+      o.robot_radius = parseDouble(a, value(k));
+      if (!(o.robot_radius > 0.0))
+        fail("--robot-radius: " + std::to_string(o.robot_radius) + " m must be positive");
+    }
+    else if (a == "--start")
+    {
+      const std::string v = value(k);
+      const auto comma = v.find(',');
+      if (comma == std::string::npos)
+        fail("--start: '" + v + "' is not X,Y");
+      o.start = Eigen::Vector2d(parseDouble(a, v.substr(0, comma)), parseDouble(a, v.substr(comma + 1)));
+    }
+    else if (oc::bench::parseSensorFlag(argc, argv, k, o.sensor, fail))
+      continue;
+    else if (a == "--no-fallback")
+      o.fallback = false;
+    else if (a == "--json")
+      o.json = value(k);
+    else if (a == "--quiet")
+      o.quiet = true;
+    else
+      fail("unknown option '" + a + "' (see --help)");
+  }
+  if (const std::string e = oc::bench::validateSensorOptions(o.sensor); !e.empty())
+    fail(e);
+  if (o.planners.empty())
+    o.planners = oc::plannerNames();
+  if (o.maps.empty() && o.generated.empty())
+  {
+    std::string dir = ONLINE_COVERAGE_MAPS_DIR;
+    if (const char* env = std::getenv("ONLINE_COVERAGE_MAPS_DIR"))
+      dir = env;
+    for (int k = 1; k <= 8; ++k)
+      o.maps.push_back(dir + "/map" + std::to_string(k) + ".yaml");
+  }
+  return o;
+}
+
+oc::GroundTruth generate(const std::string& spec, double robot_radius)
+{
+  // rooms:COLSxROWS[:SEED]
+  int cols = 0, rows = 0;
+  unsigned seed = 1;
+  char sep = 0;
+  if (spec.rfind("rooms:", 0) != 0)
+    fail("--generate: '" + spec + "' is not rooms:COLSxROWS[:SEED]");
+  std::istringstream in(spec.substr(6));
+  in >> cols >> sep >> rows;
+  if (!in || sep != 'x' || cols <= 0 || rows <= 0)
+    fail("--generate: '" + spec + "' is not rooms:COLSxROWS[:SEED]");
+  if (in.peek() == ':')
+  {
+    in.get();
+    in >> seed;
+    if (!in)
+      fail("--generate: '" + spec + "' has an invalid seed");
+  }
+  return oc::generateRooms(cols, rows, seed, 24, 2.0 * robot_radius);
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  const Options opt = parse(argc, argv);
+
+  struct Job
+  {
+    std::string name;
+    oc::GroundTruth truth;
+    oc::Tile start;
+  };
+  std::vector<Job> jobs;
+  try
+  {
+    for (const std::string& path : opt.maps)
+      jobs.push_back({ path, oc::bench::loadWorld(path, opt.robot_radius), {} });
+    for (const std::string& spec : opt.generated)
+      jobs.push_back({ "generated:" + spec, generate(spec, opt.robot_radius), {} });
+  }
+  catch (const oc::MapLoadError& e)
+  {
+    fail(e.what());
+  }
+  for (Job& job : jobs)
+  {
+    if (opt.start)
+    {
+      const oc::Tile t{ static_cast<int>(std::floor((opt.start->x() - job.truth.origin.x()) / job.truth.tile_size)),
+                        static_cast<int>(std::floor((opt.start->y() - job.truth.origin.y()) / job.truth.tile_size)) };
+      if (!job.truth.contains(t))
+        fail(job.name + ": --start " + std::to_string(opt.start->x()) + "," + std::to_string(opt.start->y()) +
+             " lies outside the map");
+      if (!job.truth.isFree(t))
+        fail(job.name + ": --start " + std::to_string(opt.start->x()) + "," + std::to_string(opt.start->y()) +
+             " is in an obstacle tile (" + std::to_string(t.i) + ", " + std::to_string(t.j) + ")");
+      job.start = t;
+    }
+    else
+    {
+      try
+      {
+        job.start = oc::defaultStart(job.truth);
+      }
+      catch (const oc::MapLoadError& e)
+      {
+        fail(e.what());
+      }
+    }
+  }
+
+  std::vector<oc::RunRecord> runs;
+  const std::size_t total = jobs.size() * opt.criteria.size() * opt.planners.size();
+  std::size_t done = 0;
+  for (const Job& job : jobs)
+    for (const oc::Criterion criterion : opt.criteria)
+      for (const std::string& planner_name : opt.planners)
+      {
+        auto planner = oc::makePlanner(planner_name);
+        const std::unique_ptr<oc::Sensor> sensor = oc::bench::makeSensor(opt.sensor, job.truth);
+        oc::SimulationOptions sim;
+        sim.coverage.criterion = criterion;
+        sim.coverage.fallback = opt.fallback;
+        oc::RunRecord run = oc::simulateCoverage(job.truth, job.name, *sensor, *planner, job.start, sim);
+        run.robot_radius = opt.robot_radius;
+        ++done;
+        if (!opt.quiet)
+        {
+          const auto& m = run.metrics;
+          std::fprintf(stderr, "[%zu/%zu] %s %s %s: %.2f%% of %zu tiles, length %.1f, %zu regions, %.3f s\n", done,
+                       total, oc::bench::mapStem(job.name).c_str(), oc::toString(criterion), planner_name.c_str(),
+                       100.0 * m.coverage_rate, m.reachable_tiles, m.coverage_length, m.regions, m.total_seconds);
+        }
+        runs.push_back(std::move(run));
+      }
+
+  std::cout << "## Coverage runs (Tables 1-3 side by side)\n\n";
+  oc::bench::printRunTable(std::cout, runs);
+  std::cout << "\n## Planner time per backtrack\n\n";
+  oc::bench::printPerBacktrackTable(std::cout, runs);
+  std::cout << "\n## Against the paper (ratios measured in this run)\n\n";
+  oc::bench::printPaperComparison(std::cout, runs);
+
+  if (!opt.json.empty())
+  {
+    try
+    {
+      oc::writeRunsJson(opt.json, runs);
+    }
+    catch (const std::exception& e)
+    {
+      fail(e.what());
+    }
+  }
+  return 0;
+}
