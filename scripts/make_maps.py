@@ -253,17 +253,6 @@ def disc(cx, cy, r, n=40):
             for k in range(n)]
 
 
-def ellipse(cx, cy, rx, ry, angle=0.0, n=48):
-    a = math.radians(angle)
-    c, s = math.cos(a), math.sin(a)
-    pts = []
-    for k in range(n):
-        t = 2 * math.pi * k / n
-        dx, dy = rx * math.cos(t), ry * math.sin(t)
-        pts.append((cx + c * dx - s * dy, cy + s * dx + c * dy))
-    return pts
-
-
 def lshape(cx, cy, a, b, t, angle=0.0):
     """L of legs a (along x) and b (along y), thickness t, corner near (cx, cy)."""
     local = [(0, 0), (a, 0), (a, t), (t, t), (t, b), (0, b)]
@@ -501,7 +490,7 @@ def map1():
     # furniture against walls
     p.add(box(120, H - 52, 262, H - 16))     # sofa on the south wall
     p.add(box(W - 44, 240, W - 13, 377))     # sideboard on the east wall
-    p.add(box(300, 14, 420, 38))             # low shelf on the north wall
+    p.add(box(291, 14, 420, 38))             # low shelf beside the chimney breast
     p.keepout(44, 20, 120, 100)              # leave a free corner near the entrance
     makers = [(5, mk_table), (2, mk_round_table), (1, mk_small_round), (2, mk_cabinet),
               (2, mk_desk_chair)]
@@ -520,9 +509,9 @@ def map2():
     p.vwall(xw, 11, 0, H, doors=[(117, 41), (406, 37)])
     # west room (living room)
     p.add(box(15, 180, 47, 330))              # bookshelf on the west wall
-    p.add(lshape(128, H - 75 - 13, 150, 92, 34, 0))   # L sofa
+    p.add(lshape(128, H - 15 - 46, 150, 92, 34, 0))   # L sofa against the south wall
     # east room (office)
-    p.add(box(xw + 100, 13, W - 30, 41))      # shelves on the north wall
+    p.add(box(xw + 100, 13, W - 14, 41))      # shelves in the NE corner
     p.add(box(W - 48, 230, W - 14, 460))      # counter on the east wall
     p.scatter(rng, (35, 35, xw - 10, H - 30), 9, FURNITURE)
     p.scatter(rng, (xw + 30, 50, W - 50, H - 25), 9, FURNITURE)
@@ -553,19 +542,6 @@ def map3():
     p.scatter(rng, (30, yh + 20, xs - 10, H - 20), 10, FURNITURE)
     return p, "four rooms (two north, a large south room, a store room) " \
               "with doorways, furniture and round obstacles"
-
-
-def _split(rng, total, n, lo, hi):
-    """n integers in [lo, hi] summing to total (deterministic under rng)."""
-    assert n * lo <= total <= n * hi, (total, n, lo, hi)
-    v = [lo] * n
-    extra = total - n * lo
-    while extra > 0:
-        k = rng.randrange(n)
-        if v[k] < hi:
-            v[k] += 1
-            extra -= 1
-    return v
 
 
 def _lattice(rng, inner0, inner1, classes, tmin, tmax):
@@ -782,7 +758,7 @@ def map6():
     # bedroom 1 (x 14..248, y 362..629)
     p.add(box(14, 470, 120, 556))                        # bed on the west wall
     p.add(box(14, 440, 42, 470))                         # night stand
-    p.add(box(134, 597, 238, 629))                       # wardrobe on the south wall
+    p.add(box(134, 597, 248, 629))                       # wardrobe in the SE corner
     # bathroom (x 258..398, y 362..629)
     p.add(box(258, 580, 398, 629))                       # bath tub
     p.add(box(356, 410, 398, 444))                       # toilet
@@ -1212,8 +1188,10 @@ def readme(results, desc):
     w("southern row. A pixel is free iff (255 - v)/255 < free_thresh, v the mean of the")
     w("colour channels; a tile is free iff every pixel whose centre lies in it is free;")
     w("cols = ceil(width_px * res / 0.2), rows likewise, and tiles reaching past the")
-    w("image are obstacles (maps 1, 2, 3, 5, 6, 7 have sizes that are not multiples of")
-    w("10 px, so their last column or row of tiles is such a tile).")
+    odd = [n for n, _ in BENCHMARKS
+           if results[n]["px"][0] % PX_PER_TILE or results[n]["px"][1] % PX_PER_TILE]
+    w("image are obstacles (%s have a side that is not a multiple of 10 px, so" % ", ".join(odd))
+    w("their last column or row of tiles is such a tile).")
     w("")
     w("Default start: the tile of the largest 4-connected free component nearest the")
     w("grid centre (cols/2, rows/2), Euclidean on tile centres (i+0.5, j+0.5), ties by the")
