@@ -15,4 +15,8 @@
          base_class_type="online_coverage::BacktrackingPlanner">
     <description>Two-Way Proximity Search (Khan et al. 2017): greedy forward and reverse passes, breadth-first fallback, line-of-sight smoothing.</description>
   </class>
+  <class name="online_coverage/TWPSAStar" type="online_coverage::TWPSAStarPlanner"
+         base_class_type="online_coverage::BacktrackingPlanner">
+    <description>TWPS with A* instead of the breadth-first fallback when both greedy passes are trapped (this package's improvement).</description>
+  </class>
 </library>

@@ -1,11 +1,23 @@
 #include <online_coverage/core/coverage.h>
 
 #include <cmath>
+#include <queue>
 #include <stdexcept>
 #include <string>
 
 namespace online_coverage
 {
+const char* toString(Selection s) { return s == Selection::kEuclidean ? "euclidean" : "geodesic"; }
+
+std::optional<Selection> parseSelection(const std::string& s)
+{
+  if (s == "euclidean")
+    return Selection::kEuclidean;
+  if (s == "geodesic")
+    return Selection::kGeodesic;
+  return std::nullopt;
+}
+
 OnlineCoverage::OnlineCoverage(CoverageModel& model, BacktrackingPlanner& planner, CoverageOptions options)
   : model_(model), planner_(planner), options_(options), list_(model, options.criterion)
 {
@@ -26,12 +38,64 @@ void OnlineCoverage::start(const Tile& s)
 std::optional<Tile> OnlineCoverage::nextBacktrackingPoint(bool& from_fallback)
 {
   from_fallback = false;
+  if (options_.selection == Selection::kGeodesic)
+    return nearestByPath(from_fallback);
   if (auto v = list_.corners().nearest(robot_))
     return v;
   if (!options_.fallback)
     return std::nullopt;
   from_fallback = true;
   return list_.fallback().nearest(robot_);
+}
+
+std::optional<Tile> OnlineCoverage::nearestByPath(bool& from_fallback)
+{
+  // Dijkstra over the planners' graph from the critical point; the first corner point settled wins,
+  // else (with the fallback) the first fallback tile settled. Ties: settle order, then tile index.
+  const bool want_fallback = options_.fallback && !list_.fallback().empty();
+  if (list_.corners().empty() && !want_fallback)
+    return std::nullopt;
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  selection_cost_.reset(model_.size());
+  selection_closed_.reset(model_.size());
+  const int s = model_.index(robot_);
+  selection_cost_.set(s, 0.0);
+  open.push({ 0.0, s });
+  std::optional<Tile> first_fallback;
+  while (!open.empty())
+  {
+    const auto [cost, u] = open.top();
+    open.pop();
+    if (selection_closed_.get(u) || cost > selection_cost_.get(u))
+      continue;
+    selection_closed_.set(u, 1);
+    ++selection_expanded_;
+    if (list_.corners().contains(u))
+      return model_.tileAt(u);
+    if (want_fallback && !first_fallback && list_.fallback().contains(u))
+    {
+      first_fallback = model_.tileAt(u);
+      if (list_.corners().empty())
+        break;
+    }
+    const Tile ut = model_.tileAt(u);
+    for (const Tile& d : kNeighbourOffsets)
+    {
+      if (!canStep(model_, ut, d))
+        continue;
+      const int v = model_.index(ut + d);
+      const double nc = cost + stepCost(d);
+      if (nc < selection_cost_.get(v))
+      {
+        selection_cost_.set(v, nc);
+        open.push({ nc, v });
+      }
+    }
+  }
+  if (first_fallback)
+    from_fallback = true;
+  return first_fallback;
 }
 
 CoverageStep OnlineCoverage::step()

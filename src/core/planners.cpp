@@ -31,6 +31,12 @@ const std::vector<std::string>& plannerNames()
   return names;
 }
 
+const std::vector<std::string>& allPlannerNames()
+{
+  static const std::vector<std::string> names{ "AStar", "AStarSPT", "DStarLite", "TWPS", "TWPSAStar" };
+  return names;
+}
+
 std::string pluginName(const std::string& short_name) { return kPluginPrefix + short_name; }
 
 std::unique_ptr<BacktrackingPlanner> makePlanner(const std::string& name)
@@ -46,8 +52,10 @@ std::unique_ptr<BacktrackingPlanner> makePlanner(const std::string& name)
     return std::make_unique<DStarLitePlanner>();
   if (short_name == "TWPS")
     return std::make_unique<TWPSPlanner>();
+  if (short_name == "TWPSAStar")
+    return std::make_unique<TWPSAStarPlanner>();
   std::string list;
-  for (const auto& n : plannerNames())
+  for (const auto& n : allPlannerNames())
     list += (list.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown backtracking planner '" + name + "'; available: " + list);
 }

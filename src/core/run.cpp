@@ -41,6 +41,7 @@ CoverageMetrics computeMetrics(const OnlineCoverage& engine, const CoverageModel
   m.turns = countTurns(engine.fullPath());
   m.fallback_points = engine.fallbackPoints();
   m.unreachable_points = engine.unreachablePoints();
+  m.selection_expanded = engine.selectionExpanded();
   return m;
 }
 
@@ -80,6 +81,7 @@ RunRecord simulateCoverage(const GroundTruth& truth, const std::string& map_name
   r.planner = planner.name();
   r.sensor = sensor.name();
   r.criterion = options.coverage.criterion;
+  r.selection = options.coverage.selection;
   r.tile_size = truth.tile_size;
   r.robot_radius = truth.tile_size / 2.0;
   r.grid_origin = truth.origin;
@@ -139,11 +141,13 @@ json runJson(const RunRecord& r)
                    { "total_seconds", m.total_seconds },
                    { "turns", m.turns },
                    { "fallback_points", m.fallback_points },
-                   { "unreachable_points", m.unreachable_points } };
+                   { "unreachable_points", m.unreachable_points },
+                   { "selection_expanded", m.selection_expanded } };
   return { { "map", r.map },
            { "planner", r.planner },
            { "sensor", r.sensor },
            { "criterion", toString(r.criterion) },
+           { "selection", toString(r.selection) },
            { "robot_radius", r.robot_radius },
            { "tile_size", r.tile_size },
            { "grid_origin", json::array({ r.grid_origin.x(), r.grid_origin.y() }) },
@@ -188,6 +192,10 @@ RunRecord runFrom(const json& j, const std::string& where)
   if (!crit)
     throw std::runtime_error(where + ": criterion must be eq2 or eq5");
   r.criterion = *crit;
+  const auto sel = parseSelection(j.value("selection", std::string("euclidean")));
+  if (!sel)
+    throw std::runtime_error(where + ": selection must be euclidean or geodesic");
+  r.selection = *sel;
   r.robot_radius = field<double>(j, "robot_radius", where);
   r.tile_size = field<double>(j, "tile_size", where);
   const auto origin = field<std::vector<double>>(j, "grid_origin", where);
@@ -244,6 +252,7 @@ RunRecord runFrom(const json& j, const std::string& where)
   m.turns = metrics.value("turns", std::size_t{ 0 });
   m.fallback_points = metrics.value("fallback_points", std::size_t{ 0 });
   m.unreachable_points = metrics.value("unreachable_points", std::size_t{ 0 });
+  m.selection_expanded = metrics.value("selection_expanded", std::size_t{ 0 });
   return r;
 }
 

@@ -152,6 +152,19 @@ PlanResult TWPSPlanner::plan(const CoverageModel& m, const Tile& start, const Ti
       path.assign(forward.begin(), forward.begin() + met);
       path.insert(path.end(), reverse.rbegin(), reverse.rend());
     }
+    else if (astar_fallback_)
+    {
+      PlanResult exact = astar_.plan(m, start, goal);
+      result.stats.expanded += exact.stats.expanded;
+      result.stats.peak_held = std::max(result.stats.peak_held, forward.size() + reverse.size() + exact.stats.peak_held);
+      if (!exact.solved())
+      {
+        result.status = PlanStatus::kNoPath;
+        return finish();
+      }
+      path = std::move(exact.waypoints);
+      outcome_ = Outcome::kBreadthFirst;
+    }
     else if (breadthFirst(m, start, goal, path, result.stats, forward.size() + reverse.size()))
       outcome_ = Outcome::kBreadthFirst;
     else

@@ -8,3 +8,4 @@ PLUGINLIB_EXPORT_CLASS(online_coverage::AStarPlanner, online_coverage::Backtrack
 PLUGINLIB_EXPORT_CLASS(online_coverage::AStarSPTPlanner, online_coverage::BacktrackingPlanner)
 PLUGINLIB_EXPORT_CLASS(online_coverage::DStarLitePlanner, online_coverage::BacktrackingPlanner)
 PLUGINLIB_EXPORT_CLASS(online_coverage::TWPSPlanner, online_coverage::BacktrackingPlanner)
+PLUGINLIB_EXPORT_CLASS(online_coverage::TWPSAStarPlanner, online_coverage::BacktrackingPlanner)

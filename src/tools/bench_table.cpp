@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <tuple>
 
 namespace online_coverage
 {
@@ -57,13 +58,14 @@ std::string mapStem(const std::string& path) { return std::filesystem::path(path
 
 void printRunTable(std::ostream& out, const std::vector<RunRecord>& runs)
 {
-  out << "| map | criterion | planner | length [tiles] | / lower bound | planner [s] | total [s] | expanded | "
+  out << "| map | criterion | selection | planner | length [tiles] | / lower bound | planner [s] | total [s] | expanded | "
          "peak held | regions | backtracks | turns | coverage | fallback |\n"
-         "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+         "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const RunRecord& r : runs)
   {
     const CoverageMetrics& m = r.metrics;
-    out << "| " << mapStem(r.map) << " | " << toString(r.criterion) << " | " << r.planner << " | "
+    out << "| " << mapStem(r.map) << " | " << toString(r.criterion) << " | " << toString(r.selection) << " | "
+        << r.planner << " | "
         << fmt("%.2f", m.coverage_length) << " | " << fmt("%.4f", m.lowerBoundRatio()) << " | "
         << fmt("%.4f", m.planner_seconds) << " | " << fmt("%.4f", m.total_seconds) << " | " << m.expanded << " | "
         << m.peak_held << " | " << m.regions << " | " << m.backtracks << " | " << m.turns << " | "
@@ -95,7 +97,8 @@ void printPaperComparison(std::ostream& out, const std::vector<RunRecord>& runs)
   // (map stem, criterion) -> planner -> run
   std::map<std::pair<std::string, std::string>, std::map<std::string, const RunRecord*>> by_map;
   for (const RunRecord& r : runs)
-    by_map[{ mapStem(r.map), toString(r.criterion) }][r.planner] = &r;
+    by_map[{ mapStem(r.map), std::string(toString(r.criterion)) + (r.selection == Selection::kGeodesic ? "+geodesic" : "") }]
+          [r.planner] = &r;
 
   out << "| map | criterion | length A* | A*SPT | TWPS | paper A* | A*SPT | TWPS | planner time A*SPT/TWPS | "
          "total time A*SPT/TWPS | paper time A*SPT/TWPS | expanded A*SPT/TWPS | peak held A*SPT/TWPS | "
@@ -139,6 +142,76 @@ void printPaperComparison(std::ostream& out, const std::vector<RunRecord>& runs)
       << "2. TWPS an order of magnitude (10x) faster than A*SPT in total time: held on " << claim2 << " of " << maps
       << ".\n"
       << "3. TWPS holds fewer tiles (peak) than A*SPT: held on " << claim3 << " of " << maps << ".\n";
+}
+
+void printImprovements(std::ostream& out, const std::vector<RunRecord>& runs)
+{
+  // (map, criterion, selection, planner) -> run
+  std::map<std::tuple<std::string, Criterion, Selection, std::string>, const RunRecord*> index;
+  for (const RunRecord& r : runs)
+    index[{ r.map, r.criterion, r.selection, r.planner }] = &r;
+  auto find = [&](const RunRecord& r, Selection sel, const std::string& planner) -> const RunRecord* {
+    const auto it = index.find({ r.map, r.criterion, sel, planner });
+    return it == index.end() ? nullptr : it->second;
+  };
+
+  bool header = false;
+  double len_a = 0, len_b = 0, exp_a = 0, exp_b = 0;
+  for (const RunRecord& r : runs)
+  {
+    if (r.planner != "TWPS")
+      continue;
+    const RunRecord* plus = find(r, r.selection, "TWPSAStar");
+    if (!plus)
+      continue;
+    if (!header)
+    {
+      out << "| map | criterion | selection | length TWPS | TWPSAStar | expanded TWPS | TWPSAStar | peak held TWPS | "
+             "TWPSAStar |\n|---|---|---|---:|---:|---:|---:|---:|---:|\n";
+      header = true;
+    }
+    out << "| " << mapStem(r.map) << " | " << toString(r.criterion) << " | " << toString(r.selection) << " | "
+        << fmt("%.2f", r.metrics.coverage_length) << " | " << fmt("%.2f", plus->metrics.coverage_length) << " | "
+        << r.metrics.expanded << " | " << plus->metrics.expanded << " | " << r.metrics.peak_held << " | "
+        << plus->metrics.peak_held << " |\n";
+    len_a += r.metrics.coverage_length;
+    len_b += plus->metrics.coverage_length;
+    exp_a += r.metrics.expanded;
+    exp_b += plus->metrics.expanded;
+  }
+  if (header)
+    out << "\nTWPSAStar against TWPS, all rows: length " << fmt("%.4f", len_b / len_a) << "x, tiles expanded "
+        << fmt("%.3f", exp_b / exp_a) << "x.\n\n";
+
+  header = false;
+  std::map<std::string, std::pair<double, double>> by_planner;
+  for (const RunRecord& r : runs)
+  {
+    if (r.selection != Selection::kEuclidean)
+      continue;
+    const RunRecord* geo = find(r, Selection::kGeodesic, r.planner);
+    if (!geo)
+      continue;
+    if (!header)
+    {
+      out << "| map | criterion | planner | length Eq. 4 | geodesic | backtracking Eq. 4 | geodesic | regions Eq. 4 | "
+             "geodesic |\n|---|---|---|---:|---:|---:|---:|---:|---:|\n";
+      header = true;
+    }
+    out << "| " << mapStem(r.map) << " | " << toString(r.criterion) << " | " << r.planner << " | "
+        << fmt("%.2f", r.metrics.coverage_length) << " | " << fmt("%.2f", geo->metrics.coverage_length) << " | "
+        << fmt("%.2f", r.metrics.backtracking_length) << " | " << fmt("%.2f", geo->metrics.backtracking_length)
+        << " | " << r.metrics.regions << " | " << geo->metrics.regions << " |\n";
+    by_planner[r.planner].first += r.metrics.coverage_length;
+    by_planner[r.planner].second += geo->metrics.coverage_length;
+  }
+  if (header)
+  {
+    out << "\nGeodesic selection against Eq. 4, total coverage length over these maps:";
+    for (const auto& [name, sums] : by_planner)
+      out << " " << name << " " << fmt("%.4f", sums.second / sums.first) << "x;";
+    out << "\n";
+  }
 }
 
 }  // namespace bench

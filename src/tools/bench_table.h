@@ -22,6 +22,10 @@ void printPerBacktrackTable(std::ostream& out, const std::vector<RunRecord>& run
 /// and whether each of the paper's three claims held.
 void printPaperComparison(std::ostream& out, const std::vector<RunRecord>& runs);
 
+/// This package's improvements against the paper's variants, where the runs hold both: TWPSAStar
+/// against TWPS, and the geodesic selection against Eq. 4, map by map with totals.
+void printImprovements(std::ostream& out, const std::vector<RunRecord>& runs);
+
 /// "map3" for ".../maps/map3.yaml".
 std::string mapStem(const std::string& path);
 

@@ -33,8 +33,10 @@ the paper's Tables 1-3 side by side as Markdown (stdout); one progress line per 
 
   --map FILE          map_server YAML (repeatable; default: map1 ... map8 of the package)
   --generate SPEC     a generated map instead: rooms:COLSxROWS[:SEED] (repeatable), e.g. rooms:1000x1000:1
-  --planner NAME|all  AStar, AStarSPT, DStarLite, TWPS or all (default all); repeatable
+  --planner NAME|all  AStar, AStarSPT, DStarLite, TWPS, TWPSAStar, all (the paper's four, the
+                      default) or extended (all five); repeatable
   --criterion C       eq2, eq5 or both (default eq5)
+  --selection S       euclidean (the paper's Eq. 4, default), geodesic (nearest by path) or both
   --robot-radius M    robot radius [m] (default 0.1); tiles are 2 x radius
   --start X,Y         start point in map-frame metres (default: the tile of the largest free
                       component nearest the map centre)
@@ -50,6 +52,7 @@ struct Options
   std::vector<std::string> generated;
   std::vector<std::string> planners;
   std::vector<oc::Criterion> criteria{ oc::Criterion::kEq5 };
+  std::vector<oc::Selection> selections{ oc::Selection::kEuclidean };
   double robot_radius = 0.1;
   std::optional<Eigen::Vector2d> start;
   oc::bench::SensorOptions sensor;
@@ -105,6 +108,8 @@ Options parse(int argc, char** argv)
       const std::string p = value(k);
       if (p == "all")
         o.planners.insert(o.planners.end(), oc::plannerNames().begin(), oc::plannerNames().end());
+      else if (p == "extended")
+        o.planners.insert(o.planners.end(), oc::allPlannerNames().begin(), oc::allPlannerNames().end());
       else
       {
         try
@@ -126,6 +131,16 @@ Options parse(int argc, char** argv)
         o.criteria = { *parsed };
       else
         fail("--criterion: '" + c + "' is not eq2, eq5 or both");
+    }
+    else if (a == "--selection")
+    {
+      const std::string c = value(k);
+      if (c == "both")
+        o.selections = { oc::Selection::kEuclidean, oc::Selection::kGeodesic };
+      else if (auto parsed = oc::parseSelection(c))
+        o.selections = { *parsed };
+      else
+        fail("--selection: '" + c + "' is not euclidean, geodesic or both");
     }
     else if (a == "--robot-radius")
     {
@@ -241,10 +256,11 @@ int main(int argc, char** argv)
   }
 
   std::vector<oc::RunRecord> runs;
-  const std::size_t total = jobs.size() * opt.criteria.size() * opt.planners.size();
+  const std::size_t total = jobs.size() * opt.criteria.size() * opt.selections.size() * opt.planners.size();
   std::size_t done = 0;
   for (const Job& job : jobs)
     for (const oc::Criterion criterion : opt.criteria)
+      for (const oc::Selection selection : opt.selections)
       for (const std::string& planner_name : opt.planners)
       {
         auto planner = oc::makePlanner(planner_name);
@@ -252,14 +268,16 @@ int main(int argc, char** argv)
         oc::SimulationOptions sim;
         sim.coverage.criterion = criterion;
         sim.coverage.fallback = opt.fallback;
+        sim.coverage.selection = selection;
         oc::RunRecord run = oc::simulateCoverage(job.truth, job.name, *sensor, *planner, job.start, sim);
         run.robot_radius = opt.robot_radius;
         ++done;
         if (!opt.quiet)
         {
           const auto& m = run.metrics;
-          std::fprintf(stderr, "[%zu/%zu] %s %s %s: %.2f%% of %zu tiles, length %.1f, %zu regions, %.3f s\n", done,
-                       total, oc::bench::mapStem(job.name).c_str(), oc::toString(criterion), planner_name.c_str(),
+          std::fprintf(stderr, "[%zu/%zu] %s %s %s %s: %.2f%% of %zu tiles, length %.1f, %zu regions, %.3f s\n",
+                       done, total, oc::bench::mapStem(job.name).c_str(), oc::toString(criterion),
+                       oc::toString(selection), planner_name.c_str(),
                        100.0 * m.coverage_rate, m.reachable_tiles, m.coverage_length, m.regions, m.total_seconds);
         }
         runs.push_back(std::move(run));
@@ -271,6 +289,10 @@ int main(int argc, char** argv)
   oc::bench::printPerBacktrackTable(std::cout, runs);
   std::cout << "\n## Against the paper (ratios measured in this run)\n\n";
   oc::bench::printPaperComparison(std::cout, runs);
+  std::ostringstream improvements;
+  oc::bench::printImprovements(improvements, runs);
+  if (!improvements.str().empty())
+    std::cout << "\n## This package's improvements against the paper's variants\n\n" << improvements.str();
 
   if (!opt.json.empty())
   {

@@ -4,9 +4,11 @@
 #include <online_coverage/core/backtracking_planner.h>
 #include <online_coverage/core/backtracking_points.h>
 #include <online_coverage/core/coverage_model.h>
+#include <online_coverage/core/grid_search.h>
 
 #include <cstddef>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace online_coverage
@@ -48,10 +50,22 @@ struct CoverageStep
   const Backtrack* backtrack = nullptr;  //!< set for kBacktrack; valid until the next step()
 };
 
+/// How the next start is chosen among the backtracking points.
+enum class Selection
+{
+  kEuclidean,  //!< the paper's Eq. 4: least straight-line distance to the critical point
+  kGeodesic,   //!< least path length through sensed traversable tiles (a Dijkstra from the critical point)
+};
+
+const char* toString(Selection s);
+/// "euclidean" or "geodesic"; std::nullopt for anything else.
+std::optional<Selection> parseSelection(const std::string& s);
+
 struct CoverageOptions
 {
-  Criterion criterion = Criterion::kEq5;  //!< backtracking-point detection (Eq. 2 or Eq. 5)
-  bool fallback = true;                   //!< use the completeness fallback when Eq. 2/5 find nothing
+  Criterion criterion = Criterion::kEq5;     //!< backtracking-point detection (Eq. 2 or Eq. 5)
+  bool fallback = true;                      //!< use the completeness fallback when Eq. 2/5 find nothing
+  Selection selection = Selection::kEuclidean;  //!< Eq. 4 (the paper) or the nearest by path
 };
 
 /**
@@ -61,7 +75,9 @@ struct CoverageOptions
  * neighbour) or, at a critical point E_i (no free 4-neighbour), updates the backtracking list, picks
  * the backtracking point nearest to E_i (Eq. 4), plans the path there with the planner, and starts region
  * i+1 at that point. When Eq. 2/5 find no point but covered tiles still border free ones, those tiles
- * serve as backtracking points (the completeness fallback, counted in fallbackPoints()).
+ * serve as backtracking points (the completeness fallback, counted in fallbackPoints()). With
+ * Selection::kGeodesic the nearest point is measured along sensed traversable tiles instead of Eq. 4's
+ * straight line, which avoids picking a point that is close but behind a wall.
  *
  * The model is only read, apart from marking tiles covered; a sensor updates it between steps.
  */
@@ -91,12 +107,15 @@ public:
   std::size_t unreachablePoints() const { return unreachable_points_; }
   /// Tiles the backtracking list evaluated at critical points, in all (its incremental work).
   std::size_t detectionWork() const { return detection_work_; }
+  /// Tiles the geodesic selection expanded, in all (0 with the Euclidean selection).
+  std::size_t selectionExpanded() const { return selection_expanded_; }
 
   /// The whole path: every region's tiles and every backtrack's waypoints, in order, without repeats.
   std::vector<Tile> fullPath() const;
 
 private:
   std::optional<Tile> nextBacktrackingPoint(bool& from_fallback);
+  std::optional<Tile> nearestByPath(bool& from_fallback);
 
   CoverageModel& model_;
   BacktrackingPlanner& planner_;
@@ -111,6 +130,9 @@ private:
   std::size_t fallback_points_ = 0;
   std::size_t unreachable_points_ = 0;
   std::size_t detection_work_ = 0;
+  std::size_t selection_expanded_ = 0;
+  StampedArray<double> selection_cost_{ std::numeric_limits<double>::infinity() };
+  StampedArray<std::uint8_t> selection_closed_{ 0 };
 };
 
 /// Heading changes along a polyline of tile centres (collinear repeats and zero-length steps ignored).

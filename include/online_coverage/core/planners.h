@@ -101,7 +101,7 @@ private:
  * breadth-first search (8-connected, neighbours in the v1..v8 order) finds the path. The result is
  * then smoothed as in A*SPT. Neighbour ties go to the first in the v1..v8 order.
  */
-class TWPSPlanner final : public BacktrackingPlanner
+class TWPSPlanner : public BacktrackingPlanner
 {
 public:
   /// Which part of the algorithm produced the last path.
@@ -115,9 +115,13 @@ public:
   };
 
   TWPSPlanner() = default;
-  std::string name() const override { return "TWPS"; }
+  std::string name() const override { return astar_fallback_ ? "TWPSAStar" : "TWPS"; }
   PlanResult plan(const CoverageModel& model, const Tile& start, const Tile& goal) override;
   Outcome lastOutcome() const { return outcome_; }
+
+protected:
+  /// @param astar_fallback replace the breadth-first fallback by A* (TWPSAStarPlanner)
+  explicit TWPSPlanner(bool astar_fallback) : astar_fallback_(astar_fallback) {}
 
 private:
   /// One greedy pass from `from` towards `to`; stops at `to`, at a tile marked in `stop`, or on a local minimum.
@@ -126,13 +130,30 @@ private:
   bool breadthFirst(const CoverageModel& m, const Tile& start, const Tile& goal, std::vector<Tile>& path,
                     PlannerStats& stats, std::size_t already_held);
 
+  bool astar_fallback_ = false;
   Outcome outcome_ = Outcome::kNone;
   StampedArray<int> forward_index_{ -1 };  //!< position of a tile in the forward pass
   StampedArray<int> parent_{ -1 };
+  AStarPlanner astar_;
 };
 
-/// Short names of the planners: AStar, AStarSPT, DStarLite, TWPS.
+/**
+ * TWPS with A* in place of the breadth-first fallback: this package's improvement on the paper. The
+ * greedy passes stay as they are (cheap and direct in open space); when both are trapped, an A* search
+ * (octile heuristic) replaces the uninformed breadth-first search, which expands a disc around the start
+ * as large as the distance to the goal and returns a fewest-steps rather than a shortest path. Reports
+ * kBreadthFirst as its outcome for that case too.
+ */
+class TWPSAStarPlanner final : public TWPSPlanner
+{
+public:
+  TWPSAStarPlanner() : TWPSPlanner(true) {}
+};
+
+/// Short names of the paper's planners: AStar, AStarSPT, DStarLite, TWPS.
 const std::vector<std::string>& plannerNames();
+/// The paper's four and this package's additions (TWPSAStar).
+const std::vector<std::string>& allPlannerNames();
 
 /// The pluginlib name of a planner: "online_coverage/" + short name.
 std::string pluginName(const std::string& short_name);

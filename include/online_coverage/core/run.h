@@ -33,6 +33,7 @@ struct CoverageMetrics
   std::size_t turns = 0;            //!< heading changes of the whole path
   std::size_t fallback_points = 0;  //!< backtracks whose target only the completeness fallback found
   std::size_t unreachable_points = 0;  //!< candidates dropped because no path reached them
+  std::size_t selection_expanded = 0;  //!< tiles the geodesic selection expanded (0 for Eq. 4)
 
   /// coverage_length / (reachable_tiles - 1): 1 is a path that never repeats a tile.
   double lowerBoundRatio() const { return reachable_tiles > 1 ? coverage_length / (reachable_tiles - 1.0) : 0.0; }
@@ -45,6 +46,7 @@ struct RunRecord
   std::string planner;  //!< short planner name
   std::string sensor = "neighbours";
   Criterion criterion = Criterion::kEq5;
+  Selection selection = Selection::kEuclidean;
   double robot_radius = 0.1;  //!< [m]
   double tile_size = 0.2;     //!< [m]
   Eigen::Vector2d grid_origin{ 0, 0 };
