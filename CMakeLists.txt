@@ -51,6 +51,14 @@ add_executable(coverage_bench src/tools/coverage_bench.cpp src/tools/bench_table
 target_link_libraries(coverage_bench online_coverage_core)
 target_compile_definitions(coverage_bench PRIVATE ONLINE_COVERAGE_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps")
 
+# Google Benchmark micro-benchmarks (optional: libbenchmark-dev)
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(coverage_microbench src/tools/coverage_microbench.cpp)
+  target_link_libraries(coverage_microbench online_coverage_core benchmark::benchmark)
+  target_compile_definitions(coverage_microbench PRIVATE ONLINE_COVERAGE_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps")
+endif()
+
 install(TARGETS online_coverage_core online_coverage_planner_plugins
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

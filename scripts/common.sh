@@ -9,7 +9,7 @@ OC_BUILD_TYPE="${OC_BUILD_TYPE:-Release}"
 OC_DEBS=(
   g++ cmake make pkg-config python3 python3-catkin-pkg
   catkin pluginlib-dev libclass-loader-dev rospack-tools
-  libeigen3-dev libyaml-cpp-dev libstb-dev nlohmann-json3-dev libgtest-dev
+  libeigen3-dev libyaml-cpp-dev libstb-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
 )
 
 oc_log() { printf '[online_coverage] %s\n' "$*" >&2; }
