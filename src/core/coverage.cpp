@@ -132,19 +132,29 @@ CoverageStep OnlineCoverage::step()
 
   // A critical point: bring the backtracking list up to date (incrementally) and pick the next start.
   detection_work_ += list_.update();
+  return backtrackFrom(robot_, {});
+}
+
+CoverageStep OnlineCoverage::backtrackFrom(const Tile& origin, const std::vector<Tile>& prefix)
+{
+  CoverageStep out;
+  out.from = robot_;
+  const Tile critical = robot_;
+  robot_ = origin;
   while (true)
   {
     bool from_fallback = false;
     const std::optional<Tile> target = nextBacktrackingPoint(from_fallback);
     if (!target)
     {
+      robot_ = critical;
       complete_ = true;
       out.type = StepType::kComplete;
       out.to = robot_;
       out.heading = heading_;
       return out;
     }
-    PlanResult plan = planner_.plan(model_, robot_, *target);
+    PlanResult plan = planner_.plan(model_, origin, *target);
     if (!plan.solved())
     {
       ++unreachable_points_;
@@ -154,10 +164,13 @@ CoverageStep OnlineCoverage::step()
     if (from_fallback)
       ++fallback_points_;
     Backtrack bt;
-    bt.from = robot_;
+    bt.from = critical;
     bt.to = *target;
-    bt.waypoints = std::move(plan.waypoints);
-    bt.length = plan.length;
+    bt.waypoints = prefix;
+    for (const Tile& t : plan.waypoints)
+      if (bt.waypoints.empty() || bt.waypoints.back() != t)
+        bt.waypoints.push_back(t);
+    bt.length = polylineLength(bt.waypoints);
     bt.stats = plan.stats;
     bt.fallback = from_fallback;
     if (bt.waypoints.size() >= 2)
@@ -175,6 +188,49 @@ CoverageStep OnlineCoverage::step()
     out.backtrack = &backtracks_.back();
     return out;
   }
+}
+
+CoverageStep OnlineCoverage::redirect(const Tile& current, const std::vector<Tile>& traveled)
+{
+  if (backtracks_.empty() || regions_.size() != backtracks_.size() + 1 || regions_.back().tiles.size() != 1 ||
+      robot_ != regions_.back().start)
+    throw std::logic_error("coverage: redirect() is only valid while following a backtrack");
+  const Backtrack previous = backtracks_.back();
+  backtracks_.pop_back();
+  regions_.pop_back();
+  if (previous.fallback)
+    --fallback_points_;
+  robot_ = previous.from;
+  // Same target first: plan it directly; otherwise the usual selection, seen from the robot's tile.
+  PlanResult plan = planner_.plan(model_, current, previous.to);
+  if (plan.solved())
+  {
+    Backtrack bt = previous;
+    bt.waypoints = traveled;
+    for (const Tile& t : plan.waypoints)
+      if (bt.waypoints.empty() || bt.waypoints.back() != t)
+        bt.waypoints.push_back(t);
+    bt.length = polylineLength(bt.waypoints);
+    bt.stats.expanded += plan.stats.expanded;
+    bt.stats.peak_held = std::max(bt.stats.peak_held, plan.stats.peak_held);
+    bt.stats.seconds += plan.stats.seconds;
+    if (bt.fallback)
+      ++fallback_points_;
+    backtracks_.push_back(std::move(bt));
+    robot_ = previous.to;
+    regions_.push_back({ static_cast<int>(regions_.size()) + 1, robot_, robot_, { robot_ } });
+    CoverageStep out;
+    out.type = StepType::kBacktrack;
+    out.from = current;
+    out.to = robot_;
+    out.heading = heading_;
+    out.backtrack = &backtracks_.back();
+    return out;
+  }
+  ++unreachable_points_;
+  list_.discard(previous.to);
+  detection_work_ += list_.update();
+  return backtrackFrom(current, traveled);
 }
 
 std::vector<Tile> OnlineCoverage::fullPath() const

@@ -10,8 +10,8 @@ namespace online_coverage
 {
 using nlohmann::json;
 
-CoverageMetrics computeMetrics(const OnlineCoverage& engine, const CoverageModel& model, const GroundTruth& truth,
-                               const Tile& start, double total_seconds)
+CoverageMetrics computeMetrics(const OnlineCoverage& engine, const CoverageModel& model,
+                               const std::vector<std::uint8_t>& reach, double total_seconds)
 {
   CoverageMetrics m;
   m.boustrophedon_length = static_cast<double>(engine.boustrophedonSteps());
@@ -26,9 +26,8 @@ CoverageMetrics computeMetrics(const OnlineCoverage& engine, const CoverageModel
   m.regions = engine.regions().size();
   m.backtracks = engine.backtracks().size();
   m.covered_tiles = model.count(TileState::kCovered);
-  const auto reach = reachableFrom(truth, start);
   std::size_t covered_reachable = 0;
-  for (std::size_t k = 0; k < reach.size(); ++k)
+  for (std::size_t k = 0; k < reach.size() && k < model.size(); ++k)
   {
     if (!reach[k])
       continue;
@@ -43,6 +42,55 @@ CoverageMetrics computeMetrics(const OnlineCoverage& engine, const CoverageModel
   m.unreachable_points = engine.unreachablePoints();
   m.selection_expanded = engine.selectionExpanded();
   return m;
+}
+
+CoverageMetrics computeMetrics(const OnlineCoverage& engine, const CoverageModel& model, const GroundTruth& truth,
+                               const Tile& start, double total_seconds)
+{
+  return computeMetrics(engine, model, reachableFrom(truth, start), total_seconds);
+}
+
+std::vector<std::uint8_t> knownReachable(const CoverageModel& model, const Tile& start)
+{
+  std::vector<std::uint8_t> seen(model.size(), 0);
+  if (!model.traversable(start))
+    return seen;
+  std::vector<Tile> stack{ start };
+  seen[model.index(start)] = 1;
+  while (!stack.empty())
+  {
+    const Tile t = stack.back();
+    stack.pop_back();
+    for (const Tile& d : kBoustrophedonOrder)
+    {
+      const Tile n = t + d;
+      if (!model.traversable(n) || seen[model.index(n)])
+        continue;
+      seen[model.index(n)] = 1;
+      stack.push_back(n);
+    }
+  }
+  return seen;
+}
+
+RunRecord makeRunRecord(const OnlineCoverage& engine, const CoverageModel& model, const std::string& map_name,
+                        const std::string& sensor, double robot_radius, const Tile& start)
+{
+  RunRecord r;
+  r.map = map_name;
+  r.planner = engine.planner().name();
+  r.sensor = sensor;
+  r.criterion = engine.options().criterion;
+  r.selection = engine.options().selection;
+  r.tile_size = model.tileSize();
+  r.robot_radius = robot_radius;
+  r.grid_origin = model.origin();
+  r.cols = model.cols();
+  r.rows = model.rows();
+  r.start = start;
+  r.regions = engine.regions();
+  r.backtracks = engine.backtracks();
+  return r;
 }
 
 RunRecord simulateCoverage(const GroundTruth& truth, const std::string& map_name, Sensor& sensor,
@@ -76,20 +124,7 @@ RunRecord simulateCoverage(const GroundTruth& truth, const std::string& map_name
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  RunRecord r;
-  r.map = map_name;
-  r.planner = planner.name();
-  r.sensor = sensor.name();
-  r.criterion = options.coverage.criterion;
-  r.selection = options.coverage.selection;
-  r.tile_size = truth.tile_size;
-  r.robot_radius = truth.tile_size / 2.0;
-  r.grid_origin = truth.origin;
-  r.cols = truth.cols;
-  r.rows = truth.rows;
-  r.start = start;
-  r.regions = engine.regions();
-  r.backtracks = engine.backtracks();
+  RunRecord r = makeRunRecord(engine, model, map_name, sensor.name(), truth.tile_size / 2.0, start);
   r.metrics = computeMetrics(engine, model, truth, start, seconds);
   return r;
 }

@@ -92,6 +92,16 @@ public:
   /// Decides and executes one step. @throws std::logic_error before start()
   CoverageStep step();
 
+  /**
+   * The robot, backtracking along the last step's path, found that path blocked by new sensing. Plans
+   * again from `current` (where the robot is) to the same target; when that fails, drops the target and
+   * picks the next one as at a critical point. The last backtrack keeps its start E_k and gets
+   * `traveled` (its vertices so far, ending at `current`) followed by the new path.
+   * @return kBacktrack with the revised path, or kComplete when no target is reachable.
+   * @throws std::logic_error unless the last step was a backtrack whose region has not moved yet
+   */
+  CoverageStep redirect(const Tile& current, const std::vector<Tile>& traveled);
+
   bool started() const { return !regions_.empty(); }
   bool complete() const { return complete_; }
   const Tile& robot() const { return robot_; }
@@ -115,6 +125,8 @@ public:
 
 private:
   std::optional<Tile> nextBacktrackingPoint(bool& from_fallback);
+  /// Picks and plans the next backtrack from the robot's tile; appends it and the new region.
+  CoverageStep backtrackFrom(const Tile& origin, const std::vector<Tile>& prefix);
   std::optional<Tile> nearestByPath(bool& from_fallback);
 
   CoverageModel& model_;

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -76,6 +77,18 @@ RunRecord simulateCoverage(const GroundTruth& truth, const std::string& map_name
 /// Fills the metrics of a finished engine (reachable tiles from the ground truth).
 CoverageMetrics computeMetrics(const OnlineCoverage& engine, const CoverageModel& model, const GroundTruth& truth,
                                const Tile& start, double total_seconds);
+
+/// The same with a given reachable mask (one byte per tile, non-zero when reachable).
+CoverageMetrics computeMetrics(const OnlineCoverage& engine, const CoverageModel& model,
+                               const std::vector<std::uint8_t>& reachable, double total_seconds);
+
+/// Sensed traversable (free or covered) tiles 4-connected to start in the model: what a robot without
+/// ground truth knows to be reachable.
+std::vector<std::uint8_t> knownReachable(const CoverageModel& model, const Tile& start);
+
+/// A run record of an engine, without the metrics (fill them with computeMetrics).
+RunRecord makeRunRecord(const OnlineCoverage& engine, const CoverageModel& model, const std::string& map_name,
+                        const std::string& sensor, double robot_radius, const Tile& start);
 
 /// Writes runs as a JSON array (the schema of the core issue). @throws std::runtime_error naming the file
 void writeRunsJson(const std::string& path, const std::vector<RunRecord>& runs);
