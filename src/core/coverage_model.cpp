@@ -1,5 +1,6 @@
 #include <online_coverage/core/coverage_model.h>
 
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -20,6 +21,12 @@ const char* toString(TileState state)
       return "obstacle";
   }
   return "invalid";
+}
+
+std::uint64_t CoverageModel::InstanceId::next()
+{
+  static std::atomic<std::uint64_t> counter{ 0 };
+  return ++counter;
 }
 
 CoverageModel::CoverageModel(int cols, int rows, const Eigen::Vector2d& origin, double tile_size)

@@ -21,6 +21,7 @@ double edgeCost(const CoverageModel& m, const Tile& a, const Tile& d)
 void DStarLitePlanner::reset()
 {
   model_ = nullptr;
+  model_id_ = 0;
   goal_ = -1;
   start_ = -1;
   last_start_ = -1;
@@ -58,6 +59,7 @@ void DStarLitePlanner::updateVertex(int u)
 void DStarLitePlanner::startSearch(const CoverageModel& model, const Tile& goal)
 {
   model_ = &model;
+  model_id_ = model.instanceId();
   const std::size_t n = model.size();
   g_.reset(n);
   rhs_.reset(n);
@@ -190,7 +192,8 @@ PlanResult DStarLitePlanner::plan(const CoverageModel& m, const Tile& start, con
   }
 
   const int s = m.index(start);
-  last_reused_ = model_ == &m && goal_ == m.index(goal) && start_ >= 0 && journal_cursor_ <= m.journal().size();
+  last_reused_ = model_ == &m && model_id_ == m.instanceId() && goal_ == m.index(goal) && start_ >= 0 &&
+                 journal_cursor_ <= m.journal().size();
   if (!last_reused_)
   {
     start_ = s;

@@ -1,5 +1,6 @@
 #include <online_coverage/core/map_generator.h>
 
+#include <algorithm>
 #include <random>
 #include <string>
 
@@ -29,19 +30,21 @@ GroundTruth generateRooms(int cols, int rows, std::uint32_t seed, int room_side,
     for (int y0 = 0; y0 + 1 < rows - 1; y0 += room_side)
     {
       const int x1 = std::min(x0 + room_side, cols - 1), y1 = std::min(y0 + room_side, rows - 1);
-      const int w = uniform(2, 4);
-      if (x1 < cols - 1 && y1 - y0 - 1 > w + 2)  // east wall of this room
-      {
-        const int d = uniform(y0 + 2, y1 - 1 - w);
+      // A doorway of 2-4 tiles, narrower where the wall is short (the last row and column of rooms).
+      auto doorway = [&](int from, int to, auto open) {  // the wall's inner tiles from..to, inclusive
+        const int len = to - from + 1;
+        if (len < 1)
+          return;
+        const int w = std::min(uniform(2, 4), std::max(1, len - 2));
+        const int margin = len >= w + 2 ? 1 : 0;
+        const int d = uniform(from + margin, to - margin - w + 1);
         for (int k = 0; k < w; ++k)
-          set(x1, d + k, 1);
-      }
-      if (y1 < rows - 1 && x1 - x0 - 1 > w + 2)  // north wall
-      {
-        const int d = uniform(x0 + 2, x1 - 1 - w);
-        for (int k = 0; k < w; ++k)
-          set(d + k, y1, 1);
-      }
+          open(d + k);
+      };
+      if (x1 < cols - 1)  // east wall of this room
+        doorway(y0 + 1, y1 - 1, [&](int y) { set(x1, y, 1); });
+      if (y1 < rows - 1)  // north wall
+        doorway(x0 + 1, x1 - 1, [&](int x) { set(x, y1, 1); });
       // Furniture: a few rectangles, one tile away from the walls.
       const int pieces = uniform(0, 4);
       for (int p = 0; p < pieces; ++p)

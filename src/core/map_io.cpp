@@ -147,24 +147,25 @@ OccupancyImage loadOccupancyImage(const MapMetadata& m)
     for (int c = 0; c < colour_channels; ++c)
       sum += px[c];
     const double avg = sum / colour_channels;
+    // map_server: negate flips the averaged value first, in every mode.
+    const double shade = m.negate ? 255.0 - avg : avg;
     if (m.mode == MapMode::kRaw)
     {
-      img.cells[k] = static_cast<std::int8_t>(avg >= 255.0 ? -1 : std::min(100.0, std::round(avg)));
+      img.cells[k] = static_cast<std::int8_t>(shade >= 255.0 ? -1 : std::min(100.0, std::round(shade)));
       continue;
     }
-    const double occ = m.negate ? avg / 255.0 : (255.0 - avg) / 255.0;
-    const double alpha = has_alpha ? px[n - 1] / 255.0 : 1.0;
+    const double occ = (255.0 - shade) / 255.0;
+    // As map_server: a fully transparent pixel (alpha 0) is unknown in scale mode, between the thresholds.
+    const bool transparent = has_alpha && px[n - 1] == 0;
     std::int8_t value;
     if (occ > m.occupied_thresh)
       value = 100;
     else if (occ < m.free_thresh)
       value = 0;
-    else if (m.mode == MapMode::kTrinary || alpha < 1.0)
+    else if (m.mode == MapMode::kTrinary || transparent)
       value = -1;
     else
       value = static_cast<std::int8_t>(1 + 98 * (occ - m.free_thresh) / (m.occupied_thresh - m.free_thresh));
-    if (m.mode == MapMode::kScale && alpha <= 0.0)
-      value = -1;
     img.cells[k] = value;
   }
   return img;

@@ -5,7 +5,9 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -87,6 +89,10 @@ public:
 
   std::size_t count(TileState s) const { return counts_[static_cast<std::size_t>(s)]; }
 
+  /// An identity unique to this object in the process; a copy gets a new one. Planners that keep state
+  /// between queries (D* Lite) use it to recognise the model they searched.
+  std::uint64_t instanceId() const { return id_.value; }
+
 private:
   bool apply(int index, TileState s);
 
@@ -97,6 +103,21 @@ private:
   std::vector<TileState> states_;
   std::vector<TileChange> journal_;
   std::array<std::size_t, 4> counts_{};
+
+  /// Fresh on construction and on copy.
+  struct InstanceId
+  {
+    InstanceId() : value(next()) {}
+    InstanceId(const InstanceId&) : value(next()) {}
+    InstanceId& operator=(const InstanceId&)
+    {
+      value = next();
+      return *this;
+    }
+    static std::uint64_t next();
+    std::uint64_t value;
+  };
+  InstanceId id_;
 };
 
 }  // namespace online_coverage

@@ -23,7 +23,7 @@ public:
 enum class MapMode
 {
   kTrinary,  //!< occupied / free / unknown by the thresholds (default)
-  kScale,    //!< as trinary, values between the thresholds scaled 1..99, alpha 0 unknown
+  kScale,    //!< as trinary, values between the thresholds scaled 1..99 (unknown where alpha is 0)
   kRaw,      //!< the averaged pixel value is the occupancy in percent
 };
 
@@ -73,7 +73,8 @@ struct GroundTruth
 MapMetadata loadMapMetadata(const std::string& yaml_path);
 
 /// Decodes the image (PGM, PNG; grey, RGB, with or without alpha) into map_server occupancy.
-/// Colour channels are averaged, an alpha channel is not counted. @throws MapLoadError
+/// Colour channels are averaged and an alpha channel is not counted in the average, in every mode (ROS 1
+/// map_server counts it in trinary mode; this package and its validator do not). @throws MapLoadError
 OccupancyImage loadOccupancyImage(const MapMetadata& metadata);
 
 /**

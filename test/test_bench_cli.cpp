@@ -1,0 +1,347 @@
+// The coverage_bench executable: its table, its JSON, and one clear error per bad input.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace
+{
+class TempDir
+{
+public:
+  TempDir()
+  {
+    std::string pattern = (fs::temp_directory_path() / "oc_bench_cli_XXXXXX").string();
+    std::vector<char> buf(pattern.begin(), pattern.end());
+    buf.push_back('\0');
+    if (!mkdtemp(buf.data()))
+      throw std::runtime_error("mkdtemp failed");
+    path_ = buf.data();
+  }
+  ~TempDir()
+  {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+private:
+  fs::path path_;
+};
+
+std::string readText(const std::string& path)
+{
+  std::ifstream f(path);
+  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+}
+
+std::string quote(const std::string& s)
+{
+  std::string out = "'";
+  for (char c : s)
+    out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::vector<std::string> lines(const std::string& text)
+{
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty())
+      out.push_back(line);
+  return out;
+}
+
+struct Result
+{
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+/**
+ * Fixtures written at test time: a 6 x 5 tile room (0.02 m/px, 10 px per tile) with a one-tile wall, a
+ * malformed YAML and a text file posing as an image.
+ */
+class BenchCli : public testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    // 60 x 50 px; the outer 10 px are walls: free tiles (1..4, 1..3).
+    const int w = 60, h = 50;
+    std::ofstream pgm(dir_.file("room.pgm"), std::ios::binary);
+    pgm << "P5\n" << w << " " << h << "\n255\n";
+    for (int r = 0; r < h; ++r)
+      for (int c = 0; c < w; ++c)
+        pgm.put(static_cast<char>((c < 10 || r < 10 || c >= w - 10 || r >= h - 10) ? 0 : 254));
+    pgm.close();
+    const std::string head = "resolution: 0.02\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\n"
+                             "free_thresh: 0.196\nmode: trinary\n";
+    std::ofstream(dir_.file("room.yaml")) << "image: room.pgm\n" << head;
+    std::ofstream(dir_.file("malformed.yaml")) << "image: room.pgm\n" << "origin: [0.0, 0.0\n" << head;
+    std::ofstream(dir_.file("text.png")) << "This is a text file, not an image.\n";
+    std::ofstream(dir_.file("not_an_image.yaml")) << "image: text.png\n" << head;
+  }
+
+  Result run(const std::string& args) const
+  {
+    const std::string out = dir_.file("stdout.txt"), err = dir_.file("stderr.txt");
+    const std::string cmd = quote(COVERAGE_BENCH) + " " + args + " >" + quote(out) + " 2>" + quote(err) + " </dev/null";
+    const int status = std::system(cmd.c_str());
+    Result r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = readText(out);
+    r.err = readText(err);
+    return r;
+  }
+
+  /// A bad invocation: non-zero exit, nothing on stdout, exactly one error line naming `needle`.
+  void expectOneError(const std::string& args, const std::vector<std::string>& needles) const
+  {
+    SCOPED_TRACE(args);
+    const Result r = run(args);
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_NE(r.exit_code, -1) << "did not exit normally";
+    EXPECT_EQ(r.out, "");
+    const auto err = lines(r.err);
+    ASSERT_EQ(err.size(), 1u) << r.err;
+    for (const auto& needle : needles)
+      EXPECT_NE(err[0].find(needle), std::string::npos) << "'" << err[0] << "' lacks '" << needle << "'";
+  }
+
+  /// The rows of the first table (the runs), without the columns whose header has "[s]".
+  static std::vector<std::string> runRowsWithoutTimes(const std::string& out)
+  {
+    std::vector<std::string> rows;
+    std::vector<bool> timed;
+    bool in_table = false;
+    for (const std::string& line : lines(out))
+    {
+      if (line.rfind("| ", 0) != 0 && line.rfind("|-", 0) != 0)
+      {
+        if (in_table)
+          break;
+        continue;
+      }
+      std::vector<std::string> cells;
+      std::string cell;
+      std::istringstream in(line.substr(1));
+      while (std::getline(in, cell, '|'))
+        cells.push_back(cell);
+      if (!in_table)
+      {
+        in_table = true;
+        for (const auto& c : cells)
+          timed.push_back(c.find("[s]") != std::string::npos);
+        continue;
+      }
+      if (line.rfind("|-", 0) == 0)
+        continue;
+      std::string kept;
+      for (std::size_t k = 0; k < cells.size(); ++k)
+        if (k >= timed.size() || !timed[k])
+          kept += cells[k] + "|";
+      rows.push_back(kept);
+    }
+    return rows;
+  }
+
+  std::string room() const { return quote(dir_.file("room.yaml")); }
+
+  TempDir dir_;
+};
+
+std::string emptyRoom() { return std::string(MAPS_DIR) + "/test/empty_room.yaml"; }
+
+TEST_F(BenchCli, EmptyRoomWithTwps)
+{
+  if (!fs::exists(emptyRoom()))
+    GTEST_SKIP() << emptyRoom() << " does not exist";
+  const Result r = run("--map " + quote(emptyRoom()) + " --planner TWPS");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  bool found = false;
+  for (const std::string& line : lines(r.out))
+    if (line.rfind("| empty_room |", 0) == 0 && line.find("| TWPS |") != std::string::npos &&
+        line.find("100.00 %") != std::string::npos)
+      found = true;
+  EXPECT_TRUE(found) << r.out;
+  EXPECT_EQ(runRowsWithoutTimes(r.out).size(), 1u) << r.out;
+}
+
+TEST_F(BenchCli, OwnRoomWithEveryPlanner)
+{
+  const Result r = run("--map " + room() + " --planner all --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");  // --quiet: no progress lines
+  const auto rows = runRowsWithoutTimes(r.out);
+  ASSERT_EQ(rows.size(), 4u) << r.out;
+  for (const std::string planner : { "AStar", "AStarSPT", "DStarLite", "TWPS" })
+  {
+    bool found = false;
+    for (const auto& row : rows)
+      found |= row.find(" " + planner + " |") != std::string::npos && row.find("100.00 %") != std::string::npos;
+    EXPECT_TRUE(found) << planner << "\n" << r.out;
+  }
+}
+
+TEST_F(BenchCli, JsonIsAnArrayOfTheRuns)
+{
+  const std::string json_path = dir_.file("runs.json");
+  const Result r = run("--map " + room() + " --planner TWPS --planner AStar --criterion both --quiet --json " +
+                       quote(json_path));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(json_path));
+  const auto j = nlohmann::json::parse(readText(json_path));
+  ASSERT_TRUE(j.is_array());
+  ASSERT_EQ(j.size(), 4u);  // 2 criteria x 2 planners
+  for (const auto& run : j)
+  {
+    EXPECT_EQ(run.at("map"), dir_.file("room.yaml"));
+    EXPECT_TRUE(run.at("planner") == "TWPS" || run.at("planner") == "AStar") << run.at("planner");
+    EXPECT_TRUE(run.at("criterion") == "eq2" || run.at("criterion") == "eq5");
+    EXPECT_DOUBLE_EQ(run.at("robot_radius").get<double>(), 0.1);
+    EXPECT_DOUBLE_EQ(run.at("tile_size").get<double>(), 0.2);
+    EXPECT_EQ(run.at("grid_size"), nlohmann::json::array({ 6, 5 }));
+    EXPECT_DOUBLE_EQ(run.at("metrics").at("coverage_rate").get<double>(), 1.0);
+    EXPECT_EQ(run.at("metrics").at("reachable_tiles"), 12);
+  }
+}
+
+TEST_F(BenchCli, StartInsideTheRoom)
+{
+  // Metres: (0.3, 0.3) is the centre of tile (1, 1), the south-west corner of the room: one region.
+  const std::string json_path = dir_.file("start.json");
+  const Result r = run("--map " + room() + " --planner AStar --start 0.3,0.3 --quiet --json " + quote(json_path));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(readText(json_path));
+  ASSERT_EQ(j.size(), 1u);
+  EXPECT_EQ(j[0].at("start"), nlohmann::json::array({ 1, 1 }));
+  EXPECT_EQ(j[0].at("metrics").at("regions"), 1);
+  EXPECT_DOUBLE_EQ(j[0].at("metrics").at("coverage_length").get<double>(), 11.0);
+}
+
+TEST_F(BenchCli, OutputIsDeterministicApartFromTimes)
+{
+  const std::string args = "--map " + room() + " --planner all --criterion both --quiet";
+  const Result a = run(args);
+  const Result b = run(args);
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const auto ra = runRowsWithoutTimes(a.out), rb = runRowsWithoutTimes(b.out);
+  ASSERT_EQ(ra.size(), 8u) << a.out;
+  EXPECT_EQ(ra, rb);
+  if (fs::exists(emptyRoom()))
+  {
+    const Result c = run("--map " + quote(emptyRoom()) + " --planner all --quiet");
+    const Result d = run("--map " + quote(emptyRoom()) + " --planner all --quiet");
+    ASSERT_EQ(c.exit_code, 0) << c.err;
+    EXPECT_EQ(runRowsWithoutTimes(c.out), runRowsWithoutTimes(d.out));
+    EXPECT_EQ(runRowsWithoutTimes(c.out).size(), 4u);
+  }
+}
+
+TEST_F(BenchCli, HelpExitsZero)
+{
+  const Result r = run("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("--planner"), std::string::npos);
+}
+
+// ---------------------------------------------------------------- bad input: one clear error each
+
+TEST_F(BenchCli, MissingYaml)
+{
+  const std::string path = dir_.file("no_such_map.yaml");
+  expectOneError("--map " + quote(path), { path });
+}
+
+TEST_F(BenchCli, MalformedYaml)
+{
+  expectOneError("--map " + quote(dir_.file("malformed.yaml")), { dir_.file("malformed.yaml") });
+}
+
+TEST_F(BenchCli, NotAnImage)
+{
+  expectOneError("--map " + quote(dir_.file("not_an_image.yaml")), { "text.png" });
+}
+
+TEST_F(BenchCli, SharedBadInputFixtures)
+{
+  const std::string data = TEST_DATA_DIR;
+  int checked = 0;
+  for (const auto& [file, needle] : std::vector<std::pair<std::string, std::string>>{
+           { "malformed.yaml", "malformed.yaml" },
+           { "missing_image.yaml", "does_not_exist" },
+           { "not_an_image.yaml", "not_an_image.png" },
+           { "missing_key.yaml", "resolution" } })
+  {
+    if (!fs::exists(data + "/" + file))
+      continue;
+    ++checked;
+    expectOneError("--map " + quote(data + "/" + file), { needle });
+  }
+  if (checked == 0)
+    GTEST_SKIP() << "no fixtures in " << data;
+}
+
+TEST_F(BenchCli, RobotRadiusZero) { expectOneError("--map " + room() + " --robot-radius 0", { "--robot-radius", "0" }); }
+
+TEST_F(BenchCli, RobotRadiusNegative)
+{
+  expectOneError("--map " + room() + " --robot-radius -1", { "--robot-radius", "-1" });
+}
+
+TEST_F(BenchCli, RobotRadiusNotANumber)
+{
+  expectOneError("--map " + room() + " --robot-radius abc", { "--robot-radius", "abc" });
+}
+
+TEST_F(BenchCli, RobotRadiusTooSmallForThePixels)
+{
+  // 0.002 m tiles at 0.02 m/px: a tile holds no pixel centre.
+  expectOneError("--map " + room() + " --robot-radius 0.001", { dir_.file("room.yaml"), "0.002" });
+}
+
+TEST_F(BenchCli, StartOutsideTheMap)
+{
+  expectOneError("--map " + room() + " --start 100,100", { "--start", "100", "outside" });
+  expectOneError("--map " + room() + " --start -0.1,0.5", { "--start", "outside" });
+}
+
+TEST_F(BenchCli, StartInsideAnObstacle)
+{
+  // (0.1, 0.1) lies in tile (0, 0), part of the wall.
+  expectOneError("--map " + room() + " --start 0.1,0.1", { "--start", "obstacle" });
+}
+
+TEST_F(BenchCli, StartMalformed) { expectOneError("--map " + room() + " --start 1.0", { "--start", "1.0" }); }
+
+TEST_F(BenchCli, UnknownPlanner)
+{
+  expectOneError("--map " + room() + " --planner Dijkstra", { "Dijkstra", "TWPS", "AStar" });
+}
+
+TEST_F(BenchCli, UnknownCriterion) { expectOneError("--map " + room() + " --criterion eq7", { "--criterion", "eq7" }); }
+
+TEST_F(BenchCli, UnknownOption) { expectOneError("--map " + room() + " --bogus", { "--bogus" }); }
+
+TEST_F(BenchCli, MissingOptionValue) { expectOneError("--map " + room() + " --planner", { "--planner" }); }
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
