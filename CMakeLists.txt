@@ -18,7 +18,7 @@ find_library(STB_LIBRARY stb REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES online_coverage_core
+  LIBRARIES online_coverage_core online_coverage_mapping online_coverage_render
   CATKIN_DEPENDS pluginlib class_loader
   DEPENDS EIGEN3
 )
@@ -91,3 +91,77 @@ if(CATKIN_ENABLE_TESTING)
     add_dependencies(test_bench_cli coverage_bench)
   endif()
 endif()
+
+# ---- Online OctoMap mapping (issue 3) ----
+# Simulated laser, online OcTree, incremental OctoMap -> tile projection, OctoMap files (ROS-free).
+find_package(octomap REQUIRED)
+add_library(online_coverage_mapping
+  src/mapping/laser_scanner.cpp
+  src/mapping/online_map.cpp
+  src/mapping/tile_projection.cpp
+  src/mapping/laser_sensor.cpp
+  src/mapping/scan_mapper.cpp
+  src/mapping/octomap_io.cpp
+)
+target_include_directories(online_coverage_mapping PUBLIC include ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(online_coverage_mapping PUBLIC online_coverage_core ${OCTOMAP_LIBRARIES})
+target_link_libraries(coverage_bench online_coverage_mapping)
+install(TARGETS online_coverage_mapping
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+if(CATKIN_ENABLE_TESTING)
+  foreach(t test_mapping_laser test_mapping_projection test_mapping_sensor test_mapping_coverage)
+    catkin_add_gtest(${t} test/${t}.cpp)
+    if(TARGET ${t})
+      target_link_libraries(${t} online_coverage_mapping)
+      target_compile_definitions(${t} PRIVATE MAPS_DIR="${PROJECT_SOURCE_DIR}/maps"
+                                              TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/data")
+    endif()
+  endforeach()
+  if(TARGET test_mapping_coverage)
+    find_package(Threads REQUIRED)
+    target_link_libraries(test_mapping_coverage Threads::Threads)
+  endif()
+endif()
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(mapping_bench src/tools/mapping_bench.cpp)
+  target_link_libraries(mapping_bench online_coverage_mapping benchmark::benchmark)
+  target_compile_definitions(mapping_bench PRIVATE ONLINE_COVERAGE_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps")
+endif()
+# ---- end of online OctoMap mapping (issue 3) ----
+
+# ---- Offscreen snapshots (issue 5) ----
+# ROS-free rendering of a run into an OSMesa context (no display), FreeType text, libpng output.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(OC_FREETYPE REQUIRED IMPORTED_TARGET freetype2)
+pkg_check_modules(OC_PNG REQUIRED IMPORTED_TARGET libpng)
+add_library(online_coverage_render
+  src/render/snapshot.cpp
+  src/render/osmesa_api.cpp
+  src/render/text.cpp
+  src/render/png.cpp
+)
+# libOSMesa is dlopen'ed at run time (src/render/osmesa_api.h): its headers are needed, not its link.
+target_include_directories(online_coverage_render PUBLIC include PRIVATE ${OSMESA_INCLUDE_DIRS})
+target_link_libraries(online_coverage_render PUBLIC online_coverage_core
+  PRIVATE PkgConfig::OC_FREETYPE PkgConfig::OC_PNG ${CMAKE_DL_LIBS})
+add_executable(coverage_snapshot src/tools/coverage_snapshot.cpp)
+target_link_libraries(coverage_snapshot online_coverage_render)
+target_link_libraries(coverage_bench online_coverage_render)
+install(TARGETS online_coverage_render
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(TARGETS coverage_snapshot RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_render test/test_render.cpp)
+  if(TARGET test_render)
+    target_link_libraries(test_render online_coverage_render)
+    target_compile_definitions(test_render PRIVATE MAPS_DIR="${PROJECT_SOURCE_DIR}/maps"
+      TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/data" COVERAGE_SNAPSHOT="$<TARGET_FILE:coverage_snapshot>")
+    add_dependencies(test_render coverage_snapshot)
+  endif()
+endif()
+# ---- end of offscreen snapshots (issue 5) ----
+

@@ -106,7 +106,7 @@ RunRecord simulateCoverage(const GroundTruth& truth, const std::string& map_name
     const Eigen::Vector2d c = model.tileCenter(t);
     return Pose2D{ c.x(), c.y(), heading };
   };
-  sensor.sense(poseAt(start, 0.0), model);
+  std::size_t skipped = sensor.sense(poseAt(start, 0.0), model).skipped_readings;
   engine.start(start);
   // Each step covers a tile or backtracks next to a free one, so a run ends within 2 steps per tile.
   const std::size_t max_steps = 2 * model.size() + 2;
@@ -118,7 +118,7 @@ RunRecord simulateCoverage(const GroundTruth& truth, const std::string& map_name
       options.on_step(engine, s);
     if (s.type == StepType::kComplete)
       break;
-    sensor.sense(poseAt(s.to, s.heading), model);
+    skipped += sensor.sense(poseAt(s.to, s.heading), model).skipped_readings;
     if (++steps > max_steps)
       throw std::logic_error(map_name + ": coverage did not finish within " + std::to_string(max_steps) + " steps");
   }
@@ -126,6 +126,7 @@ RunRecord simulateCoverage(const GroundTruth& truth, const std::string& map_name
 
   RunRecord r = makeRunRecord(engine, model, map_name, sensor.name(), truth.tile_size / 2.0, start);
   r.metrics = computeMetrics(engine, model, truth, start, seconds);
+  r.metrics.skipped_readings = skipped;
   return r;
 }
 
@@ -177,7 +178,8 @@ json runJson(const RunRecord& r)
                    { "turns", m.turns },
                    { "fallback_points", m.fallback_points },
                    { "unreachable_points", m.unreachable_points },
-                   { "selection_expanded", m.selection_expanded } };
+                   { "selection_expanded", m.selection_expanded },
+                   { "skipped_readings", m.skipped_readings } };
   return { { "map", r.map },
            { "planner", r.planner },
            { "sensor", r.sensor },
@@ -288,6 +290,7 @@ RunRecord runFrom(const json& j, const std::string& where)
   m.fallback_points = metrics.value("fallback_points", std::size_t{ 0 });
   m.unreachable_points = metrics.value("unreachable_points", std::size_t{ 0 });
   m.selection_expanded = metrics.value("selection_expanded", std::size_t{ 0 });
+  m.skipped_readings = metrics.value("skipped_readings", std::size_t{ 0 });
   return r;
 }
 

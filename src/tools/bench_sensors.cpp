@@ -1,37 +1,216 @@
 #include "bench_sensors.h"
 
+#include <online_coverage/mapping/octomap_io.h>
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
 namespace online_coverage
 {
 namespace bench
 {
+namespace
+{
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+
+double number(const std::string& flag, const std::string& v, void (*fail)(const std::string&))
+{
+  try
+  {
+    std::size_t used = 0;
+    const double d = std::stod(v, &used);
+    if (used == v.size() && std::isfinite(d))
+      return d;
+  }
+  catch (const std::exception&)
+  {
+  }
+  fail(flag + ": '" + v + "' is not a number");
+  return 0.0;
+}
+
+long integer(const std::string& flag, const std::string& v, void (*fail)(const std::string&))
+{
+  try
+  {
+    std::size_t used = 0;
+    const long n = std::stol(v, &used);
+    if (used == v.size())
+      return n;
+  }
+  catch (const std::exception&)
+  {
+  }
+  fail(flag + ": '" + v + "' is not an integer");
+  return 0;
+}
+
+std::string stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
+
+std::string replaceAll(std::string s, const std::string& from, const std::string& to)
+{
+  for (std::size_t p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size()))
+    s.replace(p, from.size(), to);
+  return s;
+}
+}  // namespace
+
 bool parseSensorFlag(int argc, char** argv, int& k, SensorOptions& options, void (*fail)(const std::string&))
 {
   const std::string a = argv[k];
-  if (a != "--sensor")
+  static const std::set<std::string> kFlags = { "--sensor",        "--beams",       "--fov",          "--range",
+                                                "--min-range",     "--noise",       "--angular-noise", "--seed",
+                                                "--voxel",         "--mount-height", "--height-band", "--free-fraction",
+                                                "--save-octomap", "--clear-obstacles" };
+  if (!kFlags.count(a))
     return false;
   if (k + 1 >= argc)
-    fail("--sensor needs a value (see --help)");
-  options.name = argv[++k];
+    fail(a + " needs a value (see --help)");
+  const std::string v = argv[++k];
+  mapping::LaserSensorConfig& c = options.laser;
+  if (a == "--sensor")
+    options.name = v;
+  else if (a == "--beams")
+  {
+    const long n = integer(a, v, fail);
+    if (n < 1 || n > 1000000)
+      fail("--beams: " + v + " must be between 1 and 1000000");
+    c.laser.beams = static_cast<int>(n);
+  }
+  else if (a == "--fov")
+    c.laser.fov = number(a, v, fail) * kDegToRad;
+  else if (a == "--range")
+    c.laser.max_range = number(a, v, fail);
+  else if (a == "--min-range")
+    c.laser.min_range = number(a, v, fail);
+  else if (a == "--noise")
+    c.laser.range_noise = number(a, v, fail);
+  else if (a == "--angular-noise")
+    c.laser.angular_noise = number(a, v, fail) * kDegToRad;
+  else if (a == "--seed")
+  {
+    const long n = integer(a, v, fail);
+    if (n < 0 || n > 4294967295L)
+      fail("--seed: " + v + " must be between 0 and 4294967295");
+    c.laser.seed = static_cast<std::uint32_t>(n);
+  }
+  else if (a == "--voxel")
+    c.map.resolution = number(a, v, fail);
+  else if (a == "--mount-height")
+    c.laser.mount_height = number(a, v, fail);
+  else if (a == "--height-band")
+  {
+    const auto comma = v.find(',');
+    if (comma == std::string::npos)
+      fail("--height-band: '" + v + "' is not ZMIN,ZMAX");
+    c.projection.z_min = number(a, v.substr(0, comma), fail);
+    c.projection.z_max = number(a, v.substr(comma + 1), fail);
+  }
+  else if (a == "--free-fraction")
+    c.projection.free_fraction = number(a, v, fail);
+  else if (a == "--save-octomap")
+    options.save_octomap = v;
+  else if (a == "--clear-obstacles")
+  {
+    if (v != "0" && v != "1")
+      fail("--clear-obstacles: '" + v + "' is not 0 or 1");
+    c.clear_obstacles = v == "1";
+  }
   return true;
 }
 
 std::string validateSensorOptions(const SensorOptions& options)
 {
-  if (options.name != "neighbours")
-    return "--sensor: '" + options.name + "' is not available (available: neighbours)";
+  if (options.name != "neighbours" && options.name != "laser")
+    return "--sensor: '" + options.name + "' is not available (available: neighbours, laser)";
+  try
+  {
+    options.laser.validate();
+  }
+  catch (const std::invalid_argument& e)
+  {
+    return std::string("sensor flags: ") + e.what();
+  }
+  if (!options.save_octomap.empty() && options.name != "laser")
+    return "--save-octomap needs --sensor laser (only the laser builds an OctoMap)";
   return {};
 }
 
 const char* sensorUsage()
 {
-  return "  --sensor NAME       neighbours (default): reveals the 8 neighbours of the robot's tile\n";
+  return "  --sensor NAME       neighbours (default): reveals the 8 neighbours of the robot's tile;\n"
+         "                      laser: a simulated planar scanner feeding an online OctoMap whose tile\n"
+         "                      projection is all the robot knows (docs/mapping.md)\n"
+         "  --beams N           laser beams per scan (default 360)\n"
+         "  --fov DEG           laser field of view [deg] (default 360)\n"
+         "  --range M           laser max range [m] (default 8)\n"
+         "  --min-range M       laser min range [m] (default 0.05)\n"
+         "  --noise M           laser range noise, standard deviation [m] (default 0)\n"
+         "  --angular-noise DEG laser direction noise, standard deviation [deg] (default 0)\n"
+         "  --seed N            laser noise seed (default 1)\n"
+         "  --voxel M           OctoMap voxel size [m] (default 0.05)\n"
+         "  --mount-height M    height of the scan plane [m] (default 0.15)\n"
+         "  --height-band A,B   robot height band [m] for the projection and for slicing .bt/.ot maps\n"
+         "                      (default 0,0.5)\n"
+         "  --free-fraction F   share of a tile's voxel columns that must be seen free (default 1)\n"
+         "  --clear-obstacles B 1: obstacle tiles whose voxels are cleared again become free (default 0)\n"
+         "  --save-octomap FILE write each run's online OctoMap (.bt); {map} and {planner} are replaced\n"
+         "  (--map also accepts a .bt/.ot OctoMap as the world, sliced at the height band)\n";
 }
 
-GroundTruth loadWorld(const std::string& path, double robot_radius) { return loadGroundTruth(path, robot_radius); }
+GroundTruth loadWorld(const std::string& path, double robot_radius) { return loadWorld(path, robot_radius, {}); }
 
-std::unique_ptr<Sensor> makeSensor(const SensorOptions& /*options*/, const GroundTruth& truth)
+GroundTruth loadWorld(const std::string& path, double robot_radius, const SensorOptions& options)
 {
+  if (mapping::isOctomapPath(path))
+    return mapping::loadOctomapGroundTruth(path, robot_radius, options.laser.projection.z_min,
+                                           options.laser.projection.z_max);
+  return loadGroundTruth(path, robot_radius);
+}
+
+std::unique_ptr<Sensor> makeSensor(const SensorOptions& options, const GroundTruth& truth)
+{
+  if (options.name == "laser")
+    return std::make_unique<mapping::LaserSensor>(truth, options.laser);
   return std::make_unique<NeighbourSensor>(truth);
+}
+
+std::string afterRun(const SensorOptions& options, const Sensor& sensor, const std::string& map,
+                     const std::string& planner, std::ostream& log)
+{
+  const auto* laser = dynamic_cast<const mapping::LaserSensor*>(&sensor);
+  if (!laser)
+    return {};
+  const mapping::LaserSensorStats& s = laser->stats();
+  const octomap::OcTree& tree = laser->map().tree();
+  log << "  laser: " << s.scans << " scans, " << s.rays << " rays, " << s.skipped_readings << " skipped readings, "
+      << s.rejected_scans << " rejected scans, " << s.suppressed_obstacles << " obstacle readings on covered tiles, " << s.kept_obstacles
+      << " kept obstacles; "
+      << static_cast<long long>(s.raycast_seconds > 0 ? laser->laser().raysCast() / s.raycast_seconds : 0)
+      << " rays/s cast, insert " << s.insert_seconds << " s, projection " << s.projection_seconds << " s; OcTree "
+      << tree.size() << " nodes, " << tree.memoryUsage() / 1024 << " KiB\n";
+  if (options.save_octomap.empty())
+    return {};
+  static std::set<std::string> written;
+  std::string file = replaceAll(replaceAll(options.save_octomap, "{map}", stem(map)), "{planner}", planner);
+  if (written.count(file))
+  {
+    const std::filesystem::path p(file);
+    file = (p.parent_path() / (p.stem().string() + "_" + stem(map) + "_" + planner + p.extension().string())).string();
+  }
+  try
+  {
+    laser->map().writeBinary(file);
+  }
+  catch (const std::exception& e)
+  {
+    return std::string("--save-octomap: ") + e.what();
+  }
+  written.insert(file);
+  log << "  laser: wrote the online OctoMap to " << file << "\n";
+  return {};
 }
 
 }  // namespace bench

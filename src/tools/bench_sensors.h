@@ -3,8 +3,10 @@
 
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/core/sensor.h>
+#include <online_coverage/mapping/laser_sensor.h>
 
 #include <memory>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -15,7 +17,9 @@ namespace bench
 /// Sensor selection and its parameters, from the command line.
 struct SensorOptions
 {
-  std::string name = "neighbours";  //!< neighbours
+  std::string name = "neighbours";     //!< neighbours or laser
+  mapping::LaserSensorConfig laser;    //!< the laser, its OcTree and the projection (used by `laser`)
+  std::string save_octomap;            //!< write each run's online OcTree here (.bt); empty: don't
 };
 
 /// If argv[k] is a sensor flag, consumes it (and its value, advancing k) and returns true.
@@ -28,11 +32,24 @@ std::string validateSensorOptions(const SensorOptions& options);
 /// Lines of --help for the sensor flags.
 const char* sensorUsage();
 
-/// Loads a ground-truth world for the benchmark (map_server YAML). @throws MapLoadError
+/// Loads a ground-truth world for the benchmark: a map_server YAML, or a .bt/.ot OctoMap sliced at the
+/// default height band. @throws MapLoadError
 GroundTruth loadWorld(const std::string& path, double robot_radius);
+/// The same, slicing an OctoMap at the options' height band (--height-band). @throws MapLoadError
+GroundTruth loadWorld(const std::string& path, double robot_radius, const SensorOptions& options);
 
 /// The sensor of one run; it may keep state (an online map), so each run gets a new one.
 std::unique_ptr<Sensor> makeSensor(const SensorOptions& options, const GroundTruth& truth);
+
+/**
+ * Call after each run with the run's sensor: for the laser, prints its counters (scans, skipped readings,
+ * rays per second, OcTree size and memory) to `log` and writes the online OcTree when --save-octomap was
+ * given. In FILE, "{map}" and "{planner}" are replaced by the map stem and the planner; without them a
+ * second run writes FILE with "_<map>_<planner>" before the extension, so no run overwrites another.
+ * @return an error message (the file could not be written), empty when fine.
+ */
+std::string afterRun(const SensorOptions& options, const Sensor& sensor, const std::string& map,
+                     const std::string& planner, std::ostream& log);
 
 }  // namespace bench
 }  // namespace online_coverage

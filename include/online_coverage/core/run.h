@@ -35,6 +35,7 @@ struct CoverageMetrics
   std::size_t fallback_points = 0;  //!< backtracks whose target only the completeness fallback found
   std::size_t unreachable_points = 0;  //!< candidates dropped because no path reached them
   std::size_t selection_expanded = 0;  //!< tiles the geodesic selection expanded (0 for Eq. 4)
+  std::size_t skipped_readings = 0;    //!< sensor readings rejected as invalid over the run
 
   /// coverage_length / (reachable_tiles - 1): 1 is a path that never repeats a tile.
   double lowerBoundRatio() const { return reachable_tiles > 1 ? coverage_length / (reachable_tiles - 1.0) : 0.0; }

@@ -1,0 +1,85 @@
+// The laser sensor of the coverage loop: simulated scans -> online OcTree -> incremental tile projection -> M.
+#pragma once
+
+#include <online_coverage/core/sensor.h>
+#include <online_coverage/mapping/laser_scanner.h>
+#include <online_coverage/mapping/online_map.h>
+#include <online_coverage/mapping/scan_mapper.h>
+#include <online_coverage/mapping/tile_projection.h>
+
+#include <cstddef>
+
+namespace online_coverage
+{
+namespace mapping
+{
+/// Everything the laser sensor is configured with.
+struct LaserSensorConfig
+{
+  LaserConfig laser;
+  OnlineMapConfig map;
+  ProjectionConfig projection;
+  /// Whether a tile of M that is an obstacle becomes free again when its voxels are all cleared by later
+  /// beams. Off by default: a hit always lies in an obstacle pixel, and an obstacle thinner than a voxel
+  /// (a 2 cm sliver in a 5 cm voxel) is both hit and passed by beams, so its voxel's log-odds swing
+  /// between occupied and free; clearing would let the robot into that tile. Turn it on for noisy ranges
+  /// (false obstacles near walls then heal) at that risk.
+  bool clear_obstacles = false;
+
+  /// @throws std::invalid_argument naming the field at fault (also when the scan plane is outside the band)
+  void validate() const;
+};
+
+/// Counters of a laser sensor over its lifetime; what a run reports next to its metrics.
+struct LaserSensorStats
+{
+  std::size_t scans = 0;                 //!< scans taken (simulated or given)
+  std::size_t rejected_scans = 0;        //!< scans rejected whole (pose outside the map, bad scan)
+  std::size_t skipped_readings = 0;      //!< beams skipped as invalid, plus one per rejected scan without beams
+  std::size_t rays = 0;                  //!< beams inserted into the OcTree
+  std::size_t tile_changes = 0;          //!< projected tile classes that changed
+  std::size_t suppressed_obstacles = 0;  //!< obstacle projections not applied to covered tiles (see the policy)
+  std::size_t kept_obstacles = 0;        //!< free projections not applied to obstacle tiles (clear_obstacles off)
+  double raycast_seconds = 0.0;          //!< simulating the scans [s]
+  double insert_seconds = 0.0;           //!< OcTree insertion [s]
+  double projection_seconds = 0.0;       //!< incremental projection and model update [s]
+};
+
+/**
+ * The range sensor behind the Sensor interface: sense() takes a simulated scan at the pose and hands it
+ * to a ScanMapper (scan_mapper.h), which inserts it into the online OcTree, re-projects the tiles whose
+ * voxels changed and applies them to M under its policy for noisy readings.
+ * A pose outside the map (or not finite) is a rejected scan: counted, nothing inserted, M unchanged.
+ */
+class LaserSensor final : public Sensor
+{
+public:
+  /// The ground truth must outlive the sensor; the projection uses its tile grid.
+  /// @throws std::invalid_argument on an invalid config
+  LaserSensor(const GroundTruth& truth, const LaserSensorConfig& config = {});
+
+  SenseResult sense(const Pose2D& pose, CoverageModel& model) override;
+  const char* name() const override { return "laser"; }
+
+  /// Inserts a given scan (a real or hand-made one) and applies the projection to the model.
+  /// @throws std::invalid_argument when the model's grid is not the projection's
+  SenseResult insertScan(const LaserScan& scan, CoverageModel& model);
+
+  const OnlineMap& map() const { return mapper_.map(); }
+  const TileProjection& projection() const { return mapper_.projection(); }
+  const ScanMapper& mapper() const { return mapper_; }
+  const SimulatedLaser& laser() const { return laser_; }
+  /// The mapper's counters plus the simulation's.
+  LaserSensorStats stats() const;
+  const LaserSensorConfig& config() const { return config_; }
+
+private:
+  LaserSensorConfig config_;
+  SimulatedLaser laser_;
+  ScanMapper mapper_;
+  std::size_t pose_rejections_ = 0;  //!< scans not taken: pose outside the map
+  double raycast_seconds_ = 0.0;
+};
+
+}  // namespace mapping
+}  // namespace online_coverage

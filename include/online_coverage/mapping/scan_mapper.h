@@ -1,0 +1,100 @@
+// Range data -> online OcTree -> incremental tile projection -> the coverage model M. Shared by the
+// simulated laser sensor (coverage_bench) and the ROS layer (real LaserScan / PointCloud2 messages).
+#pragma once
+
+#include <online_coverage/core/coverage_model.h>
+#include <online_coverage/core/sensor.h>
+#include <online_coverage/mapping/laser_scanner.h>
+#include <online_coverage/mapping/online_map.h>
+#include <online_coverage/mapping/tile_projection.h>
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <vector>
+
+namespace online_coverage
+{
+namespace mapping
+{
+/// The OcTree, the projection rule, and the policy for applying it to M.
+struct ScanMapperConfig
+{
+  OnlineMapConfig map;
+  ProjectionConfig projection;
+  /// Whether a tile of M that is an obstacle becomes free again when its voxels are all cleared by later
+  /// beams. Off by default: a hit always lies in an obstacle pixel, and an obstacle thinner than a voxel
+  /// (a 2 cm sliver in a 5 cm voxel) is both hit and passed by beams, so its voxel's log-odds swing
+  /// between occupied and free; clearing would let the robot into that tile. Turn it on for noisy ranges
+  /// (false obstacles near walls then heal) at that risk.
+  bool clear_obstacles = false;
+
+  /// @throws std::invalid_argument naming the field at fault
+  void validate() const;
+};
+
+/// Counters of a mapper over its lifetime.
+struct ScanMapperStats
+{
+  std::size_t scans = 0;                 //!< scans and clouds given
+  std::size_t rejected_scans = 0;        //!< rejected whole (bad pose, no beams, size mismatch)
+  std::size_t skipped_readings = 0;      //!< beams or points skipped as invalid, plus one per rejected empty scan
+  std::size_t rays = 0;                  //!< beams inserted into the OcTree
+  std::size_t tile_changes = 0;          //!< projected tile classes that changed
+  std::size_t suppressed_obstacles = 0;  //!< obstacle projections not applied to covered tiles (see the policy)
+  std::size_t kept_obstacles = 0;        //!< free projections not applied to obstacle tiles (clear_obstacles off)
+  double insert_seconds = 0.0;           //!< OcTree insertion [s]
+  double projection_seconds = 0.0;       //!< incremental projection and model update [s]
+};
+
+/**
+ * Inserts range data into the online OcTree, re-projects the tiles whose voxels changed, and applies the
+ * tiles whose projected class changed to M with CoverageModel::observe().
+ *
+ * Policy for noisy readings (the OcTree's occupancy threshold is the only obstacle evidence):
+ *   - projected obstacle: observe(kObstacle), except on a covered tile: the robot's own disc has been
+ *     there, so the cell is known traversable and the reading is counted in suppressed_obstacles instead
+ *     (this also keeps the tile the robot stands on traversable);
+ *   - projected free: observe(kFree) on an unknown tile; an obstacle tile stays an obstacle (counted in
+ *     kept_obstacles) unless clear_obstacles is set; a covered tile stays covered;
+ *   - projected unknown: nothing (M has no "unobserve"; a tile keeps its last sensed state).
+ * Invalid readings are skipped and counted; a rejected scan leaves the tree and M untouched.
+ */
+class ScanMapper
+{
+public:
+  /// The projection uses this tile grid (it must be the grid of the models given later).
+  /// @throws std::invalid_argument on an invalid config or grid
+  ScanMapper(int cols, int rows, const Eigen::Vector2d& origin, double tile_size, const ScanMapperConfig& config);
+  /// The same, with the grid of a model.
+  ScanMapper(const CoverageModel& grid, const ScanMapperConfig& config);
+
+  /// A planar scan (see LaserScan for the range conventions).
+  /// @throws std::invalid_argument when the model's grid is not the projection's
+  SenseResult insertScan(const LaserScan& scan, CoverageModel& model);
+
+  /**
+   * A point cloud in the map frame from a sensor at `origin`: free space along every ray, the end point
+   * occupied; points farther than max_range clear space up to max_range only. Non-finite points are
+   * skipped and counted. @throws std::invalid_argument when the model's grid is not the projection's
+   */
+  SenseResult insertCloud(const Eigen::Vector3d& origin, const std::vector<Eigen::Vector3d>& points, double max_range,
+                          CoverageModel& model);
+
+  const OnlineMap& map() const { return map_; }
+  const TileProjection& projection() const { return projection_; }
+  const ScanMapperStats& stats() const { return stats_; }
+  const ScanMapperConfig& config() const { return config_; }
+
+private:
+  void checkGrid(const CoverageModel& model) const;
+  SenseResult apply(const InsertStats& inserted, double insert_seconds, CoverageModel& model);
+
+  ScanMapperConfig config_;
+  OnlineMap map_;
+  TileProjection projection_;
+  ScanMapperStats stats_;
+};
+
+}  // namespace mapping
+}  // namespace online_coverage

@@ -1,0 +1,124 @@
+// The projection OctoMap -> tiles of the coverage model, incremental and full.
+#pragma once
+
+#include <octomap/OcTree.h>
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace online_coverage
+{
+namespace mapping
+{
+/// A tile as the projection sees it.
+enum class TileClass : std::uint8_t
+{
+  kUnknown = 0,
+  kFree = 1,
+  kObstacle = 2,
+};
+
+const char* toString(TileClass c);
+
+/// The rule of the projection.
+struct ProjectionConfig
+{
+  double z_min = 0.0;           //!< bottom of the robot's height band [m]
+  double z_max = 0.5;           //!< top of the robot's height band [m], >= z_min
+  double free_fraction = 1.0;   //!< share of a tile's cells that must be known free, in (0, 1]
+
+  /// @throws std::invalid_argument naming the field at fault
+  void validate() const;
+};
+
+/**
+ * Projects an OcTree onto a grid of tiles.
+ *
+ * The rule. A voxel (finest depth) is in the band when its centre's z lies in [z_min, z_max]; a pruned
+ * leaf counts as all the finest voxels it stands for. A cell is one column of voxels; it is occupied when
+ * a voxel of the band in it is occupied (OcTree::isNodeOccupied, OctoMap's occupancy threshold), known
+ * free when none is occupied and at least one is free, unknown otherwise. The cells of a tile are those
+ * whose centre (x, y) lies in the tile. A tile is
+ *   - an obstacle when an occupied cell overlaps its footprint (its centre need not lie in the tile: with
+ *     voxels that do not align with the tiles, an occupied voxel marks every tile it overlaps),
+ *   - free when no occupied cell overlaps it and at least ceil(free_fraction x cells) of its cells are
+ *     known free,
+ *   - unknown otherwise.
+ * When the voxel side divides the tile side and the grids are aligned (the defaults: 0.05 m voxels,
+ * 0.2 m tiles, origin on a voxel boundary) overlap and centre are the same thing.
+ *
+ * update() re-classifies only the tiles that hold a changed voxel (OctoMap change detection), by
+ * searching the tree over their footprint; fullProjection() classifies every tile from scratch by one
+ * pass over the tree's leaves in the grid's bounding box. Both give the same classes (tested).
+ */
+class TileProjection
+{
+public:
+  /**
+   * @param cols, rows   tile grid [tiles], > 0
+   * @param origin       map-frame corner of tile (0, 0) [m]
+   * @param tile_size    [m], > 0
+   * @param resolution   the OcTree's voxel side [m], > 0
+   * @throws std::invalid_argument on bad sizes or config
+   */
+  TileProjection(int cols, int rows, const Eigen::Vector2d& origin, double tile_size, double resolution,
+                 const ProjectionConfig& config = {});
+
+  /// A tile whose class changed in update().
+  struct Change
+  {
+    int index;           //!< linear tile index j * cols + i
+    TileClass before;
+    TileClass after;
+  };
+
+  /// Re-classifies the tiles holding a changed key; @return the tiles whose class changed.
+  std::vector<Change> update(const octomap::OcTree& tree, const std::vector<octomap::OcTreeKey>& changed);
+
+  /// Classifies every tile from scratch (does not change the incremental state).
+  std::vector<TileClass> fullProjection(const octomap::OcTree& tree) const;
+
+  /// Classifies one tile by searching the tree.
+  TileClass classify(const octomap::OcTree& tree, int i, int j) const;
+
+  /// Re-classifies every tile (the incremental state after it equals fullProjection()).
+  std::vector<Change> reset(const octomap::OcTree& tree);
+
+  const std::vector<TileClass>& classes() const { return classes_; }
+  TileClass at(int i, int j) const { return classes_[static_cast<std::size_t>(j) * cols_ + i]; }
+  int cols() const { return cols_; }
+  int rows() const { return rows_; }
+  const ProjectionConfig& config() const { return config_; }
+  /// Tiles re-classified by update() in all (its work).
+  std::size_t tilesEvaluated() const { return evaluated_; }
+
+private:
+  /// Tiles [first, last] whose footprint a key's cell overlaps, along x or y; false when none.
+  bool overlappedX(unsigned k, int& first, int& last) const;
+  bool overlappedY(unsigned k, int& first, int& last) const;
+  TileClass decide(int occupied, int free_cells, int cells) const;
+
+  int cols_;
+  int rows_;
+  Eigen::Vector2d origin_;
+  double tile_size_;
+  double resolution_;
+  ProjectionConfig config_;
+  unsigned kz_lo_ = 1;  //!< band keys [kz_lo_, kz_hi_]; empty when lo > hi
+  unsigned kz_hi_ = 0;
+  std::vector<unsigned> kx_lo_, kx_hi_;  //!< keys of the cells centred in each tile column (inclusive; empty when lo > hi)
+  std::vector<unsigned> ky_lo_, ky_hi_;
+  std::vector<unsigned> ox_lo_, ox_hi_;  //!< keys of the cells overlapping each tile column (inclusive)
+  std::vector<unsigned> oy_lo_, oy_hi_;
+  std::vector<TileClass> classes_;
+  std::vector<std::uint32_t> stamp_;  //!< de-duplicates dirty tiles within one update
+  std::uint32_t generation_ = 0;
+  std::vector<int> dirty_;
+  std::size_t evaluated_ = 0;
+};
+
+}  // namespace mapping
+}  // namespace online_coverage

@@ -1,0 +1,87 @@
+#include <online_coverage/mapping/laser_sensor.h>
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace online_coverage
+{
+namespace mapping
+{
+namespace
+{
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+}  // namespace
+
+void LaserSensorConfig::validate() const
+{
+  laser.validate();
+  map.validate();
+  projection.validate();
+  if (laser.mount_height < projection.z_min || laser.mount_height > projection.z_max)
+    throw std::invalid_argument("laser: mount height " + std::to_string(laser.mount_height) +
+                                " m lies outside the height band [" + std::to_string(projection.z_min) + ", " +
+                                std::to_string(projection.z_max) + "] m: no beam would reach the projection");
+}
+
+namespace
+{
+ScanMapperConfig mapperConfig(const LaserSensorConfig& c)
+{
+  ScanMapperConfig m;
+  m.map = c.map;
+  m.projection = c.projection;
+  m.clear_obstacles = c.clear_obstacles;
+  return m;
+}
+}  // namespace
+
+LaserSensor::LaserSensor(const GroundTruth& truth, const LaserSensorConfig& config)
+  : config_((config.validate(), config))
+  , laser_(truth, config.laser)
+  , mapper_(truth.cols, truth.rows, truth.origin, truth.tile_size, mapperConfig(config))
+{
+}
+
+SenseResult LaserSensor::sense(const Pose2D& pose, CoverageModel& model)
+{
+  const bool finite = std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.yaw);
+  if (!finite || !model.worldToTile(Eigen::Vector2d(pose.x, pose.y)) || !laser_.grid().inside(pose.x, pose.y))
+  {
+    ++pose_rejections_;
+    SenseResult r;
+    r.skipped_readings = 1;
+    return r;
+  }
+  const auto t0 = Clock::now();
+  const LaserScan scan = laser_.scan(pose);
+  raycast_seconds_ += since(t0);
+  return insertScan(scan, model);
+}
+
+SenseResult LaserSensor::insertScan(const LaserScan& scan, CoverageModel& model)
+{
+  return mapper_.insertScan(scan, model);
+}
+
+LaserSensorStats LaserSensor::stats() const
+{
+  const ScanMapperStats& m = mapper_.stats();
+  LaserSensorStats s;
+  s.scans = m.scans + pose_rejections_;
+  s.rejected_scans = m.rejected_scans + pose_rejections_;
+  s.skipped_readings = m.skipped_readings + pose_rejections_;
+  s.rays = m.rays;
+  s.tile_changes = m.tile_changes;
+  s.suppressed_obstacles = m.suppressed_obstacles;
+  s.kept_obstacles = m.kept_obstacles;
+  s.raycast_seconds = raycast_seconds_;
+  s.insert_seconds = m.insert_seconds;
+  s.projection_seconds = m.projection_seconds;
+  return s;
+}
+
+}  // namespace mapping
+}  // namespace online_coverage

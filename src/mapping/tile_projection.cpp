@@ -1,0 +1,302 @@
+#include <online_coverage/mapping/tile_projection.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace online_coverage
+{
+namespace mapping
+{
+namespace
+{
+constexpr int kTreeMaxVal = 32768;  //!< octomap::OcTree's key of coordinate 0 (16 levels)
+constexpr unsigned kMaxKey = 65535;
+constexpr unsigned kNone = std::numeric_limits<unsigned>::max();
+
+double keyCentre(unsigned k, double res) { return (static_cast<int>(k) - kTreeMaxVal + 0.5) * res; }
+
+unsigned clampKey(double v) { return static_cast<unsigned>(std::clamp(v, 0.0, static_cast<double>(kMaxKey))); }
+
+/// Key ranges [lo, hi] of the cells of each of n intervals of side s from o, by the cell centres.
+void keyRanges(double o, double s, int n, double res, std::vector<unsigned>& lo, std::vector<unsigned>& hi)
+{
+  lo.assign(n, kNone);
+  hi.assign(n, 0);
+  const unsigned k0 = clampKey(std::floor(o / res) + kTreeMaxVal - 2);
+  const unsigned k1 = clampKey(std::floor((o + n * s) / res) + kTreeMaxVal + 2);
+  for (unsigned k = k0; k <= k1; ++k)
+  {
+    const int t = static_cast<int>(std::floor((keyCentre(k, res) - o) / s));
+    if (t < 0 || t >= n)
+      continue;
+    if (lo[t] == kNone)
+      lo[t] = k;
+    hi[t] = k;
+  }
+}
+/// Key ranges [lo, hi] of the cells overlapping each of n intervals of side s from o (a tolerance of
+/// 1e-6 voxel keeps cells that only touch a boundary out).
+void overlapRanges(double o, double s, int n, double res, std::vector<unsigned>& lo, std::vector<unsigned>& hi)
+{
+  lo.assign(n, kNone);
+  hi.assign(n, 0);
+  const double eps = 1e-6 * res;
+  const unsigned k0 = clampKey(std::floor(o / res) + kTreeMaxVal - 2);
+  const unsigned k1 = clampKey(std::floor((o + n * s) / res) + kTreeMaxVal + 2);
+  for (unsigned k = k0; k <= k1; ++k)
+  {
+    const double a = (static_cast<int>(k) - kTreeMaxVal) * res;
+    const int first = std::max(0, static_cast<int>(std::floor((a + eps - o) / s)));
+    const int last = std::min(n - 1, static_cast<int>(std::floor((a + res - eps - o) / s)));
+    for (int t = first; t <= last; ++t)
+    {
+      if (lo[t] == kNone)
+        lo[t] = k;
+      hi[t] = k;
+    }
+  }
+}
+
+/// Inverse of the overlap ranges: the tiles whose range holds k.
+bool tilesHolding(unsigned k, const std::vector<unsigned>& lo, const std::vector<unsigned>& hi, double o, double s,
+                  double res, int& first, int& last)
+{
+  const int n = static_cast<int>(lo.size());
+  const double a = (static_cast<int>(k) - kTreeMaxVal) * res;
+  const int guess = static_cast<int>(std::floor((a - o) / s));
+  first = n;
+  last = -1;
+  for (int t = std::max(0, guess - 1); t <= std::min(n - 1, guess + static_cast<int>(std::ceil(res / s)) + 1); ++t)
+    if (lo[t] != kNone && k >= lo[t] && k <= hi[t])
+    {
+      first = std::min(first, t);
+      last = std::max(last, t);
+    }
+  return first <= last;
+}
+}  // namespace
+
+const char* toString(TileClass c)
+{
+  switch (c)
+  {
+    case TileClass::kFree:
+      return "free";
+    case TileClass::kObstacle:
+      return "obstacle";
+    default:
+      return "unknown";
+  }
+}
+
+void ProjectionConfig::validate() const
+{
+  if (!std::isfinite(z_min) || !std::isfinite(z_max) || z_max < z_min)
+    throw std::invalid_argument("projection: height band [" + std::to_string(z_min) + ", " + std::to_string(z_max) +
+                                "] m is empty or not finite");
+  if (!(free_fraction > 0.0 && free_fraction <= 1.0))
+    throw std::invalid_argument("projection: free fraction " + std::to_string(free_fraction) + " must be in (0, 1]");
+}
+
+TileProjection::TileProjection(int cols, int rows, const Eigen::Vector2d& origin, double tile_size, double resolution,
+                               const ProjectionConfig& config)
+  : cols_(cols), rows_(rows), origin_(origin), tile_size_(tile_size), resolution_(resolution), config_(config)
+{
+  if (cols <= 0 || rows <= 0 || !(tile_size > 0.0) || !(resolution > 0.0) || !origin.allFinite())
+    throw std::invalid_argument("projection: grid " + std::to_string(cols) + " x " + std::to_string(rows) +
+                                ", tile " + std::to_string(tile_size) + " m, voxel " + std::to_string(resolution) +
+                                " m is invalid");
+  config_.validate();
+  keyRanges(origin.x(), tile_size, cols, resolution, kx_lo_, kx_hi_);
+  keyRanges(origin.y(), tile_size, rows, resolution, ky_lo_, ky_hi_);
+  overlapRanges(origin.x(), tile_size, cols, resolution, ox_lo_, ox_hi_);
+  overlapRanges(origin.y(), tile_size, rows, resolution, oy_lo_, oy_hi_);
+  // Band: keys whose voxel centre z lies in [z_min, z_max].
+  const unsigned z0 = clampKey(std::floor(config_.z_min / resolution) + kTreeMaxVal - 2);
+  const unsigned z1 = clampKey(std::floor(config_.z_max / resolution) + kTreeMaxVal + 2);
+  for (unsigned k = z0; k <= z1; ++k)
+  {
+    const double z = keyCentre(k, resolution);
+    if (z < config_.z_min || z > config_.z_max)
+      continue;
+    if (kz_lo_ > kz_hi_)
+      kz_lo_ = kz_hi_ = k;
+    else
+      kz_hi_ = k;
+  }
+  classes_.assign(static_cast<std::size_t>(cols) * rows, TileClass::kUnknown);
+  stamp_.assign(classes_.size(), 0);
+}
+
+bool TileProjection::overlappedX(unsigned k, int& first, int& last) const
+{
+  return tilesHolding(k, ox_lo_, ox_hi_, origin_.x(), tile_size_, resolution_, first, last);
+}
+
+bool TileProjection::overlappedY(unsigned k, int& first, int& last) const
+{
+  return tilesHolding(k, oy_lo_, oy_hi_, origin_.y(), tile_size_, resolution_, first, last);
+}
+
+TileClass TileProjection::decide(int occupied, int free_cells, int cells) const
+{
+  if (occupied > 0)
+    return TileClass::kObstacle;
+  if (cells <= 0)
+    return TileClass::kUnknown;
+  const int needed = std::max(1, static_cast<int>(std::ceil(config_.free_fraction * cells - 1e-9)));
+  return free_cells >= needed ? TileClass::kFree : TileClass::kUnknown;
+}
+
+TileClass TileProjection::classify(const octomap::OcTree& tree, int i, int j) const
+{
+  if (kz_lo_ > kz_hi_ || ox_lo_[i] == kNone || oy_lo_[j] == kNone)
+    return TileClass::kUnknown;
+  int free_cells = 0, cells = 0;
+  for (unsigned kx = ox_lo_[i]; kx <= ox_hi_[i]; ++kx)
+    for (unsigned ky = oy_lo_[j]; ky <= oy_hi_[j]; ++ky)
+    {
+      bool known_free = false;
+      for (unsigned kz = kz_lo_; kz <= kz_hi_; ++kz)
+      {
+        const octomap::OcTreeNode* node = tree.search(octomap::OcTreeKey(kx, ky, kz));
+        if (!node)
+          continue;
+        if (tree.isNodeOccupied(node))
+          return TileClass::kObstacle;
+        known_free = true;
+      }
+      const bool centred = kx_lo_[i] != kNone && ky_lo_[j] != kNone && kx >= kx_lo_[i] && kx <= kx_hi_[i] &&
+                           ky >= ky_lo_[j] && ky <= ky_hi_[j];
+      cells += centred ? 1 : 0;
+      free_cells += (centred && known_free) ? 1 : 0;
+    }
+  return decide(0, free_cells, cells);
+}
+
+std::vector<TileProjection::Change> TileProjection::update(const octomap::OcTree& tree,
+                                                           const std::vector<octomap::OcTreeKey>& changed)
+{
+  std::vector<Change> out;
+  if (++generation_ == 0)
+  {
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    generation_ = 1;
+  }
+  dirty_.clear();
+  for (const octomap::OcTreeKey& key : changed)
+  {
+    if (key[2] < kz_lo_ || key[2] > kz_hi_)
+      continue;
+    int i0, i1, j0, j1;
+    if (!overlappedX(key[0], i0, i1) || !overlappedY(key[1], j0, j1))
+      continue;
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i)
+      {
+        const int index = j * cols_ + i;
+        if (stamp_[index] == generation_)
+          continue;
+        stamp_[index] = generation_;
+        dirty_.push_back(index);
+      }
+  }
+  std::sort(dirty_.begin(), dirty_.end());  // deterministic order of the changes
+  for (const int index : dirty_)
+  {
+    const TileClass c = classify(tree, index % cols_, index / cols_);
+    if (c != classes_[index])
+    {
+      out.push_back({ index, classes_[index], c });
+      classes_[index] = c;
+    }
+  }
+  evaluated_ += dirty_.size();
+  return out;
+}
+
+std::vector<TileProjection::Change> TileProjection::reset(const octomap::OcTree& tree)
+{
+  std::vector<Change> out;
+  const std::vector<TileClass> full = fullProjection(tree);
+  for (std::size_t k = 0; k < full.size(); ++k)
+    if (full[k] != classes_[k])
+    {
+      out.push_back({ static_cast<int>(k), classes_[k], full[k] });
+      classes_[k] = full[k];
+    }
+  return out;
+}
+
+std::vector<TileClass> TileProjection::fullProjection(const octomap::OcTree& tree) const
+{
+  std::vector<TileClass> out(classes_.size(), TileClass::kUnknown);
+  if (kz_lo_ > kz_hi_ || tree.getResolution() != resolution_)
+    return out;
+  // The cell range of the whole grid (tile columns without cells are skipped below).
+  unsigned x0 = kNone, x1 = 0, y0 = kNone, y1 = 0;
+  for (int i = 0; i < cols_; ++i)
+    if (ox_lo_[i] != kNone)
+    {
+      x0 = std::min(x0, ox_lo_[i]);
+      x1 = std::max(x1, ox_hi_[i]);
+    }
+  for (int j = 0; j < rows_; ++j)
+    if (oy_lo_[j] != kNone)
+    {
+      y0 = std::min(y0, oy_lo_[j]);
+      y1 = std::max(y1, oy_hi_[j]);
+    }
+  if (x0 > x1 || y0 > y1 || !tree.getRoot())
+    return out;
+  const std::size_t w = x1 - x0 + 1, h = y1 - y0 + 1;
+  std::vector<std::uint8_t> cell(w * h, 0);  // 0 unknown, 1 known free, 2 occupied
+  const octomap::OcTreeKey lo(x0, y0, kz_lo_), hi(x1, y1, kz_hi_);
+  const unsigned max_depth = tree.getTreeDepth();
+  for (auto it = tree.begin_leafs_bbx(lo, hi), end = tree.end_leafs_bbx(); it != end; ++it)
+  {
+    const unsigned size = 1u << (max_depth - it.getDepth());
+    const octomap::OcTreeKey k = it.getKey();
+    const unsigned bx = k[0] & ~(size - 1), by = k[1] & ~(size - 1), bz = k[2] & ~(size - 1);
+    if (bz + size - 1 < kz_lo_ || bz > kz_hi_)
+      continue;
+    const std::uint8_t v = tree.isNodeOccupied(*it) ? 2 : 1;
+    const unsigned cx0 = std::max(bx, x0), cx1 = std::min(bx + size - 1, x1);
+    const unsigned cy0 = std::max(by, y0), cy1 = std::min(by + size - 1, y1);
+    for (unsigned ky = cy0; ky <= cy1 && cy0 <= cy1; ++ky)
+      for (unsigned kx = cx0; kx <= cx1 && cx0 <= cx1; ++kx)
+      {
+        std::uint8_t& c = cell[(ky - y0) * w + (kx - x0)];
+        c = std::max(c, v);
+      }
+  }
+  for (int j = 0; j < rows_; ++j)
+  {
+    if (oy_lo_[j] == kNone)
+      continue;
+    for (int i = 0; i < cols_; ++i)
+    {
+      if (ox_lo_[i] == kNone)
+        continue;
+      int occupied = 0, free_cells = 0, cells = 0;
+      for (unsigned ky = oy_lo_[j]; ky <= oy_hi_[j]; ++ky)
+        for (unsigned kx = ox_lo_[i]; kx <= ox_hi_[i]; ++kx)
+          occupied += cell[(ky - y0) * w + (kx - x0)] == 2;
+      if (kx_lo_[i] != kNone && ky_lo_[j] != kNone)
+        for (unsigned ky = ky_lo_[j]; ky <= ky_hi_[j]; ++ky)
+          for (unsigned kx = kx_lo_[i]; kx <= kx_hi_[i]; ++kx)
+          {
+            ++cells;
+            free_cells += cell[(ky - y0) * w + (kx - x0)] == 1;
+          }
+      out[static_cast<std::size_t>(j) * cols_ + i] = decide(occupied, free_cells, cells);
+    }
+  }
+  return out;
+}
+
+}  // namespace mapping
+}  // namespace online_coverage

@@ -1,0 +1,185 @@
+// mapping_bench: micro-measurements of the online OctoMap mapping (Google Benchmark; not tests).
+//   ray casting (rays/s), scan insertion (360 beams, 8 m, 0.05 m voxels), the incremental tile projection
+//   per scan against a full re-projection on a 60 x 60-tile map, a whole online laser coverage of map1,
+//   and the OcTree's memory. Run: mapping_bench [--benchmark_format=json ...]
+#include <online_coverage/core/map_generator.h>
+#include <online_coverage/core/map_io.h>
+#include <online_coverage/core/planners.h>
+#include <online_coverage/core/run.h>
+#include <online_coverage/core/sensor.h>
+#include <online_coverage/mapping/laser_sensor.h>
+
+#include <benchmark/benchmark.h>
+
+#include <sys/resource.h>
+
+#include <random>
+#include <string>
+#include <vector>
+
+#ifndef ONLINE_COVERAGE_MAPS_DIR
+#define ONLINE_COVERAGE_MAPS_DIR "maps"
+#endif
+
+namespace oc = online_coverage;
+namespace ocm = online_coverage::mapping;
+
+namespace
+{
+const oc::GroundTruth& map1()
+{
+  static const oc::GroundTruth gt = oc::loadGroundTruth(std::string(ONLINE_COVERAGE_MAPS_DIR) + "/map1.yaml", 0.1);
+  return gt;
+}
+
+const oc::GroundTruth& rooms60()
+{
+  static const oc::GroundTruth gt = oc::generateRooms(60, 60, 1, 24, 0.2);
+  return gt;
+}
+
+/// Poses at the free tiles of a map in a shuffled order (seeded), headings varied.
+std::vector<oc::Pose2D> poses(const oc::GroundTruth& gt, std::size_t n, unsigned seed)
+{
+  std::vector<oc::Tile> free;
+  for (int j = 0; j < gt.rows; ++j)
+    for (int i = 0; i < gt.cols; ++i)
+      if (gt.isFree({ i, j }))
+        free.push_back({ i, j });
+  std::mt19937 rng(seed);
+  std::vector<oc::Pose2D> out;
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    const Eigen::Vector2d c = gt.tileCenter(free[rng() % free.size()]);
+    out.push_back({ c.x(), c.y(), (rng() % 628) / 100.0 - 3.14 });
+  }
+  return out;
+}
+
+ocm::LaserSensorConfig issueConfig()
+{
+  ocm::LaserSensorConfig c;  // 360 beams, 360 deg, 8 m, 0.05 m voxels: the issue's figures
+  c.laser.beams = 360;
+  c.laser.max_range = 8.0;
+  c.map.resolution = 0.05;
+  return c;
+}
+
+long peakRssKiB()
+{
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;
+}
+
+void BM_RayCast(benchmark::State& state)
+{
+  ocm::SimulatedLaser laser(map1(), issueConfig().laser);
+  const auto ps = poses(map1(), 256, 1);
+  std::size_t k = 0;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(laser.scan(ps[k++ % ps.size()]));
+  state.counters["rays_per_s"] = benchmark::Counter(static_cast<double>(laser.raysCast()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RayCast)->Unit(benchmark::kMicrosecond);
+
+void BM_InsertScan(benchmark::State& state)
+{
+  ocm::SimulatedLaser laser(map1(), issueConfig().laser);
+  const auto ps = poses(map1(), 512, 2);
+  std::vector<ocm::LaserScan> scans;
+  for (const auto& p : ps)
+    scans.push_back(laser.scan(p));
+  ocm::OnlineMap map(issueConfig().map);
+  std::size_t k = 0;
+  for (auto _ : state)
+  {
+    map.insertScan(scans[k++ % scans.size()]);
+    map.takeChangedKeys();
+  }
+  state.counters["scans_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["octree_KiB"] = static_cast<double>(map.tree().memoryUsage()) / 1024.0;
+}
+BENCHMARK(BM_InsertScan)->Unit(benchmark::kMillisecond);
+
+/// The free tiles of a map in a snake order (rows south to north, alternating direction): the poses of
+/// a boustrophedon-like sweep, so that each scan sees a little new space as in a coverage run.
+std::vector<oc::Pose2D> sweep(const oc::GroundTruth& gt)
+{
+  std::vector<oc::Pose2D> out;
+  for (int j = 0; j < gt.rows; ++j)
+    for (int n = 0; n < gt.cols; ++n)
+    {
+      const int i = (j % 2 == 0) ? n : gt.cols - 1 - n;
+      if (gt.isFree({ i, j }))
+      {
+        const Eigen::Vector2d c = gt.tileCenter({ i, j });
+        out.push_back({ c.x(), c.y(), j % 2 == 0 ? 0.0 : 3.14159 });
+      }
+    }
+  return out;
+}
+
+/// A 60 x 60-tile map mapped from scratch along the sweep, one scan per iteration (untimed);
+/// `incremental` times TileProjection::update on that scan's changed voxels, `full` a full re-projection
+/// of the same tree. Both see the same sequence of trees.
+/// Fixed iteration counts: the untimed insertion dominates, so an adaptive count would run for minutes.
+void projectionBench(benchmark::State& state, bool incremental)
+{
+  const oc::GroundTruth& gt = rooms60();
+  ocm::SimulatedLaser laser(gt, issueConfig().laser);
+  ocm::OnlineMap map(issueConfig().map);
+  ocm::TileProjection proj(gt.cols, gt.rows, gt.origin, gt.tile_size, issueConfig().map.resolution);
+  const auto ps = sweep(gt);
+  std::size_t k = 0, changed = 0, dirty_before = proj.tilesEvaluated();
+  for (auto _ : state)
+  {
+    state.PauseTiming();
+    map.insertScan(laser.scan(ps[k++ % ps.size()]));
+    const auto keys = map.takeChangedKeys();
+    changed += keys.size();
+    state.ResumeTiming();
+    if (incremental)
+      benchmark::DoNotOptimize(proj.update(map.tree(), keys));
+    else
+      benchmark::DoNotOptimize(proj.fullProjection(map.tree()));
+  }
+  state.counters["changed_voxels_per_scan"] = static_cast<double>(changed) / state.iterations();
+  state.counters["tiles_evaluated_per_scan"] =
+      static_cast<double>(proj.tilesEvaluated() - dirty_before) / state.iterations();
+  state.counters["tiles"] = static_cast<double>(gt.cols * gt.rows);
+}
+void BM_ProjectionIncremental(benchmark::State& state) { projectionBench(state, true); }
+void BM_ProjectionFull(benchmark::State& state) { projectionBench(state, false); }
+BENCHMARK(BM_ProjectionIncremental)->Unit(benchmark::kMicrosecond)->Iterations(1500);
+BENCHMARK(BM_ProjectionFull)->Unit(benchmark::kMicrosecond)->Iterations(1500);
+
+/// The whole online laser coverage of map1 (TWPS): the robot starts knowing nothing.
+void BM_OnlineCoverageMap1(benchmark::State& state)
+{
+  double rate = 0, octree = 0, scans = 0, insert = 0, raycast = 0, projection = 0;
+  for (auto _ : state)
+  {
+    ocm::LaserSensor sensor(map1(), issueConfig());
+    auto planner = oc::makePlanner("TWPS");
+    const oc::RunRecord r = oc::simulateCoverage(map1(), "map1", sensor, *planner, oc::defaultStart(map1()));
+    rate = r.metrics.coverage_rate;
+    octree = static_cast<double>(sensor.map().tree().memoryUsage()) / 1024.0;
+    scans = static_cast<double>(sensor.stats().scans);
+    insert = sensor.stats().insert_seconds;
+    raycast = sensor.stats().raycast_seconds;
+    projection = sensor.stats().projection_seconds;
+  }
+  state.counters["coverage_rate"] = rate;
+  state.counters["octree_KiB"] = octree;
+  state.counters["scans"] = scans;
+  state.counters["insert_s"] = insert;
+  state.counters["raycast_s"] = raycast;
+  state.counters["projection_s"] = projection;
+  state.counters["peak_rss_KiB"] = static_cast<double>(peakRssKiB());
+}
+BENCHMARK(BM_OnlineCoverageMap1)->Unit(benchmark::kSecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();

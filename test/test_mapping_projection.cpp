@@ -1,0 +1,192 @@
+// The OctoMap -> tiles projection: hand-made voxel layouts, and incremental against full re-projection.
+#include <online_coverage/core/map_io.h>
+#include <online_coverage/core/sensor.h>
+#include <online_coverage/mapping/laser_sensor.h>
+#include <online_coverage/mapping/tile_projection.h>
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace oc = online_coverage;
+namespace ocm = online_coverage::mapping;
+using ocm::TileClass;
+
+namespace
+{
+constexpr double kRes = 0.05;
+constexpr double kTile = 0.2;
+
+/// Marks every cell of tile (i, j) at height z (voxel centres) free, except the listed cells (cx, cy in 0..3).
+void fillTileFree(octomap::OcTree& tree, int i, int j, double z, std::vector<std::pair<int, int>> skip = {})
+{
+  for (int cx = 0; cx < 4; ++cx)
+    for (int cy = 0; cy < 4; ++cy)
+    {
+      bool skipped = false;
+      for (const auto& s : skip)
+        skipped |= s.first == cx && s.second == cy;
+      if (!skipped)
+        tree.updateNode(octomap::point3d(static_cast<float>(i * kTile + (cx + 0.5) * kRes),
+                                         static_cast<float>(j * kTile + (cy + 0.5) * kRes), static_cast<float>(z)),
+                        false);
+    }
+}
+
+void occupy(octomap::OcTree& tree, double x, double y, double z)
+{
+  for (int n = 0; n < 3; ++n)  // well above the threshold
+    tree.updateNode(octomap::point3d(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)), true);
+}
+
+class ProjectionLayout : public ::testing::Test
+{
+protected:
+  ProjectionLayout() : tree(kRes) {}
+  ocm::TileProjection projection(double free_fraction = 1.0) const
+  {
+    ocm::ProjectionConfig c;
+    c.z_min = 0.0;
+    c.z_max = 0.5;
+    c.free_fraction = free_fraction;
+    return ocm::TileProjection(4, 3, Eigen::Vector2d(0, 0), kTile, kRes, c);
+  }
+  octomap::OcTree tree;
+};
+}  // namespace
+
+TEST_F(ProjectionLayout, ObstacleFreeAndUnknown)
+{
+  fillTileFree(tree, 0, 0, 0.175);                   // all 16 cells free: free
+  fillTileFree(tree, 1, 0, 0.175);                   // free, and one occupied voxel: obstacle
+  occupy(tree, 0.2 + 0.125, 0.075, 0.175);
+  fillTileFree(tree, 2, 0, 0.175, { { 3, 3 } });     // one cell never seen: unknown at fraction 1
+  const auto p = projection();
+  EXPECT_EQ(p.classify(tree, 0, 0), TileClass::kFree);
+  EXPECT_EQ(p.classify(tree, 1, 0), TileClass::kObstacle);
+  EXPECT_EQ(p.classify(tree, 2, 0), TileClass::kUnknown);
+  EXPECT_EQ(p.classify(tree, 3, 0), TileClass::kUnknown);  // nothing known
+  // 15 of 16 cells pass a fraction of 0.9 (needs 15).
+  EXPECT_EQ(projection(0.9).classify(tree, 2, 0), TileClass::kFree);
+  EXPECT_EQ(projection(0.95).classify(tree, 2, 0), TileClass::kUnknown);
+}
+
+TEST_F(ProjectionLayout, HeightBandBoundaries)
+{
+  // Band [0, 0.5]: voxel centres 0.025 and 0.475 are inside, -0.025 and 0.525 outside.
+  fillTileFree(tree, 0, 1, 0.175);
+  occupy(tree, 0.025, 0.225, 0.525);   // just above the band: ignored
+  fillTileFree(tree, 1, 1, 0.175);
+  occupy(tree, 0.225, 0.225, 0.475);   // top layer of the band: obstacle
+  fillTileFree(tree, 2, 1, 0.175);
+  occupy(tree, 0.425, 0.225, -0.025);  // just below the band: ignored
+  fillTileFree(tree, 3, 1, 0.175);
+  occupy(tree, 0.625, 0.225, 0.025);   // bottom layer of the band: obstacle
+  fillTileFree(tree, 0, 2, 0.525);     // free, but only above the band: unknown
+  fillTileFree(tree, 1, 2, 0.025);     // free in the bottom layer only: free
+  const auto p = projection();
+  EXPECT_EQ(p.classify(tree, 0, 1), TileClass::kFree);
+  EXPECT_EQ(p.classify(tree, 1, 1), TileClass::kObstacle);
+  EXPECT_EQ(p.classify(tree, 2, 1), TileClass::kFree);
+  EXPECT_EQ(p.classify(tree, 3, 1), TileClass::kObstacle);
+  EXPECT_EQ(p.classify(tree, 0, 2), TileClass::kUnknown);
+  EXPECT_EQ(p.classify(tree, 1, 2), TileClass::kFree);
+  // The full projection agrees tile by tile.
+  const auto full = p.fullProjection(tree);
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 4; ++i)
+      EXPECT_EQ(full[j * 4 + i], p.classify(tree, i, j)) << i << "," << j;
+}
+
+TEST_F(ProjectionLayout, PrunedLeavesCountAsTheirVoxels)
+{
+  // A 0.4 m cube of free space (pruned into one node at depth 13) covers tiles (0..1, 0..1) in the band.
+  for (double x = 0.025; x < 0.4; x += kRes)
+    for (double y = 0.025; y < 0.4; y += kRes)
+      for (double z = 0.025; z < 0.4; z += kRes)
+        tree.updateNode(octomap::point3d(x, y, z), false);
+  tree.prune();
+  EXPECT_LT(tree.getNumLeafNodes(), 8u * 8u * 8u);
+  const auto p = projection();
+  const auto full = p.fullProjection(tree);
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 2; ++i)
+    {
+      EXPECT_EQ(p.classify(tree, i, j), TileClass::kFree);
+      EXPECT_EQ(full[j * 4 + i], TileClass::kFree);
+    }
+  EXPECT_EQ(full[2], TileClass::kUnknown);
+}
+
+TEST(Projection, UnalignedVoxelsMarkEveryTileTheyOverlap)
+{
+  // 0.08 m voxels on 0.2 m tiles: the voxel [0.16, 0.24) straddles tiles 0 and 1.
+  octomap::OcTree tree(0.08);
+  occupy(tree, 0.2, 0.04, 0.2);
+  ocm::TileProjection p(3, 1, Eigen::Vector2d(0, 0), kTile, 0.08);
+  EXPECT_EQ(p.classify(tree, 0, 0), TileClass::kObstacle);
+  EXPECT_EQ(p.classify(tree, 1, 0), TileClass::kObstacle);
+  EXPECT_EQ(p.classify(tree, 2, 0), TileClass::kUnknown);
+  const auto full = p.fullProjection(tree);
+  EXPECT_EQ(full, (std::vector<TileClass>{ TileClass::kObstacle, TileClass::kObstacle, TileClass::kUnknown }));
+}
+
+TEST(Projection, InvalidConfigThrows)
+{
+  ocm::ProjectionConfig c;
+  c.z_min = 1.0;
+  c.z_max = 0.5;
+  EXPECT_THROW(ocm::TileProjection(2, 2, Eigen::Vector2d(0, 0), kTile, kRes, c), std::invalid_argument);
+  c = {};
+  c.free_fraction = 0.0;
+  EXPECT_THROW(ocm::TileProjection(2, 2, Eigen::Vector2d(0, 0), kTile, kRes, c), std::invalid_argument);
+  EXPECT_THROW(ocm::TileProjection(0, 2, Eigen::Vector2d(0, 0), kTile, kRes), std::invalid_argument);
+}
+
+/// Random noisy scans from random free tiles: after every scan the incremental projection equals a full
+/// re-projection of the tree, for aligned and for unaligned voxels.
+class IncrementalEqualsFull : public ::testing::TestWithParam<double>
+{
+};
+
+TEST_P(IncrementalEqualsFull, AfterARandomSequenceOfScans)
+{
+  const oc::GroundTruth gt = oc::loadGroundTruth(std::string(MAPS_DIR) + "/map3.yaml", 0.1);
+  ocm::LaserSensorConfig cfg;
+  cfg.laser.beams = 180;
+  cfg.laser.max_range = 4.0;
+  cfg.laser.range_noise = 0.02;
+  cfg.laser.angular_noise = 0.01;
+  cfg.laser.seed = 3;
+  cfg.map.resolution = GetParam();
+  ocm::LaserSensor sensor(gt, cfg);
+  oc::CoverageModel model = oc::makeModel(gt);
+  std::vector<oc::Tile> free;
+  for (int j = 0; j < gt.rows; ++j)
+    for (int i = 0; i < gt.cols; ++i)
+      if (gt.isFree({ i, j }))
+        free.push_back({ i, j });
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<std::size_t> pick(0, free.size() - 1);
+  std::uniform_real_distribution<double> yaw(-3.14, 3.14);
+  for (int scan = 0; scan < 60; ++scan)
+  {
+    const Eigen::Vector2d c = gt.tileCenter(free[pick(rng)]);
+    sensor.sense({ c.x(), c.y(), yaw(rng) }, model);
+    const auto full = sensor.projection().fullProjection(sensor.map().tree());
+    ASSERT_EQ(full, sensor.projection().classes()) << "after scan " << scan;
+  }
+  std::size_t known = 0;
+  for (const TileClass c : sensor.projection().classes())
+    known += c != TileClass::kUnknown;
+  EXPECT_GT(known, gt.free.size() / 2);
+  EXPECT_GT(sensor.projection().tilesEvaluated(), 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Voxels, IncrementalEqualsFull, ::testing::Values(0.05, 0.07));
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
