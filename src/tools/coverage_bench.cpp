@@ -7,6 +7,7 @@
 #include <online_coverage/core/planners.h>
 #include <online_coverage/core/run.h>
 #include <online_coverage/core/sensor.h>
+#include <online_coverage/render/snapshot.h>
 
 #include <cmath>
 #include <cstdio>
@@ -42,6 +43,7 @@ the paper's Tables 1-3 side by side as Markdown (stdout); one progress line per 
                       component nearest the map centre)
 %s  --no-fallback       disable the completeness fallback (the paper's rule alone)
   --json FILE         write every run as JSON (an array, the schema of the core issue)
+  --snapshots DIR     write a PNG of every run into DIR (created if missing), e.g. DIR/map1_eq5_TWPS.png
   --quiet             no progress lines
   -h, --help          this text
 )";
@@ -58,6 +60,7 @@ struct Options
   oc::bench::SensorOptions sensor;
   bool fallback = true;
   std::string json;
+  std::string snapshots;  //!< folder for one PNG per run; empty: none
   bool quiet = false;
 };
 
@@ -162,6 +165,8 @@ Options parse(int argc, char** argv)
       o.fallback = false;
     else if (a == "--json")
       o.json = value(k);
+    else if (a == "--snapshots")
+      o.snapshots = value(k);
     else if (a == "--quiet")
       o.quiet = true;
     else
@@ -209,6 +214,17 @@ oc::GroundTruth generate(const std::string& spec, double robot_radius)
 int main(int argc, char** argv)
 {
   const Options opt = parse(argc, argv);
+  if (!opt.snapshots.empty())
+  {
+    try
+    {
+      oc::render::prepareOutputFolder(opt.snapshots);
+    }
+    catch (const oc::render::SnapshotError& e)
+    {
+      fail(std::string("--snapshots: ") + e.what());
+    }
+  }
 
   struct Job
   {
@@ -220,7 +236,7 @@ int main(int argc, char** argv)
   try
   {
     for (const std::string& path : opt.maps)
-      jobs.push_back({ path, oc::bench::loadWorld(path, opt.robot_radius), {} });
+      jobs.push_back({ path, oc::bench::loadWorld(path, opt.robot_radius, opt.sensor), {} });
     for (const std::string& spec : opt.generated)
       jobs.push_back({ "generated:" + spec, generate(spec, opt.robot_radius), {} });
   }
@@ -271,6 +287,8 @@ int main(int argc, char** argv)
         sim.coverage.selection = selection;
         oc::RunRecord run = oc::simulateCoverage(job.truth, job.name, *sensor, *planner, job.start, sim);
         run.robot_radius = opt.robot_radius;
+        if (const std::string e = oc::bench::afterRun(opt.sensor, *sensor, job.name, planner_name, std::cerr); !e.empty())
+          fail(e);
         ++done;
         if (!opt.quiet)
         {
@@ -279,6 +297,17 @@ int main(int argc, char** argv)
                        done, total, oc::bench::mapStem(job.name).c_str(), oc::toString(criterion),
                        oc::toString(selection), planner_name.c_str(),
                        100.0 * m.coverage_rate, m.reachable_tiles, m.coverage_length, m.regions, m.total_seconds);
+        }
+        if (!opt.snapshots.empty())
+        {
+          try
+          {
+            oc::render::writeSnapshot(opt.snapshots + "/" + oc::render::snapshotFileName(run), run, job.truth);
+          }
+          catch (const oc::render::SnapshotError& e)
+          {
+            fail(std::string("--snapshots: ") + e.what());
+          }
         }
         runs.push_back(std::move(run));
       }

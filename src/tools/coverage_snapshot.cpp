@@ -1,0 +1,297 @@
+// coverage_snapshot: draws a saved coverage run (coverage_bench --json) as a PNG in the style of the paper's
+// Fig. 6-8, offscreen with OSMesa: no display, no ROS master.
+#include <online_coverage/core/map_generator.h>
+#include <online_coverage/core/planners.h>
+#include <online_coverage/core/run.h>
+#include <online_coverage/core/sensor.h>
+#include <online_coverage/render/snapshot.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace oc = online_coverage;
+namespace ocr = online_coverage::render;
+namespace fs = std::filesystem;
+
+namespace
+{
+constexpr const char* kUsage = R"(usage: coverage_snapshot --json FILE --out FILE.png [options]
+       coverage_snapshot --generate rooms:COLSxROWS[:SEED] --out FILE.png [--planner NAME] [options]
+
+Draws a coverage run as a PNG, offscreen (OSMesa; no display needed): obstacles dark, each region's
+tiles in its own colour with its boustrophedon lanes, S_i and E_i marked and labelled, backtracking
+paths in red, a title line with the metrics and a scale bar.
+
+  --json FILE       runs written by coverage_bench --json (an array or one object)
+  --run K           which run of the array, 0-based (default 0, the first)
+  --map FILE        the map_server YAML to draw on, instead of the run's "map" (which is used as
+                    given, else relative to the JSON's folder; "generated:rooms:..." is regenerated)
+  --generate SPEC   no JSON: generate rooms:COLSxROWS[:SEED] and run the coverage first
+  --planner NAME    with --generate: the backtracking planner (default TWPS)
+  --robot-radius M  with --generate: robot radius [m] (default 0.1)
+  --out FILE        the PNG to write (its folder must exist)
+  --width PX        image width [px] (default 1200)
+  --title TEXT      replaces the title line
+  --no-labels       no S_i/E_i labels
+  --no-lanes        no lane lines (region tints only)
+  --font FILE       TrueType font (default: $ONLINE_COVERAGE_FONT, else DejaVuSans.ttf of fonts-dejavu-core)
+  --timing [N]      render N times (default 5) and print the median render and write times on stderr
+  -h, --help        this text
+
+Exit status: 0 written; 2 bad input (missing or malformed JSON, no such run, map not found or not
+matching the run, empty run, unwritable output) or no OSMesa context; one error line on stderr.
+)";
+
+struct Options
+{
+  std::string json;
+  std::size_t run = 0;
+  std::string map;
+  std::string generate;
+  std::string planner = "TWPS";
+  double robot_radius = 0.1;
+  std::string out;
+  ocr::SnapshotOptions snapshot;
+  int timing = 0;
+};
+
+[[noreturn]] void fail(const std::string& message)
+{
+  std::cerr << "coverage_snapshot: " << message << "\n";
+  std::exit(2);
+}
+
+long parseInt(const std::string& flag, const std::string& v, long lo, long hi)
+{
+  try
+  {
+    std::size_t used = 0;
+    const long n = std::stol(v, &used);
+    if (used == v.size() && n >= lo && n <= hi)
+      return n;
+  }
+  catch (const std::exception&)
+  {
+  }
+  fail(flag + ": '" + v + "' is not an integer in " + std::to_string(lo) + ".." + std::to_string(hi));
+}
+
+Options parse(int argc, char** argv)
+{
+  Options o;
+  auto value = [&](int& k) -> std::string {
+    if (k + 1 >= argc)
+      fail(std::string(argv[k]) + " needs a value (see --help)");
+    return argv[++k];
+  };
+  for (int k = 1; k < argc; ++k)
+  {
+    const std::string a = argv[k];
+    if (a == "-h" || a == "--help")
+    {
+      std::fputs(kUsage, stdout);
+      std::exit(0);
+    }
+    else if (a == "--json")
+      o.json = value(k);
+    else if (a == "--run")
+      o.run = static_cast<std::size_t>(parseInt(a, value(k), 0, 1000000000));
+    else if (a == "--map")
+      o.map = value(k);
+    else if (a == "--generate")
+      o.generate = value(k);
+    else if (a == "--planner")
+      o.planner = value(k);
+    else if (a == "--robot-radius")
+    {
+      const std::string v = value(k);
+      try
+      {
+        std::size_t used = 0;
+        o.robot_radius = std::stod(v, &used);
+        if (used != v.size() || !(o.robot_radius > 0.0) || !std::isfinite(o.robot_radius))
+          throw std::invalid_argument(v);
+      }
+      catch (const std::exception&)
+      {
+        fail("--robot-radius: '" + v + "' is not a positive number of metres");
+      }
+    }
+    else if (a == "--out")
+      o.out = value(k);
+    else if (a == "--width")
+      o.snapshot.width = static_cast<int>(parseInt(a, value(k), 200, 16000));
+    else if (a == "--title")
+      o.snapshot.title = value(k);
+    else if (a == "--no-labels")
+      o.snapshot.show_labels = false;
+    else if (a == "--no-lanes")
+      o.snapshot.show_lanes = false;
+    else if (a == "--font")
+      o.snapshot.font_path = value(k);
+    else if (a == "--timing")
+    {
+      o.timing = 5;
+      if (k + 1 < argc && argv[k + 1][0] != '-')
+        o.timing = static_cast<int>(parseInt(a, value(k), 1, 1000));
+    }
+    else
+      fail("unknown option '" + a + "' (see --help)");
+  }
+  if (o.out.empty())
+    fail("--out FILE.png is required (see --help)");
+  if (o.json.empty() == o.generate.empty())
+    fail("give exactly one of --json FILE and --generate SPEC (see --help)");
+  if (!o.snapshot.font_path.empty() && !fs::is_regular_file(o.snapshot.font_path))
+    fail("--font: " + o.snapshot.font_path + " is not a file");
+  return o;
+}
+
+/// rooms:COLSxROWS[:SEED] -> a generated building, as coverage_bench --generate makes it.
+oc::GroundTruth generate(const std::string& spec, double tile_size)
+{
+  int cols = 0, rows = 0;
+  unsigned seed = 1;
+  char sep = 0;
+  const std::string bad = "'" + spec + "' is not rooms:COLSxROWS[:SEED]";
+  if (spec.rfind("rooms:", 0) != 0)
+    throw oc::MapLoadError(bad);
+  std::istringstream in(spec.substr(6));
+  in >> cols >> sep >> rows;
+  if (!in || sep != 'x' || cols <= 0 || rows <= 0)
+    throw oc::MapLoadError(bad);
+  if (in.peek() == ':')
+  {
+    in.get();
+    in >> seed;
+    if (!in)
+      throw oc::MapLoadError(bad);
+  }
+  if (in.peek() != std::char_traits<char>::eof())
+    throw oc::MapLoadError(bad);
+  return oc::generateRooms(cols, rows, seed, 24, tile_size);
+}
+
+/// The ground truth under a saved run: --map, else the run's map as given, else relative to the JSON's folder.
+oc::GroundTruth groundTruthOf(const oc::RunRecord& run, const Options& opt)
+{
+  constexpr const char* kGenerated = "generated:";
+  if (opt.map.empty() && run.map.rfind(kGenerated, 0) == 0)
+    return generate(run.map.substr(std::string(kGenerated).size()), run.tile_size);
+  std::string path = opt.map;
+  if (path.empty())
+  {
+    const fs::path given(run.map);
+    const fs::path beside = fs::path(opt.json).parent_path() / given;
+    if (fs::is_regular_file(given))
+      path = given.string();
+    else if (given.is_relative() && fs::is_regular_file(beside))
+      path = beside.string();
+    else
+      throw oc::MapLoadError(opt.json + ": the run's map '" + run.map + "' is found neither as given nor at " +
+                             beside.string() + " (use --map FILE)");
+  }
+  return oc::loadGroundTruth(path, run.robot_radius);
+}
+
+double millis(std::chrono::steady_clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  const Options opt = parse(argc, argv);
+  try
+  {
+    ocr::checkWritable(opt.out);
+    oc::RunRecord run;
+    oc::GroundTruth truth;
+    if (!opt.json.empty())
+    {
+      if (!fs::is_regular_file(opt.json))
+        fail(opt.json + ": no such file");
+      std::vector<oc::RunRecord> runs;
+      try
+      {
+        runs = oc::readRunsJson(opt.json);
+      }
+      catch (const std::exception& e)
+      {
+        fail(e.what());
+      }
+      if (runs.empty())
+        fail(opt.json + ": holds no runs");
+      if (opt.run >= runs.size())
+        fail("--run " + std::to_string(opt.run) + ": " + opt.json + " holds " + std::to_string(runs.size()) +
+             (runs.size() == 1 ? " run (0)" : " runs (0.." + std::to_string(runs.size() - 1) + ")"));
+      run = std::move(runs[opt.run]);
+      truth = groundTruthOf(run, opt);
+    }
+    else
+    {
+      truth = generate(opt.generate, 2.0 * opt.robot_radius);
+      std::unique_ptr<oc::BacktrackingPlanner> planner;
+      try
+      {
+        planner = oc::makePlanner(opt.planner);
+      }
+      catch (const std::invalid_argument& e)
+      {
+        fail(std::string("--planner: ") + e.what());
+      }
+      oc::NeighbourSensor sensor(truth);
+      const auto t0 = std::chrono::steady_clock::now();
+      run = oc::simulateCoverage(truth, "generated:" + opt.generate, sensor, *planner, oc::defaultStart(truth));
+      run.robot_radius = opt.robot_radius;
+      if (opt.timing > 0)
+        std::fprintf(stderr, "coverage_snapshot: coverage of %dx%d tiles: %.0f ms\n", truth.cols, truth.rows,
+                     millis(std::chrono::steady_clock::now() - t0));
+    }
+
+    ocr::Image image;
+    std::vector<double> render_ms;
+    for (int k = 0; k < std::max(1, opt.timing); ++k)
+    {
+      const auto t0 = std::chrono::steady_clock::now();
+      image = ocr::renderSnapshot(run, truth, opt.snapshot);
+      render_ms.push_back(millis(std::chrono::steady_clock::now() - t0));
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    ocr::writePng(opt.out, image);
+    const double write_ms = millis(std::chrono::steady_clock::now() - t1);
+    if (opt.timing > 0)
+    {
+      std::sort(render_ms.begin(), render_ms.end());
+      std::fprintf(stderr,
+                   "coverage_snapshot: %s: %dx%d tiles, %zu regions, %zu backtracks -> %dx%d px, %ju bytes; render "
+                   "median %.1f ms (min %.1f, max %.1f, %zu runs), PNG write %.1f ms\n",
+                   opt.out.c_str(), truth.cols, truth.rows, run.regions.size(), run.backtracks.size(), image.width,
+                   image.height, static_cast<std::uintmax_t>(fs::file_size(opt.out)), render_ms[render_ms.size() / 2],
+                   render_ms.front(), render_ms.back(), render_ms.size(), write_ms);
+    }
+  }
+  catch (const oc::MapLoadError& e)
+  {
+    fail(e.what());
+  }
+  catch (const ocr::SnapshotError& e)
+  {
+    fail(e.what());
+  }
+  catch (const std::exception& e)
+  {
+    fail(e.what());
+  }
+  return 0;
+}
