@@ -9,17 +9,23 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
 
-find_package(catkin REQUIRED COMPONENTS pluginlib class_loader)
+set(OC_ROS_COMPONENTS
+  roscpp nodelet pluginlib class_loader tf2 tf2_ros tf2_geometry_msgs message_filters actionlib
+  std_msgs std_srvs geometry_msgs sensor_msgs nav_msgs visualization_msgs move_base_msgs rosgraph_msgs)
+find_package(catkin REQUIRED COMPONENTS ${OC_ROS_COMPONENTS} message_generation)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_path(STB_INCLUDE_DIR stb/stb_image.h REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)
 
+add_message_files(FILES CoverageStatus.msg)
+generate_messages(DEPENDENCIES std_msgs)
+
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES online_coverage_core online_coverage_mapping online_coverage_render
-  CATKIN_DEPENDS pluginlib class_loader
+  LIBRARIES online_coverage_core online_coverage_mapping online_coverage_ros
+  CATKIN_DEPENDS ${OC_ROS_COMPONENTS} message_runtime
   DEPENDS EIGEN3
 )
 
@@ -67,6 +73,31 @@ install(TARGETS coverage_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINAT
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 install(FILES planner_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ---- The ROS layer: the coverage and simulated-robot classes, their nodelets and nodes ----
+add_library(online_coverage_ros
+  src/ros/coverage_ros.cpp
+  src/ros/simulated_robot.cpp
+  src/ros/visualization.cpp
+)
+target_include_directories(online_coverage_ros PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(online_coverage_ros PUBLIC online_coverage_core online_coverage_mapping ${catkin_LIBRARIES})
+add_dependencies(online_coverage_ros ${PROJECT_NAME}_generate_messages_cpp)
+
+add_library(online_coverage_nodelets src/nodelets/coverage_nodelet.cpp src/nodelets/simulated_robot_nodelet.cpp)
+target_link_libraries(online_coverage_nodelets online_coverage_ros)
+
+foreach(node coverage_node simulated_robot_node coverage_watch)
+  add_executable(${node} src/nodes/${node}.cpp)
+  target_link_libraries(${node} online_coverage_ros)
+endforeach()
+
+install(TARGETS online_coverage_ros online_coverage_nodelets coverage_node simulated_robot_node coverage_watch
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch config rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # ---- Tests (gtest; no roscore needed) ----
 if(CATKIN_ENABLE_TESTING)
@@ -165,3 +196,23 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 # ---- end of offscreen snapshots (issue 5) ----
 
+# ---- rostest integration tests of the ROS layer (need a roscore, which rostest starts) ----
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch)
+  foreach(t test_coverage_run test_bag_mode test_ros_errors)
+    add_executable(${t} EXCLUDE_FROM_ALL test/ros/${t}.cpp)
+    target_link_libraries(${t} online_coverage_ros ${GTEST_LIBRARIES})
+    target_include_directories(${t} PRIVATE ${GTEST_INCLUDE_DIRS})
+    add_dependencies(tests ${t})
+  endforeach()
+  foreach(planner AStar AStarSPT DStarLite TWPS)
+    add_rostest(test/rostest/demo.test ARGS planner:=online_coverage/${planner}
+      DEPENDENCIES test_coverage_run online_coverage_nodelets coverage_watch)
+  endforeach()
+  add_rostest(test/rostest/bag.test DEPENDENCIES test_bag_mode online_coverage_nodelets)
+  target_compile_definitions(test_ros_errors PRIVATE COVERAGE_NODE="$<TARGET_FILE:coverage_node>"
+    SIMULATED_ROBOT_NODE="$<TARGET_FILE:simulated_robot_node>")
+  add_rostest(test/rostest/errors.test DEPENDENCIES test_ros_errors coverage_node simulated_robot_node)
+endif()

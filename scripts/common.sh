@@ -7,9 +7,21 @@ OC_BUILD_TYPE="${OC_BUILD_TYPE:-Release}"
 
 # Everything the package needs from Debian 12 to build, run and test (see docs/ros-setup notes in README).
 OC_DEBS=(
-  g++ cmake make pkg-config python3 python3-catkin-pkg
-  catkin pluginlib-dev libclass-loader-dev rospack-tools
+  # toolchain and catkin
+  g++ cmake make pkg-config python3 python3-catkin-pkg catkin rospack-tools rosbash
+  # the ROS-free core, its tests and benchmarks
   libeigen3-dev libyaml-cpp-dev libstb-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
+  # online OctoMap mapping
+  liboctomap-dev octomap-tools
+  # offscreen snapshots
+  libosmesa6-dev libfreetype-dev fonts-dejavu-core libpng-dev imagemagick
+  # the ROS layer: roscpp, nodelet, pluginlib, tf2, messages, actionlib
+  ros-core-dev libroscpp-dev libnodeletlib-dev libnodeletlib-tools pluginlib-dev libclass-loader-dev
+  libtf2-dev libtf2-ros-dev libtf2-geometry-msgs-dev libmessage-filters-dev libactionlib-dev
+  libstd-msgs-dev libstd-srvs-dev libgeometry-msgs-dev libsensor-msgs-dev libnav-msgs-dev
+  libvisualization-msgs-dev libmove-base-msgs-dev libros-rosgraph-msgs-dev ros-message-generation
+  # launch, bags, rostest
+  python3-roslaunch python3-rosbag librosbag-dev python3-rostest librostest-dev python3-rostopic python3-rosnode
 )
 
 oc_log() { printf '[online_coverage] %s\n' "$*" >&2; }

@@ -1,0 +1,29 @@
+# Parameters of online_coverage/CoverageNodelet (private namespace). Every value here is the default
+# of CoverageRosParams (include/online_coverage/ros/coverage_ros.h); the README lists the same.
+
+backtracking_planner: online_coverage/TWPS  # string: pluginlib name (online_coverage/AStar, AStarSPT, DStarLite, TWPS, TWPSAStar)
+robot_radius: 0.1          # double [m]: robot radius; tiles are 2 x robot_radius
+criterion: eq5             # string: eq2 (Viet et al.) or eq5 (the paper) backtracking-point detection
+selection: euclidean       # string: euclidean (Eq. 4) or geodesic (nearest by path)
+fallback: true             # bool: completeness fallback when Eq. 2/5 find no point
+grid_origin: [-25.0, -25.0]  # [x, y] [m]: map-frame corner of tile (0, 0)
+grid_size: [50.0, 50.0]    # [width, height] [m]: extent of the tile grid
+map_frame: map             # string: fixed frame of the OctoMap, the tiles and the goals
+base_frame: base_link      # string: the robot
+scan_topic: scan           # string: sensor_msgs/LaserScan input ('' for none)
+cloud_topic: ''            # string: sensor_msgs/PointCloud2 input ('' for none)
+prior_topic: ''            # string: nav_msgs/OccupancyGrid prior knowledge ('' for none)
+octomap_resolution: 0.05   # double [m]: voxel side of the online OcTree
+z_min: 0.0                 # double [m]: bottom of the robot's height band
+z_max: 0.5                 # double [m]: top of the robot's height band
+free_fraction: 1.0         # double (0, 1]: share of a tile's cells that must be seen free
+max_range: 8.0             # double [m]: ray length limit for point clouds
+drive: true                # bool: false = passive mode (bags): map and preview the plan, no goals
+use_move_base: false       # bool: also send goals to a move_base action server
+move_base_action: move_base  # string: its action namespace
+goal_tolerance: 0.01       # double [m]: arrival distance to a goal (larger cuts corners near walls)
+control_rate: 20.0         # double [Hz]: coverage control loop
+visualization_rate: 2.0    # double [Hz]: ~tiles, ~markers, paths, ~status
+plan_rate: 1.0             # double [Hz]: passive mode's plan preview
+tf_timeout: 0.2            # double [s]: robot pose lookup
+output_dir: .              # string: ~save writes octomap.bt and run.json here

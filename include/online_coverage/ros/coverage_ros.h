@@ -1,0 +1,150 @@
+// The ROS layer of the coverage: one class built from (nh, private_nh); the nodelet and the node only
+// construct it. It maps range data into the online OctoMap, projects it onto the tile model, drives the
+// core's coverage loop and publishes what it does.
+#pragma once
+
+#include <online_coverage/CoverageStatus.h>
+#include <online_coverage/core/backtracking_planner.h>
+#include <online_coverage/core/coverage.h>
+#include <online_coverage/core/coverage_model.h>
+#include <online_coverage/mapping/scan_mapper.h>
+
+#include <actionlib/client/simple_action_client.h>
+#include <message_filters/subscriber.h>
+#include <move_base_msgs/MoveBaseAction.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <pluginlib/class_loader.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/message_filter.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace online_coverage
+{
+/// Every parameter of the coverage nodelet, read from its private namespace (README: Parameters).
+struct CoverageRosParams
+{
+  std::string backtracking_planner = "online_coverage/TWPS";  //!< pluginlib name of the planner
+  double robot_radius = 0.1;          //!< [m]; tiles are 2 x robot_radius
+  std::string criterion = "eq5";      //!< eq2 | eq5
+  std::string selection = "euclidean";  //!< euclidean (Eq. 4) | geodesic
+  bool fallback = true;               //!< completeness fallback
+  std::vector<double> grid_origin{ -25.0, -25.0 };  //!< map-frame corner of tile (0, 0) [m]
+  std::vector<double> grid_size{ 50.0, 50.0 };      //!< extent of the tile grid [m]
+  std::string map_frame = "map";
+  std::string base_frame = "base_link";
+  std::string scan_topic = "scan";    //!< sensor_msgs/LaserScan (empty: none)
+  std::string cloud_topic = "";       //!< sensor_msgs/PointCloud2 (empty: none)
+  std::string prior_topic = "";       //!< nav_msgs/OccupancyGrid prior (empty: none), e.g. "map"
+  double octomap_resolution = 0.05;   //!< [m]
+  double z_min = 0.0;                 //!< robot height band [m]
+  double z_max = 0.5;                 //!< [m]
+  double free_fraction = 1.0;         //!< share of a tile's cells that must be seen free
+  double max_range = 8.0;             //!< point-cloud ray length limit [m]
+  bool drive = true;                  //!< false: passive (bag) mode, no goals
+  bool use_move_base = false;         //!< also send goals to a move_base action server
+  std::string move_base_action = "move_base";
+  double goal_tolerance = 0.01;       //!< arrival distance to a goal [m]; larger cuts corners
+  double control_rate = 20.0;         //!< [Hz]
+  double visualization_rate = 2.0;    //!< markers, tiles, paths [Hz]
+  double plan_rate = 1.0;             //!< passive mode: plan preview [Hz]
+  double tf_timeout = 0.2;            //!< [s]
+  std::string output_dir = ".";       //!< ~save writes octomap.bt and run.json here
+
+  /// Reads every parameter (missing ones keep the defaults above).
+  static CoverageRosParams load(const ros::NodeHandle& pnh);
+  /// @throws std::invalid_argument with a message naming the parameter and its value
+  void validate() const;
+};
+
+/**
+ * The coverage nodelet's work. Threading: a nodelet manager may call the callbacks from several
+ * threads; every callback takes mutex_, which protects all core state (model, map, engine, goals).
+ */
+class CoverageRos
+{
+public:
+  /// @throws std::runtime_error (std::invalid_argument for a bad parameter, pluginlib's for an unknown plugin)
+  CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~CoverageRos();
+
+private:
+  void resetState();
+  void onScan(const sensor_msgs::LaserScan::ConstPtr& msg);
+  void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
+  void onPrior(const nav_msgs::OccupancyGrid::ConstPtr& msg);
+  void afterInsert(const SenseResult& result, const ros::Time& stamp, double cpu_seconds);
+  void onControl(const ros::TimerEvent&);
+  void onVisualization(const ros::TimerEvent&);
+  bool onReset(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool onSave(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+
+  std::optional<Eigen::Vector3d> robotPose();  //!< x, y, yaw in the map frame
+  void beginStep(const CoverageStep& step, const Eigen::Vector2d& robot);
+  void sendGoal(const Eigen::Vector2d& p, double yaw);
+  bool remainingPathClear(const Eigen::Vector2d& robot) const;
+  void updatePassivePlan();
+  void publishStatus();
+  void logSummary();
+  std::string writeOutputs();
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle pnh_;
+  CoverageRosParams params_;
+  Criterion criterion_ = Criterion::kEq5;
+  Selection selection_ = Selection::kEuclidean;
+
+  // pluginlib: the loader is declared before the planners it creates, so it is destroyed after them.
+  pluginlib::ClassLoader<BacktrackingPlanner> loader_;
+  std::shared_ptr<BacktrackingPlanner> planner_;
+  std::shared_ptr<BacktrackingPlanner> preview_planner_;  //!< passive mode's plan preview
+
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  message_filters::Subscriber<sensor_msgs::LaserScan> scan_sub_;
+  std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::LaserScan>> scan_filter_;
+  message_filters::Subscriber<sensor_msgs::PointCloud2> cloud_sub_;
+  std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> cloud_filter_;
+  ros::Subscriber prior_sub_;
+  std::unique_ptr<actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction>> move_base_;
+
+  ros::Publisher goal_pub_, tiles_pub_, coverage_path_pub_, backtracking_path_pub_, markers_pub_,
+      octomap_markers_pub_, status_pub_;
+  ros::ServiceServer reset_srv_, save_srv_;
+  ros::Timer control_timer_, visualization_timer_;
+
+  std::mutex mutex_;  //!< protects everything below
+  std::unique_ptr<CoverageModel> model_;
+  std::unique_ptr<mapping::ScanMapper> mapper_;
+  std::unique_ptr<OnlineCoverage> engine_;
+  std::unique_ptr<CoverageModel> preview_model_;  //!< passive mode: the model the preview ran on
+  std::unique_ptr<OnlineCoverage> preview_;       //!< passive mode: the plan on what has been seen
+  std::size_t preview_journal_size_ = 0;
+  ros::Time last_preview_;
+  Tile start_;
+  std::string state_ = "waiting";
+  std::vector<Eigen::Vector2d> goals_;  //!< waypoints still to reach [m]
+  std::vector<Tile> traveled_;          //!< backtrack vertices reached so far
+  std::size_t goal_index_ = 0;
+  bool following_ = false;
+  bool backtracking_ = false;
+  std::size_t scans_since_arrival_ = 0;
+  std::size_t scans_inserted_ = 0, scans_rejected_ = 0, readings_skipped_ = 0;
+  double last_scan_seconds_ = 0.0, last_latency_ = 0.0;
+  bool summary_logged_ = false;
+  ros::WallTime started_wall_;
+  Eigen::Vector2d last_robot_{ 0, 0 };
+};
+
+}  // namespace online_coverage

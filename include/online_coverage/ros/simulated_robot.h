@@ -1,0 +1,105 @@
+// A kinematic robot with a simulated planar laser on a ground-truth map, for demos and rostests.
+#pragma once
+
+#include <online_coverage/core/map_io.h>
+#include <online_coverage/mapping/laser_scanner.h>
+
+#include <actionlib/server/simple_action_server.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <move_base_msgs/MoveBaseAction.h>
+#include <ros/ros.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <Eigen/Core>
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+namespace online_coverage
+{
+/// Parameters of the simulated robot (private namespace; README: SimulatedRobotNodelet).
+struct SimulatedRobotParams
+{
+  std::string map;                     //!< map_server YAML of the world (required)
+  double robot_radius = 0.1;           //!< [m], for the default start and collision counting
+  std::vector<double> start;           //!< [x, y] in the map frame; empty: the benchmark's default start
+  double start_yaw = 0.0;              //!< [rad]
+  std::string map_frame = "map";
+  std::string odom_frame = "odom";
+  std::string base_frame = "base_link";
+  std::string laser_frame = "laser";
+  int beams = 360;
+  double fov = 2.0 * M_PI;             //!< [rad]
+  double range_min = 0.05;             //!< [m]
+  double range_max = 8.0;              //!< [m]
+  double angular_noise = 0.0;          //!< [rad], standard deviation
+  double range_noise = 0.0;            //!< [m], standard deviation
+  int seed = 1;
+  double mount_height = 0.15;          //!< [m]
+  double scan_rate = 10.0;             //!< [Hz] of simulated time
+  double max_speed = 0.5;              //!< [m/s]
+  double max_turn_rate = 2.0;          //!< [rad/s]
+  double speed = 1.0;                  //!< simulated seconds per wall second (with publish_clock)
+  bool publish_clock = false;          //!< publish /clock (run with /use_sim_time true)
+  double step = 0.01;                  //!< integration sub-step [s of simulated time]
+  double update_rate = 200.0;          //!< [Hz of wall time]: /clock, tf and at most one scan per update
+
+  static SimulatedRobotParams load(const ros::NodeHandle& pnh);
+  /// @throws std::invalid_argument naming the parameter and its value
+  void validate() const;
+};
+
+/**
+ * Publishes tf map -> odom -> base_link -> laser, a sensor_msgs/LaserScan from the core's simulated
+ * laser, and moves kinematically (rotate towards the goal, then drive, within the speed limits) to the
+ * latest goal from the `goal` topic or the `move_base` action. With publish_clock it also drives /clock.
+ * The simulation loop runs in its own thread; goal callbacks take mutex_.
+ */
+class SimulatedRobot
+{
+public:
+  /// @throws std::runtime_error (MapLoadError for a map that cannot be loaded, std::invalid_argument for a parameter)
+  SimulatedRobot(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~SimulatedRobot();
+
+private:
+  void loop();
+  void integrate(double dt);
+  void publishScan(const ros::Time& now);
+  void publishTf(const ros::Time& now);
+  void onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg);
+  void onActionGoal();
+  void onActionPreempt();
+  ros::Time simNow() const;
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle pnh_;
+  SimulatedRobotParams params_;
+  GroundTruth truth_;
+  std::unique_ptr<mapping::SimulatedLaser> laser_;
+
+  ros::Publisher scan_pub_, clock_pub_, truth_pub_, collisions_pub_;
+  ros::Subscriber goal_sub_;
+  tf2_ros::TransformBroadcaster tf_pub_;
+  tf2_ros::StaticTransformBroadcaster static_tf_pub_;
+  std::unique_ptr<actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction>> action_;
+
+  std::mutex mutex_;  //!< protects the pose, the goal and the action state
+  Eigen::Vector3d pose_{ 0, 0, 0 };  //!< x, y, yaw
+  std::optional<Eigen::Vector2d> goal_;
+  bool action_active_ = false;
+  std::uint32_t collisions_ = 0;
+  bool in_collision_ = false;
+
+  ros::Time sim_time_;
+  double since_scan_ = 1e9;
+  std::atomic<bool> running_{ true };
+  std::thread thread_;
+};
+
+}  // namespace online_coverage

@@ -1,0 +1,52 @@
+<!-- Online coverage of a simulated world: a nodelet manager with the simulated robot (laser, tf, /clock)
+     and the coverage nodelet named "coverage" (topics /coverage/status, /coverage/markers, ...).
+     roslaunch online_coverage demo.launch map:=$(rospack find online_coverage)/maps/map4.yaml planner:=online_coverage/AStarSPT -->
+<launch>
+  <arg name="map" default="$(find online_coverage)/maps/map1.yaml" doc="map_server YAML of the simulated world"/>
+  <arg name="planner" default="online_coverage/TWPS" doc="backtracking planner plugin"/>
+  <arg name="criterion" default="eq5" doc="eq2 or eq5"/>
+  <arg name="selection" default="euclidean" doc="euclidean (Eq. 4) or geodesic"/>
+  <arg name="rviz" default="false" doc="open rviz with rviz/coverage.rviz"/>
+  <arg name="speed" default="10.0" doc="simulated seconds per wall second"/>
+  <arg name="output_dir" default="$(env HOME)/.ros/online_coverage" doc="where ~save writes octomap.bt and run.json"/>
+  <arg name="grid_origin" default="[-1.0, -1.0]" doc="tile grid corner [m], a multiple of the tile size from the map origin"/>
+  <arg name="grid_size" default="[15.0, 15.0]" doc="tile grid extent [m]"/>
+  <arg name="watch" default="false" doc="run coverage_watch: progress lines, save and exit when complete"/>
+  <arg name="timeout" default="600" doc="coverage_watch's limit [s of wall time]"/>
+  <arg name="beams" default="360"/>
+  <arg name="range_max" default="8.0"/>
+  <arg name="scan_rate" default="10.0"/>
+
+  <param name="/use_sim_time" value="true"/>
+
+  <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen"/>
+
+  <node pkg="nodelet" type="nodelet" name="simulated_robot" output="screen"
+        args="load online_coverage/SimulatedRobotNodelet manager --no-bond">
+    <rosparam command="load" file="$(find online_coverage)/config/simulated_robot.yaml"/>
+    <param name="map" value="$(arg map)"/>
+    <param name="speed" value="$(arg speed)"/>
+    <param name="publish_clock" value="true"/>
+    <param name="beams" value="$(arg beams)"/>
+    <param name="range_max" value="$(arg range_max)"/>
+    <param name="scan_rate" value="$(arg scan_rate)"/>
+    <remap from="goal" to="coverage/goal"/>
+  </node>
+
+  <node pkg="nodelet" type="nodelet" name="coverage" output="screen"
+        args="load online_coverage/CoverageNodelet manager --no-bond">
+    <rosparam command="load" file="$(find online_coverage)/config/coverage.yaml"/>
+    <param name="backtracking_planner" value="$(arg planner)"/>
+    <param name="criterion" value="$(arg criterion)"/>
+    <param name="selection" value="$(arg selection)"/>
+    <param name="output_dir" value="$(arg output_dir)"/>
+    <rosparam param="grid_origin" subst_value="true">$(arg grid_origin)</rosparam>
+    <rosparam param="grid_size" subst_value="true">$(arg grid_size)</rosparam>
+  </node>
+
+  <node if="$(arg watch)" pkg="online_coverage" type="coverage_watch" name="coverage_watch" output="screen" required="true">
+    <param name="timeout" value="$(arg timeout)"/>
+  </node>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find online_coverage)/rviz/coverage.rviz"/>
+</launch>

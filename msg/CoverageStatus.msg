@@ -1,0 +1,35 @@
+# The state of the online coverage, published on ~status by online_coverage/CoverageNodelet.
+Header header
+
+# waiting (no scan of the start tile yet), exploring (boustrophedon motion), backtracking (following a
+# backtrack to the next start), complete (no backtracking point left), passive (bag mode: a plan preview)
+string state
+string planner            # the backtracking planner plugin in use, e.g. online_coverage/TWPS
+string criterion          # eq2 or eq5
+string selection          # euclidean (Eq. 4) or geodesic
+
+uint32 covered_tiles
+uint32 free_tiles         # sensed free, not covered yet
+uint32 obstacle_tiles
+uint32 unknown_tiles
+uint32 known_reachable_tiles   # sensed traversable tiles 4-connected to the start
+float64 coverage_rate          # covered / known_reachable_tiles
+uint32 regions
+uint32 backtracks
+uint32 fallback_points
+
+float64 coverage_length        # boustrophedon + backtracking [tiles]
+float64 boustrophedon_length   # [tiles]
+float64 backtracking_length    # [tiles]
+
+# planner statistics, summed over backtracks (peak: the largest)
+uint64 planner_expanded
+uint64 planner_peak_held
+float64 planner_seconds
+
+# mapping
+uint32 scans_inserted
+uint32 scans_rejected          # whole scans rejected (no tf, bad message)
+uint32 readings_skipped        # NaN / out-of-range beams or points skipped
+float64 last_scan_seconds      # CPU time of the last scan: insertion + projection [s]
+float64 scan_to_tiles_latency  # wall time from the scan's stamp to the updated tiles [s]

@@ -1,0 +1,703 @@
+#include <online_coverage/ros/coverage_ros.h>
+
+#include <online_coverage/core/grid_search.h>
+#include <online_coverage/core/run.h>
+#include <online_coverage/ros/visualization.h>
+
+#include <geometry_msgs/PoseStamped.h>
+#include <sensor_msgs/point_cloud2_iterator.h>
+#include <tf2/utils.h>
+
+#include <Eigen/Geometry>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+namespace online_coverage
+{
+namespace
+{
+constexpr const char* kLogger = "coverage";
+using SteadyClock = std::chrono::steady_clock;
+
+std::string joined(const std::vector<std::string>& v)
+{
+  std::string out;
+  for (const auto& s : v)
+    out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+Eigen::Isometry3d toEigen(const geometry_msgs::TransformStamped& tf)
+{
+  const auto& q = tf.transform.rotation;
+  const auto& t = tf.transform.translation;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::Quaterniond(q.w, q.x, q.y, q.z).normalized().toRotationMatrix();
+  T.translation() = Eigen::Vector3d(t.x, t.y, t.z);
+  return T;
+}
+
+Eigen::Vector2d tileUnits(const CoverageModel& m, const Eigen::Vector2d& p) { return (p - m.origin()) / m.tileSize(); }
+
+}  // namespace
+
+CoverageRosParams CoverageRosParams::load(const ros::NodeHandle& pnh)
+{
+  CoverageRosParams p;
+  pnh.param("backtracking_planner", p.backtracking_planner, p.backtracking_planner);
+  pnh.param("robot_radius", p.robot_radius, p.robot_radius);
+  pnh.param("criterion", p.criterion, p.criterion);
+  pnh.param("selection", p.selection, p.selection);
+  pnh.param("fallback", p.fallback, p.fallback);
+  pnh.param("grid_origin", p.grid_origin, p.grid_origin);
+  pnh.param("grid_size", p.grid_size, p.grid_size);
+  pnh.param("map_frame", p.map_frame, p.map_frame);
+  pnh.param("base_frame", p.base_frame, p.base_frame);
+  pnh.param("scan_topic", p.scan_topic, p.scan_topic);
+  pnh.param("cloud_topic", p.cloud_topic, p.cloud_topic);
+  pnh.param("prior_topic", p.prior_topic, p.prior_topic);
+  pnh.param("octomap_resolution", p.octomap_resolution, p.octomap_resolution);
+  pnh.param("z_min", p.z_min, p.z_min);
+  pnh.param("z_max", p.z_max, p.z_max);
+  pnh.param("free_fraction", p.free_fraction, p.free_fraction);
+  pnh.param("max_range", p.max_range, p.max_range);
+  pnh.param("drive", p.drive, p.drive);
+  pnh.param("use_move_base", p.use_move_base, p.use_move_base);
+  pnh.param("move_base_action", p.move_base_action, p.move_base_action);
+  pnh.param("goal_tolerance", p.goal_tolerance, p.goal_tolerance);
+  pnh.param("control_rate", p.control_rate, p.control_rate);
+  pnh.param("visualization_rate", p.visualization_rate, p.visualization_rate);
+  pnh.param("plan_rate", p.plan_rate, p.plan_rate);
+  pnh.param("tf_timeout", p.tf_timeout, p.tf_timeout);
+  pnh.param("output_dir", p.output_dir, p.output_dir);
+  return p;
+}
+
+void CoverageRosParams::validate() const
+{
+  auto bad = [](const std::string& name, const std::string& value, const std::string& why) {
+    throw std::invalid_argument("parameter ~" + name + " = " + value + ": " + why);
+  };
+  auto positive = [&](const std::string& name, double v) {
+    if (!(v > 0.0) || !std::isfinite(v))
+      bad(name, std::to_string(v), "must be a positive number");
+  };
+  positive("robot_radius", robot_radius);
+  positive("octomap_resolution", octomap_resolution);
+  positive("max_range", max_range);
+  positive("goal_tolerance", goal_tolerance);
+  positive("control_rate", control_rate);
+  positive("visualization_rate", visualization_rate);
+  positive("plan_rate", plan_rate);
+  positive("tf_timeout", tf_timeout);
+  if (!parseCriterion(criterion))
+    bad("criterion", "'" + criterion + "'", "must be eq2 or eq5");
+  if (!parseSelection(selection))
+    bad("selection", "'" + selection + "'", "must be euclidean or geodesic");
+  if (grid_origin.size() != 2 || !std::isfinite(grid_origin[0]) || !std::isfinite(grid_origin[1]))
+    bad("grid_origin", std::to_string(grid_origin.size()) + " values", "must be [x, y] in metres");
+  if (grid_size.size() != 2 || !(grid_size[0] > 0) || !(grid_size[1] > 0))
+    bad("grid_size", std::to_string(grid_size.size()) + " values", "must be [width, height] > 0 in metres");
+  if (grid_size[0] * grid_size[1] / (4.0 * robot_radius * robot_radius) > 4e7)
+    bad("grid_size", std::to_string(grid_size[0]) + " x " + std::to_string(grid_size[1]), "gives too many tiles");
+  if (!(z_max >= z_min) || !std::isfinite(z_min) || !std::isfinite(z_max))
+    bad("z_max", std::to_string(z_max), "must be finite and >= ~z_min (" + std::to_string(z_min) + ")");
+  if (!(free_fraction > 0.0 && free_fraction <= 1.0))
+    bad("free_fraction", std::to_string(free_fraction), "must lie in (0, 1]");
+  if (map_frame.empty())
+    bad("map_frame", "''", "must not be empty");
+  if (base_frame.empty())
+    bad("base_frame", "''", "must not be empty");
+  if (scan_topic.empty() && cloud_topic.empty())
+    bad("scan_topic", "''", "~scan_topic and ~cloud_topic are both empty: no range data");
+}
+
+CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
+  : nh_(nh)
+  , pnh_(pnh)
+  , params_(CoverageRosParams::load(pnh))
+  , loader_("online_coverage", "online_coverage::BacktrackingPlanner")
+  , tf_listener_(tf_buffer_)
+{
+  params_.validate();
+  criterion_ = *parseCriterion(params_.criterion);
+  selection_ = *parseSelection(params_.selection);
+  try
+  {
+    planner_ = loader_.createSharedInstance(params_.backtracking_planner);
+    preview_planner_ = loader_.createSharedInstance(params_.backtracking_planner);
+  }
+  catch (const pluginlib::PluginlibException& e)
+  {
+    throw std::runtime_error("cannot load backtracking planner '" + params_.backtracking_planner +
+                             "' (parameter ~backtracking_planner). Available plugins: " +
+                             joined(loader_.getDeclaredClasses()) + ". pluginlib said: " + e.what());
+  }
+  ROS_INFO_STREAM_NAMED(kLogger, "backtracking planner " << params_.backtracking_planner << ", criterion "
+                                                         << params_.criterion << ", selection " << params_.selection
+                                                         << ", robot radius " << params_.robot_radius << " m, "
+                                                         << (params_.drive ? "driving" : "passive (no goals)"));
+  resetState();
+
+  goal_pub_ = pnh_.advertise<geometry_msgs::PoseStamped>("goal", 10, true);
+  tiles_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("tiles", 1, true);
+  coverage_path_pub_ = pnh_.advertise<nav_msgs::Path>("coverage_path", 1, true);
+  backtracking_path_pub_ = pnh_.advertise<nav_msgs::Path>("backtracking_path", 1, true);
+  markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
+  octomap_markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("octomap_markers", 1, true);
+  status_pub_ = pnh_.advertise<online_coverage::CoverageStatus>("status", 10, true);
+  reset_srv_ = pnh_.advertiseService("reset", &CoverageRos::onReset, this);
+  save_srv_ = pnh_.advertiseService("save", &CoverageRos::onSave, this);
+
+  if (params_.drive && params_.use_move_base)
+    move_base_ = std::make_unique<actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction>>(
+        nh_, params_.move_base_action, true);
+
+  if (!params_.scan_topic.empty())
+  {
+    scan_sub_.subscribe(nh_, params_.scan_topic, 50);
+    scan_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::LaserScan>>(scan_sub_, tf_buffer_,
+                                                                                  params_.map_frame, 100, nh_);
+    scan_filter_->setTolerance(ros::Duration(0.0));
+    scan_filter_->registerCallback(&CoverageRos::onScan, this);
+    scan_filter_->registerFailureCallback(
+        [this](const sensor_msgs::LaserScan::ConstPtr& msg, tf2_ros::filter_failure_reasons::FilterFailureReason) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          ++scans_rejected_;
+          ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "no transform " << params_.map_frame << " <- "
+                                                                       << msg->header.frame_id << " at "
+                                                                       << msg->header.stamp << ": scan dropped");
+        });
+  }
+  if (!params_.cloud_topic.empty())
+  {
+    cloud_sub_.subscribe(nh_, params_.cloud_topic, 10);
+    cloud_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>>(cloud_sub_, tf_buffer_,
+                                                                                     params_.map_frame, 20, nh_);
+    cloud_filter_->registerCallback(&CoverageRos::onCloud, this);
+    cloud_filter_->registerFailureCallback(
+        [this](const sensor_msgs::PointCloud2::ConstPtr& msg, tf2_ros::filter_failure_reasons::FilterFailureReason) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          ++scans_rejected_;
+          ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "no transform " << params_.map_frame << " <- "
+                                                                       << msg->header.frame_id << ": cloud dropped");
+        });
+  }
+  if (!params_.prior_topic.empty())
+    prior_sub_ = nh_.subscribe(params_.prior_topic, 1, &CoverageRos::onPrior, this);
+
+  control_timer_ = nh_.createTimer(ros::Duration(1.0 / params_.control_rate), &CoverageRos::onControl, this);
+  visualization_timer_ =
+      nh_.createTimer(ros::Duration(1.0 / params_.visualization_rate), &CoverageRos::onVisualization, this);
+}
+
+CoverageRos::~CoverageRos()
+{
+  control_timer_.stop();
+  visualization_timer_.stop();
+}
+
+void CoverageRos::resetState()
+{
+  const double tile = 2.0 * params_.robot_radius;
+  const int cols = std::max(1, static_cast<int>(std::ceil(params_.grid_size[0] / tile - 1e-9)));
+  const int rows = std::max(1, static_cast<int>(std::ceil(params_.grid_size[1] / tile - 1e-9)));
+  const Eigen::Vector2d origin(params_.grid_origin[0], params_.grid_origin[1]);
+  model_ = std::make_unique<CoverageModel>(cols, rows, origin, tile);
+  mapping::ScanMapperConfig mapper;
+  mapper.map.resolution = params_.octomap_resolution;
+  mapper.projection.z_min = params_.z_min;
+  mapper.projection.z_max = params_.z_max;
+  mapper.projection.free_fraction = params_.free_fraction;
+  mapper_ = std::make_unique<mapping::ScanMapper>(*model_, mapper);
+  planner_->reset();
+  CoverageOptions options;
+  options.criterion = criterion_;
+  options.selection = selection_;
+  options.fallback = params_.fallback;
+  engine_ = std::make_unique<OnlineCoverage>(*model_, *planner_, options);
+  preview_.reset();
+  preview_model_.reset();
+  preview_journal_size_ = 0;
+  state_ = "waiting";
+  goals_.clear();
+  traveled_.clear();
+  goal_index_ = 0;
+  following_ = false;
+  backtracking_ = false;
+  scans_since_arrival_ = 0;
+  summary_logged_ = false;
+  started_wall_ = ros::WallTime::now();
+}
+
+void CoverageRos::afterInsert(const SenseResult& result, const ros::Time& stamp, double cpu_seconds)
+{
+  ++scans_inserted_;
+  ++scans_since_arrival_;
+  readings_skipped_ += result.skipped_readings;
+  last_scan_seconds_ = cpu_seconds;
+  last_latency_ = (ros::Time::now() - stamp).toSec();
+  if (result.skipped_readings > 0)
+    ROS_WARN_STREAM_THROTTLE_NAMED(10.0, kLogger, result.skipped_readings
+                                                      << " invalid readings (NaN, infinite or out of range) skipped "
+                                                         "in the last scan; "
+                                                      << readings_skipped_ << " in all");
+}
+
+void CoverageRos::onScan(const sensor_msgs::LaserScan::ConstPtr& msg)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto t0 = SteadyClock::now();
+  geometry_msgs::TransformStamped tf;
+  try
+  {
+    tf = tf_buffer_.lookupTransform(params_.map_frame, msg->header.frame_id, msg->header.stamp);
+  }
+  catch (const tf2::TransformException& e)
+  {
+    ++scans_rejected_;
+    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "scan dropped: " << e.what());
+    return;
+  }
+  mapping::LaserScan scan;
+  scan.pose.x = tf.transform.translation.x;
+  scan.pose.y = tf.transform.translation.y;
+  scan.pose.yaw = tf2::getYaw(tf.transform.rotation);
+  scan.mount_height = tf.transform.translation.z;
+  scan.min_range = msg->range_min;
+  scan.max_range = msg->range_max;
+  scan.angles.reserve(msg->ranges.size());
+  scan.ranges.reserve(msg->ranges.size());
+  for (std::size_t k = 0; k < msg->ranges.size(); ++k)
+  {
+    scan.angles.push_back(msg->angle_min + static_cast<double>(k) * msg->angle_increment);
+    double r = msg->ranges[k];
+    // REP 117: +inf is "no return"; the mapper reads a beam of exactly max_range as one.
+    if (std::isinf(r) && r > 0)
+      r = scan.max_range;
+    scan.ranges.push_back(r);
+  }
+  const SenseResult result = mapper_->insertScan(scan, *model_);
+  if (result.skipped_readings == msg->ranges.size() && !msg->ranges.empty())
+    ++scans_rejected_;
+  afterInsert(result, msg->header.stamp, std::chrono::duration<double>(SteadyClock::now() - t0).count());
+}
+
+void CoverageRos::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto t0 = SteadyClock::now();
+  geometry_msgs::TransformStamped tf;
+  try
+  {
+    tf = tf_buffer_.lookupTransform(params_.map_frame, msg->header.frame_id, msg->header.stamp);
+  }
+  catch (const tf2::TransformException& e)
+  {
+    ++scans_rejected_;
+    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "cloud dropped: " << e.what());
+    return;
+  }
+  const Eigen::Isometry3d T = toEigen(tf);
+  std::vector<Eigen::Vector3d> points;
+  std::size_t invalid = 0;
+  try
+  {
+    points.reserve(static_cast<std::size_t>(msg->width) * msg->height);
+    for (sensor_msgs::PointCloud2ConstIterator<float> x(*msg, "x"), y(*msg, "y"), z(*msg, "z"); x != x.end();
+         ++x, ++y, ++z)
+    {
+      const Eigen::Vector3d p(*x, *y, *z);
+      if (!p.allFinite())
+      {
+        ++invalid;
+        continue;
+      }
+      points.push_back(T * p);
+    }
+  }
+  catch (const std::exception& e)
+  {
+    ++scans_rejected_;
+    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "cloud without float x, y, z fields dropped: " << e.what());
+    return;
+  }
+  SenseResult result = mapper_->insertCloud(T.translation(), points, params_.max_range, *model_);
+  result.skipped_readings += invalid;
+  afterInsert(result, msg->header.stamp, std::chrono::duration<double>(SteadyClock::now() - t0).count());
+}
+
+void CoverageRos::onPrior(const nav_msgs::OccupancyGrid::ConstPtr& msg)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (msg->info.resolution <= 0 || msg->data.size() != static_cast<std::size_t>(msg->info.width) * msg->info.height)
+  {
+    ROS_WARN_NAMED(kLogger, "prior occupancy grid ignored: inconsistent size or resolution");
+    return;
+  }
+  // A tile takes the prior's verdict when every prior cell centred in it agrees it is free, or one is occupied.
+  const double res = msg->info.resolution;
+  const Eigen::Vector2d o(msg->info.origin.position.x, msg->info.origin.position.y);
+  std::vector<int> free_cells(model_->size(), 0), cells(model_->size(), 0), occupied(model_->size(), 0);
+  for (unsigned r = 0; r < msg->info.height; ++r)
+    for (unsigned c = 0; c < msg->info.width; ++c)
+    {
+      const auto t = model_->worldToTile(o + Eigen::Vector2d((c + 0.5) * res, (r + 0.5) * res));
+      if (!t)
+        continue;
+      const int k = model_->index(*t);
+      const int8_t v = msg->data[static_cast<std::size_t>(r) * msg->info.width + c];
+      ++cells[k];
+      free_cells[k] += v == 0;
+      occupied[k] += v >= 65;
+    }
+  std::size_t applied = 0;
+  for (std::size_t k = 0; k < model_->size(); ++k)
+  {
+    const Tile t = model_->tileAt(static_cast<int>(k));
+    if (occupied[k] > 0)
+      applied += model_->observe(t, Observation::kObstacle);
+    else if (cells[k] > 0 && free_cells[k] == cells[k])
+      applied += model_->observe(t, Observation::kFree);
+  }
+  ROS_INFO_STREAM_NAMED(kLogger, "prior occupancy grid applied to " << applied << " tiles");
+}
+
+std::optional<Eigen::Vector3d> CoverageRos::robotPose()
+{
+  try
+  {
+    const auto tf = tf_buffer_.lookupTransform(params_.map_frame, params_.base_frame, ros::Time(0),
+                                               ros::Duration(params_.tf_timeout));
+    return Eigen::Vector3d(tf.transform.translation.x, tf.transform.translation.y, tf2::getYaw(tf.transform.rotation));
+  }
+  catch (const tf2::TransformException& e)
+  {
+    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "no robot pose " << params_.map_frame << " <- " << params_.base_frame
+                                                                  << ": " << e.what());
+    return std::nullopt;
+  }
+}
+
+void CoverageRos::sendGoal(const Eigen::Vector2d& p, double yaw)
+{
+  geometry_msgs::PoseStamped goal;
+  goal.header.frame_id = params_.map_frame;
+  goal.header.stamp = ros::Time::now();
+  goal.pose.position.x = p.x();
+  goal.pose.position.y = p.y();
+  goal.pose.orientation.z = std::sin(yaw / 2.0);
+  goal.pose.orientation.w = std::cos(yaw / 2.0);
+  goal_pub_.publish(goal);
+  if (move_base_ && move_base_->isServerConnected())
+  {
+    move_base_msgs::MoveBaseGoal action_goal;
+    action_goal.target_pose = goal;
+    move_base_->sendGoal(action_goal);
+  }
+}
+
+void CoverageRos::beginStep(const CoverageStep& step, const Eigen::Vector2d& robot)
+{
+  goals_.clear();
+  goal_index_ = 0;
+  backtracking_ = false;
+  if (step.type == StepType::kMove)
+  {
+    goals_.push_back(model_->tileCenter(step.to));
+    state_ = "exploring";
+  }
+  else if (step.type == StepType::kBacktrack)
+  {
+    const auto& wps = step.backtrack->waypoints;
+    // After a redirect the path starts with what was already traveled: skip it.
+    std::size_t first = 1;
+    if (!traveled_.empty())
+      first = std::min(traveled_.size(), wps.size());
+    else
+      traveled_.push_back(wps.front());
+    for (std::size_t k = first; k < wps.size(); ++k)
+      goals_.push_back(model_->tileCenter(wps[k]));
+    backtracking_ = true;
+    state_ = "backtracking";
+  }
+  else
+  {
+    state_ = "complete";
+    following_ = false;
+    logSummary();
+    publishStatus();
+    return;
+  }
+  following_ = !goals_.empty();
+  if (following_)
+  {
+    const Eigen::Vector2d d = goals_.front() - robot;
+    sendGoal(goals_.front(), d.norm() > 1e-6 ? std::atan2(d.y(), d.x()) : step.heading);
+  }
+  publishStatus();
+}
+
+bool CoverageRos::remainingPathClear(const Eigen::Vector2d& /*robot*/) const
+{
+  if (!backtracking_ || traveled_.empty())
+    return true;
+  Eigen::Vector2d a = tileUnits(*model_, model_->tileCenter(traveled_.back()));
+  for (std::size_t k = goal_index_; k < goals_.size(); ++k)
+  {
+    const Eigen::Vector2d b = tileUnits(*model_, goals_[k]);
+    if (!segmentClear(*model_, a, b, kRobotRadiusInTiles))
+      return false;
+    a = b;
+  }
+  return true;
+}
+
+void CoverageRos::onControl(const ros::TimerEvent&)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto pose = robotPose();
+  if (!pose)
+    return;
+  const Eigen::Vector2d robot = pose->head<2>();
+  last_robot_ = robot;
+  if (!params_.drive)
+    return updatePassivePlan();
+  const auto tile = model_->worldToTile(robot);
+  if (!tile)
+  {
+    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "the robot at (" << robot.x() << ", " << robot.y()
+                                                                  << ") is outside the tile grid (~grid_origin, ~grid_size)");
+    return;
+  }
+  if (!engine_->started())
+  {
+    if (model_->state(*tile) != TileState::kFree)
+      return;  // waiting for a scan that shows the start tile free
+    start_ = *tile;
+    engine_->start(*tile);
+    started_wall_ = ros::WallTime::now();
+    scans_since_arrival_ = 1;
+    ROS_INFO_STREAM_NAMED(kLogger, "coverage started at tile (" << tile->i << ", " << tile->j << ")");
+  }
+  if (engine_->complete())
+    return;
+
+  if (following_)
+  {
+    if ((robot - goals_[goal_index_]).norm() <= params_.goal_tolerance)
+    {
+      if (backtracking_)
+        traveled_.push_back(model_->worldToTileUnchecked(goals_[goal_index_]));
+      if (++goal_index_ < goals_.size())
+      {
+        const Eigen::Vector2d d = goals_[goal_index_] - robot;
+        sendGoal(goals_[goal_index_], std::atan2(d.y(), d.x()));
+        return;
+      }
+      following_ = false;
+      backtracking_ = false;
+      traveled_.clear();
+      scans_since_arrival_ = 0;
+      return;
+    }
+    if (backtracking_ && !remainingPathClear(robot))
+    {
+      std::vector<Tile> traveled = traveled_;
+      if (traveled.back() != *tile)
+        traveled.push_back(*tile);
+      ROS_INFO_STREAM_NAMED(kLogger, "backtracking path blocked by new sensing: replanning from tile ("
+                                         << tile->i << ", " << tile->j << ")");
+      const CoverageStep step = engine_->redirect(*tile, traveled);
+      traveled_ = traveled;
+      beginStep(step, robot);
+      if (following_ && backtracking_)
+        goals_.insert(goals_.begin(), model_->tileCenter(*tile));  // back onto the planned polyline first
+    }
+    return;
+  }
+  // Arrived: decide the next step once a scan taken here has been inserted.
+  if (scans_since_arrival_ == 0)
+    return;
+  traveled_.clear();
+  beginStep(engine_->step(), robot);
+}
+
+void CoverageRos::updatePassivePlan()
+{
+  const ros::Time now = ros::Time::now();
+  if (!last_preview_.isZero() && (now - last_preview_).toSec() < 1.0 / params_.plan_rate && now >= last_preview_)
+    return;
+  last_preview_ = now;
+  if (model_->journal().size() == preview_journal_size_ && preview_)
+    return;
+  const auto tile = model_->worldToTile(last_robot_);
+  if (!tile || model_->state(*tile) != TileState::kFree)
+  {
+    state_ = "waiting";
+    return;
+  }
+  // The plan the robot would follow from here on what has been seen: the coverage loop on a copy of M,
+  // with no further sensing.
+  preview_journal_size_ = model_->journal().size();
+  preview_model_ = std::make_unique<CoverageModel>(*model_);
+  preview_planner_->reset();
+  CoverageOptions options;
+  options.criterion = criterion_;
+  options.selection = selection_;
+  options.fallback = params_.fallback;
+  preview_ = std::make_unique<OnlineCoverage>(*preview_model_, *preview_planner_, options);
+  preview_->start(*tile);
+  const std::size_t limit = 2 * preview_model_->size() + 2;
+  for (std::size_t k = 0; k < limit && preview_->step().type != StepType::kComplete; ++k)
+  {
+  }
+  start_ = *tile;
+  state_ = "passive";
+}
+
+void CoverageRos::onVisualization(const ros::TimerEvent&)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  const ros::Time stamp = ros::Time::now();
+  const OnlineCoverage* shown = params_.drive ? engine_.get() : preview_.get();
+  const CoverageModel* model = params_.drive ? model_.get() : preview_model_.get();
+  if (tiles_pub_.getNumSubscribers() > 0)
+    tiles_pub_.publish(makeTileGrid(*model_, params_.map_frame, stamp));
+  if (shown && model && shown->started())
+  {
+    if (coverage_path_pub_.getNumSubscribers() > 0)
+      coverage_path_pub_.publish(makePath(shown->fullPath(), *model, params_.map_frame, stamp));
+    if (backtracking_path_pub_.getNumSubscribers() > 0)
+    {
+      const std::vector<Tile> last = shown->backtracks().empty() ? std::vector<Tile>{} : shown->backtracks().back().waypoints;
+      backtracking_path_pub_.publish(makePath(last, *model, params_.map_frame, stamp));
+    }
+    if (markers_pub_.getNumSubscribers() > 0)
+    {
+      std::optional<Tile> critical;
+      if (!shown->backtracks().empty())
+        critical = shown->backtracks().back().from;
+      markers_pub_.publish(makeCoverageMarkers(*shown, *model, params_.map_frame, stamp, critical));
+    }
+  }
+  if (octomap_markers_pub_.getNumSubscribers() > 0)
+    octomap_markers_pub_.publish(makeOctomapMarkers(mapper_->map().tree(), params_.map_frame, stamp));
+  publishStatus();
+}
+
+void CoverageRos::publishStatus()
+{
+  const OnlineCoverage* shown = params_.drive ? engine_.get() : preview_.get();
+  const CoverageModel& model = (params_.drive || !preview_model_) ? *model_ : *preview_model_;
+  online_coverage::CoverageStatus s;
+  s.header.stamp = ros::Time::now();
+  s.header.frame_id = params_.map_frame;
+  s.state = state_;
+  s.planner = params_.backtracking_planner;
+  s.criterion = params_.criterion;
+  s.selection = params_.selection;
+  s.covered_tiles = static_cast<uint32_t>(model.count(TileState::kCovered));
+  s.free_tiles = static_cast<uint32_t>(model.count(TileState::kFree));
+  s.obstacle_tiles = static_cast<uint32_t>(model.count(TileState::kObstacle));
+  s.unknown_tiles = static_cast<uint32_t>(model.count(TileState::kUnknown));
+  if (shown && shown->started())
+  {
+    const auto reach = knownReachable(model, start_);
+    const CoverageMetrics m = computeMetrics(*shown, model, reach, (ros::WallTime::now() - started_wall_).toSec());
+    s.known_reachable_tiles = static_cast<uint32_t>(m.reachable_tiles);
+    s.coverage_rate = m.coverage_rate;
+    s.regions = static_cast<uint32_t>(m.regions);
+    s.backtracks = static_cast<uint32_t>(m.backtracks);
+    s.fallback_points = static_cast<uint32_t>(m.fallback_points);
+    s.coverage_length = m.coverage_length;
+    s.boustrophedon_length = m.boustrophedon_length;
+    s.backtracking_length = m.backtracking_length;
+    s.planner_expanded = m.expanded;
+    s.planner_peak_held = m.peak_held;
+    s.planner_seconds = m.planner_seconds;
+  }
+  s.scans_inserted = static_cast<uint32_t>(scans_inserted_);
+  s.scans_rejected = static_cast<uint32_t>(scans_rejected_);
+  s.readings_skipped = static_cast<uint32_t>(readings_skipped_);
+  s.last_scan_seconds = last_scan_seconds_;
+  s.scan_to_tiles_latency = last_latency_;
+  status_pub_.publish(s);
+}
+
+void CoverageRos::logSummary()
+{
+  if (summary_logged_)
+    return;
+  summary_logged_ = true;
+  const auto reach = knownReachable(*model_, start_);
+  const CoverageMetrics m = computeMetrics(*engine_, *model_, reach, (ros::WallTime::now() - started_wall_).toSec());
+  ROS_INFO_STREAM_NAMED(kLogger, "coverage complete: " << m.covered_tiles << " tiles covered ("
+                                                       << 100.0 * m.coverage_rate << " % of " << m.reachable_tiles
+                                                       << " known reachable), " << m.regions << " regions, length "
+                                                       << m.coverage_length << " tiles (boustrophedon "
+                                                       << m.boustrophedon_length << ", backtracking "
+                                                       << m.backtracking_length << "), " << m.fallback_points
+                                                       << " fallback points, planner " << params_.backtracking_planner
+                                                       << " " << m.planner_seconds << " s / " << m.expanded
+                                                       << " expanded, " << scans_inserted_ << " scans, wall "
+                                                       << m.total_seconds << " s");
+}
+
+std::string CoverageRos::writeOutputs()
+{
+  namespace fs = std::filesystem;
+  const fs::path dir(params_.output_dir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec)
+    throw std::runtime_error("cannot create ~output_dir '" + dir.string() + "': " + ec.message());
+  const std::string octomap_path = (dir / "octomap.bt").string();
+  const std::string run_path = (dir / "run.json").string();
+  mapper_->map().writeBinary(octomap_path);
+  std::vector<RunRecord> runs;
+  if (engine_->started())
+  {
+    RunRecord r = makeRunRecord(*engine_, *model_, "ros:" + params_.map_frame, "ros", params_.robot_radius, start_);
+    r.planner = params_.backtracking_planner;
+    r.metrics = computeMetrics(*engine_, *model_, knownReachable(*model_, start_),
+                               (ros::WallTime::now() - started_wall_).toSec());
+    runs.push_back(std::move(r));
+  }
+  writeRunsJson(run_path, runs);
+  return octomap_path + " and " + run_path;
+}
+
+bool CoverageRos::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  resetState();
+  res.success = true;
+  res.message = "coverage reset: empty OctoMap and tile model, waiting for the first scan";
+  ROS_INFO_STREAM_NAMED(kLogger, res.message);
+  return true;
+}
+
+bool CoverageRos::onSave(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  try
+  {
+    res.message = "wrote " + writeOutputs();
+    res.success = true;
+    ROS_INFO_STREAM_NAMED(kLogger, res.message);
+  }
+  catch (const std::exception& e)
+  {
+    res.success = false;
+    res.message = e.what();
+    ROS_ERROR_STREAM_NAMED(kLogger, "~save failed: " << e.what());
+  }
+  return true;
+}
+
+}  // namespace online_coverage

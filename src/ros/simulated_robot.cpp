@@ -1,0 +1,318 @@
+#include <online_coverage/ros/simulated_robot.h>
+
+#include <rosgraph_msgs/Clock.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <sensor_msgs/LaserScan.h>
+#include <std_msgs/UInt32.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace online_coverage
+{
+namespace
+{
+constexpr const char* kLogger = "simulated_robot";
+
+double wrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
+geometry_msgs::TransformStamped transform(const std::string& parent, const std::string& child, const ros::Time& t,
+                                          double x, double y, double z, double yaw)
+{
+  geometry_msgs::TransformStamped tf;
+  tf.header.frame_id = parent;
+  tf.header.stamp = t;
+  tf.child_frame_id = child;
+  tf.transform.translation.x = x;
+  tf.transform.translation.y = y;
+  tf.transform.translation.z = z;
+  tf.transform.rotation.z = std::sin(yaw / 2.0);
+  tf.transform.rotation.w = std::cos(yaw / 2.0);
+  return tf;
+}
+
+}  // namespace
+
+SimulatedRobotParams SimulatedRobotParams::load(const ros::NodeHandle& pnh)
+{
+  SimulatedRobotParams p;
+  pnh.param("map", p.map, p.map);
+  pnh.param("robot_radius", p.robot_radius, p.robot_radius);
+  pnh.param("start", p.start, p.start);
+  pnh.param("start_yaw", p.start_yaw, p.start_yaw);
+  pnh.param("map_frame", p.map_frame, p.map_frame);
+  pnh.param("odom_frame", p.odom_frame, p.odom_frame);
+  pnh.param("base_frame", p.base_frame, p.base_frame);
+  pnh.param("laser_frame", p.laser_frame, p.laser_frame);
+  pnh.param("beams", p.beams, p.beams);
+  pnh.param("fov", p.fov, p.fov);
+  pnh.param("range_min", p.range_min, p.range_min);
+  pnh.param("range_max", p.range_max, p.range_max);
+  pnh.param("angular_noise", p.angular_noise, p.angular_noise);
+  pnh.param("range_noise", p.range_noise, p.range_noise);
+  pnh.param("seed", p.seed, p.seed);
+  pnh.param("mount_height", p.mount_height, p.mount_height);
+  pnh.param("scan_rate", p.scan_rate, p.scan_rate);
+  pnh.param("max_speed", p.max_speed, p.max_speed);
+  pnh.param("max_turn_rate", p.max_turn_rate, p.max_turn_rate);
+  pnh.param("speed", p.speed, p.speed);
+  pnh.param("publish_clock", p.publish_clock, p.publish_clock);
+  pnh.param("step", p.step, p.step);
+  pnh.param("update_rate", p.update_rate, p.update_rate);
+  return p;
+}
+
+void SimulatedRobotParams::validate() const
+{
+  auto bad = [](const std::string& name, const std::string& value, const std::string& why) {
+    throw std::invalid_argument("parameter ~" + name + " = " + value + ": " + why);
+  };
+  if (map.empty())
+    bad("map", "''", "is required: the map_server YAML of the simulated world");
+  for (const auto& [name, v] : { std::pair<const char*, double>{ "robot_radius", robot_radius },
+                                 { "scan_rate", scan_rate },
+                                 { "max_speed", max_speed },
+                                 { "max_turn_rate", max_turn_rate },
+                                 { "speed", speed },
+                                 { "step", step },
+                                 { "update_rate", update_rate } })
+    if (!(v > 0.0) || !std::isfinite(v))
+      bad(name, std::to_string(v), "must be a positive number");
+  if (!start.empty() && start.size() != 2)
+    bad("start", std::to_string(start.size()) + " values", "must be [x, y] in metres");
+}
+
+SimulatedRobot::SimulatedRobot(ros::NodeHandle nh, ros::NodeHandle pnh)
+  : nh_(nh), pnh_(pnh), params_(SimulatedRobotParams::load(pnh))
+{
+  params_.validate();
+  truth_ = loadGroundTruth(params_.map, params_.robot_radius);  // MapLoadError names the file
+  mapping::LaserConfig laser;
+  laser.beams = params_.beams;
+  laser.fov = params_.fov;
+  laser.min_range = params_.range_min;
+  laser.max_range = params_.range_max;
+  laser.angular_noise = params_.angular_noise;
+  laser.range_noise = params_.range_noise;
+  laser.seed = static_cast<std::uint32_t>(params_.seed);
+  laser.mount_height = params_.mount_height;
+  laser_ = std::make_unique<mapping::SimulatedLaser>(truth_, laser);
+
+  if (params_.start.empty())
+  {
+    const Eigen::Vector2d c = truth_.tileCenter(defaultStart(truth_));
+    pose_ = { c.x(), c.y(), params_.start_yaw };
+  }
+  else
+    pose_ = { params_.start[0], params_.start[1], params_.start_yaw };
+  if (laser_->grid().blocked(pose_.x(), pose_.y()))
+    throw std::invalid_argument("parameter ~start = (" + std::to_string(pose_.x()) + ", " + std::to_string(pose_.y()) +
+                                ") lies in an obstacle or outside the map " + params_.map);
+
+  scan_pub_ = nh_.advertise<sensor_msgs::LaserScan>("scan", 20);
+  truth_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("ground_truth", 1, true);
+  collisions_pub_ = pnh_.advertise<std_msgs::UInt32>("collisions", 1, true);
+  if (params_.publish_clock)
+    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  goal_sub_ = nh_.subscribe("goal", 10, &SimulatedRobot::onGoal, this);
+  action_ = std::make_unique<actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction>>(nh_, "move_base", false);
+  action_->registerGoalCallback([this] { onActionGoal(); });
+  action_->registerPreemptCallback([this] { onActionPreempt(); });
+  action_->start();
+
+  // The ground truth as an occupancy grid (rviz; not read by the coverage unless asked for as a prior).
+  nav_msgs::OccupancyGrid grid;
+  grid.header.frame_id = params_.map_frame;
+  grid.info.resolution = static_cast<float>(truth_.metadata.resolution);
+  grid.info.width = static_cast<unsigned>(truth_.image.width);
+  grid.info.height = static_cast<unsigned>(truth_.image.height);
+  grid.info.origin.position.x = truth_.metadata.origin.x();
+  grid.info.origin.position.y = truth_.metadata.origin.y();
+  grid.info.origin.orientation.w = 1.0;
+  grid.data.resize(truth_.image.cells.size());
+  for (int r = 0; r < truth_.image.height; ++r)
+    for (int c = 0; c < truth_.image.width; ++c)
+      grid.data[static_cast<std::size_t>(truth_.image.height - 1 - r) * truth_.image.width + c] =
+          truth_.image.cells[static_cast<std::size_t>(r) * truth_.image.width + c];
+  truth_pub_.publish(grid);
+
+  sim_time_ = params_.publish_clock ? ros::Time(1.0) : ros::Time::now();
+  const ros::Time t0 = simNow();
+  static_tf_pub_.sendTransform({ transform(params_.map_frame, params_.odom_frame, t0, 0, 0, 0, 0),
+                                 transform(params_.base_frame, params_.laser_frame, t0, 0, 0, params_.mount_height, 0) });
+  ROS_INFO_STREAM_NAMED(kLogger, "simulated robot on " << params_.map << " at (" << pose_.x() << ", " << pose_.y()
+                                                       << "), laser " << params_.beams << " beams, "
+                                                       << params_.range_max << " m, speed x" << params_.speed);
+  thread_ = std::thread(&SimulatedRobot::loop, this);
+}
+
+SimulatedRobot::~SimulatedRobot()
+{
+  running_ = false;
+  if (thread_.joinable())
+    thread_.join();
+}
+
+ros::Time SimulatedRobot::simNow() const { return params_.publish_clock ? sim_time_ : ros::Time::now(); }
+
+void SimulatedRobot::loop()
+{
+  // Updates at update_rate of wall time. With publish_clock each update advances the simulated time by
+  // speed / update_rate, integrated in sub-steps of `step`; /clock, tf and (when due) one scan are
+  // published once per update, so the message load does not grow with the speed.
+  const ros::WallDuration period(1.0 / params_.update_rate);
+  ros::WallTime next = ros::WallTime::now();
+  ros::Time last = ros::Time::now();
+  while (running_ && ros::ok())
+  {
+    double dt;
+    if (params_.publish_clock)
+    {
+      dt = params_.speed / params_.update_rate;
+      sim_time_ += ros::Duration(dt);
+      rosgraph_msgs::Clock clock;
+      clock.clock = sim_time_;
+      clock_pub_.publish(clock);
+    }
+    else
+    {
+      const ros::Time now = ros::Time::now();
+      dt = std::max(0.0, (now - last).toSec());
+      last = now;
+    }
+    for (double done = 0.0; done < dt - 1e-12;)
+    {
+      const double h = std::min(params_.step, dt - done);
+      integrate(h);
+      done += h;
+    }
+    const ros::Time now = simNow();
+    publishTf(now);
+    since_scan_ += dt;
+    if (since_scan_ >= 1.0 / params_.scan_rate - 1e-9)
+    {
+      since_scan_ = std::fmod(since_scan_, 1.0 / params_.scan_rate);
+      publishScan(now);
+    }
+    next += period;
+    const ros::WallTime wall = ros::WallTime::now();
+    if (next > wall)
+      (next - wall).sleep();
+    else if ((wall - next).toSec() > 1.0)
+      next = wall;  // far behind (a slow machine): do not try to catch up in a burst
+  }
+}
+
+void SimulatedRobot::integrate(double dt)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (goal_)
+  {
+    const Eigen::Vector2d d = *goal_ - pose_.head<2>();
+    const double dist = d.norm();
+    if (dist < 1e-4)
+    {
+      pose_.head<2>() = *goal_;
+      goal_.reset();
+      if (action_active_)
+      {
+        action_->setSucceeded();
+        action_active_ = false;
+      }
+    }
+    else
+    {
+      const double err = wrapAngle(std::atan2(d.y(), d.x()) - pose_.z());
+      const double turn = std::clamp(err / dt, -params_.max_turn_rate, params_.max_turn_rate);
+      pose_.z() = wrapAngle(pose_.z() + turn * dt);
+      if (std::abs(err) < 0.05)
+      {
+        const double v = std::min(params_.max_speed * dt, dist);
+        pose_.head<2>() += d / dist * v;
+      }
+    }
+  }
+  // Collision counting: the disc (90 % of its radius) against the ground truth's blocked pixels.
+  bool hit = laser_->grid().blocked(pose_.x(), pose_.y());
+  for (int k = 0; k < 16 && !hit; ++k)
+  {
+    const double a = k * M_PI / 8.0;
+    hit = laser_->grid().blocked(pose_.x() + 0.9 * params_.robot_radius * std::cos(a),
+                                 pose_.y() + 0.9 * params_.robot_radius * std::sin(a));
+  }
+  if (hit && !in_collision_)
+  {
+    ++collisions_;
+    ROS_WARN_STREAM_NAMED(kLogger, "collision at (" << pose_.x() << ", " << pose_.y() << "), " << collisions_
+                                                    << " so far");
+    std_msgs::UInt32 msg;
+    msg.data = collisions_;
+    collisions_pub_.publish(msg);
+  }
+  in_collision_ = hit;
+}
+
+void SimulatedRobot::publishTf(const ros::Time& now)
+{
+  Eigen::Vector3d p;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    p = pose_;
+  }
+  tf_pub_.sendTransform(transform(params_.odom_frame, params_.base_frame, now, p.x(), p.y(), 0.0, p.z()));
+}
+
+void SimulatedRobot::publishScan(const ros::Time& now)
+{
+  Eigen::Vector3d p;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    p = pose_;
+  }
+  const mapping::LaserScan scan = laser_->scan({ p.x(), p.y(), p.z() });
+  sensor_msgs::LaserScan msg;
+  msg.header.frame_id = params_.laser_frame;
+  msg.header.stamp = now;
+  msg.angle_min = static_cast<float>(scan.angles.empty() ? 0.0 : scan.angles.front());
+  msg.angle_increment = static_cast<float>(scan.angles.size() > 1 ? scan.angles[1] - scan.angles[0] : 0.0);
+  msg.angle_max = static_cast<float>(msg.angle_min + msg.angle_increment * (scan.angles.size() - 1));
+  msg.range_min = static_cast<float>(params_.range_min);
+  msg.range_max = static_cast<float>(params_.range_max);
+  msg.scan_time = static_cast<float>(1.0 / params_.scan_rate);
+  msg.ranges.resize(scan.ranges.size());
+  for (std::size_t k = 0; k < scan.ranges.size(); ++k)  // REP 117: no return is +inf
+    msg.ranges[k] = scan.ranges[k] >= params_.range_max ? std::numeric_limits<float>::infinity()
+                                                        : static_cast<float>(scan.ranges[k]);
+  scan_pub_.publish(msg);
+}
+
+void SimulatedRobot::onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!msg->header.frame_id.empty() && msg->header.frame_id != params_.map_frame)
+  {
+    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "goal in frame '" << msg->header.frame_id << "' ignored: goals must be in '"
+                                                                   << params_.map_frame << "'");
+    return;
+  }
+  goal_ = Eigen::Vector2d(msg->pose.position.x, msg->pose.position.y);
+}
+
+void SimulatedRobot::onActionGoal()
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto goal = action_->acceptNewGoal();
+  goal_ = Eigen::Vector2d(goal->target_pose.pose.position.x, goal->target_pose.pose.position.y);
+  action_active_ = true;
+}
+
+void SimulatedRobot::onActionPreempt()
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  action_->setPreempted();
+  action_active_ = false;
+  goal_.reset();
+}
+
+}  // namespace online_coverage

@@ -1,0 +1,128 @@
+// rostest node: follows a simulated coverage (demo.launch) to completion and checks its topics.
+// Parameters: ~map (the simulated world), ~expected_planner, ~robot_radius (0.1), ~min_rate (0.97),
+// ~timeout (wall seconds, 240).
+#include <online_coverage/CoverageStatus.h>
+#include <online_coverage/core/map_io.h>
+
+#include <gtest/gtest.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Path.h>
+#include <ros/ros.h>
+#include <std_msgs/UInt32.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <set>
+
+namespace oc = online_coverage;
+
+class CoverageRunTest : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    ros::NodeHandle pnh("~");
+    ASSERT_TRUE(pnh.getParam("map", map_)) << "~map is required";
+    pnh.param<std::string>("expected_planner", expected_planner_, "online_coverage/TWPS");
+    pnh.param("robot_radius", robot_radius_, 0.1);
+    pnh.param("min_rate", min_rate_, 0.97);
+    pnh.param("timeout", timeout_, 240.0);
+    status_sub_ = nh_.subscribe<oc::CoverageStatus>("/coverage/status", 10,
+                                                    [this](const oc::CoverageStatus::ConstPtr& s) { status_ = s; });
+    markers_sub_ = nh_.subscribe<visualization_msgs::MarkerArray>(
+        "/coverage/markers", 1, [this](const visualization_msgs::MarkerArray::ConstPtr& m) { markers_ = m; });
+    tiles_sub_ = nh_.subscribe<nav_msgs::OccupancyGrid>("/coverage/tiles", 1,
+                                                        [this](const nav_msgs::OccupancyGrid::ConstPtr& g) { tiles_ = g; });
+    path_sub_ = nh_.subscribe<nav_msgs::Path>("/coverage/coverage_path", 1,
+                                              [this](const nav_msgs::Path::ConstPtr& p) { coverage_path_ = p; });
+    bt_sub_ = nh_.subscribe<nav_msgs::Path>("/coverage/backtracking_path", 1,
+                                            [this](const nav_msgs::Path::ConstPtr& p) { backtracking_path_ = p; });
+    collisions_sub_ = nh_.subscribe<std_msgs::UInt32>("/simulated_robot/collisions", 1,
+                                                      [this](const std_msgs::UInt32::ConstPtr& c) { collisions_ = c->data; });
+  }
+
+  /// Spins until pred() or the wall timeout.
+  template <typename Pred>
+  bool waitFor(Pred pred, double seconds)
+  {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(seconds);
+    while (ros::ok() && ros::WallTime::now() < end)
+    {
+      ros::spinOnce();
+      if (pred())
+        return true;
+      ros::WallDuration(0.02).sleep();
+    }
+    return pred();
+  }
+
+  ros::NodeHandle nh_;
+  std::string map_, expected_planner_;
+  double robot_radius_ = 0.1, min_rate_ = 0.97, timeout_ = 240.0;
+  ros::Subscriber status_sub_, markers_sub_, tiles_sub_, path_sub_, bt_sub_, collisions_sub_;
+  oc::CoverageStatus::ConstPtr status_;
+  visualization_msgs::MarkerArray::ConstPtr markers_;
+  nav_msgs::OccupancyGrid::ConstPtr tiles_;
+  nav_msgs::Path::ConstPtr coverage_path_, backtracking_path_;
+  std::uint32_t collisions_ = 0;
+};
+
+TEST_F(CoverageRunTest, CompletesWithTheNamedPlannerAndReportsItsTopics)
+{
+  ASSERT_TRUE(waitFor([&] { return status_ && status_->state == "complete"; }, timeout_))
+      << "coverage not complete within " << timeout_ << " s; last state "
+      << (status_ ? status_->state + ", covered " + std::to_string(status_->covered_tiles) : std::string("none"));
+  EXPECT_EQ(status_->planner, expected_planner_);
+
+  // At least min_rate of the ground truth's reachable tiles, from the simulated robot's default start.
+  const oc::GroundTruth truth = oc::loadGroundTruth(map_, robot_radius_);
+  const auto reach = oc::reachableFrom(truth, oc::defaultStart(truth));
+  std::size_t reachable = 0;
+  for (auto r : reach)
+    reachable += r;
+  ASSERT_GT(reachable, 0u);
+  EXPECT_GE(status_->covered_tiles, min_rate_ * reachable)
+      << status_->covered_tiles << " covered of " << reachable << " reachable in the ground truth";
+  EXPECT_LE(status_->covered_tiles, reachable) << "covered more tiles than the ground truth has";
+  EXPECT_GE(status_->regions, 1u);
+  EXPECT_EQ(status_->backtracks + 1, status_->regions);
+  EXPECT_GT(status_->scans_inserted, 0u);
+  EXPECT_GT(status_->coverage_length, 0.0);
+
+  // Markers: one S/E pair per region, labelled S1, E1, ...
+  ASSERT_TRUE(waitFor([&] { return markers_ && tiles_ && coverage_path_ && backtracking_path_; }, 10.0));
+  std::set<std::string> labels;
+  std::size_t starts = 0, ends = 0;
+  for (const auto& m : markers_->markers)
+  {
+    if (m.ns == "labels")
+      labels.insert(m.text);
+    starts += m.ns == "starts";
+    ends += m.ns == "ends";
+    if (m.action == visualization_msgs::Marker::ADD)
+      EXPECT_EQ(m.header.frame_id, "map");
+  }
+  EXPECT_TRUE(labels.count("S1")) << "no S1 label";
+  EXPECT_TRUE(labels.count("E1")) << "no E1 label";
+  EXPECT_EQ(starts, status_->regions);
+  EXPECT_EQ(ends, status_->regions);
+  EXPECT_EQ(labels.size(), 2 * status_->regions);
+
+  // Tiles: one cell per tile of the robot's size, in the map frame, covered cells present.
+  EXPECT_EQ(tiles_->header.frame_id, "map");
+  EXPECT_NEAR(tiles_->info.resolution, 2.0 * robot_radius_, 1e-6);
+  std::size_t covered_cells = 0;
+  for (auto v : tiles_->data)
+    covered_cells += v == 30;
+  EXPECT_EQ(covered_cells, status_->covered_tiles);
+  EXPECT_EQ(coverage_path_->header.frame_id, "map");
+  EXPECT_GE(coverage_path_->poses.size(), status_->covered_tiles);
+  EXPECT_EQ(backtracking_path_->header.frame_id, "map");
+  EXPECT_EQ(collisions_, 0u) << "the simulated robot collided";
+}
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_coverage_run");
+  return RUN_ALL_TESTS();
+}
