@@ -20,11 +20,12 @@ find_path(STB_INCLUDE_DIR stb/stb_image.h REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)
 
 add_message_files(FILES CoverageStatus.msg)
+add_service_files(FILES Configure.srv)
 generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES online_coverage_core online_coverage_mapping online_coverage_ros
+  LIBRARIES online_coverage_core online_coverage_mapping online_coverage_render online_coverage_ros
   CATKIN_DEPENDS ${OC_ROS_COMPONENTS} message_runtime
   DEPENDS EIGEN3
 )
@@ -81,7 +82,8 @@ add_library(online_coverage_ros
   src/ros/visualization.cpp
 )
 target_include_directories(online_coverage_ros PUBLIC include ${catkin_INCLUDE_DIRS})
-target_link_libraries(online_coverage_ros PUBLIC online_coverage_core online_coverage_mapping ${catkin_LIBRARIES})
+target_link_libraries(online_coverage_ros PUBLIC online_coverage_core online_coverage_mapping online_coverage_render
+  ${catkin_LIBRARIES})
 add_dependencies(online_coverage_ros ${PROJECT_NAME}_generate_messages_cpp)
 
 add_library(online_coverage_nodelets src/nodelets/coverage_nodelet.cpp src/nodelets/simulated_robot_nodelet.cpp)

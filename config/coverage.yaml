@@ -26,4 +26,6 @@ control_rate: 20.0         # double [Hz]: coverage control loop
 visualization_rate: 2.0    # double [Hz]: ~tiles, ~markers, paths, ~status
 plan_rate: 1.0             # double [Hz]: passive mode's plan preview
 tf_timeout: 0.2            # double [s]: robot pose lookup
-output_dir: .              # string: ~save writes octomap.bt and run.json here
+output_dir: .              # string: ~save writes octomap.bt and run.json here, ~snapshot snapshot.png
+snapshot_period: 0.0       # double [s]: write output_dir/snapshot.png this often (0: only on ~snapshot)
+snapshot_width: 1200       # int [px]: width of the snapshots

@@ -2,6 +2,7 @@
 
 #include <online_coverage/core/grid_search.h>
 #include <online_coverage/core/run.h>
+#include <online_coverage/render/snapshot.h>
 #include <online_coverage/ros/visualization.h>
 
 #include <geometry_msgs/PoseStamped.h>
@@ -74,6 +75,8 @@ CoverageRosParams CoverageRosParams::load(const ros::NodeHandle& pnh)
   pnh.param("plan_rate", p.plan_rate, p.plan_rate);
   pnh.param("tf_timeout", p.tf_timeout, p.tf_timeout);
   pnh.param("output_dir", p.output_dir, p.output_dir);
+  pnh.param("snapshot_period", p.snapshot_period, p.snapshot_period);
+  pnh.param("snapshot_width", p.snapshot_width, p.snapshot_width);
   return p;
 }
 
@@ -112,6 +115,10 @@ void CoverageRosParams::validate() const
     bad("map_frame", "''", "must not be empty");
   if (base_frame.empty())
     bad("base_frame", "''", "must not be empty");
+  if (!(snapshot_period >= 0.0) || !std::isfinite(snapshot_period))
+    bad("snapshot_period", std::to_string(snapshot_period), "must be >= 0 (0: snapshots only on request)");
+  if (snapshot_width < 200 || snapshot_width > 16000)
+    bad("snapshot_width", std::to_string(snapshot_width), "must lie in [200, 16000] pixels");
   if (scan_topic.empty() && cloud_topic.empty())
     bad("scan_topic", "''", "~scan_topic and ~cloud_topic are both empty: no range data");
 }
@@ -152,6 +159,8 @@ CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   status_pub_ = pnh_.advertise<online_coverage::CoverageStatus>("status", 10, true);
   reset_srv_ = pnh_.advertiseService("reset", &CoverageRos::onReset, this);
   save_srv_ = pnh_.advertiseService("save", &CoverageRos::onSave, this);
+  snapshot_srv_ = pnh_.advertiseService("snapshot", &CoverageRos::onSnapshot, this);
+  configure_srv_ = pnh_.advertiseService("configure", &CoverageRos::onConfigure, this);
 
   if (params_.drive && params_.use_move_base)
     move_base_ = std::make_unique<actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction>>(
@@ -193,12 +202,15 @@ CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   control_timer_ = nh_.createTimer(ros::Duration(1.0 / params_.control_rate), &CoverageRos::onControl, this);
   visualization_timer_ =
       nh_.createTimer(ros::Duration(1.0 / params_.visualization_rate), &CoverageRos::onVisualization, this);
+  if (params_.snapshot_period > 0.0)
+    snapshot_timer_ = nh_.createTimer(ros::Duration(params_.snapshot_period), &CoverageRos::onSnapshotTimer, this);
 }
 
 CoverageRos::~CoverageRos()
 {
   control_timer_.stop();
   visualization_timer_.stop();
+  snapshot_timer_.stop();
 }
 
 void CoverageRos::resetState()
@@ -670,6 +682,97 @@ std::string CoverageRos::writeOutputs()
   }
   writeRunsJson(run_path, runs);
   return octomap_path + " and " + run_path;
+}
+
+std::string CoverageRos::writeSnapshotPng()
+{
+  const OnlineCoverage* shown = params_.drive ? engine_.get() : preview_.get();
+  const CoverageModel* model = params_.drive ? model_.get() : preview_model_.get();
+  if (!shown || !model || !shown->started())
+    throw std::runtime_error("nothing to draw yet: the coverage has not started");
+  std::error_code ec;
+  std::filesystem::create_directories(params_.output_dir, ec);
+  const std::string path = (std::filesystem::path(params_.output_dir) / "snapshot.png").string();
+  RunRecord r = makeRunRecord(*shown, *model, params_.map_frame, "ros", params_.robot_radius, start_);
+  r.planner = params_.backtracking_planner;
+  r.metrics = computeMetrics(*shown, *model, knownReachable(*model, start_), (ros::WallTime::now() - started_wall_).toSec());
+  render::SnapshotOptions options;
+  options.width = params_.snapshot_width;
+  options.warn = [](const std::string& w) { ROS_WARN_STREAM_THROTTLE_NAMED(60.0, kLogger, "snapshot: " << w); };
+  // Drawn from M itself: unknown tiles grey, obstacles dark, as the robot knows them now.
+  render::writePng(path, render::renderSnapshot(r, *model, options));
+  return path;
+}
+
+bool CoverageRos::onSnapshot(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  try
+  {
+    res.message = "wrote " + writeSnapshotPng();
+    res.success = true;
+  }
+  catch (const std::exception& e)
+  {
+    res.success = false;
+    res.message = e.what();
+    ROS_ERROR_STREAM_NAMED(kLogger, "~snapshot failed: " << e.what());
+  }
+  return true;
+}
+
+void CoverageRos::onSnapshotTimer(const ros::TimerEvent&)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  try
+  {
+    writeSnapshotPng();
+  }
+  catch (const std::exception& e)
+  {
+    ROS_WARN_STREAM_THROTTLE_NAMED(30.0, kLogger, "periodic snapshot not written: " << e.what());
+  }
+}
+
+bool CoverageRos::onConfigure(online_coverage::Configure::Request& req, online_coverage::Configure::Response& res)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  res.available_planners = loader_.getDeclaredClasses();
+  const std::string planner = req.backtracking_planner.empty() ? params_.backtracking_planner : req.backtracking_planner;
+  const std::string criterion = req.criterion.empty() ? params_.criterion : req.criterion;
+  const auto parsed = parseCriterion(criterion);
+  if (!parsed)
+  {
+    res.success = false;
+    res.message = "criterion '" + criterion + "' is not eq2 or eq5";
+    return true;
+  }
+  std::shared_ptr<BacktrackingPlanner> loaded, preview;
+  try
+  {
+    loaded = loader_.createSharedInstance(planner);
+    preview = loader_.createSharedInstance(planner);
+  }
+  catch (const pluginlib::PluginlibException& e)
+  {
+    res.success = false;
+    res.message = "cannot load backtracking planner '" + planner + "'. Available plugins: " +
+                  joined(res.available_planners);
+    return true;
+  }
+  // The engine refers to the planner: drop it before the planner it uses.
+  engine_.reset();
+  preview_.reset();
+  planner_ = loaded;
+  preview_planner_ = preview;
+  params_.backtracking_planner = planner;
+  params_.criterion = criterion;
+  criterion_ = *parsed;
+  resetState();
+  res.success = true;
+  res.message = "restarted with " + planner + " and " + criterion;
+  ROS_INFO_STREAM_NAMED(kLogger, "~configure: " << res.message);
+  return true;
 }
 
 bool CoverageRos::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)

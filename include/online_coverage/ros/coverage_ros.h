@@ -3,6 +3,7 @@
 // core's coverage loop and publishes what it does.
 #pragma once
 
+#include <online_coverage/Configure.h>
 #include <online_coverage/CoverageStatus.h>
 #include <online_coverage/core/backtracking_planner.h>
 #include <online_coverage/core/coverage.h>
@@ -60,7 +61,9 @@ struct CoverageRosParams
   double visualization_rate = 2.0;    //!< markers, tiles, paths [Hz]
   double plan_rate = 1.0;             //!< passive mode: plan preview [Hz]
   double tf_timeout = 0.2;            //!< [s]
-  std::string output_dir = ".";       //!< ~save writes octomap.bt and run.json here
+  std::string output_dir = ".";       //!< ~save writes octomap.bt and run.json here, ~snapshot snapshot.png
+  double snapshot_period = 0.0;       //!< [s]: write ~snapshot's PNG this often (0: only on request)
+  int snapshot_width = 1200;          //!< [px]
 
   /// Reads every parameter (missing ones keep the defaults above).
   static CoverageRosParams load(const ros::NodeHandle& pnh);
@@ -89,6 +92,10 @@ private:
   void onVisualization(const ros::TimerEvent&);
   bool onReset(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool onSave(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool onSnapshot(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool onConfigure(online_coverage::Configure::Request& req, online_coverage::Configure::Response& res);
+  void onSnapshotTimer(const ros::TimerEvent&);
+  std::string writeSnapshotPng();
 
   std::optional<Eigen::Vector3d> robotPose();  //!< x, y, yaw in the map frame
   void beginStep(const CoverageStep& step, const Eigen::Vector2d& robot);
@@ -121,8 +128,8 @@ private:
 
   ros::Publisher goal_pub_, tiles_pub_, coverage_path_pub_, backtracking_path_pub_, markers_pub_,
       octomap_markers_pub_, status_pub_;
-  ros::ServiceServer reset_srv_, save_srv_;
-  ros::Timer control_timer_, visualization_timer_;
+  ros::ServiceServer reset_srv_, save_srv_, snapshot_srv_, configure_srv_;
+  ros::Timer control_timer_, visualization_timer_, snapshot_timer_;
 
   std::mutex mutex_;  //!< protects everything below
   std::unique_ptr<CoverageModel> model_;
