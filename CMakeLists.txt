@@ -203,7 +203,10 @@ endif()
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   find_package(roslaunch REQUIRED)
-  roslaunch_add_file_check(launch)
+  roslaunch_add_file_check(launch/demo.launch)
+  roslaunch_add_file_check(launch/record.launch)
+  roslaunch_add_file_check(launch/bag.launch bag:=${PROJECT_SOURCE_DIR}/test/data/u_trap.bag)
+  roslaunch_add_file_check(test/rostest USE_TEST_DEPENDENCIES)
   foreach(t test_coverage_run test_bag_mode test_ros_errors)
     add_executable(${t} EXCLUDE_FROM_ALL test/ros/${t}.cpp)
     target_link_libraries(${t} online_coverage_ros ${GTEST_LIBRARIES})
@@ -219,3 +222,30 @@ if(CATKIN_ENABLE_TESTING)
     SIMULATED_ROBOT_NODE="$<TARGET_FILE:simulated_robot_node>")
   add_rostest(test/rostest/errors.test DEPENDENCIES test_ros_errors coverage_node simulated_robot_node)
 endif()
+
+# ---- rviz panel (issue 5) ----
+# online_coverage/CoveragePanel: live CoverageStatus and the nodelet's ~configure/~reset/~snapshot in rviz.
+# rviz is a catkin package; its own find_package keeps catkin_* of the top-level call untouched.
+find_package(rviz REQUIRED)
+find_package(Qt5 REQUIRED COMPONENTS Widgets)
+# One translation unit: coverage_panel.cpp includes its moc output itself.
+add_library(online_coverage_rviz src/rviz/coverage_panel.cpp include/online_coverage/rviz/coverage_panel.h)
+set_target_properties(online_coverage_rviz PROPERTIES AUTOMOC ON)
+target_include_directories(online_coverage_rviz PRIVATE include ${catkin_INCLUDE_DIRS} ${rviz_INCLUDE_DIRS})
+target_link_libraries(online_coverage_rviz online_coverage_core ${rviz_LIBRARIES} Qt5::Widgets ${catkin_LIBRARIES})
+add_dependencies(online_coverage_rviz ${PROJECT_NAME}_generate_messages_cpp)
+install(TARGETS online_coverage_rviz
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(FILES rviz_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+if(CATKIN_ENABLE_TESTING)
+  # rviz with rviz/coverage.rviz under Xvfb and a private roscore (skipped when xvfb-run is missing).
+  catkin_add_gtest(test_rviz_panel test/rviz/test_rviz_panel.cpp TIMEOUT 120)
+  if(TARGET test_rviz_panel)
+    target_link_libraries(test_rviz_panel online_coverage_core)
+    target_compile_definitions(test_rviz_panel PRIVATE RVIZ_CONFIG="${PROJECT_SOURCE_DIR}/rviz/coverage.rviz"
+      RUN_RVIZ_SCRIPT="${PROJECT_SOURCE_DIR}/test/rviz/run_rviz_xvfb.sh")
+    add_dependencies(test_rviz_panel online_coverage_rviz ${PROJECT_NAME}_generate_messages_py)
+  endif()
+endif()
+# ---- end of rviz panel ----

@@ -29,7 +29,11 @@ rm -rf "$results"
 read -r passed failed < <(python3 - "$results" <<'PY'
 import sys, pathlib, xml.etree.ElementTree as ET
 passed = failed = 0
+# gtest-*.xml: one per gtest binary; rostest-*.xml: one per rostest launch (its <test> nodes). The
+# rosunit-*.xml copies of a rostest's node output are skipped: they repeat what rostest-*.xml counts.
 for f in sorted(pathlib.Path(sys.argv[1]).rglob("*.xml")):
+    if f.name.startswith("rosunit-"):
+        continue
     try:
         root = ET.parse(f).getroot()
     except ET.ParseError:
