@@ -1,6 +1,5 @@
 #include <online_coverage/core/planners.h>
 
-#include <chrono>
 
 namespace online_coverage
 {
@@ -173,21 +172,17 @@ void DStarLitePlanner::computeShortestPath(PlannerStats& stats)
 
 PlanResult DStarLitePlanner::plan(const CoverageModel& m, const Tile& start, const Tile& goal)
 {
-  const auto t0 = std::chrono::steady_clock::now();
+  const QueryTimer timer;
   PlanResult result;
   auto finish = [&]() {
-    result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    result.stats.seconds = timer.seconds();
     return result;
   };
-  if (!m.traversable(start))
+  if (const auto bad = invalidEndpoint(m, start, goal))
   {
-    result.status = PlanStatus::kInvalidStart;
-    return finish();
-  }
-  if (!m.traversable(goal))
-  {
-    result.status = PlanStatus::kInvalidGoal;
-    reset();
+    result.status = *bad;
+    if (*bad == PlanStatus::kInvalidGoal)
+      reset();  // the search kept for that goal is of no use any more
     return finish();
   }
 

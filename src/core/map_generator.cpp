@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <random>
+#include <sstream>
 #include <string>
 
 namespace online_coverage
@@ -61,6 +62,30 @@ GroundTruth generateRooms(int cols, int rows, std::uint32_t seed, int room_side,
   GroundTruth gt = groundTruthFromTiles(cols, rows, std::move(free), tile_size);
   gt.metadata.yaml_path = "generated:rooms:" + std::to_string(cols) + "x" + std::to_string(rows) + ":" + std::to_string(seed);
   return gt;
+}
+
+GroundTruth generateFromSpec(const std::string& spec, double tile_size)
+{
+  int cols = 0, rows = 0;
+  unsigned seed = 1;
+  char sep = 0;
+  const std::string bad = "'" + spec + "' is not rooms:COLSxROWS[:SEED]";
+  if (spec.rfind("rooms:", 0) != 0)
+    throw MapLoadError(bad);
+  std::istringstream in(spec.substr(6));
+  in >> cols >> sep >> rows;
+  if (!in || sep != 'x' || cols <= 0 || rows <= 0)
+    throw MapLoadError(bad);
+  if (in.peek() == ':')
+  {
+    in.get();
+    in >> seed;
+    if (!in)
+      throw MapLoadError(bad);
+  }
+  if (in.peek() != std::char_traits<char>::eof())
+    throw MapLoadError(bad);
+  return generateRooms(cols, rows, seed, 24, tile_size);
 }
 
 }  // namespace online_coverage

@@ -1,7 +1,6 @@
 #include <online_coverage/core/planners.h>
 
 #include <algorithm>
-#include <chrono>
 #include <deque>
 
 namespace online_coverage
@@ -97,21 +96,16 @@ bool TWPSPlanner::breadthFirst(const CoverageModel& m, const Tile& start, const 
 
 PlanResult TWPSPlanner::plan(const CoverageModel& m, const Tile& start, const Tile& goal)
 {
-  const auto t0 = std::chrono::steady_clock::now();
+  const QueryTimer timer;
   PlanResult result;
   outcome_ = Outcome::kNone;
   auto finish = [&]() {
-    result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    result.stats.seconds = timer.seconds();
     return result;
   };
-  if (!m.traversable(start))
+  if (const auto bad = invalidEndpoint(m, start, goal))
   {
-    result.status = PlanStatus::kInvalidStart;
-    return finish();
-  }
-  if (!m.traversable(goal))
-  {
-    result.status = PlanStatus::kInvalidGoal;
+    result.status = *bad;
     return finish();
   }
 

@@ -260,21 +260,29 @@ void CoverageRos::afterInsert(const SenseResult& result, const ros::Time& stamp,
                                                       << readings_skipped_ << " in all");
 }
 
-void CoverageRos::onScan(const sensor_msgs::LaserScan::ConstPtr& msg)
+std::optional<geometry_msgs::TransformStamped> CoverageRos::sensorTransform(const std_msgs::Header& header,
+                                                                          const char* what)
 {
-  std::lock_guard<std::mutex> lock(mutex_);
-  const auto t0 = SteadyClock::now();
-  geometry_msgs::TransformStamped tf;
   try
   {
-    tf = tf_buffer_.lookupTransform(params_.map_frame, msg->header.frame_id, msg->header.stamp);
+    return tf_buffer_.lookupTransform(params_.map_frame, header.frame_id, header.stamp);
   }
   catch (const tf2::TransformException& e)
   {
     ++scans_rejected_;
-    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "scan dropped: " << e.what());
-    return;
+    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, what << " dropped: " << e.what());
+    return std::nullopt;
   }
+}
+
+void CoverageRos::onScan(const sensor_msgs::LaserScan::ConstPtr& msg)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto t0 = SteadyClock::now();
+  const auto found = sensorTransform(msg->header, "scan");
+  if (!found)
+    return;
+  const geometry_msgs::TransformStamped& tf = *found;
   mapping::LaserScan scan;
   scan.pose.x = tf.transform.translation.x;
   scan.pose.y = tf.transform.translation.y;
@@ -303,18 +311,10 @@ void CoverageRos::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg)
 {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto t0 = SteadyClock::now();
-  geometry_msgs::TransformStamped tf;
-  try
-  {
-    tf = tf_buffer_.lookupTransform(params_.map_frame, msg->header.frame_id, msg->header.stamp);
-  }
-  catch (const tf2::TransformException& e)
-  {
-    ++scans_rejected_;
-    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "cloud dropped: " << e.what());
+  const auto found = sensorTransform(msg->header, "cloud");
+  if (!found)
     return;
-  }
-  const Eigen::Isometry3d T = toEigen(tf);
+  const Eigen::Isometry3d T = toEigen(*found);
   std::vector<Eigen::Vector3d> points;
   std::size_t invalid = 0;
   try

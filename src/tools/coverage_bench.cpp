@@ -189,24 +189,14 @@ Options parse(int argc, char** argv)
 
 oc::GroundTruth generate(const std::string& spec, double robot_radius)
 {
-  // rooms:COLSxROWS[:SEED]
-  int cols = 0, rows = 0;
-  unsigned seed = 1;
-  char sep = 0;
-  if (spec.rfind("rooms:", 0) != 0)
-    fail("--generate: '" + spec + "' is not rooms:COLSxROWS[:SEED]");
-  std::istringstream in(spec.substr(6));
-  in >> cols >> sep >> rows;
-  if (!in || sep != 'x' || cols <= 0 || rows <= 0)
-    fail("--generate: '" + spec + "' is not rooms:COLSxROWS[:SEED]");
-  if (in.peek() == ':')
+  try
   {
-    in.get();
-    in >> seed;
-    if (!in)
-      fail("--generate: '" + spec + "' has an invalid seed");
+    return oc::generateFromSpec(spec, 2.0 * robot_radius);
   }
-  return oc::generateRooms(cols, rows, seed, 24, 2.0 * robot_radius);
+  catch (const oc::MapLoadError& e)
+  {
+    fail(std::string("--generate: ") + e.what());
+  }
 }
 
 }  // namespace

@@ -158,30 +158,7 @@ Options parse(int argc, char** argv)
   return o;
 }
 
-/// rooms:COLSxROWS[:SEED] -> a generated building, as coverage_bench --generate makes it.
-oc::GroundTruth generate(const std::string& spec, double tile_size)
-{
-  int cols = 0, rows = 0;
-  unsigned seed = 1;
-  char sep = 0;
-  const std::string bad = "'" + spec + "' is not rooms:COLSxROWS[:SEED]";
-  if (spec.rfind("rooms:", 0) != 0)
-    throw oc::MapLoadError(bad);
-  std::istringstream in(spec.substr(6));
-  in >> cols >> sep >> rows;
-  if (!in || sep != 'x' || cols <= 0 || rows <= 0)
-    throw oc::MapLoadError(bad);
-  if (in.peek() == ':')
-  {
-    in.get();
-    in >> seed;
-    if (!in)
-      throw oc::MapLoadError(bad);
-  }
-  if (in.peek() != std::char_traits<char>::eof())
-    throw oc::MapLoadError(bad);
-  return oc::generateRooms(cols, rows, seed, 24, tile_size);
-}
+oc::GroundTruth generate(const std::string& spec, double tile_size) { return oc::generateFromSpec(spec, tile_size); }
 
 /// The ground truth under a saved run: --map, else the run's map as given, else relative to the JSON's folder.
 oc::GroundTruth groundTruthOf(const oc::RunRecord& run, const Options& opt)

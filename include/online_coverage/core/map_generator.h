@@ -4,6 +4,7 @@
 #include <online_coverage/core/map_io.h>
 
 #include <cstdint>
+#include <string>
 
 namespace online_coverage
 {
@@ -14,5 +15,11 @@ namespace online_coverage
  * @throws MapLoadError for sizes below 8 tiles or a room side below 6
  */
 GroundTruth generateRooms(int cols, int rows, std::uint32_t seed, int room_side = 24, double tile_size = 0.2);
+
+/**
+ * A generated world from its spec, "rooms:COLSxROWS[:SEED]" (seed 1 by default, rooms of 24 tiles), as
+ * coverage_bench --generate and coverage_snapshot name it. @throws MapLoadError naming the spec
+ */
+GroundTruth generateFromSpec(const std::string& spec, double tile_size = 0.2);
 
 }  // namespace online_coverage

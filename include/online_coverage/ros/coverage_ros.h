@@ -87,6 +87,8 @@ private:
   void onScan(const sensor_msgs::LaserScan::ConstPtr& msg);
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
   void onPrior(const nav_msgs::OccupancyGrid::ConstPtr& msg);
+  /// map_frame <- the sensor's frame at the message stamp; counts and warns (throttled) when missing.
+  std::optional<geometry_msgs::TransformStamped> sensorTransform(const std_msgs::Header& header, const char* what);
   void afterInsert(const SenseResult& result, const ros::Time& stamp, double cpu_seconds);
   void onControl(const ros::TimerEvent&);
   void onVisualization(const ros::TimerEvent&);
