@@ -42,7 +42,7 @@ for m in "${maps[@]}"; do
   map_args+=(--map "$yaml")
 done
 oc_log "coverage_bench --snapshots on ${maps[*]} with AStarSPT and TWPS"
-env -u DISPLAY "$bench" "${map_args[@]}" --planner AStarSPT --planner TWPS --snapshots "$tmp" --quiet >"$tmp/tables.md"
+env -u DISPLAY "$bench" "${map_args[@]}" --sensor neighbours --planner AStarSPT --planner TWPS --snapshots "$tmp" --quiet >"$tmp/tables.md"
 
 # compose LEFT RIGHT OUT WIDTH: side by side with a white gap, scaled to WIDTH px, 256 colours.
 compose() {

@@ -140,9 +140,9 @@ std::string validateSensorOptions(const SensorOptions& options)
 
 const char* sensorUsage()
 {
-  return "  --sensor NAME       neighbours (default): reveals the 8 neighbours of the robot's tile;\n"
-         "                      laser: a simulated planar scanner feeding an online OctoMap whose tile\n"
-         "                      projection is all the robot knows (docs/mapping.md)\n"
+  return "  --sensor NAME       laser (default): a simulated planar scanner feeding an online OctoMap whose\n"
+         "                      tile projection is all the robot knows (docs/mapping.md); neighbours: reveals\n"
+         "                      the 8 neighbours of the robot's tile (the paper's tables, milliseconds a run)\n"
          "  --beams N           laser beams per scan (default 360)\n"
          "  --fov DEG           laser field of view [deg] (default 360)\n"
          "  --range M           laser max range [m] (default 8)\n"

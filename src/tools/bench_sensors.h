@@ -17,7 +17,7 @@ namespace bench
 /// Sensor selection and its parameters, from the command line.
 struct SensorOptions
 {
-  std::string name = "neighbours";     //!< neighbours or laser
+  std::string name = "laser";          //!< laser (default) or neighbours
   mapping::LaserSensorConfig laser;    //!< the laser, its OcTree and the projection (used by `laser`)
   std::string save_octomap;            //!< write each run's online OcTree here (.bt); empty: don't
 };

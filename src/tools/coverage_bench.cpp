@@ -277,7 +277,10 @@ int main(int argc, char** argv)
         sim.coverage.selection = selection;
         oc::RunRecord run = oc::simulateCoverage(job.truth, job.name, *sensor, *planner, job.start, sim);
         run.robot_radius = opt.robot_radius;
-        if (const std::string e = oc::bench::afterRun(opt.sensor, *sensor, job.name, planner_name, std::cerr); !e.empty())
+        std::ostream quiet_log(nullptr);  // --quiet: no per-run sensor counters either
+        if (const std::string e =
+                oc::bench::afterRun(opt.sensor, *sensor, job.name, planner_name, opt.quiet ? quiet_log : std::cerr);
+            !e.empty())
           fail(e);
         ++done;
         if (!opt.quiet)
