@@ -244,7 +244,8 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET test_rviz_panel)
     target_link_libraries(test_rviz_panel online_coverage_core)
     target_compile_definitions(test_rviz_panel PRIVATE RVIZ_CONFIG="${PROJECT_SOURCE_DIR}/rviz/coverage.rviz"
-      RUN_RVIZ_SCRIPT="${PROJECT_SOURCE_DIR}/test/rviz/run_rviz_xvfb.sh")
+      RUN_RVIZ_SCRIPT="${PROJECT_SOURCE_DIR}/test/rviz/run_rviz_xvfb.sh"
+      DEVEL_PYTHONPATH="${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_PYTHON_DESTINATION}")
     add_dependencies(test_rviz_panel online_coverage_rviz ${PROJECT_NAME}_generate_messages_py)
   endif()
 endif()

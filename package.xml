@@ -35,6 +35,7 @@
   <depend>yaml-cpp</depend>
   <depend>freetype</depend>
   <depend>libpng-dev</depend>
+  <depend>rviz</depend>
   <build_depend>message_generation</build_depend>
   <build_depend>eigen</build_depend>
   <build_depend>libstb-dev</build_depend>
@@ -44,7 +45,6 @@
   <exec_depend>libosmesa6</exec_depend>
   <exec_depend>fonts-dejavu-core</exec_depend>
   <exec_depend>rosbag</exec_depend>
-  <exec_depend>rviz</exec_depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>roslaunch</test_depend>
@@ -52,5 +52,6 @@
   <export>
     <online_coverage plugin="${prefix}/planner_plugins.xml"/>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+    <rviz plugin="${prefix}/rviz_plugins.xml"/>
   </export>
 </package>

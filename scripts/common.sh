@@ -22,6 +22,8 @@ OC_DEBS=(
   libvisualization-msgs-dev libmove-base-msgs-dev libros-rosgraph-msgs-dev ros-message-generation
   # launch, bags, rostest
   python3-roslaunch python3-rosbag librosbag-dev python3-rostest librostest-dev python3-rostopic python3-rosnode
+  # the rviz panel (Qt5, librviz) and its Xvfb test
+  librviz-dev rviz qtbase5-dev xvfb xauth x11-apps
 )
 
 oc_log() { printf '[online_coverage] %s\n' "$*" >&2; }

@@ -1,0 +1,442 @@
+// online_coverage/CoveragePanel: the live coverage status and the nodelet's services in rviz.
+#include <online_coverage/rviz/coverage_panel.h>
+
+#include <online_coverage/Configure.h>
+#include <online_coverage/core/backtracking_planner.h>
+
+#include <pluginlib/class_list_macros.hpp>
+#include <pluginlib/class_loader.hpp>
+#include <std_srvs/Trigger.h>
+
+#include <QComboBox>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMetaObject>
+#include <QPushButton>
+#include <QTimer>
+#include <QVBoxLayout>
+
+#include <exception>
+#include <utility>
+
+namespace online_coverage
+{
+namespace
+{
+constexpr double kServiceWaitSeconds = 1.0;  //!< how long a call waits for the service to appear
+constexpr double kStaleSeconds = 5.0;         //!< wall time after which the status is shown as old
+const char* const kTopicKey = "Status Topic";
+
+QString num(double v, int decimals)
+{
+  return QString::number(v, 'f', decimals);
+}
+
+QLabel* valueLabel()
+{
+  auto* l = new QLabel("-");
+  l->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  return l;
+}
+
+/// Waits for the service (bounded), then calls it. Runs on the worker thread only.
+template <class Srv>
+bool callService(const std::string& name, Srv& srv, QString* error)
+{
+  if (!ros::ok())
+  {
+    *error = "ROS is shutting down";
+    return false;
+  }
+  if (!ros::service::waitForService(name, ros::Duration(kServiceWaitSeconds)))
+  {
+    *error = QString("service %1 is not available (is the coverage nodelet running?)").arg(QString::fromStdString(name));
+    return false;
+  }
+  if (!ros::service::call(name, srv))
+  {
+    *error = QString("call of %1 failed").arg(QString::fromStdString(name));
+    return false;
+  }
+  return true;
+}
+
+QStringList declaredPlanners()
+{
+  QStringList out;
+  try
+  {
+    pluginlib::ClassLoader<BacktrackingPlanner> loader("online_coverage", "online_coverage::BacktrackingPlanner");
+    for (const auto& c : loader.getDeclaredClasses())
+      out << QString::fromStdString(c);
+  }
+  catch (const std::exception& e)
+  {
+    ROS_WARN_STREAM("CoveragePanel: cannot list the backtracking planners: " << e.what());
+  }
+  return out;
+}
+}  // namespace
+
+CoveragePanel::CoveragePanel(QWidget* parent) : rviz::Panel(parent)
+{
+  auto* layout = new QVBoxLayout;
+
+  auto* topic_row = new QHBoxLayout;
+  topic_row->addWidget(new QLabel("Status topic:"));
+  topic_edit_ = new QLineEdit(topic_);
+  topic_edit_->setToolTip("online_coverage/CoverageStatus topic; the services are taken from its namespace");
+  topic_row->addWidget(topic_edit_);
+  layout->addLayout(topic_row);
+
+  auto* status_box = new QGroupBox("Coverage status");
+  auto* form = new QFormLayout;
+  form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+  form->setVerticalSpacing(2);
+  form->addRow("State:", state_label_ = valueLabel());
+  form->addRow("Coverage:", coverage_label_ = valueLabel());
+  form->addRow("Tiles covered:", tiles_label_ = valueLabel());
+  tiles_label_->setToolTip("covered tiles / known-reachable tiles (sensed traversable, 4-connected to the start)");
+  form->addRow("Regions:", regions_label_ = valueLabel());
+  form->addRow("Backtracks:", backtracks_label_ = valueLabel());
+  form->addRow("Length:", length_label_ = valueLabel());
+  form->addRow("  boustrophedon:", boustrophedon_label_ = valueLabel());
+  form->addRow("  backtracking:", backtracking_label_ = valueLabel());
+  form->addRow("Planner:", planner_label_ = valueLabel());
+  form->addRow("Expanded:", expanded_label_ = valueLabel());
+  form->addRow("Planner time:", time_label_ = valueLabel());
+  form->addRow("Scans:", scans_label_ = valueLabel());
+  status_box->setLayout(form);
+  layout->addWidget(status_box);
+
+  auto* config_box = new QGroupBox("Configure");
+  auto* config_form = new QFormLayout;
+  planner_combo_ = new QComboBox;
+  planner_combo_->setToolTip("backtracking planner plugin (pluginlib)");
+  config_form->addRow("Planner:", planner_combo_);
+  criterion_combo_ = new QComboBox;
+  criterion_combo_->addItems({ "eq5", "eq2" });
+  criterion_combo_->setToolTip("backtracking-point criterion: Eq. 5 (the paper) or Eq. 2 (Viet et al.)");
+  config_form->addRow("Criterion:", criterion_combo_);
+  auto* buttons = new QHBoxLayout;
+  apply_button_ = new QPushButton("Apply");
+  apply_button_->setToolTip("~configure: load the planner and criterion and restart the coverage");
+  reset_button_ = new QPushButton("Reset");
+  reset_button_->setToolTip("~reset: empty OctoMap and tile model, restart");
+  snapshot_button_ = new QPushButton("Snapshot");
+  snapshot_button_->setToolTip("~snapshot: write snapshot.png into the nodelet's output_dir");
+  buttons->addWidget(apply_button_);
+  buttons->addWidget(reset_button_);
+  buttons->addWidget(snapshot_button_);
+  config_form->addRow(buttons);
+  config_box->setLayout(config_form);
+  layout->addWidget(config_box);
+
+  message_label_ = new QLabel;
+  message_label_->setWordWrap(true);
+  message_label_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  message_label_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
+  message_label_->setMinimumHeight(3 * message_label_->fontMetrics().lineSpacing());  // no jumps as messages change
+  layout->addWidget(message_label_);
+  layout->addStretch(1);
+  setLayout(layout);
+
+  setPlanners(declaredPlanners(), "online_coverage/TWPS");
+
+  connect(topic_edit_, &QLineEdit::editingFinished, this, &CoveragePanel::onTopicEdited);
+  connect(apply_button_, &QPushButton::clicked, this, &CoveragePanel::onApply);
+  connect(reset_button_, &QPushButton::clicked, this, &CoveragePanel::onReset);
+  connect(snapshot_button_, &QPushButton::clicked, this, &CoveragePanel::onSnapshot);
+  connect(planner_combo_, QOverload<int>::of(&QComboBox::activated), this, [this](int) { user_picked_ = true; });
+  connect(criterion_combo_, QOverload<int>::of(&QComboBox::activated), this, [this](int) { user_picked_ = true; });
+
+  timer_ = new QTimer(this);
+  connect(timer_, &QTimer::timeout, this, &CoveragePanel::refresh);
+  timer_->start(500);
+  refresh();
+}
+
+CoveragePanel::~CoveragePanel()
+{
+  status_sub_.shutdown();
+  if (worker_.joinable())
+    worker_.join();  // a call waits at most kServiceWaitSeconds for its service, then as long as the nodelet takes
+}
+
+void CoveragePanel::onInitialize()
+{
+  subscribe(topic_);
+}
+
+void CoveragePanel::load(const rviz::Config& config)
+{
+  rviz::Panel::load(config);
+  QString topic;
+  if (config.mapGetString(kTopicKey, &topic) && !topic.trimmed().isEmpty())
+  {
+    topic_edit_->setText(topic.trimmed());
+    subscribe(topic.trimmed());
+  }
+}
+
+void CoveragePanel::save(rviz::Config config) const
+{
+  rviz::Panel::save(config);
+  config.mapSetValue(kTopicKey, topic_);
+}
+
+std::string CoveragePanel::topicNamespace(const std::string& topic)
+{
+  const auto slash = topic.rfind('/');
+  if (slash == std::string::npos || slash == 0)
+    return "";
+  return topic.substr(0, slash);
+}
+
+std::string CoveragePanel::serviceName(const char* service) const
+{
+  const std::string topic = topic_.toStdString();
+  const std::string ns = topicNamespace(topic);
+  if (ns.empty())
+    return (!topic.empty() && topic[0] == '/' ? "/" : "") + std::string(service);
+  return ns + "/" + service;
+}
+
+void CoveragePanel::subscribe(const QString& topic)
+{
+  if (topic == topic_ && status_sub_)
+    return;
+  topic_ = topic;
+  status_sub_.shutdown();
+  {
+    std::lock_guard<std::mutex> lock(status_mutex_);
+    status_.reset();
+    status_dirty_ = true;
+  }
+  first_status_logged_ = false;
+  try
+  {
+    status_sub_ = nh_.subscribe(topic_.toStdString(), 5, &CoveragePanel::onStatus, this);
+    ROS_INFO_STREAM("CoveragePanel: status from " << topic_.toStdString() << ", services "
+                                                  << serviceName("configure") << ", " << serviceName("reset") << ", "
+                                                  << serviceName("snapshot"));
+    showMessage("", false);
+  }
+  catch (const ros::Exception& e)  // an invalid topic name
+  {
+    showMessage(QString("cannot subscribe to '%1': %2").arg(topic_, e.what()), true);
+  }
+  refresh();
+}
+
+void CoveragePanel::onTopicEdited()
+{
+  const QString topic = topic_edit_->text().trimmed();
+  if (topic.isEmpty() || topic == topic_)
+    return;
+  subscribe(topic);
+  Q_EMIT configChanged();
+}
+
+void CoveragePanel::onStatus(const online_coverage::CoverageStatus::ConstPtr& msg)
+{
+  {
+    std::lock_guard<std::mutex> lock(status_mutex_);
+    status_ = *msg;
+    status_wall_ = ros::WallTime::now();
+    status_dirty_ = true;
+  }
+  QMetaObject::invokeMethod(this, "refresh", Qt::QueuedConnection);
+}
+
+void CoveragePanel::refresh()
+{
+  std::optional<online_coverage::CoverageStatus> status;
+  ros::WallTime when;
+  {
+    std::lock_guard<std::mutex> lock(status_mutex_);
+    status = status_;
+    when = status_wall_;
+    status_dirty_ = false;
+  }
+  if (!status)
+  {
+    state_label_->setText(QString("<i>no status on %1 yet</i>").arg(topic_.toHtmlEscaped()));
+    for (QLabel* l : { coverage_label_, tiles_label_, regions_label_, backtracks_label_, length_label_,
+                       boustrophedon_label_, backtracking_label_, planner_label_, expanded_label_, time_label_,
+                       scans_label_ })
+      l->setText("-");
+    return;
+  }
+  const auto& s = *status;
+  if (!first_status_logged_)
+  {
+    first_status_logged_ = true;
+    ROS_INFO_STREAM("CoveragePanel: first status on " << topic_.toStdString() << ": " << s.state << ", "
+                                                     << s.covered_tiles << " tiles covered");
+  }
+  const double age = (ros::WallTime::now() - when).toSec();
+  QString colour = "#2a7ab0";
+  if (s.state == "complete")
+    colour = "#2e8b2e";
+  else if (s.state == "backtracking")
+    colour = "#c0392b";
+  else if (s.state == "waiting")
+    colour = "#7f7f7f";
+  QString state = QString("<b><font color='%1'>%2</font></b>").arg(colour, QString::fromStdString(s.state).toHtmlEscaped());
+  if (age > kStaleSeconds)
+    state += QString(" <font color='#c0392b'>(no status for %1 s)</font>").arg(num(age, 0));
+  state_label_->setText(state);
+  coverage_label_->setText(QString("<b>%1 %</b>").arg(num(100.0 * s.coverage_rate, 1)));
+  tiles_label_->setText(QString("%1 / %2 reachable").arg(s.covered_tiles).arg(s.known_reachable_tiles));
+  regions_label_->setText(QString::number(s.regions));
+  backtracks_label_->setText(QString("%1 (fallback points %2)").arg(s.backtracks).arg(s.fallback_points));
+  length_label_->setText(QString("<b>%1</b> tiles").arg(num(s.coverage_length, 1)));
+  boustrophedon_label_->setText(QString("%1 tiles").arg(num(s.boustrophedon_length, 1)));
+  backtracking_label_->setText(QString("%1 tiles").arg(num(s.backtracking_length, 1)));
+  QString planner = QString::fromStdString(s.planner);
+  planner_label_->setToolTip(planner);
+  if (planner.startsWith("online_coverage/"))
+    planner = planner.mid(16);
+  planner_label_->setText(QString("<b>%1</b>, %2, %3")
+                              .arg(planner.toHtmlEscaped(), QString::fromStdString(s.criterion),
+                                   QString::fromStdString(s.selection)));
+  expanded_label_->setText(QString("%1 (peak held %2)")
+                               .arg(static_cast<qulonglong>(s.planner_expanded))
+                               .arg(static_cast<qulonglong>(s.planner_peak_held)));
+  time_label_->setText(QString("%1 s").arg(num(s.planner_seconds, 4)));
+  scans_label_->setText(QString("%1 inserted, %2 rejected").arg(s.scans_inserted).arg(s.scans_rejected));
+  if (!user_picked_)
+  {
+    setPlanners({}, QString::fromStdString(s.planner));
+    const int c = criterion_combo_->findText(QString::fromStdString(s.criterion));
+    if (c >= 0)
+      criterion_combo_->setCurrentIndex(c);
+  }
+}
+
+void CoveragePanel::setPlanners(const QStringList& planners, const QString& current)
+{
+  const QString keep = current.isEmpty() ? planner_combo_->currentText() : current;
+  if (!planners.isEmpty())
+  {
+    planner_combo_->clear();
+    planner_combo_->addItems(planners);
+  }
+  if (keep.isEmpty())
+    return;
+  int i = planner_combo_->findText(keep);
+  if (i < 0)
+  {
+    planner_combo_->addItem(keep);
+    i = planner_combo_->count() - 1;
+  }
+  planner_combo_->setCurrentIndex(i);
+}
+
+void CoveragePanel::showMessage(const QString& text, bool error)
+{
+  message_label_->setText(error ? QString("<font color='#c0392b'>%1</font>").arg(text.toHtmlEscaped()) :
+                                  text.toHtmlEscaped());
+}
+
+bool CoveragePanel::runInWorker(const QString& what, std::function<PanelCallResult()> job)
+{
+  if (busy_)
+  {
+    showMessage("a service call is still running", true);
+    return false;
+  }
+  if (worker_.joinable())
+    worker_.join();  // finished: busy_ is cleared as its last step
+  busy_ = true;
+  for (QPushButton* b : { apply_button_, reset_button_, snapshot_button_ })
+    b->setEnabled(false);
+  showMessage(what + " ...", false);
+  worker_ = std::thread([this, job = std::move(job)] {
+    PanelCallResult result;
+    try
+    {
+      result = job();
+    }
+    catch (const std::exception& e)
+    {
+      result.ok = false;
+      result.text = e.what();
+    }
+    // Queued to the GUI thread; the destructor joins this thread first, and Qt drops events of a deleted object.
+    QMetaObject::invokeMethod(this, [this, result] { onCallDone(result); }, Qt::QueuedConnection);
+    busy_ = false;
+  });
+  return true;
+}
+
+void CoveragePanel::onCallDone(const PanelCallResult& result)
+{
+  for (QPushButton* b : { apply_button_, reset_button_, snapshot_button_ })
+    b->setEnabled(true);
+  if (!result.planners.isEmpty())
+    setPlanners(result.planners, QString());
+  showMessage(result.text, !result.ok);
+  if (result.ok)
+    ROS_INFO_STREAM("CoveragePanel: " << result.text.toStdString());
+  else
+    ROS_WARN_STREAM("CoveragePanel: " << result.text.toStdString());
+}
+
+void CoveragePanel::onApply()
+{
+  online_coverage::Configure srv;
+  srv.request.backtracking_planner = planner_combo_->currentText().trimmed().toStdString();
+  srv.request.criterion = criterion_combo_->currentText().toStdString();
+  const std::string name = serviceName("configure");
+  if (runInWorker(QString("calling %1").arg(QString::fromStdString(name)), [name, srv]() mutable {
+        PanelCallResult r;
+        if (!callService(name, srv, &r.text))
+          return r;
+        r.ok = srv.response.success;
+        r.text = QString::fromStdString(srv.response.message);
+        for (const auto& p : srv.response.available_planners)
+          r.planners << QString::fromStdString(p);
+        return r;
+      }))
+    user_picked_ = false;  // mirror the status again once the nodelet has applied it
+}
+
+void CoveragePanel::onReset()
+{
+  const std::string name = serviceName("reset");
+  runInWorker(QString("calling %1").arg(QString::fromStdString(name)), [name] {
+    PanelCallResult r;
+    std_srvs::Trigger srv;
+    if (!callService(name, srv, &r.text))
+      return r;
+    r.ok = srv.response.success;
+    r.text = QString::fromStdString(srv.response.message);
+    return r;
+  });
+}
+
+void CoveragePanel::onSnapshot()
+{
+  const std::string name = serviceName("snapshot");
+  runInWorker(QString("calling %1").arg(QString::fromStdString(name)), [name] {
+    PanelCallResult r;
+    std_srvs::Trigger srv;
+    if (!callService(name, srv, &r.text))
+      return r;
+    r.ok = srv.response.success;
+    r.text = QString::fromStdString(srv.response.message);
+    return r;
+  });
+}
+
+}  // namespace online_coverage
+
+PLUGINLIB_EXPORT_CLASS(online_coverage::CoveragePanel, rviz::Panel)
+
+// AUTOMOC: the moc output of coverage_panel.h, compiled here so that the library stays one translation unit.
+#include "online_coverage/rviz/moc_coverage_panel.cpp"
