@@ -144,7 +144,7 @@ install(TARGETS online_coverage_mapping
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
-  foreach(t test_mapping_laser test_mapping_projection test_mapping_sensor test_mapping_coverage)
+  foreach(t test_mapping_laser test_mapping_projection test_mapping_sensor test_mapping_coverage test_scan_mapper)
     catkin_add_gtest(${t} test/${t}.cpp)
     if(TARGET ${t})
       target_link_libraries(${t} online_coverage_mapping)
