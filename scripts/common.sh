@@ -22,6 +22,7 @@ OC_DEBS=(
   libvisualization-msgs-dev libmove-base-msgs-dev libros-rosgraph-msgs-dev ros-message-generation
   # launch, bags, rostest
   python3-roslaunch python3-rosbag librosbag-dev python3-rostest librostest-dev python3-rostopic python3-rosnode
+  python3-rospy python3-std-msgs
   # the rviz panel (Qt5, librviz) and its Xvfb test
   librviz-dev rviz qtbase5-dev xvfb xauth x11-apps
 )
