@@ -1,5 +1,7 @@
 // The coverage_bench executable: its table, its JSON, and one clear error per bad input.
 #include <gtest/gtest.h>
+
+#include "test_support.h"
 #include <nlohmann/json.hpp>
 
 #include <sys/wait.h>
@@ -15,34 +17,14 @@ namespace fs = std::filesystem;
 
 namespace
 {
-class TempDir
+/// A temporary directory for this suite's files.
+class TempDir : public online_coverage::testing_support::TempDir
 {
 public:
-  TempDir()
-  {
-    std::string pattern = (fs::temp_directory_path() / "oc_bench_cli_XXXXXX").string();
-    std::vector<char> buf(pattern.begin(), pattern.end());
-    buf.push_back('\0');
-    if (!mkdtemp(buf.data()))
-      throw std::runtime_error("mkdtemp failed");
-    path_ = buf.data();
-  }
-  ~TempDir()
-  {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
-private:
-  fs::path path_;
+  TempDir() : online_coverage::testing_support::TempDir("oc_bench_cli") {}
 };
 
-std::string readText(const std::string& path)
-{
-  std::ifstream f(path);
-  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-}
+using online_coverage::testing_support::readText;
 
 std::string quote(const std::string& s)
 {

@@ -4,6 +4,8 @@
 #include <online_coverage/core/sensor.h>
 
 #include <gtest/gtest.h>
+
+#include "test_support.h"
 #include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
 
@@ -19,35 +21,14 @@
 namespace oc = online_coverage;
 namespace fs = std::filesystem;
 
-namespace online_coverage
-{
-inline void PrintTo(const Tile& t, std::ostream* os) { *os << "(" << t.i << ", " << t.j << ")"; }
-}  // namespace online_coverage
 
 namespace
 {
-/// A fresh directory under the system temp folder, removed with its contents on destruction.
-class TempDir
+/// A temporary directory for this suite's files.
+class TempDir : public online_coverage::testing_support::TempDir
 {
 public:
-  TempDir()
-  {
-    std::string pattern = (fs::temp_directory_path() / "oc_map_io_XXXXXX").string();
-    std::vector<char> buf(pattern.begin(), pattern.end());
-    buf.push_back('\0');
-    if (!mkdtemp(buf.data()))
-      throw std::runtime_error("mkdtemp failed");
-    path_ = buf.data();
-  }
-  ~TempDir()
-  {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
-private:
-  fs::path path_;
+  TempDir() : online_coverage::testing_support::TempDir("oc_map_io") {}
 };
 
 void writePgm(const std::string& path, int w, int h, const std::vector<unsigned char>& px)

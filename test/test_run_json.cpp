@@ -7,6 +7,8 @@
 #include <online_coverage/core/sensor.h>
 
 #include <gtest/gtest.h>
+
+#include "test_support.h"
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -22,41 +24,17 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using oc::Tile;
 
-namespace online_coverage
-{
-inline void PrintTo(const Tile& t, std::ostream* os) { *os << "(" << t.i << ", " << t.j << ")"; }
-}  // namespace online_coverage
 
 namespace
 {
-class TempDir
+/// A temporary directory for this suite's files.
+class TempDir : public online_coverage::testing_support::TempDir
 {
 public:
-  TempDir()
-  {
-    std::string pattern = (fs::temp_directory_path() / "oc_run_json_XXXXXX").string();
-    std::vector<char> buf(pattern.begin(), pattern.end());
-    buf.push_back('\0');
-    if (!mkdtemp(buf.data()))
-      throw std::runtime_error("mkdtemp failed");
-    path_ = buf.data();
-  }
-  ~TempDir()
-  {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
-private:
-  fs::path path_;
+  TempDir() : online_coverage::testing_support::TempDir("oc_run_json") {}
 };
 
-std::string readText(const std::string& path)
-{
-  std::ifstream f(path);
-  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-}
+using online_coverage::testing_support::readText;
 
 void writeText(const std::string& path, const std::string& text)
 {
