@@ -218,6 +218,9 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(test/rostest/demo.test ARGS planner:=online_coverage/${planner}
       DEPENDENCIES test_coverage_run online_coverage_nodelets coverage_watch)
   endforeach()
+  # The same run driven through the simulated robot's move_base action server instead of the goal topic.
+  add_rostest(test/rostest/demo.test ARGS planner:=online_coverage/TWPS use_move_base:=true
+    DEPENDENCIES test_coverage_run online_coverage_nodelets coverage_watch)
   add_rostest(test/rostest/bag.test DEPENDENCIES test_bag_mode online_coverage_nodelets)
   target_compile_definitions(test_ros_errors PRIVATE COVERAGE_NODE="$<TARGET_FILE:coverage_node>"
     SIMULATED_ROBOT_NODE="$<TARGET_FILE:simulated_robot_node>")

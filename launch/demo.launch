@@ -16,6 +16,7 @@
   <arg name="beams" default="360"/>
   <arg name="range_max" default="8.0"/>
   <arg name="scan_rate" default="10.0"/>
+  <arg name="use_move_base" default="false" doc="drive the robot through its move_base action server instead of the goal topic"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -30,7 +31,8 @@
     <param name="beams" value="$(arg beams)"/>
     <param name="range_max" value="$(arg range_max)"/>
     <param name="scan_rate" value="$(arg scan_rate)"/>
-    <remap from="goal" to="coverage/goal"/>
+    <remap unless="$(arg use_move_base)" from="goal" to="coverage/goal"/>
+    <remap if="$(arg use_move_base)" from="goal" to="simulated_robot/unused_goal"/>
   </node>
 
   <node pkg="nodelet" type="nodelet" name="coverage" output="screen"
@@ -40,6 +42,7 @@
     <param name="criterion" value="$(arg criterion)"/>
     <param name="selection" value="$(arg selection)"/>
     <param name="output_dir" value="$(arg output_dir)"/>
+    <param name="use_move_base" value="$(arg use_move_base)"/>
     <rosparam param="grid_origin" subst_value="true">$(arg grid_origin)</rosparam>
     <rosparam param="grid_size" subst_value="true">$(arg grid_size)</rosparam>
   </node>

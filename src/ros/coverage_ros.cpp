@@ -405,12 +405,25 @@ void CoverageRos::sendGoal(const Eigen::Vector2d& p, double yaw)
   goal.pose.orientation.z = std::sin(yaw / 2.0);
   goal.pose.orientation.w = std::cos(yaw / 2.0);
   goal_pub_.publish(goal);
-  if (move_base_ && move_base_->isServerConnected())
+  last_goal_ = goal;
+  action_goal_sent_ = false;
+  sendActionGoal();
+}
+
+void CoverageRos::sendActionGoal()
+{
+  if (!move_base_ || action_goal_sent_)
+    return;
+  if (!move_base_->isServerConnected())
   {
-    move_base_msgs::MoveBaseGoal action_goal;
-    action_goal.target_pose = goal;
-    move_base_->sendGoal(action_goal);
+    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "waiting for the move_base action server '"
+                                                     << params_.move_base_action << "' to send the goal");
+    return;  // sent again from the control loop once the server is there
   }
+  move_base_msgs::MoveBaseGoal action_goal;
+  action_goal.target_pose = last_goal_;
+  move_base_->sendGoal(action_goal);
+  action_goal_sent_ = true;
 }
 
 void CoverageRos::beginStep(const CoverageStep& step, const Eigen::Vector2d& robot)
@@ -501,6 +514,7 @@ void CoverageRos::onControl(const ros::TimerEvent&)
 
   if (following_)
   {
+    sendActionGoal();  // a goal the move_base server was not there for yet
     if ((robot - goals_[goal_index_]).norm() <= params_.goal_tolerance)
     {
       if (backtracking_)

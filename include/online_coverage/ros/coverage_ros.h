@@ -12,6 +12,7 @@
 
 #include <actionlib/client/simple_action_client.h>
 #include <message_filters/subscriber.h>
+#include <geometry_msgs/PoseStamped.h>
 #include <move_base_msgs/MoveBaseAction.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <pluginlib/class_loader.hpp>
@@ -102,6 +103,7 @@ private:
   std::optional<Eigen::Vector3d> robotPose();  //!< x, y, yaw in the map frame
   void beginStep(const CoverageStep& step, const Eigen::Vector2d& robot);
   void sendGoal(const Eigen::Vector2d& p, double yaw);
+  void sendActionGoal();
   bool remainingPathClear(const Eigen::Vector2d& robot) const;
   void updatePassivePlan();
   void publishStatus();
@@ -147,6 +149,8 @@ private:
   std::vector<Tile> traveled_;          //!< backtrack vertices reached so far
   std::size_t goal_index_ = 0;
   bool following_ = false;
+  geometry_msgs::PoseStamped last_goal_;  //!< the goal last published
+  bool action_goal_sent_ = false;         //!< last_goal_ went to move_base
   bool backtracking_ = false;
   std::size_t scans_since_arrival_ = 0;
   std::size_t scans_inserted_ = 0, scans_rejected_ = 0, readings_skipped_ = 0;
