@@ -162,9 +162,9 @@ CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   snapshot_srv_ = pnh_.advertiseService("snapshot", &CoverageRos::onSnapshot, this);
   configure_srv_ = pnh_.advertiseService("configure", &CoverageRos::onConfigure, this);
 
-  if (params_.drive && params_.use_move_base)
-    move_base_ = std::make_unique<actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction>>(
-        nh_, params_.move_base_action, true);
+  // The move_base action client is created on the first control tick, not here: creating it while an
+  // action server of the same name is being constructed in the same nodelet manager (the simulated
+  // robot) can deadlock both constructors.
 
   if (!params_.scan_topic.empty())
   {
@@ -412,8 +412,11 @@ void CoverageRos::sendGoal(const Eigen::Vector2d& p, double yaw)
 
 void CoverageRos::sendActionGoal()
 {
-  if (!move_base_ || action_goal_sent_)
+  if (!params_.drive || !params_.use_move_base || action_goal_sent_)
     return;
+  if (!move_base_)  // the callbacks run on the nodelet's own queue: no extra spinner thread
+    move_base_ = std::make_unique<actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction>>(
+        nh_, params_.move_base_action, false);
   if (!move_base_->isServerConnected())
   {
     ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "waiting for the move_base action server '"

@@ -206,7 +206,20 @@ void SimulatedRobot::loop()
 
 void SimulatedRobot::integrate(double dt)
 {
-  std::lock_guard<std::mutex> lock(mutex_);
+  // The action server calls onActionGoal() holding its own lock, which then takes mutex_; so the action
+  // server is never called while mutex_ is held here (lock order: server, then mutex_).
+  bool succeeded = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    succeeded = step(dt);
+  }
+  if (succeeded)
+    action_->setSucceeded();
+}
+
+bool SimulatedRobot::step(double dt)
+{
+  bool succeeded = false;
   if (goal_)
   {
     const Eigen::Vector2d d = *goal_ - pose_.head<2>();
@@ -215,11 +228,8 @@ void SimulatedRobot::integrate(double dt)
     {
       pose_.head<2>() = *goal_;
       goal_.reset();
-      if (action_active_)
-      {
-        action_->setSucceeded();
-        action_active_ = false;
-      }
+      succeeded = action_active_;
+      action_active_ = false;
     }
     else
     {
@@ -251,6 +261,7 @@ void SimulatedRobot::integrate(double dt)
     collisions_pub_.publish(msg);
   }
   in_collision_ = hit;
+  return succeeded;
 }
 
 void SimulatedRobot::publishTf(const ros::Time& now)

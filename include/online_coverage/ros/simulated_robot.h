@@ -58,7 +58,8 @@ struct SimulatedRobotParams
  * Publishes tf map -> odom -> base_link -> laser, a sensor_msgs/LaserScan from the core's simulated
  * laser, and moves kinematically (rotate towards the goal, then drive, within the speed limits) to the
  * latest goal from the `goal` topic or the `move_base` action. With publish_clock it also drives /clock.
- * The simulation loop runs in its own thread; goal callbacks take mutex_.
+ * The simulation loop runs in its own thread; goal callbacks take mutex_. The action server is never
+ * called with mutex_ held (its callbacks hold the server's lock and then take mutex_).
  */
 class SimulatedRobot
 {
@@ -70,6 +71,8 @@ public:
 private:
   void loop();
   void integrate(double dt);
+  /// One sub-step of the motion under mutex_; @return whether an action goal was reached.
+  bool step(double dt);
   void publishScan(const ros::Time& now);
   void publishTf(const ros::Time& now);
   void onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg);
