@@ -215,12 +215,12 @@ if(CATKIN_ENABLE_TESTING)
     add_dependencies(tests ${t})
   endforeach()
   foreach(planner AStar AStarSPT DStarLite TWPS)
-    add_rostest(test/rostest/demo.test ARGS planner:=online_coverage/${planner}
+    add_rostest(test/rostest/demo.test ARGS planner:=online_coverage/${planner} test_name:=coverage_run_${planner}
       DEPENDENCIES test_coverage_run online_coverage_nodelets coverage_watch)
   endforeach()
   # The same run driven through the simulated robot's move_base action server instead of the goal topic.
   add_rostest(test/rostest/demo.test ARGS planner:=online_coverage/TWPS use_move_base:=true
-    DEPENDENCIES test_coverage_run online_coverage_nodelets coverage_watch)
+    test_name:=coverage_run_TWPS_move_base DEPENDENCIES test_coverage_run online_coverage_nodelets coverage_watch)
   add_rostest(test/rostest/bag.test DEPENDENCIES test_bag_mode online_coverage_nodelets)
   target_compile_definitions(test_ros_errors PRIVATE COVERAGE_NODE="$<TARGET_FILE:coverage_node>"
     SIMULATED_ROBOT_NODE="$<TARGET_FILE:simulated_robot_node>")

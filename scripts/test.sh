@@ -29,10 +29,11 @@ rm -rf "$results"
 read -r passed failed < <(python3 - "$results" <<'PY'
 import sys, pathlib, xml.etree.ElementTree as ET
 passed = failed = 0
-# gtest-*.xml: one per gtest binary; rostest-*.xml: one per rostest launch (its <test> nodes). The
-# rosunit-*.xml copies of a rostest's node output are skipped: they repeat what rostest-*.xml counts.
+# gtest-*.xml: one per gtest binary; rosunit-*.xml: the gtest cases of each rostest node (one file per
+# test-name); roslaunch-check-*.xml: the launch file checks. rostest-*.xml only summarise their
+# rosunit files (and can say 0 failures for a node that failed), so they are not counted.
 for f in sorted(pathlib.Path(sys.argv[1]).rglob("*.xml")):
-    if f.name.startswith("rosunit-"):
+    if f.name.startswith("rostest-"):
         continue
     try:
         root = ET.parse(f).getroot()
