@@ -431,6 +431,7 @@ void CoverageRos::sendActionGoal()
 
 void CoverageRos::beginStep(const CoverageStep& step, const Eigen::Vector2d& robot)
 {
+  const std::string previous_state = state_;
   goals_.clear();
   goal_index_ = 0;
   backtracking_ = false;
@@ -467,7 +468,10 @@ void CoverageRos::beginStep(const CoverageStep& step, const Eigen::Vector2d& rob
     const Eigen::Vector2d d = goals_.front() - robot;
     sendGoal(goals_.front(), d.norm() > 1e-6 ? std::atan2(d.y(), d.x()) : step.heading);
   }
-  publishStatus();
+  // A state change is published at once; the counters follow at ~visualization_rate (publishStatus
+  // walks the whole model and path, too much to do at every step).
+  if (state_ != previous_state)
+    publishStatus();
 }
 
 bool CoverageRos::remainingPathClear(const Eigen::Vector2d& /*robot*/) const

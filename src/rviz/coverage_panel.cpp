@@ -406,9 +406,9 @@ void CoveragePanel::onApply()
     user_picked_ = false;  // mirror the status again once the nodelet has applied it
 }
 
-void CoveragePanel::onReset()
+void CoveragePanel::callTrigger(const char* service)
 {
-  const std::string name = serviceName("reset");
+  const std::string name = serviceName(service);
   runInWorker(QString("calling %1").arg(QString::fromStdString(name)), [name] {
     PanelCallResult r;
     std_srvs::Trigger srv;
@@ -420,19 +420,9 @@ void CoveragePanel::onReset()
   });
 }
 
-void CoveragePanel::onSnapshot()
-{
-  const std::string name = serviceName("snapshot");
-  runInWorker(QString("calling %1").arg(QString::fromStdString(name)), [name] {
-    PanelCallResult r;
-    std_srvs::Trigger srv;
-    if (!callService(name, srv, &r.text))
-      return r;
-    r.ok = srv.response.success;
-    r.text = QString::fromStdString(srv.response.message);
-    return r;
-  });
-}
+void CoveragePanel::onReset() { callTrigger("reset"); }
+
+void CoveragePanel::onSnapshot() { callTrigger("snapshot"); }
 
 }  // namespace online_coverage
 

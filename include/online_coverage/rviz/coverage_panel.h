@@ -65,6 +65,8 @@ private:
   void subscribe(const QString& topic);
   void onStatus(const online_coverage::CoverageStatus::ConstPtr& msg);
   std::string serviceName(const char* service) const;
+  /// Calls the nodelet's std_srvs/Trigger service `service` (reset, snapshot) on the worker thread.
+  void callTrigger(const char* service);
   /// Runs job on the worker thread and shows its result when it ends. False if a call is in flight.
   bool runInWorker(const QString& what, std::function<PanelCallResult()> job);
   void onCallDone(const PanelCallResult& result);
