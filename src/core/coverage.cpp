@@ -190,10 +190,48 @@ CoverageStep OnlineCoverage::backtrackFrom(const Tile& origin, const std::vector
   }
 }
 
+std::optional<Tile> OnlineCoverage::peekMove() const
+{
+  if (!started() || complete_)
+    return std::nullopt;
+  for (const Tile& d : kBoustrophedonOrder)
+    if (model_.state(robot_ + d) == TileState::kFree)
+      return robot_ + d;
+  return std::nullopt;
+}
+
+bool OnlineCoverage::followingBacktrack() const
+{
+  return !backtracks_.empty() && regions_.size() == backtracks_.size() + 1 && regions_.back().tiles.size() == 1 &&
+         robot_ == regions_.back().start && !complete_;
+}
+
+void OnlineCoverage::reopenCompletion()
+{
+  if (!started())
+    return;
+  complete_ = false;
+}
+
+CoverageStep OnlineCoverage::abandonBacktrack(const Tile& current, const std::vector<Tile>& traveled)
+{
+  if (!followingBacktrack())
+    throw std::logic_error("coverage: abandonBacktrack() is only valid while following a backtrack");
+  const Backtrack previous = backtracks_.back();
+  backtracks_.pop_back();
+  regions_.pop_back();
+  if (previous.fallback)
+    --fallback_points_;
+  robot_ = previous.from;
+  ++unreachable_points_;
+  list_.discard(previous.to);
+  detection_work_ += list_.update();
+  return backtrackFrom(current, traveled);
+}
+
 CoverageStep OnlineCoverage::redirect(const Tile& current, const std::vector<Tile>& traveled)
 {
-  if (backtracks_.empty() || regions_.size() != backtracks_.size() + 1 || regions_.back().tiles.size() != 1 ||
-      robot_ != regions_.back().start)
+  if (!followingBacktrack())
     throw std::logic_error("coverage: redirect() is only valid while following a backtrack");
   const Backtrack previous = backtracks_.back();
   backtracks_.pop_back();

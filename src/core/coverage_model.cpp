@@ -19,6 +19,8 @@ const char* toString(TileState state)
       return "covered";
     case TileState::kObstacle:
       return "obstacle";
+    case TileState::kUnreachable:
+      return "unreachable";
   }
   return "invalid";
 }
@@ -81,9 +83,23 @@ bool CoverageModel::observe(const Tile& t, Observation o)
   const int idx = index(t);
   if (o == Observation::kObstacle)
     return apply(idx, TileState::kObstacle);
-  if (states_[idx] == TileState::kCovered)
+  if (states_[idx] == TileState::kCovered || states_[idx] == TileState::kUnreachable)
     return false;
   return apply(idx, TileState::kFree);
+}
+
+bool CoverageModel::markUnreachable(const Tile& t)
+{
+  if (!contains(t) || states_[index(t)] != TileState::kFree)
+    return false;
+  return apply(index(t), TileState::kUnreachable);
+}
+
+bool CoverageModel::reopen(const Tile& t)
+{
+  if (!contains(t) || states_[index(t)] != TileState::kUnreachable)
+    return false;
+  return apply(index(t), TileState::kFree);
 }
 
 bool CoverageModel::markCovered(const Tile& t)

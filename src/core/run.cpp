@@ -34,6 +34,8 @@ CoverageMetrics computeMetrics(const OnlineCoverage& engine, const CoverageModel
     ++m.reachable_tiles;
     if (model.stateAt(static_cast<int>(k)) == TileState::kCovered)
       ++covered_reachable;
+    else if (model.stateAt(static_cast<int>(k)) == TileState::kUnreachable)
+      ++m.unreachable_tiles;
   }
   m.coverage_rate = m.reachable_tiles ? static_cast<double>(covered_reachable) / m.reachable_tiles : 0.0;
   m.total_seconds = total_seconds;
@@ -64,7 +66,9 @@ std::vector<std::uint8_t> knownReachable(const CoverageModel& model, const Tile&
     for (const Tile& d : kBoustrophedonOrder)
     {
       const Tile n = t + d;
-      if (!model.traversable(n) || seen[model.index(n)])
+      // Unreachable tiles are sensed free: they count as reachable (and are reported), as do tiles behind them.
+      const TileState s = model.state(n);
+      if ((!isTraversable(s) && s != TileState::kUnreachable) || seen[model.index(n)])
         continue;
       seen[model.index(n)] = 1;
       stack.push_back(n);
@@ -178,6 +182,7 @@ json runJson(const RunRecord& r)
                    { "turns", m.turns },
                    { "fallback_points", m.fallback_points },
                    { "unreachable_points", m.unreachable_points },
+                   { "unreachable_tiles", m.unreachable_tiles },
                    { "selection_expanded", m.selection_expanded },
                    { "skipped_readings", m.skipped_readings } };
   return { { "map", r.map },
@@ -289,6 +294,7 @@ RunRecord runFrom(const json& j, const std::string& where)
   m.turns = metrics.value("turns", std::size_t{ 0 });
   m.fallback_points = metrics.value("fallback_points", std::size_t{ 0 });
   m.unreachable_points = metrics.value("unreachable_points", std::size_t{ 0 });
+  m.unreachable_tiles = metrics.value("unreachable_tiles", std::size_t{ 0 });
   m.selection_expanded = metrics.value("selection_expanded", std::size_t{ 0 });
   m.skipped_readings = metrics.value("skipped_readings", std::size_t{ 0 });
   return r;

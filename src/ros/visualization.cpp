@@ -71,6 +71,9 @@ nav_msgs::OccupancyGrid makeTileGrid(const CoverageModel& model, const std::stri
       case TileState::kObstacle:
         g.data[k] = kGridObstacle;
         break;
+      case TileState::kUnreachable:
+        g.data[k] = kGridUnreachable;
+        break;
     }
   }
   return g;

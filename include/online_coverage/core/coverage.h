@@ -102,6 +102,31 @@ public:
    */
   CoverageStep redirect(const Tile& current, const std::vector<Tile>& traveled);
 
+  /**
+   * The tile the next step() would move to (Algorithm 1 on the model as it is now), without moving;
+   * std::nullopt at a critical point or when complete. An executor uses it to credit a tile only once the
+   * robot has really swept it: peek, drive, then step().
+   */
+  std::optional<Tile> peekMove() const;
+
+  /**
+   * The robot, following the last backtrack, failed to reach its target (the execution gave up on it).
+   * Drops the target from the backtracking list and picks the next one as at a critical point, planned
+   * from `current`; the last backtrack keeps its start E_k and gets `traveled` followed by the new path.
+   * @return kBacktrack with the new path, or kComplete when no target is reachable.
+   * @throws std::logic_error unless the last step was a backtrack whose region has not moved yet
+   */
+  CoverageStep abandonBacktrack(const Tile& current, const std::vector<Tile>& traveled);
+
+  /**
+   * Tiles were offered again after the coverage was complete (an executor re-opened tiles it had marked
+   * unreachable): clears the complete flag, so that the next step() looks for backtracking points again.
+   */
+  void reopenCompletion();
+
+  /// True while the last step was a backtrack whose new region has not moved yet (redirect() is valid).
+  bool followingBacktrack() const;
+
   bool started() const { return !regions_.empty(); }
   bool complete() const { return complete_; }
   const Tile& robot() const { return robot_; }

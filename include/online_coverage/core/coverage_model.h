@@ -73,13 +73,19 @@ public:
 
   /**
    * A sensor's observation of a tile. Free on an unknown or obstacle tile makes it free; free on a
-   * covered tile keeps it covered; obstacle on any tile makes it an obstacle.
+   * covered tile keeps it covered, and on an unreachable tile keeps it unreachable; obstacle on any tile
+   * makes it an obstacle.
    * @return true when the state changed. Tiles outside the grid are ignored (false).
    */
   bool observe(const Tile& t, Observation o);
 
   /// Marks a free tile covered. @return false (and changes nothing) unless the tile is free.
   bool markCovered(const Tile& t);
+
+  /// Marks a free tile unreachable (the robot failed to get there). @return false unless it was free.
+  bool markUnreachable(const Tile& t);
+  /// Offers an unreachable tile again: it becomes free. @return false unless it was unreachable.
+  bool reopen(const Tile& t);
 
   /// Sets a state directly (tests, priors). @return true when it changed.
   bool setState(const Tile& t, TileState s);
@@ -102,7 +108,7 @@ private:
   double tile_size_;
   std::vector<TileState> states_;
   std::vector<TileChange> journal_;
-  std::array<std::size_t, 4> counts_{};
+  std::array<std::size_t, kTileStateCount> counts_{};
 
   /// Fresh on construction and on copy.
   struct InstanceId

@@ -34,6 +34,7 @@ struct CoverageMetrics
   std::size_t turns = 0;            //!< heading changes of the whole path
   std::size_t fallback_points = 0;  //!< backtracks whose target only the completeness fallback found
   std::size_t unreachable_points = 0;  //!< candidates dropped because no path reached them
+  std::size_t unreachable_tiles = 0;   //!< reachable tiles the robot failed to reach (executor), not covered
   std::size_t selection_expanded = 0;  //!< tiles the geodesic selection expanded (0 for Eq. 4)
   std::size_t skipped_readings = 0;    //!< sensor readings rejected as invalid over the run
 
@@ -83,8 +84,8 @@ CoverageMetrics computeMetrics(const OnlineCoverage& engine, const CoverageModel
 CoverageMetrics computeMetrics(const OnlineCoverage& engine, const CoverageModel& model,
                                const std::vector<std::uint8_t>& reachable, double total_seconds);
 
-/// Sensed traversable (free or covered) tiles 4-connected to start in the model: what a robot without
-/// ground truth knows to be reachable.
+/// Sensed traversable (free or covered) tiles 4-connected to start in the model, through unreachable
+/// tiles too (they are sensed free): what a robot without ground truth knows to be reachable.
 std::vector<std::uint8_t> knownReachable(const CoverageModel& model, const Tile& start);
 
 /// A run record of an engine, without the metrics (fill them with computeMetrics).

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -35,16 +36,26 @@ enum class TileState : std::uint8_t
   kFree = 1,      //!< sensed free, not yet covered
   kCovered = 2,   //!< covered by a boustrophedon motion
   kObstacle = 3,  //!< sensed occupied, or outside the workspace
+  /// Sensed free, but the robot failed to reach it (twice); offered again when new sensing changes its
+  /// neighbourhood, or once more before the coverage is declared complete. Not traversable, not free.
+  kUnreachable = 4,
 };
 
-/// Name of a state ("unknown", "free", "covered", "obstacle").
+/// Number of TileState values.
+constexpr std::size_t kTileStateCount = 5;
+
+/// Name of a state ("unknown", "free", "covered", "obstacle", "unreachable").
 const char* toString(TileState state);
 
 /// Backtracking paths may cross free and covered tiles, never obstacle or unknown ones.
 constexpr bool isTraversable(TileState s) { return s == TileState::kFree || s == TileState::kCovered; }
 
-/// "Blocked" in the paper's tau function: obstacle or covered (unknown is neither free nor blocked).
-constexpr bool isBlockedForTau(TileState s) { return s == TileState::kObstacle || s == TileState::kCovered; }
+/// "Blocked" in the paper's tau function: obstacle or covered (unknown is neither free nor blocked). An
+/// unreachable tile counts as blocked, like an obstacle, while it is marked.
+constexpr bool isBlockedForTau(TileState s)
+{
+  return s == TileState::kObstacle || s == TileState::kCovered || s == TileState::kUnreachable;
+}
 
 /// The 8-neighbourhood, counter-clockwise from east (Viet et al.'s Fig. 1):
 ///   v4 v3 v2

@@ -21,8 +21,9 @@ constexpr std::int8_t kGridUnknown = -1;
 constexpr std::int8_t kGridFree = 0;
 constexpr std::int8_t kGridCovered = 30;
 constexpr std::int8_t kGridObstacle = 100;
+constexpr std::int8_t kGridUnreachable = 70;  //!< free, but the robot failed to reach it
 
-/// The tile model as an occupancy grid in `frame`: unknown -1, free 0, covered 30, obstacle 100.
+/// The tile model as an occupancy grid in `frame`: unknown -1, free 0, covered 30, unreachable 70, obstacle 100.
 nav_msgs::OccupancyGrid makeTileGrid(const CoverageModel& model, const std::string& frame, const ros::Time& stamp);
 
 /// A path through tile centres.

@@ -1,0 +1,223 @@
+// The execution layer between the coverage loop and a robot: motion goals out, poses and outcomes in.
+#pragma once
+
+#include <online_coverage/core/backtracking_planner.h>
+#include <online_coverage/core/coverage.h>
+#include <online_coverage/core/coverage_model.h>
+#include <online_coverage/core/types.h>
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+namespace online_coverage
+{
+/// How a motion goal ended, as a navigation stack reports it (move_base's terminal states).
+enum class MotionOutcome
+{
+  kSucceeded,  //!< the base says it arrived (within its own tolerance)
+  kAborted,    //!< the base gave up (no plan, stuck, oscillating)
+  kRejected,   //!< the base refused the goal
+  kPreempted,  //!< someone else's goal replaced it, or it was cancelled
+};
+
+const char* toString(MotionOutcome o);
+
+/// What the execution is doing.
+enum class ExecutionState
+{
+  kWaiting,       //!< not started: the tile under the robot has not been seen free yet
+  kExploring,     //!< boustrophedon lanes
+  kBacktracking,  //!< following a backtrack to the next start
+  kPaused,        //!< pause(): no goal, all state kept
+  kStopped,       //!< stop(): ended on request
+  kComplete,      //!< nothing left: every reachable tile covered or reported unreachable
+};
+
+/// "waiting", "exploring", "backtracking", "paused", "stopped", "complete".
+const char* toString(ExecutionState s);
+
+struct ExecutorOptions
+{
+  double robot_radius = 0.1;       //!< [m] the disc whose sweep over a tile centre covers the tile
+  double goal_tolerance = 0.1;     //!< [m] arrival at a goal by distance; in (0, tile side]
+  double progress_timeout = 20.0;  //!< [s] no progress towards the goal for this long fails it
+  bool continuous_lanes = true;    //!< one goal per lane; false: one goal per tile (stop and go)
+  bool wait_for_scan = true;       //!< decide a backtrack only after a scan taken at the critical point
+  int attempts = 2;                //!< tries of one target: the first and one retry
+  int max_reoffers = 2;            //!< how often one unreachable tile is offered again
+  std::size_t max_lane_tiles = 100000;  //!< look-ahead bound along a lane
+
+  /// @throws std::invalid_argument naming the option and its value (tile side for the tolerance bound)
+  void validate(double tile_size) const;
+};
+
+/// A motion goal for the robot. A new id means: send it (again); the outcome reports that id.
+struct MotionGoal
+{
+  enum class Kind
+  {
+    kLane,      //!< the far end of a boustrophedon lane
+    kWaypoint,  //!< a vertex of a backtracking path
+    kJoin,      //!< back onto the coverage (to the tile the coverage continues from)
+  };
+  std::uint64_t id = 0;
+  Kind kind = Kind::kLane;
+  Eigen::Vector2d position{ 0, 0 };   //!< map frame [m]
+  double yaw = 0.0;                   //!< heading on arrival [rad]
+  std::vector<Eigen::Vector2d> path;  //!< from the robot to `position` and on (the ~plan of a local planner)
+  int attempt = 1;                    //!< 1 for the first try, 2 for the retry
+};
+
+const char* toString(MotionGoal::Kind k);
+
+struct ExecutorStats
+{
+  std::size_t goals_sent = 0;
+  std::size_t succeeded = 0, aborted = 0, rejected = 0, preempted = 0;
+  std::size_t timeouts = 0;            //!< progress timeouts
+  std::size_t stopped_short = 0;       //!< arrivals that left the next tile unswept
+  std::size_t retries = 0;             //!< failed goals sent again
+  std::size_t failures = 0;            //!< failed tries in all (retried or not)
+  std::size_t unreachable_marked = 0;  //!< tiles marked unreachable (a tile may be counted again after a re-offer)
+  std::size_t reoffered = 0;           //!< unreachable tiles offered again
+  std::size_t redirects = 0;           //!< backtracks replanned because new sensing blocked them
+  std::size_t abandoned = 0;           //!< backtrack targets given up
+  double travelled = 0.0;              //!< [m] of robot motion
+  double started_at = 0.0;             //!< [s] clock of the first update after the start
+  double completed_at = 0.0;           //!< [s] clock of completion (0 while running)
+};
+
+/**
+ * Drives an OnlineCoverage with a real (or simulated) robot. ROS-free: the caller feeds it poses,
+ * clocks, scan notifications and the outcomes of the goals, and sends the goal it exposes.
+ *
+ * - **Lanes.** The coverage loop's next move (OnlineCoverage::peekMove) gives the lane direction; the
+ *   goal is the farthest tile straight on that Algorithm 1 would reach with what is sensed now. It is
+ *   extended (a new goal) when new scans show more, and shortened when they show an obstacle.
+ * - **Credit.** The loop steps onto a tile (and marks it covered) only once the robot's disc has swept
+ *   the tile's centre, from the poses; the executed path is the robot's own.
+ * - **Backtracks** are followed waypoint by waypoint; a path that new sensing blocks is replanned
+ *   (OnlineCoverage::redirect).
+ * - **Failures.** An aborted or rejected goal, a preemption by someone else, no progress for
+ *   progress_timeout, or an arrival that left the next tile unswept fails the try. A target is tried
+ *   `attempts` times; then its tile is marked unreachable (TileState::kUnreachable): counted, not
+ *   covered, skipped by the selection, offered again when sensing changes its 8-neighbourhood or once
+ *   more before completion, at most max_reoffers times. So the coverage always ends.
+ *
+ * Not thread-safe: one owner calls everything (the ROS layer under its mutex).
+ */
+class CoverageExecutor
+{
+public:
+  /// The model, engine and planner must outlive the executor. @throws std::invalid_argument for bad options
+  CoverageExecutor(CoverageModel& model, OnlineCoverage& engine, BacktrackingPlanner& planner,
+                   ExecutorOptions options = {});
+
+  /// One control cycle with the robot's pose and a monotonic clock [s].
+  void update(const Pose2D& pose, double now);
+  /// A scan has been inserted into the model since the last update.
+  void scanInserted() { ++scans_; }
+  /// The outcome of goal `goal_id`; outcomes of older goals are ignored.
+  void reportOutcome(std::uint64_t goal_id, MotionOutcome outcome, double now);
+
+  /// Pause: the goal is withdrawn (cancelPending()), all state kept. @return false with the reason
+  bool pause(std::string& why);
+  /// Resume after pause(): the goal is sent again with a fresh progress timer. @return false with the reason
+  bool resume(double now, std::string& why);
+  /// Stop for good (until the owner resets): the goal is withdrawn. @return false with the reason
+  bool stop(std::string& why);
+
+  ExecutionState state() const;
+  /// The goal to follow now; empty while waiting, holding for a scan, paused, stopped or complete.
+  const std::optional<MotionGoal>& goal() const { return goal_; }
+  /// True once after the goal was withdrawn (pause, stop, completion): the owner cancels the robot's goal.
+  bool takeCancel();
+
+  const ExecutorStats& stats() const { return stats_; }
+  /// The robot's poses since the start, one every quarter tile [m].
+  const std::vector<Eigen::Vector2d>& robotPath() const { return robot_path_; }
+  /// Tiles marked unreachable now.
+  std::size_t unreachableTiles() const { return model_.count(TileState::kUnreachable); }
+  const ExecutorOptions& options() const { return options_; }
+
+  /// Receives one line per notable event (a retry, a failure, an unreachable tile, a redirect).
+  std::function<void(const std::string&)> on_event;
+
+private:
+  enum class Phase
+  {
+    kLane,
+    kBacktrack,
+  };
+  struct Lane
+  {
+    Tile next;        //!< the tile the loop moves to next
+    Tile end;         //!< the farthest tile of the lane
+    Tile direction;   //!< unit step
+  };
+
+  void begin(const Pose2D& pose, double now);
+  void creditSweep(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double now);
+  void updateLane(const Eigen::Vector2d& robot, double now);
+  void updateBacktrack(const Eigen::Vector2d& robot, double now);
+  void beginBacktrack(const CoverageStep& step, const Eigen::Vector2d& robot, double now);
+  void finishOrReopen(double now);
+  Lane computeLane(const Tile& from, const Tile& next) const;
+  bool needsJoin(const Eigen::Vector2d& robot, const Tile& from, const Tile& next) const;
+  void planJoin(const Eigen::Vector2d& robot, const Tile& to, double now);
+  void issue(MotionGoal::Kind kind, const Eigen::Vector2d& position, double yaw, std::vector<Eigen::Vector2d> path,
+             double now, bool retry = false);
+  void checkProgress(const Eigen::Vector2d& robot, double now);
+  void fail(const std::string& why, double now);
+  void giveUp(const std::string& why, double now);
+  void reofferOnSensing();
+  Tile planningOrigin(const Eigen::Vector2d& robot) const;
+  bool remainingBacktrackClear() const;
+  void event(const std::string& line) const;
+
+  CoverageModel& model_;
+  OnlineCoverage& engine_;
+  BacktrackingPlanner& planner_;
+  ExecutorOptions options_;
+  ExecutorStats stats_;
+
+  Phase phase_ = Phase::kLane;
+  bool paused_ = false, stopped_ = false, complete_ = false;
+  bool cancel_pending_ = false;
+  std::optional<MotionGoal> goal_;
+  std::optional<MotionGoal> held_;  //!< the goal withdrawn by pause()
+  std::optional<std::pair<std::uint64_t, MotionOutcome>> pending_;  //!< an outcome of goal_ not yet handled
+  std::uint64_t next_id_ = 1;
+
+  // The current try: what it is for, and the progress made.
+  std::optional<Tile> try_key_;  //!< the tile the loop waits for (lanes) or the backtrack's target
+  int failed_tries_ = 0;
+  double best_distance_ = 0.0;
+  double last_progress_ = 0.0;
+
+  // Joining the coverage again (after a push, a failure, a pause).
+  std::vector<Eigen::Vector2d> join_;  //!< waypoints still to reach
+  std::optional<Tile> joined_;         //!< the loop's tile the last join reached
+  // The backtrack being followed.
+  std::vector<Eigen::Vector2d> waypoints_;
+  std::size_t waypoint_ = 0;
+  std::vector<Tile> traveled_;  //!< backtrack vertices reached (for redirect)
+
+  std::size_t scans_ = 0;
+  std::optional<std::size_t> critical_scans_;  //!< scans_ when a critical point was reached
+
+  std::optional<Eigen::Vector2d> last_pose_;
+  std::vector<Eigen::Vector2d> robot_path_;
+  std::size_t journal_cursor_ = 0;
+  std::unordered_map<int, int> reoffers_;  //!< tile index -> times offered again
+};
+
+}  // namespace online_coverage
