@@ -207,6 +207,7 @@ if(CATKIN_ENABLE_TESTING)
   find_package(roslaunch REQUIRED)
   roslaunch_add_file_check(launch/demo.launch)
   roslaunch_add_file_check(launch/record.launch)
+  roslaunch_add_file_check(launch/coverage.launch)
   roslaunch_add_file_check(launch/bag.launch bag:=${PROJECT_SOURCE_DIR}/test/data/u_trap.bag)
   roslaunch_add_file_check(test/rostest USE_TEST_DEPENDENCIES)
   foreach(t test_coverage_run test_bag_mode test_ros_errors)
@@ -222,6 +223,18 @@ if(CATKIN_ENABLE_TESTING)
   # The same run driven through the simulated robot's move_base action server instead of the goal topic.
   add_rostest(test/rostest/demo.test ARGS planner:=online_coverage/TWPS use_move_base:=true
     test_name:=coverage_run_TWPS_move_base DEPENDENCIES test_coverage_run online_coverage_nodelets coverage_watch)
+  # Execution on a robot stack: move_base's tolerance, injected aborts, a robot pushed off its path by
+  # someone else's goals, and a pause.
+  # A base tolerance (0.25 m) larger than the robot's radius (0.1 m) and even than a tile: the robot stops
+  # short of most goals, which are retried and reported unreachable; the run must still end, accounted for.
+  add_rostest(test/rostest/demo.test ARGS use_move_base:=true xy_goal_tolerance:=0.25 max_unreachable:=-1
+    min_rate:=0.0 test_name:=coverage_run_xy_tolerance DEPENDENCIES test_coverage_run online_coverage_nodelets coverage_watch)
+  add_rostest(test/rostest/demo.test ARGS use_move_base:=true abort_every:=5
+    test_name:=coverage_run_abort_every DEPENDENCIES test_coverage_run online_coverage_nodelets coverage_watch)
+  add_rostest(test/rostest/demo.test ARGS scenario:=push progress_timeout:=5.0
+    test_name:=coverage_run_pushed DEPENDENCIES test_coverage_run online_coverage_nodelets coverage_watch)
+  add_rostest(test/rostest/demo.test ARGS scenario:=pause
+    test_name:=coverage_run_paused DEPENDENCIES test_coverage_run online_coverage_nodelets coverage_watch)
   add_rostest(test/rostest/bag.test DEPENDENCIES test_bag_mode online_coverage_nodelets)
   target_compile_definitions(test_ros_errors PRIVATE COVERAGE_NODE="$<TARGET_FILE:coverage_node>"
     SIMULATED_ROBOT_NODE="$<TARGET_FILE:simulated_robot_node>")

@@ -21,7 +21,10 @@ max_range: 8.0             # double [m]: ray length limit for point clouds
 drive: true                # bool: false = passive mode (bags): map and preview the plan, no goals
 use_move_base: false       # bool: also send goals to a move_base action server
 move_base_action: move_base  # string: its action namespace
-goal_tolerance: 0.01       # double [m]: arrival distance to a goal (larger cuts corners near walls)
+goal_tolerance: 0.1        # double [m]: arrival at a waypoint, in (0, tile]; <= robot_radius: arriving sweeps the tile centre
+progress_timeout: 20.0     # double [s]: no progress towards a goal for this long fails the try (retried once)
+continuous_lanes: true     # bool: one goal per boustrophedon lane (false: one goal per tile, stop and go)
+max_reoffers: 2            # int: how often a tile marked unreachable is offered again
 control_rate: 20.0         # double [Hz]: coverage control loop
 visualization_rate: 2.0    # double [Hz]: ~tiles, ~markers, paths, ~status
 plan_rate: 1.0             # double [Hz]: passive mode's plan preview

@@ -19,6 +19,10 @@ mount_height: 0.15       # double [m]: laser height above the floor
 scan_rate: 10.0          # double [Hz] of simulated time
 max_speed: 0.5           # double [m/s]
 max_turn_rate: 2.0       # double [rad/s]
+max_accel: 1.0           # double [m/s^2]: accelerates and brakes to stop at each goal
+xy_goal_tolerance: 0.1   # double [m]: a move_base action goal succeeds this close (as move_base's own)
+abort_every: 0           # int: abort every n-th move_base goal (failure injection; 0: never)
+abort_delay: 2.0         # double [s]: an aborted goal (injected, or ending in an obstacle) ends after this
 speed: 1.0               # double: simulated seconds per wall second (with publish_clock)
 publish_clock: false     # bool: publish /clock; run everything with /use_sim_time true
 step: 0.01               # double [s]: integration sub-step of simulated time

@@ -17,6 +17,13 @@
   <arg name="range_max" default="8.0"/>
   <arg name="scan_rate" default="10.0"/>
   <arg name="use_move_base" default="false" doc="drive the robot through its move_base action server instead of the goal topic"/>
+  <arg name="robot_radius" default="0.1" doc="robot radius [m]; tiles are 2 x robot_radius"/>
+  <arg name="max_speed" default="0.5" doc="the simulated robot's top speed [m/s]"/>
+  <arg name="goal_tolerance" default="0.1" doc="the coverage's arrival distance at a waypoint [m], at most one tile"/>
+  <arg name="progress_timeout" default="20.0" doc="seconds without progress before a goal is retried, then given up"/>
+  <arg name="continuous_lanes" default="true" doc="one goal per lane (false: one goal per tile)"/>
+  <arg name="xy_goal_tolerance" default="0.1" doc="the simulated move_base's goal tolerance [m]"/>
+  <arg name="abort_every" default="0" doc="the simulated move_base aborts every n-th goal (0: never)"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -31,6 +38,10 @@
     <param name="beams" value="$(arg beams)"/>
     <param name="range_max" value="$(arg range_max)"/>
     <param name="scan_rate" value="$(arg scan_rate)"/>
+    <param name="robot_radius" value="$(arg robot_radius)"/>
+    <param name="max_speed" value="$(arg max_speed)"/>
+    <param name="xy_goal_tolerance" value="$(arg xy_goal_tolerance)"/>
+    <param name="abort_every" value="$(arg abort_every)"/>
     <remap unless="$(arg use_move_base)" from="goal" to="coverage/goal"/>
     <remap if="$(arg use_move_base)" from="goal" to="simulated_robot/unused_goal"/>
   </node>
@@ -43,6 +54,10 @@
     <param name="selection" value="$(arg selection)"/>
     <param name="output_dir" value="$(arg output_dir)"/>
     <param name="use_move_base" value="$(arg use_move_base)"/>
+    <param name="robot_radius" value="$(arg robot_radius)"/>
+    <param name="goal_tolerance" value="$(arg goal_tolerance)"/>
+    <param name="progress_timeout" value="$(arg progress_timeout)"/>
+    <param name="continuous_lanes" value="$(arg continuous_lanes)"/>
     <rosparam param="grid_origin" subst_value="true">$(arg grid_origin)</rosparam>
     <rosparam param="grid_size" subst_value="true">$(arg grid_size)</rosparam>
   </node>

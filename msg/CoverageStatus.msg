@@ -1,8 +1,9 @@
 # The state of the online coverage, published on ~status by online_coverage/CoverageNodelet.
 Header header
 
-# waiting (no scan of the start tile yet), exploring (boustrophedon motion), backtracking (following a
-# backtrack to the next start), complete (no backtracking point left), passive (bag mode: a plan preview)
+# waiting (no scan of the start tile yet), exploring (boustrophedon lanes), backtracking (following a
+# backtrack to the next start), paused (~pause), stopped (~stop), complete (every known reachable tile
+# covered or reported unreachable), passive (bag mode: a plan preview)
 string state
 string planner            # the backtracking planner plugin in use, e.g. online_coverage/TWPS
 string criterion          # eq2 or eq5
@@ -33,3 +34,12 @@ uint32 scans_rejected          # whole scans rejected (no tf, bad message)
 uint32 readings_skipped        # NaN / out-of-range beams or points skipped
 float64 last_scan_seconds      # CPU time of the last scan: insertion + projection [s]
 float64 scan_to_tiles_latency  # wall time from the scan's stamp to the updated tiles [s]
+
+# execution (driving mode)
+uint32 unreachable_tiles       # known reachable tiles the robot failed to reach (retried, then given up)
+uint32 goals_sent              # motion goals sent (lanes, backtrack waypoints, joins, retries)
+uint32 goal_retries            # failed goals sent once more
+uint32 goal_failures           # failed tries: aborted, rejected, preempted, no progress, stopped short
+uint32 progress_timeouts       # tries failed by ~progress_timeout
+float64 travelled_distance     # [m] driven since the start
+float64 execution_seconds      # ROS time from the start to now, or to completion [s]

@@ -20,6 +20,9 @@ double pointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, 
   return (a + t * ab - p).norm();
 }
 
+/// How long a "succeeded" may wait for the poses that show the last tile swept [s].
+constexpr double kSuccessGrace = 0.5;
+
 std::string tileText(const Tile& t)
 {
   return "(" + std::to_string(t.i) + ", " + std::to_string(t.j) + ")";
@@ -169,6 +172,7 @@ bool CoverageExecutor::resume(double now, std::string& why)
     held_.reset();
     issue(g.kind, g.position, g.yaw, g.path, now);
     goal_->attempt = g.attempt;
+    goal_->aim = g.aim;
   }
   last_progress_ = now;
   why = "resumed";
@@ -219,11 +223,13 @@ void CoverageExecutor::issue(MotionGoal::Kind kind, const Eigen::Vector2d& posit
   g.id = next_id_++;
   g.kind = kind;
   g.position = position;
+  g.aim = position;
   g.yaw = yaw;
   g.path = std::move(path);
   g.attempt = retry && goal_ ? goal_->attempt + 1 : 1;
   goal_ = std::move(g);
   pending_.reset();
+  success_since_.reset();
   ++stats_.goals_sent;
   best_distance_ = last_pose_ ? (*last_pose_ - position).norm() : 0.0;
   last_progress_ = now;
@@ -381,6 +387,7 @@ void CoverageExecutor::updateLane(const Eigen::Vector2d& robot, double now)
     pending_.reset();
     if (o == MotionOutcome::kSucceeded)
     {
+      learnTolerance(robot);
       if (goal_->kind == MotionGoal::Kind::kJoin)
       {
         if (!join_.empty())
@@ -391,21 +398,30 @@ void CoverageExecutor::updateLane(const Eigen::Vector2d& robot, double now)
       }
       else
       {
-        // The base says it arrived, but the loop's next tile was not swept: it stopped short.
+        // The base says it arrived. If the lane is still the same and its next tile was not swept, the
+        // robot stopped short of it (a base tolerance larger than the robot's radius) - after a grace
+        // for the last poses to arrive.
         const auto next = engine_.peekMove();
-        if (next && model_.tileCenter(*next) != goal_->position && goal_->kind == MotionGoal::Kind::kLane)
+        const bool same_lane = next && model_.tileCenter(computeLane(engine_.robot(), *next).end) == goal_->aim;
+        if (same_lane && !success_since_)
         {
-          // Arrived at an end that the lane no longer has: just plan again below.
-          goal_.reset();
+          success_since_ = now;
+          pending_ = std::make_pair(goal_->id, o);
+          return;
         }
-        else if (next)
+        if (same_lane && now - *success_since_ < kSuccessGrace)
+        {
+          pending_ = std::make_pair(goal_->id, o);
+          return;
+        }
+        success_since_.reset();
+        if (same_lane)
         {
           ++stats_.stopped_short;
           fail("the base reported arrival but the robot stopped short of tile " + tileText(*next), now);
           return;
         }
-        else
-          goal_.reset();
+        goal_.reset();  // the lane ended or changed: plan again below
       }
     }
     else
@@ -439,7 +455,7 @@ void CoverageExecutor::updateLane(const Eigen::Vector2d& robot, double now)
   {
     // A critical point: decide once the robot is there (by distance, or the base's word) and a scan
     // taken there is in the model.
-    if (goal_ && goal_->kind == MotionGoal::Kind::kLane && (robot - goal_->position).norm() > options_.goal_tolerance)
+    if (goal_ && goal_->kind == MotionGoal::Kind::kLane && (robot - goal_->aim).norm() > options_.goal_tolerance)
       return;
     goal_.reset();
     if (options_.wait_for_scan)
@@ -470,14 +486,45 @@ void CoverageExecutor::updateLane(const Eigen::Vector2d& robot, double now)
   const Tile from = engine_.robot();
   const Lane lane = computeLane(from, *next);
   const Eigen::Vector2d end = model_.tileCenter(lane.end);
-  if (goal_ && goal_->kind == MotionGoal::Kind::kLane && goal_->position == end)
+  if (goal_ && goal_->kind == MotionGoal::Kind::kLane && goal_->aim == end)
     return;  // already on its way
   if (needsJoin(robot, from, lane.end))
   {
     planJoin(robot, from, now);
     return;
   }
-  issue(MotionGoal::Kind::kLane, end, std::atan2(lane.direction.j, lane.direction.i), { robot, end }, now);
+  const Eigen::Vector2d point = laneGoalPoint(lane.end, lane.direction);
+  issue(MotionGoal::Kind::kLane, point, std::atan2(lane.direction.j, lane.direction.i), { robot, point }, now);
+  goal_->aim = end;
+}
+
+void CoverageExecutor::learnTolerance(const Eigen::Vector2d& robot)
+{
+  if (!goal_)
+    return;
+  const double d = (robot - goal_->position).norm();
+  if (d > options_.robot_radius && d < 2.0 * model_.tileSize() && d > stats_.base_tolerance)
+  {
+    stats_.base_tolerance = d;
+    std::ostringstream s;
+    s << "the base reports arrival up to " << d << " m from its goal (more than the robot's radius): lane goals "
+      << "are placed that far past their last tile where there is room";
+    event(s.str());
+  }
+}
+
+Eigen::Vector2d CoverageExecutor::laneGoalPoint(const Tile& end, const Tile& direction) const
+{
+  const Eigen::Vector2d c = model_.tileCenter(end);
+  if (stats_.base_tolerance <= options_.robot_radius)
+    return c;
+  const Eigen::Vector2d u(direction.i, direction.j);
+  const double past = std::min(stats_.base_tolerance - 0.5 * options_.robot_radius, 0.95 * model_.tileSize());
+  // The robot's disc at that point reaches into the tile past the end: it must be traversable, or the
+  // base would refuse (or hit) a goal there.
+  if (!model_.traversable(end + direction))
+    return c;
+  return c + u.normalized() * past;
 }
 
 void CoverageExecutor::beginBacktrack(const CoverageStep& step, const Eigen::Vector2d& robot, double now)
@@ -619,8 +666,17 @@ void CoverageExecutor::fail(const std::string& why, double now)
     ++stats_.retries;
     event(why + ": trying again (" + std::to_string(failed_tries_ + 1) + " of " + std::to_string(options_.attempts) +
           ")");
-    const MotionGoal g = *goal_;
+    MotionGoal g = *goal_;
+    if (g.kind == MotionGoal::Kind::kLane)
+    {
+      const Tile end = model_.worldToTileUnchecked(g.aim);
+      const Tile from = engine_.robot();
+      const Tile d{ end.i == from.i ? 0 : (end.i > from.i ? 1 : -1), end.j == from.j ? 0 : (end.j > from.j ? 1 : -1) };
+      g.position = laneGoalPoint(end, d);
+    }
+    const Eigen::Vector2d aim = g.aim;
     issue(g.kind, g.position, g.yaw, g.path, now, true);
+    goal_->aim = aim;
     return;
   }
   giveUp(why, now);

@@ -70,6 +70,9 @@ CoverageRosParams CoverageRosParams::load(const ros::NodeHandle& pnh)
   pnh.param("use_move_base", p.use_move_base, p.use_move_base);
   pnh.param("move_base_action", p.move_base_action, p.move_base_action);
   pnh.param("goal_tolerance", p.goal_tolerance, p.goal_tolerance);
+  pnh.param("progress_timeout", p.progress_timeout, p.progress_timeout);
+  pnh.param("continuous_lanes", p.continuous_lanes, p.continuous_lanes);
+  pnh.param("max_reoffers", p.max_reoffers, p.max_reoffers);
   pnh.param("control_rate", p.control_rate, p.control_rate);
   pnh.param("visualization_rate", p.visualization_rate, p.visualization_rate);
   pnh.param("plan_rate", p.plan_rate, p.plan_rate);
@@ -92,7 +95,13 @@ void CoverageRosParams::validate() const
   positive("robot_radius", robot_radius);
   positive("octomap_resolution", octomap_resolution);
   positive("max_range", max_range);
-  positive("goal_tolerance", goal_tolerance);
+  if (!(goal_tolerance > 0.0) || !(goal_tolerance <= 2.0 * robot_radius + 1e-12))
+    bad("goal_tolerance", std::to_string(goal_tolerance),
+        "must be > 0 and at most one tile (2 x ~robot_radius = " + std::to_string(2.0 * robot_radius) +
+            " m); <= ~robot_radius makes an arrival sweep the tile's centre");
+  positive("progress_timeout", progress_timeout);
+  if (max_reoffers < 0)
+    bad("max_reoffers", std::to_string(max_reoffers), "must be >= 0");
   positive("control_rate", control_rate);
   positive("visualization_rate", visualization_rate);
   positive("plan_rate", plan_rate);
@@ -157,10 +166,14 @@ CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
   octomap_markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("octomap_markers", 1, true);
   status_pub_ = pnh_.advertise<online_coverage::CoverageStatus>("status", 10, true);
+  plan_pub_ = pnh_.advertise<nav_msgs::Path>("plan", 1, true);
   reset_srv_ = pnh_.advertiseService("reset", &CoverageRos::onReset, this);
   save_srv_ = pnh_.advertiseService("save", &CoverageRos::onSave, this);
   snapshot_srv_ = pnh_.advertiseService("snapshot", &CoverageRos::onSnapshot, this);
   configure_srv_ = pnh_.advertiseService("configure", &CoverageRos::onConfigure, this);
+  pause_srv_ = pnh_.advertiseService("pause", &CoverageRos::onPause, this);
+  resume_srv_ = pnh_.advertiseService("resume", &CoverageRos::onResume, this);
+  stop_srv_ = pnh_.advertiseService("stop", &CoverageRos::onStop, this);
 
   // The move_base action client is created on the first control tick, not here: creating it while an
   // action server of the same name is being constructed in the same nodelet manager (the simulated
@@ -231,17 +244,24 @@ void CoverageRos::resetState()
   options.criterion = criterion_;
   options.selection = selection_;
   options.fallback = params_.fallback;
+  executor_.reset();
   engine_ = std::make_unique<OnlineCoverage>(*model_, *planner_, options);
+  ExecutorOptions exec;
+  exec.robot_radius = params_.robot_radius;
+  exec.goal_tolerance = params_.goal_tolerance;
+  exec.progress_timeout = params_.progress_timeout;
+  exec.continuous_lanes = params_.continuous_lanes;
+  exec.max_reoffers = params_.max_reoffers;
+  executor_ = std::make_unique<CoverageExecutor>(*model_, *engine_, *planner_, exec);
+  executor_->on_event = [](const std::string& line) { ROS_INFO_STREAM_NAMED(kLogger, line); };
+  if (action_goal_active_ && move_base_)
+    move_base_->cancelAllGoals();
+  action_goal_active_ = false;
+  sent_goal_id_ = 0;
   preview_.reset();
   preview_model_.reset();
   preview_journal_size_ = 0;
   state_ = "waiting";
-  goals_.clear();
-  traveled_.clear();
-  goal_index_ = 0;
-  following_ = false;
-  backtracking_ = false;
-  scans_since_arrival_ = 0;
   summary_logged_ = false;
   started_wall_ = ros::WallTime::now();
 }
@@ -249,7 +269,8 @@ void CoverageRos::resetState()
 void CoverageRos::afterInsert(const SenseResult& result, const ros::Time& stamp, double cpu_seconds)
 {
   ++scans_inserted_;
-  ++scans_since_arrival_;
+  if (executor_)
+    executor_->scanInserted();
   readings_skipped_ += result.skipped_readings;
   last_scan_seconds_ = cpu_seconds;
   last_latency_ = (ros::Time::now() - stamp).toSec();
@@ -395,24 +416,37 @@ std::optional<Eigen::Vector3d> CoverageRos::robotPose()
   }
 }
 
-void CoverageRos::sendGoal(const Eigen::Vector2d& p, double yaw)
+void CoverageRos::sendGoal(const MotionGoal& g)
 {
   geometry_msgs::PoseStamped goal;
   goal.header.frame_id = params_.map_frame;
   goal.header.stamp = ros::Time::now();
-  goal.pose.position.x = p.x();
-  goal.pose.position.y = p.y();
-  goal.pose.orientation.z = std::sin(yaw / 2.0);
-  goal.pose.orientation.w = std::cos(yaw / 2.0);
+  goal.pose.position.x = g.position.x();
+  goal.pose.position.y = g.position.y();
+  goal.pose.orientation.z = std::sin(g.yaw / 2.0);
+  goal.pose.orientation.w = std::cos(g.yaw / 2.0);
   goal_pub_.publish(goal);
   last_goal_ = goal;
+  sent_goal_id_ = g.id;
   action_goal_sent_ = false;
   sendActionGoal();
+  nav_msgs::Path plan;
+  plan.header = goal.header;
+  for (const Eigen::Vector2d& p : g.path)
+  {
+    geometry_msgs::PoseStamped ps;
+    ps.header = goal.header;
+    ps.pose.position.x = p.x();
+    ps.pose.position.y = p.y();
+    ps.pose.orientation = goal.pose.orientation;
+    plan.poses.push_back(ps);
+  }
+  plan_pub_.publish(plan);
 }
 
 void CoverageRos::sendActionGoal()
 {
-  if (!params_.drive || !params_.use_move_base || action_goal_sent_)
+  if (!params_.drive || !params_.use_move_base || action_goal_sent_ || sent_goal_id_ == 0)
     return;
   if (!move_base_)  // the callbacks run on the nodelet's own queue: no extra spinner thread
     move_base_ = std::make_unique<actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction>>(
@@ -425,68 +459,94 @@ void CoverageRos::sendActionGoal()
   }
   move_base_msgs::MoveBaseGoal action_goal;
   action_goal.target_pose = last_goal_;
-  move_base_->sendGoal(action_goal);
+  const std::uint64_t id = sent_goal_id_;
+  // The done callback comes from the action client's callback queue (another thread): it takes mutex_.
+  move_base_->sendGoal(action_goal, [this, id](const actionlib::SimpleClientGoalState& state,
+                                               const move_base_msgs::MoveBaseResultConstPtr&) {
+    onMoveBaseDone(id, state);
+  });
   action_goal_sent_ = true;
+  action_goal_active_ = true;
 }
 
-void CoverageRos::beginStep(const CoverageStep& step, const Eigen::Vector2d& robot)
+void CoverageRos::onMoveBaseDone(std::uint64_t id, const actionlib::SimpleClientGoalState& state)
 {
-  const std::string previous_state = state_;
-  goals_.clear();
-  goal_index_ = 0;
-  backtracking_ = false;
-  if (step.type == StepType::kMove)
+  // Called by actionlib with its own lock held, while the control loop may hold mutex_ and call into
+  // actionlib (sendGoal, cancelGoal): taking mutex_ here would deadlock. The outcome is queued under its
+  // own mutex and handed to the executor by the next control cycle.
+  std::optional<MotionOutcome> outcome;
+  switch (state.state_)
   {
-    goals_.push_back(model_->tileCenter(step.to));
-    state_ = "exploring";
+    case actionlib::SimpleClientGoalState::SUCCEEDED:
+      outcome = MotionOutcome::kSucceeded;
+      break;
+    case actionlib::SimpleClientGoalState::ABORTED:
+      outcome = MotionOutcome::kAborted;
+      break;
+    case actionlib::SimpleClientGoalState::REJECTED:
+      outcome = MotionOutcome::kRejected;
+      break;
+    case actionlib::SimpleClientGoalState::PREEMPTED:
+    case actionlib::SimpleClientGoalState::RECALLED:
+      outcome = MotionOutcome::kPreempted;
+      break;
+    default:
+      ROS_WARN_STREAM_NAMED(kLogger, "move_base goal ended in state " << state.toString() << ": treated as aborted");
+      outcome = MotionOutcome::kAborted;
   }
-  else if (step.type == StepType::kBacktrack)
+  if (*outcome != MotionOutcome::kSucceeded)
+    ROS_WARN_STREAM_NAMED(kLogger, "move_base: goal " << id << " " << toString(*outcome)
+                                                      << (state.getText().empty() ? "" : " (" + state.getText() + ")"));
+  std::lock_guard<std::mutex> lock(outcome_mutex_);
+  outcomes_.emplace_back(id, *outcome);
+}
+
+void CoverageRos::deliverOutcomes()
+{
+  std::vector<std::pair<std::uint64_t, MotionOutcome>> outcomes;
   {
-    const auto& wps = step.backtrack->waypoints;
-    // After a redirect the path starts with what was already traveled: skip it.
-    std::size_t first = 1;
-    if (!traveled_.empty())
-      first = std::min(traveled_.size(), wps.size());
-    else
-      traveled_.push_back(wps.front());
-    for (std::size_t k = first; k < wps.size(); ++k)
-      goals_.push_back(model_->tileCenter(wps[k]));
-    backtracking_ = true;
-    state_ = "backtracking";
+    std::lock_guard<std::mutex> lock(outcome_mutex_);
+    outcomes.swap(outcomes_);
   }
+  for (const auto& [id, outcome] : outcomes)
+  {
+    if (id != sent_goal_id_)
+      continue;  // a goal we replaced ourselves
+    action_goal_active_ = false;
+    executor_->reportOutcome(id, outcome, ros::Time::now().toSec());
+  }
+}
+
+void CoverageRos::syncGoal(const Eigen::Vector3d& pose)
+{
+  if (executor_->takeCancel())
+  {
+    if (move_base_ && action_goal_active_)
+      move_base_->cancelGoal();
+    action_goal_active_ = false;
+    // On the goal topic a cancel is a goal where the robot stands.
+    MotionGoal here;
+    here.id = 0;
+    here.position = pose.head<2>();
+    here.yaw = pose.z();
+    here.path = { pose.head<2>() };
+    geometry_msgs::PoseStamped goal;
+    goal.header.frame_id = params_.map_frame;
+    goal.header.stamp = ros::Time::now();
+    goal.pose.position.x = pose.x();
+    goal.pose.position.y = pose.y();
+    goal.pose.orientation.z = std::sin(pose.z() / 2.0);
+    goal.pose.orientation.w = std::cos(pose.z() / 2.0);
+    if (!params_.use_move_base)
+      goal_pub_.publish(goal);
+    plan_pub_.publish(nav_msgs::Path());
+    sent_goal_id_ = 0;
+  }
+  const auto& g = executor_->goal();
+  if (g && g->id != sent_goal_id_)
+    sendGoal(*g);
   else
-  {
-    state_ = "complete";
-    following_ = false;
-    logSummary();
-    publishStatus();
-    return;
-  }
-  following_ = !goals_.empty();
-  if (following_)
-  {
-    const Eigen::Vector2d d = goals_.front() - robot;
-    sendGoal(goals_.front(), d.norm() > 1e-6 ? std::atan2(d.y(), d.x()) : step.heading);
-  }
-  // A state change is published at once; the counters follow at ~visualization_rate (publishStatus
-  // walks the whole model and path, too much to do at every step).
-  if (state_ != previous_state)
-    publishStatus();
-}
-
-bool CoverageRos::remainingPathClear(const Eigen::Vector2d& /*robot*/) const
-{
-  if (!backtracking_ || traveled_.empty())
-    return true;
-  Eigen::Vector2d a = tileUnits(*model_, model_->tileCenter(traveled_.back()));
-  for (std::size_t k = goal_index_; k < goals_.size(); ++k)
-  {
-    const Eigen::Vector2d b = tileUnits(*model_, goals_[k]);
-    if (!segmentClear(*model_, a, b, kRobotRadiusInTiles))
-      return false;
-    a = b;
-  }
-  return true;
+    sendActionGoal();  // a goal the move_base server was not there for yet
 }
 
 void CoverageRos::onControl(const ros::TimerEvent&)
@@ -499,65 +559,108 @@ void CoverageRos::onControl(const ros::TimerEvent&)
   last_robot_ = robot;
   if (!params_.drive)
     return updatePassivePlan();
-  const auto tile = model_->worldToTile(robot);
-  if (!tile)
+  if (!model_->worldToTile(robot))
   {
     ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "the robot at (" << robot.x() << ", " << robot.y()
                                                                   << ") is outside the tile grid (~grid_origin, ~grid_size)");
     return;
   }
-  if (!engine_->started())
+  const bool was_started = engine_->started();
+  deliverOutcomes();
+  try
   {
-    if (model_->state(*tile) != TileState::kFree)
-      return;  // waiting for a scan that shows the start tile free
-    start_ = *tile;
-    engine_->start(*tile);
+    executor_->update({ robot.x(), robot.y(), pose->z() }, ros::Time::now().toSec());
+  }
+  catch (const std::exception& e)
+  {
+    ROS_ERROR_STREAM_THROTTLE_NAMED(5.0, kLogger, "coverage step failed: " << e.what());
+    return;
+  }
+  if (!was_started && engine_->started())
+  {
+    start_ = engine_->regions().front().start;
     started_wall_ = ros::WallTime::now();
-    scans_since_arrival_ = 1;
-    ROS_INFO_STREAM_NAMED(kLogger, "coverage started at tile (" << tile->i << ", " << tile->j << ")");
+    started_ros_ = ros::Time::now();
   }
-  if (engine_->complete())
-    return;
+  syncGoal(*pose);
+  const std::string previous = state_;
+  state_ = toString(executor_->state());
+  if (executor_->state() == ExecutionState::kComplete)
+    logSummary();
+  // A state change is published at once; the counters follow at ~visualization_rate (publishStatus
+  // walks the whole model and path, too much to do at every cycle).
+  if (state_ != previous)
+    publishStatus();
+}
 
-  if (following_)
+bool CoverageRos::onPause(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!params_.drive)
   {
-    sendActionGoal();  // a goal the move_base server was not there for yet
-    if ((robot - goals_[goal_index_]).norm() <= params_.goal_tolerance)
-    {
-      if (backtracking_)
-        traveled_.push_back(model_->worldToTileUnchecked(goals_[goal_index_]));
-      if (++goal_index_ < goals_.size())
-      {
-        const Eigen::Vector2d d = goals_[goal_index_] - robot;
-        sendGoal(goals_[goal_index_], std::atan2(d.y(), d.x()));
-        return;
-      }
-      following_ = false;
-      backtracking_ = false;
-      traveled_.clear();
-      scans_since_arrival_ = 0;
-      return;
-    }
-    if (backtracking_ && !remainingPathClear(robot))
-    {
-      std::vector<Tile> traveled = traveled_;
-      if (traveled.back() != *tile)
-        traveled.push_back(*tile);
-      ROS_INFO_STREAM_NAMED(kLogger, "backtracking path blocked by new sensing: replanning from tile ("
-                                         << tile->i << ", " << tile->j << ")");
-      const CoverageStep step = engine_->redirect(*tile, traveled);
-      traveled_ = traveled;
-      beginStep(step, robot);
-      if (following_ && backtracking_)
-        goals_.insert(goals_.begin(), model_->tileCenter(*tile));  // back onto the planned polyline first
-    }
-    return;
+    res.success = false;
+    res.message = "passive mode (~drive false): there is nothing to pause";
+    return true;
   }
-  // Arrived: decide the next step once a scan taken here has been inserted.
-  if (scans_since_arrival_ == 0)
-    return;
-  traveled_.clear();
-  beginStep(engine_->step(), robot);
+  std::string why;
+  res.success = executor_->pause(why);
+  res.message = why;
+  if (res.success)
+  {
+    const auto pose = robotPose();
+    syncGoal(pose.value_or(Eigen::Vector3d(last_robot_.x(), last_robot_.y(), 0.0)));
+    state_ = toString(executor_->state());
+    publishStatus();
+  }
+  ROS_INFO_STREAM_NAMED(kLogger, "~pause: " << why);
+  return true;
+}
+
+bool CoverageRos::onResume(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!params_.drive)
+  {
+    res.success = false;
+    res.message = "passive mode (~drive false): there is nothing to resume";
+    return true;
+  }
+  std::string why;
+  res.success = executor_->resume(ros::Time::now().toSec(), why);
+  res.message = why;
+  if (res.success)
+  {
+    const auto pose = robotPose();
+    syncGoal(pose.value_or(Eigen::Vector3d(last_robot_.x(), last_robot_.y(), 0.0)));
+    state_ = toString(executor_->state());
+    publishStatus();
+  }
+  ROS_INFO_STREAM_NAMED(kLogger, "~resume: " << why);
+  return true;
+}
+
+bool CoverageRos::onStop(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!params_.drive)
+  {
+    res.success = false;
+    res.message = "passive mode (~drive false): there is nothing to stop";
+    return true;
+  }
+  std::string why;
+  res.success = executor_->stop(why);
+  res.message = why;
+  if (res.success)
+  {
+    const auto pose = robotPose();
+    syncGoal(pose.value_or(Eigen::Vector3d(last_robot_.x(), last_robot_.y(), 0.0)));
+    state_ = toString(executor_->state());
+    logSummary();
+    publishStatus();
+  }
+  ROS_INFO_STREAM_NAMED(kLogger, "~stop: " << why);
+  return true;
 }
 
 void CoverageRos::updatePassivePlan()
@@ -604,7 +707,13 @@ void CoverageRos::onVisualization(const ros::TimerEvent&)
   if (shown && model && shown->started())
   {
     if (coverage_path_pub_.getNumSubscribers() > 0)
-      coverage_path_pub_.publish(makePath(shown->fullPath(), *model, params_.map_frame, stamp));
+    {
+      // Driving: the path the robot really drove; passive: the preview's planned path.
+      if (params_.drive && executor_)
+        coverage_path_pub_.publish(makePointPath(executor_->robotPath(), params_.map_frame, stamp));
+      else
+        coverage_path_pub_.publish(makePath(shown->fullPath(), *model, params_.map_frame, stamp));
+    }
     if (backtracking_path_pub_.getNumSubscribers() > 0)
     {
       const std::vector<Tile> last = shown->backtracks().empty() ? std::vector<Tile>{} : shown->backtracks().back().waypoints;
@@ -653,6 +762,19 @@ void CoverageRos::publishStatus()
     s.planner_expanded = m.expanded;
     s.planner_peak_held = m.peak_held;
     s.planner_seconds = m.planner_seconds;
+    s.unreachable_tiles = static_cast<uint32_t>(m.unreachable_tiles);
+  }
+  if (params_.drive && executor_)
+  {
+    const ExecutorStats& x = executor_->stats();
+    s.goals_sent = static_cast<uint32_t>(x.goals_sent);
+    s.goal_retries = static_cast<uint32_t>(x.retries);
+    s.goal_failures = static_cast<uint32_t>(x.failures);
+    s.progress_timeouts = static_cast<uint32_t>(x.timeouts);
+    s.travelled_distance = x.travelled;
+    if (engine_->started())
+      s.execution_seconds = (executor_->state() == ExecutionState::kComplete ? x.completed_at : ros::Time::now().toSec()) -
+                            x.started_at;
   }
   s.scans_inserted = static_cast<uint32_t>(scans_inserted_);
   s.scans_rejected = static_cast<uint32_t>(scans_rejected_);
@@ -679,6 +801,19 @@ void CoverageRos::logSummary()
                                                        << " " << m.planner_seconds << " s / " << m.expanded
                                                        << " expanded, " << scans_inserted_ << " scans, wall "
                                                        << m.total_seconds << " s");
+  if (executor_)
+  {
+    const ExecutorStats& x = executor_->stats();
+    const double end = x.completed_at > 0.0 ? x.completed_at : ros::Time::now().toSec();
+    ROS_INFO_STREAM_NAMED(kLogger, "execution: " << toString(executor_->state()) << " after " << end - x.started_at
+                                                 << " s of ROS time, " << x.travelled << " m driven, "
+                                                 << m.unreachable_tiles << " tiles unreachable, " << x.goals_sent
+                                                 << " goals (" << x.succeeded << " succeeded, " << x.aborted
+                                                 << " aborted, " << x.rejected << " rejected, " << x.preempted
+                                                 << " preempted), " << x.timeouts << " progress timeouts, "
+                                                 << x.retries << " retries, " << x.stopped_short
+                                                 << " stopped short, " << x.redirects << " redirects");
+  }
 }
 
 std::string CoverageRos::writeOutputs()

@@ -1,11 +1,16 @@
 #include <online_coverage/ros/simulated_robot.h>
 
+#include <online_coverage/core/grid_search.h>
+#include <online_coverage/core/planners.h>
+#include <online_coverage/core/sensor.h>
+
 #include <rosgraph_msgs/Clock.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_msgs/UInt32.h>
 
 #include <cmath>
+#include <sstream>
 #include <limits>
 #include <stdexcept>
 
@@ -56,6 +61,10 @@ SimulatedRobotParams SimulatedRobotParams::load(const ros::NodeHandle& pnh)
   pnh.param("scan_rate", p.scan_rate, p.scan_rate);
   pnh.param("max_speed", p.max_speed, p.max_speed);
   pnh.param("max_turn_rate", p.max_turn_rate, p.max_turn_rate);
+  pnh.param("max_accel", p.max_accel, p.max_accel);
+  pnh.param("xy_goal_tolerance", p.xy_goal_tolerance, p.xy_goal_tolerance);
+  pnh.param("abort_every", p.abort_every, p.abort_every);
+  pnh.param("abort_delay", p.abort_delay, p.abort_delay);
   pnh.param("speed", p.speed, p.speed);
   pnh.param("publish_clock", p.publish_clock, p.publish_clock);
   pnh.param("step", p.step, p.step);
@@ -74,11 +83,18 @@ void SimulatedRobotParams::validate() const
                                  { "scan_rate", scan_rate },
                                  { "max_speed", max_speed },
                                  { "max_turn_rate", max_turn_rate },
+                                 { "max_accel", max_accel },
                                  { "speed", speed },
                                  { "step", step },
                                  { "update_rate", update_rate } })
     if (!(v > 0.0) || !std::isfinite(v))
       bad(name, std::to_string(v), "must be a positive number");
+  if (!(xy_goal_tolerance >= 0.0) || !std::isfinite(xy_goal_tolerance))
+    bad("xy_goal_tolerance", std::to_string(xy_goal_tolerance), "must be >= 0 metres");
+  if (abort_every < 0)
+    bad("abort_every", std::to_string(abort_every), "must be >= 0 (0: no injected aborts)");
+  if (!(abort_delay >= 0.0) || !std::isfinite(abort_delay))
+    bad("abort_delay", std::to_string(abort_delay), "must be >= 0 seconds");
   if (!start.empty() && start.size() != 2)
     bad("start", std::to_string(start.size()) + " values", "must be [x, y] in metres");
 }
@@ -98,6 +114,11 @@ SimulatedRobot::SimulatedRobot(ros::NodeHandle nh, ros::NodeHandle pnh)
   laser.seed = static_cast<std::uint32_t>(params_.seed);
   laser.mount_height = params_.mount_height;
   laser_ = std::make_unique<mapping::SimulatedLaser>(truth_, laser);
+  known_ = std::make_unique<CoverageModel>(makeModel(truth_));
+  for (int j = 0; j < truth_.rows; ++j)
+    for (int i = 0; i < truth_.cols; ++i)
+      known_->setState({ i, j }, truth_.isFree({ i, j }) ? TileState::kFree : TileState::kObstacle);
+  route_planner_ = makePlanner("AStarSPT");
 
   if (params_.start.empty())
   {
@@ -208,60 +229,133 @@ void SimulatedRobot::integrate(double dt)
 {
   // The action server calls onActionGoal() holding its own lock, which then takes mutex_; so the action
   // server is never called while mutex_ is held here (lock order: server, then mutex_).
-  bool succeeded = false;
+  ActionEnd end = ActionEnd::kNone;
+  std::string reason;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    succeeded = step(dt);
+    end = step(dt);
+    reason = abort_reason_;
   }
-  if (succeeded)
+  if (end == ActionEnd::kSucceeded)
     action_->setSucceeded();
+  else if (end == ActionEnd::kAborted)
+    action_->setAborted(move_base_msgs::MoveBaseResult(), reason);
 }
 
-bool SimulatedRobot::step(double dt)
+SimulatedRobot::ActionEnd SimulatedRobot::step(double dt)
 {
-  bool succeeded = false;
-  if (goal_)
+  ActionEnd end = ActionEnd::kNone;
+  if (goal_ && action_active_ && abort_in_)
   {
-    const Eigen::Vector2d d = *goal_ - pose_.head<2>();
+    // An aborted goal (injected, or one that ends in an obstacle): the base stands and gives up later.
+    *abort_in_ -= dt;
+    v_ = 0.0;
+    if (*abort_in_ <= 0.0)
+    {
+      goal_.reset();
+      action_active_ = false;
+      abort_in_.reset();
+      end = ActionEnd::kAborted;
+    }
+  }
+  else if (goal_)
+  {
+    const bool last = route_.size() <= 1;
+    const Eigen::Vector2d target = route_.empty() ? *goal_ : route_.front();
+    const Eigen::Vector2d d = target - pose_.head<2>();
     const double dist = d.norm();
-    if (dist < 1e-4)
+    if (!last && dist < 1e-4)
+    {
+      pose_.head<2>() = target;
+      v_ = 0.0;
+      route_.erase(route_.begin());
+    }
+    else if (action_active_ && last && dist <= params_.xy_goal_tolerance)
+    {
+      // move_base's goal check: within xy_goal_tolerance the base stops and reports success.
+      v_ = 0.0;
+      goal_.reset();
+      action_active_ = false;
+      end = ActionEnd::kSucceeded;
+    }
+    else if (dist < 1e-4)
     {
       pose_.head<2>() = *goal_;
+      v_ = 0.0;
       goal_.reset();
-      succeeded = action_active_;
+      end = action_active_ ? ActionEnd::kSucceeded : ActionEnd::kNone;
       action_active_ = false;
     }
     else
     {
       const double err = wrapAngle(std::atan2(d.y(), d.x()) - pose_.z());
-      const double turn = std::clamp(err / dt, -params_.max_turn_rate, params_.max_turn_rate);
-      pose_.z() = wrapAngle(pose_.z() + turn * dt);
-      if (std::abs(err) < 0.05)
+      if (std::abs(err) >= 0.05 && v_ > 0.0)
       {
-        const double v = std::min(params_.max_speed * dt, dist);
-        pose_.head<2>() += d / dist * v;
+        // A new direction while moving: brake along the current heading first; an emulated move_base
+        // then plans again from where the robot stopped.
+        v_ = std::max(0.0, v_ - params_.max_accel * dt);
+        pose_.head<2>() += Eigen::Vector2d(std::cos(pose_.z()), std::sin(pose_.z())) * v_ * dt;
+        if (v_ == 0.0 && action_active_)
+        {
+          route_ = planRoute(*goal_);
+          if (route_.empty())
+          {
+            abort_in_ = params_.abort_delay;
+            abort_reason_ = "no global plan to the goal";
+          }
+        }
+      }
+      else
+      {
+        const double turn = std::clamp(err / dt, -params_.max_turn_rate, params_.max_turn_rate);
+        pose_.z() = wrapAngle(pose_.z() + turn * dt);
+        if (std::abs(err) < 0.05)
+        {
+          // Trapezoidal speed: accelerate, cruise, and brake so as to stop at the goal.
+          const double stop_speed = std::sqrt(2.0 * params_.max_accel * dist);
+          const double target = std::min(params_.max_speed, stop_speed);
+          v_ = target > v_ ? std::min(target, v_ + params_.max_accel * dt) : target;
+          const double ds = std::min(v_ * dt, dist);
+          pose_.head<2>() += d / dist * ds;
+        }
       }
     }
   }
-  // Collision counting: the disc (90 % of its radius) against the ground truth's blocked pixels.
-  bool hit = laser_->grid().blocked(pose_.x(), pose_.y());
-  for (int k = 0; k < 16 && !hit; ++k)
+  else if (v_ > 0.0)
   {
-    const double a = k * M_PI / 8.0;
-    hit = laser_->grid().blocked(pose_.x() + 0.9 * params_.robot_radius * std::cos(a),
-                                 pose_.y() + 0.9 * params_.robot_radius * std::sin(a));
+    // No goal (cancelled): brake along the heading.
+    v_ = std::max(0.0, v_ - params_.max_accel * dt);
+    pose_.head<2>() += Eigen::Vector2d(std::cos(pose_.z()), std::sin(pose_.z())) * v_ * dt;
   }
+  // Collision counting: the disc (90 % of its radius) against the ground truth's blocked pixels.
+  const bool hit = discBlocked(pose_.head<2>());
   if (hit && !in_collision_)
   {
     ++collisions_;
-    ROS_WARN_STREAM_NAMED(kLogger, "collision at (" << pose_.x() << ", " << pose_.y() << "), " << collisions_
-                                                    << " so far");
+    std::ostringstream where;
+    where << "collision at (" << pose_.x() << ", " << pose_.y() << "), heading " << pose_.z() << " rad, speed " << v_
+          << " m/s";
+    if (goal_)
+      where << ", driving to (" << goal_->x() << ", " << goal_->y() << ")";
+    ROS_WARN_STREAM_NAMED(kLogger, where.str() << ", " << collisions_ << " so far");
     std_msgs::UInt32 msg;
     msg.data = collisions_;
     collisions_pub_.publish(msg);
   }
   in_collision_ = hit;
-  return succeeded;
+  return end;
+}
+
+bool SimulatedRobot::discBlocked(const Eigen::Vector2d& p) const
+{
+  bool hit = laser_->grid().blocked(p.x(), p.y());
+  for (int k = 0; k < 16 && !hit; ++k)
+  {
+    const double a = k * M_PI / 8.0;
+    hit = laser_->grid().blocked(p.x() + 0.9 * params_.robot_radius * std::cos(a),
+                                 p.y() + 0.9 * params_.robot_radius * std::sin(a));
+  }
+  return hit;
 }
 
 void SimulatedRobot::publishTf(const ros::Time& now)
@@ -308,6 +402,35 @@ void SimulatedRobot::onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg)
     return;
   }
   goal_ = Eigen::Vector2d(msg->pose.position.x, msg->pose.position.y);
+  route_ = { *goal_ };  // a goal on the topic is driven to in a straight line
+}
+
+std::vector<Eigen::Vector2d> SimulatedRobot::planRoute(const Eigen::Vector2d& goal) const
+{
+  const auto from = known_->worldToTile(pose_.head<2>());
+  const auto to = known_->worldToTile(goal);
+  if (!from || !to)
+    return {};
+  if (*from == *to)
+    return { goal };
+  const PlanResult plan = route_planner_->plan(*known_, *from, *to);
+  if (plan.status == PlanStatus::kInvalidStart)
+    return { goal };  // the robot's centre is on a tile with an obstacle pixel: no plan from there, drive straight
+  if (!plan.solved())
+    return {};
+  std::vector<Eigen::Vector2d> route;
+  const auto units = [&](const Eigen::Vector2d& p) -> Eigen::Vector2d {
+    return (p - known_->origin()) / known_->tileSize();
+  };
+  // Leave out the own tile's centre when the way to the next vertex is clear from where the robot is.
+  std::size_t first = 0;
+  if (plan.waypoints.size() >= 2 &&
+      segmentClear(*known_, units(pose_.head<2>()), units(known_->tileCenter(plan.waypoints[1])), kRobotRadiusInTiles))
+    first = 1;
+  for (std::size_t k = first; k + 1 < plan.waypoints.size(); ++k)
+    route.push_back(known_->tileCenter(plan.waypoints[k]));
+  route.push_back(goal);
+  return route;
 }
 
 void SimulatedRobot::onActionGoal()
@@ -316,6 +439,32 @@ void SimulatedRobot::onActionGoal()
   const auto goal = action_->acceptNewGoal();
   goal_ = Eigen::Vector2d(goal->target_pose.pose.position.x, goal->target_pose.pose.position.y);
   action_active_ = true;
+  abort_in_.reset();
+  ++action_goals_;
+  // Failure injection, and what move_base does with a goal in an obstacle: no plan, abort after a while.
+  if (params_.abort_every > 0 && action_goals_ % static_cast<std::uint64_t>(params_.abort_every) == 0)
+  {
+    abort_in_ = params_.abort_delay;
+    abort_reason_ = "injected failure (~abort_every " + std::to_string(params_.abort_every) + ")";
+  }
+  else if (discBlocked(*goal_))
+  {
+    abort_in_ = params_.abort_delay;
+    abort_reason_ = "the goal lies in an obstacle: no plan";
+  }
+  else
+  {
+    // As move_base: a global plan around what is known (here the ground truth), then the local motion.
+    route_ = planRoute(*goal_);
+    ROS_DEBUG_STREAM_NAMED(kLogger, "goal from (" << pose_.x() << ", " << pose_.y() << ") at " << v_ << " m/s: route of "
+                                                  << route_.size() << " points to (" << goal_->x() << ", "
+                                                  << goal_->y() << ")");
+    if (route_.empty())
+    {
+      abort_in_ = params_.abort_delay;
+      abort_reason_ = "no global plan to the goal";
+    }
+  }
 }
 
 void SimulatedRobot::onActionPreempt()

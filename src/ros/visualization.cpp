@@ -79,6 +79,25 @@ nav_msgs::OccupancyGrid makeTileGrid(const CoverageModel& model, const std::stri
   return g;
 }
 
+nav_msgs::Path makePointPath(const std::vector<Eigen::Vector2d>& points, const std::string& frame,
+                             const ros::Time& stamp)
+{
+  nav_msgs::Path path;
+  path.header.frame_id = frame;
+  path.header.stamp = stamp;
+  path.poses.reserve(points.size());
+  for (const Eigen::Vector2d& p : points)
+  {
+    geometry_msgs::PoseStamped ps;
+    ps.header = path.header;
+    ps.pose.position.x = p.x();
+    ps.pose.position.y = p.y();
+    ps.pose.orientation.w = 1.0;
+    path.poses.push_back(ps);
+  }
+  return path;
+}
+
 nav_msgs::Path makePath(const std::vector<Tile>& tiles, const CoverageModel& model, const std::string& frame,
                         const ros::Time& stamp)
 {

@@ -1,6 +1,9 @@
 // rostest node: follows a simulated coverage (demo.launch) to completion and checks its topics.
 // Parameters: ~map (the simulated world), ~expected_planner, ~robot_radius (0.1), ~min_rate (0.97),
-// ~timeout (wall seconds, 240).
+// ~timeout (wall seconds, 240), ~max_unreachable (tiles reported unreachable allowed at the end; -1: any),
+// ~scenario: "" (none), "push" (someone else publishes goals to /coverage/goal for ~push_seconds of ROS
+// time, from ~push_at of the ground truth's reachable tiles covered), "pause" (~pause for ~pause_seconds
+// of ROS time at ~push_at, then ~resume, checking the services' answers).
 #include <online_coverage/CoverageStatus.h>
 #include <online_coverage/core/map_io.h>
 
@@ -8,7 +11,9 @@
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
+#include <geometry_msgs/PoseStamped.h>
 #include <std_msgs/UInt32.h>
+#include <std_srvs/Trigger.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <set>
@@ -26,6 +31,11 @@ protected:
     pnh.param("robot_radius", robot_radius_, 0.1);
     pnh.param("min_rate", min_rate_, 0.97);
     pnh.param("timeout", timeout_, 240.0);
+    pnh.param("max_unreachable", max_unreachable_, 0);
+    pnh.param<std::string>("scenario", scenario_, "");
+    pnh.param("push_at", push_at_, 0.3);
+    pnh.param("push_seconds", push_seconds_, 20.0);
+    pnh.param("pause_seconds", pause_seconds_, 10.0);
     status_sub_ = nh_.subscribe<oc::CoverageStatus>("/coverage/status", 10,
                                                     [this](const oc::CoverageStatus::ConstPtr& s) { status_ = s; });
     markers_sub_ = nh_.subscribe<visualization_msgs::MarkerArray>(
@@ -55,8 +65,84 @@ protected:
     return pred();
   }
 
+  /// Spins for `seconds` of ROS time (simulated), calling each() every cycle.
+  template <typename Each>
+  void spinRos(double seconds, Each each)
+  {
+    const ros::Time end = ros::Time::now() + ros::Duration(seconds);
+    const ros::WallTime wall_end = ros::WallTime::now() + ros::WallDuration(timeout_);
+    while (ros::ok() && ros::Time::now() < end && ros::WallTime::now() < wall_end)
+    {
+      ros::spinOnce();
+      each();
+      ros::WallDuration(0.01).sleep();
+    }
+  }
+
+  bool call(const std::string& service, std::string& message)
+  {
+    std_srvs::Trigger t;
+    EXPECT_TRUE(ros::service::waitForService(service, ros::Duration(10.0))) << service;
+    EXPECT_TRUE(ros::service::call(service, t)) << service;
+    message = t.response.message;
+    return t.response.success;
+  }
+
+  std::size_t groundTruthReachable() const
+  {
+    const oc::GroundTruth truth = oc::loadGroundTruth(map_, robot_radius_);
+    std::size_t n = 0;
+    for (auto r : oc::reachableFrom(truth, oc::defaultStart(truth)))
+      n += r;
+    return n;
+  }
+
+  /// Someone else drives the robot: goals on /coverage/goal, two tiles back along its own path.
+  void push(std::size_t reachable)
+  {
+    ASSERT_TRUE(waitFor([&] { return status_ && status_->covered_tiles >= push_at_ * reachable; }, timeout_));
+    ASSERT_TRUE(waitFor([&] { return coverage_path_ && coverage_path_->poses.size() > 10; }, 30.0));
+    ros::Publisher pub = nh_.advertise<geometry_msgs::PoseStamped>("/coverage/goal", 10);
+    geometry_msgs::PoseStamped goal = coverage_path_->poses[coverage_path_->poses.size() - 9];
+    goal.header.frame_id = "map";
+    const std::uint32_t covered_before = status_->covered_tiles;
+    ros::Time last = ros::Time(0);
+    spinRos(push_seconds_, [&] {
+      if ((ros::Time::now() - last).toSec() > 0.2)
+      {
+        goal.header.stamp = ros::Time::now();
+        pub.publish(goal);
+        last = ros::Time::now();
+      }
+    });
+    ROS_INFO_STREAM("pushed for " << push_seconds_ << " s: covered " << covered_before << " -> "
+                                  << status_->covered_tiles << ", state " << status_->state);
+  }
+
+  void pauseAndResume(std::size_t reachable)
+  {
+    ASSERT_TRUE(waitFor([&] { return status_ && status_->covered_tiles >= push_at_ * reachable; }, timeout_));
+    std::string message;
+    EXPECT_FALSE(call("/coverage/resume", message)) << "resume while not paused: " << message;
+    EXPECT_NE(message.find("not paused"), std::string::npos) << message;
+    ASSERT_TRUE(call("/coverage/pause", message)) << message;
+    EXPECT_FALSE(call("/coverage/pause", message)) << "pause while paused: " << message;
+    ASSERT_TRUE(waitFor([&] { return status_->state == "paused"; }, 10.0));
+    spinRos(1.0, [] {});  // the robot brakes
+    const std::uint32_t covered = status_->covered_tiles;
+    const double travelled = status_->travelled_distance;
+    spinRos(pause_seconds_, [] {});
+    EXPECT_EQ(status_->state, "paused");
+    EXPECT_EQ(status_->covered_tiles, covered) << "covered tiles while paused";
+    EXPECT_NEAR(status_->travelled_distance, travelled, 0.05) << "moved while paused";
+    ASSERT_TRUE(call("/coverage/resume", message)) << message;
+    ASSERT_TRUE(waitFor([&] { return status_->state != "paused"; }, 10.0));
+  }
+
   ros::NodeHandle nh_;
-  std::string map_, expected_planner_;
+  std::string map_, expected_planner_, scenario_;
+  int max_unreachable_ = 0;
+  double push_at_ = 0.3, push_seconds_ = 20.0, pause_seconds_ = 10.0;
   double robot_radius_ = 0.1, min_rate_ = 0.97, timeout_ = 240.0;
   ros::Subscriber status_sub_, markers_sub_, tiles_sub_, path_sub_, bt_sub_, collisions_sub_;
   oc::CoverageStatus::ConstPtr status_;
@@ -68,6 +154,12 @@ protected:
 
 TEST_F(CoverageRunTest, CompletesWithTheNamedPlannerAndReportsItsTopics)
 {
+  if (scenario_ == "push")
+    push(groundTruthReachable());
+  else if (scenario_ == "pause")
+    pauseAndResume(groundTruthReachable());
+  else
+    ASSERT_TRUE(scenario_.empty()) << "unknown ~scenario '" << scenario_ << "'";
   ASSERT_TRUE(waitFor([&] { return status_ && status_->state == "complete"; }, timeout_))
       << "coverage not complete within " << timeout_ << " s; last state "
       << (status_ ? status_->state + ", covered " + std::to_string(status_->covered_tiles) : std::string("none"));
@@ -80,8 +172,21 @@ TEST_F(CoverageRunTest, CompletesWithTheNamedPlannerAndReportsItsTopics)
   for (auto r : reach)
     reachable += r;
   ASSERT_GT(reachable, 0u);
-  EXPECT_GE(status_->covered_tiles, min_rate_ * reachable)
-      << status_->covered_tiles << " covered of " << reachable << " reachable in the ground truth";
+  // Every known reachable tile is covered or reported unreachable, and together they are (almost) the
+  // ground truth's reachable tiles.
+  EXPECT_EQ(status_->covered_tiles + status_->unreachable_tiles, status_->known_reachable_tiles);
+  EXPECT_GE(status_->covered_tiles + status_->unreachable_tiles, min_rate_ * reachable)
+      << status_->covered_tiles << " covered and " << status_->unreachable_tiles << " unreachable of " << reachable
+      << " reachable in the ground truth";
+  if (max_unreachable_ >= 0)
+    EXPECT_LE(status_->unreachable_tiles, static_cast<std::uint32_t>(max_unreachable_));
+  std::string message;
+  EXPECT_FALSE(call("/coverage/pause", message)) << "pause when complete: " << message;
+  EXPECT_NE(message.find("complete"), std::string::npos) << message;
+  ROS_INFO_STREAM("complete: " << status_->covered_tiles << " covered, " << status_->unreachable_tiles
+                               << " unreachable, " << status_->goals_sent << " goals, " << status_->goal_retries
+                               << " retries, " << status_->progress_timeouts << " timeouts, "
+                               << status_->execution_seconds << " s");
   EXPECT_LE(status_->covered_tiles, reachable) << "covered more tiles than the ground truth has";
   EXPECT_GE(status_->regions, 1u);
   EXPECT_EQ(status_->backtracks + 1, status_->regions);

@@ -70,7 +70,8 @@ struct MotionGoal
   };
   std::uint64_t id = 0;
   Kind kind = Kind::kLane;
-  Eigen::Vector2d position{ 0, 0 };   //!< map frame [m]
+  Eigen::Vector2d position{ 0, 0 };   //!< map frame [m]: where to send the base
+  Eigen::Vector2d aim{ 0, 0 };        //!< the tile centre the goal is for (position, or short of it; see below)
   double yaw = 0.0;                   //!< heading on arrival [rad]
   std::vector<Eigen::Vector2d> path;  //!< from the robot to `position` and on (the ~plan of a local planner)
   int attempt = 1;                    //!< 1 for the first try, 2 for the retry
@@ -91,6 +92,7 @@ struct ExecutorStats
   std::size_t redirects = 0;           //!< backtracks replanned because new sensing blocked them
   std::size_t abandoned = 0;           //!< backtrack targets given up
   double travelled = 0.0;              //!< [m] of robot motion
+  double base_tolerance = 0.0;         //!< [m] the largest distance a base reported arrival at, beyond the radius
   double started_at = 0.0;             //!< [s] clock of the first update after the start
   double completed_at = 0.0;           //!< [s] clock of completion (0 while running)
 };
@@ -175,6 +177,10 @@ private:
   void planJoin(const Eigen::Vector2d& robot, const Tile& to, double now);
   void issue(MotionGoal::Kind kind, const Eigen::Vector2d& position, double yaw, std::vector<Eigen::Vector2d> path,
              double now, bool retry = false);
+  /// A lane goal for `end`: past it by the base's observed tolerance when the point there is traversable,
+  /// so that a base stopping that far short still sweeps `end`'s centre.
+  Eigen::Vector2d laneGoalPoint(const Tile& end, const Tile& direction) const;
+  void learnTolerance(const Eigen::Vector2d& robot);
   void checkProgress(const Eigen::Vector2d& robot, double now);
   void fail(const std::string& why, double now);
   void giveUp(const std::string& why, double now);
@@ -195,6 +201,7 @@ private:
   std::optional<MotionGoal> goal_;
   std::optional<MotionGoal> held_;  //!< the goal withdrawn by pause()
   std::optional<std::pair<std::uint64_t, MotionOutcome>> pending_;  //!< an outcome of goal_ not yet handled
+  std::optional<double> success_since_;  //!< when a "succeeded" of a lane whose next tile is unswept came
   std::uint64_t next_id_ = 1;
 
   // The current try: what it is for, and the progress made.

@@ -8,6 +8,7 @@
 #include <online_coverage/core/backtracking_planner.h>
 #include <online_coverage/core/coverage.h>
 #include <online_coverage/core/coverage_model.h>
+#include <online_coverage/core/executor.h>
 #include <online_coverage/mapping/scan_mapper.h>
 
 #include <actionlib/client/simple_action_client.h>
@@ -57,7 +58,10 @@ struct CoverageRosParams
   bool drive = true;                  //!< false: passive (bag) mode, no goals
   bool use_move_base = false;         //!< also send goals to a move_base action server
   std::string move_base_action = "move_base";
-  double goal_tolerance = 0.01;       //!< arrival distance to a goal [m]; larger cuts corners
+  double goal_tolerance = 0.1;        //!< arrival at a waypoint [m], in (0, tile]; <= robot_radius sweeps its centre
+  double progress_timeout = 20.0;     //!< [s] without progress towards the goal: the try failed
+  bool continuous_lanes = true;       //!< one goal per lane (false: one per tile, stop and go)
+  int max_reoffers = 2;               //!< how often an unreachable tile is offered again
   double control_rate = 20.0;         //!< [Hz]
   double visualization_rate = 2.0;    //!< markers, tiles, paths [Hz]
   double plan_rate = 1.0;             //!< passive mode: plan preview [Hz]
@@ -101,10 +105,16 @@ private:
   std::string writeSnapshotPng();
 
   std::optional<Eigen::Vector3d> robotPose();  //!< x, y, yaw in the map frame
-  void beginStep(const CoverageStep& step, const Eigen::Vector2d& robot);
-  void sendGoal(const Eigen::Vector2d& p, double yaw);
+  void sendGoal(const MotionGoal& goal);
   void sendActionGoal();
-  bool remainingPathClear(const Eigen::Vector2d& robot) const;
+  void onMoveBaseDone(std::uint64_t id, const actionlib::SimpleClientGoalState& state);
+  /// Hands the queued move_base outcomes to the executor (under mutex_).
+  void deliverOutcomes();
+  /// Sends the executor's goal when it is new, and cancels when it was withdrawn.
+  void syncGoal(const Eigen::Vector3d& pose);
+  bool onPause(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool onResume(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool onStop(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   void updatePassivePlan();
   void publishStatus();
   void logSummary();
@@ -131,32 +141,32 @@ private:
   std::unique_ptr<actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction>> move_base_;
 
   ros::Publisher goal_pub_, tiles_pub_, coverage_path_pub_, backtracking_path_pub_, markers_pub_,
-      octomap_markers_pub_, status_pub_;
-  ros::ServiceServer reset_srv_, save_srv_, snapshot_srv_, configure_srv_;
+      octomap_markers_pub_, status_pub_, plan_pub_;
+  ros::ServiceServer reset_srv_, save_srv_, snapshot_srv_, configure_srv_, pause_srv_, resume_srv_, stop_srv_;
   ros::Timer control_timer_, visualization_timer_, snapshot_timer_;
 
+  std::mutex outcome_mutex_;  //!< protects outcomes_ only (taken by actionlib's done callback)
+  std::vector<std::pair<std::uint64_t, MotionOutcome>> outcomes_;
   std::mutex mutex_;  //!< protects everything below
   std::unique_ptr<CoverageModel> model_;
   std::unique_ptr<mapping::ScanMapper> mapper_;
   std::unique_ptr<OnlineCoverage> engine_;
+  std::unique_ptr<CoverageExecutor> executor_;  //!< goals out, poses and outcomes in (driving mode)
   std::unique_ptr<CoverageModel> preview_model_;  //!< passive mode: the model the preview ran on
   std::unique_ptr<OnlineCoverage> preview_;       //!< passive mode: the plan on what has been seen
   std::size_t preview_journal_size_ = 0;
   ros::Time last_preview_;
   Tile start_;
   std::string state_ = "waiting";
-  std::vector<Eigen::Vector2d> goals_;  //!< waypoints still to reach [m]
-  std::vector<Tile> traveled_;          //!< backtrack vertices reached so far
-  std::size_t goal_index_ = 0;
-  bool following_ = false;
   geometry_msgs::PoseStamped last_goal_;  //!< the goal last published
+  std::uint64_t sent_goal_id_ = 0;        //!< the executor's id of last_goal_ (0: none)
   bool action_goal_sent_ = false;         //!< last_goal_ went to move_base
-  bool backtracking_ = false;
-  std::size_t scans_since_arrival_ = 0;
+  bool action_goal_active_ = false;       //!< move_base has a goal of ours that has not ended
   std::size_t scans_inserted_ = 0, scans_rejected_ = 0, readings_skipped_ = 0;
   double last_scan_seconds_ = 0.0, last_latency_ = 0.0;
   bool summary_logged_ = false;
   ros::WallTime started_wall_;
+  ros::Time started_ros_;
   Eigen::Vector2d last_robot_{ 0, 0 };
 };
 

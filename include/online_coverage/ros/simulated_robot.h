@@ -1,6 +1,8 @@
 // A kinematic robot with a simulated planar laser on a ground-truth map, for demos and rostests.
 #pragma once
 
+#include <online_coverage/core/backtracking_planner.h>
+#include <online_coverage/core/coverage_model.h>
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/mapping/laser_scanner.h>
 
@@ -44,6 +46,10 @@ struct SimulatedRobotParams
   double scan_rate = 10.0;             //!< [Hz] of simulated time
   double max_speed = 0.5;              //!< [m/s]
   double max_turn_rate = 2.0;          //!< [rad/s]
+  double max_accel = 1.0;              //!< [m/s^2]: speeds up and slows down to stop at the goal
+  double xy_goal_tolerance = 0.1;      //!< [m]: an action goal succeeds this close, as move_base's
+  int abort_every = 0;                 //!< abort every n-th action goal (0: never), failure injection
+  double abort_delay = 2.0;            //!< [s] before a goal is aborted (injected, or ending in an obstacle)
   double speed = 1.0;                  //!< simulated seconds per wall second (with publish_clock)
   bool publish_clock = false;          //!< publish /clock (run with /use_sim_time true)
   double step = 0.01;                  //!< integration sub-step [s of simulated time]
@@ -71,8 +77,19 @@ public:
 private:
   void loop();
   void integrate(double dt);
-  /// One sub-step of the motion under mutex_; @return whether an action goal was reached.
-  bool step(double dt);
+  enum class ActionEnd
+  {
+    kNone,
+    kSucceeded,
+    kAborted,
+  };
+  /// One sub-step of the motion under mutex_; @return how the action goal ended in it, if it did.
+  ActionEnd step(double dt);
+  /// The route an emulated move_base drives to goal: a global plan on the ground truth's tiles (A*SPT),
+  /// ending at the goal itself; empty when there is none.
+  std::vector<Eigen::Vector2d> planRoute(const Eigen::Vector2d& goal) const;
+  /// Whether the disc (90 % of the radius) at p meets a blocked pixel of the ground truth.
+  bool discBlocked(const Eigen::Vector2d& p) const;
   void publishScan(const ros::Time& now);
   void publishTf(const ros::Time& now);
   void onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg);
@@ -95,7 +112,14 @@ private:
   std::mutex mutex_;  //!< protects the pose, the goal and the action state
   Eigen::Vector3d pose_{ 0, 0, 0 };  //!< x, y, yaw
   std::optional<Eigen::Vector2d> goal_;
+  std::vector<Eigen::Vector2d> route_;  //!< points still to drive to; the last is goal_
+  std::unique_ptr<CoverageModel> known_;  //!< the ground truth as tiles, for the emulated move_base's plans
+  std::unique_ptr<BacktrackingPlanner> route_planner_;
   bool action_active_ = false;
+  double v_ = 0.0;                    //!< forward speed [m/s]
+  std::uint64_t action_goals_ = 0;    //!< action goals received
+  std::optional<double> abort_in_;    //!< [s] until the current action goal is aborted
+  std::string abort_reason_;
   std::uint32_t collisions_ = 0;
   bool in_collision_ = false;
 

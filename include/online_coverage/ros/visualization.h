@@ -4,6 +4,7 @@
 #include <online_coverage/core/coverage.h>
 #include <online_coverage/core/coverage_model.h>
 
+#include <Eigen/Core>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
 #include <octomap/OcTree.h>
@@ -29,6 +30,10 @@ nav_msgs::OccupancyGrid makeTileGrid(const CoverageModel& model, const std::stri
 /// A path through tile centres.
 nav_msgs::Path makePath(const std::vector<Tile>& tiles, const CoverageModel& model, const std::string& frame,
                         const ros::Time& stamp);
+
+/// A path through map-frame points (the robot's own path).
+nav_msgs::Path makePointPath(const std::vector<Eigen::Vector2d>& points, const std::string& frame,
+                             const ros::Time& stamp);
 
 /// The colour of region k (1-based): well separated hues, the same in rviz and in the snapshots' spirit.
 std_msgs::ColorRGBA regionColour(int region_index, float alpha = 0.6f);

@@ -1,0 +1,43 @@
+<!-- The coverage nodelet alone, for a robot that already has a laser, tf (map -> odom -> base_link ->
+     laser, e.g. from gmapping, cartographer or amcl) and move_base. It sends its goals to move_base and
+     reads their outcomes; the tiles, markers and status are under /coverage/.
+     roslaunch online_coverage coverage.launch robot_radius:=0.17 scan:=/scan
+     Bring-up notes: README, "Running on a robot". -->
+<launch>
+  <arg name="robot_radius" default="0.17" doc="robot radius [m] (TurtleBot3 Burger: about 0.1, Waffle: 0.17); tiles are 2 x robot_radius"/>
+  <arg name="planner" default="online_coverage/TWPS" doc="backtracking planner plugin"/>
+  <arg name="criterion" default="eq5" doc="eq2 or eq5"/>
+  <arg name="scan" default="scan" doc="sensor_msgs/LaserScan topic"/>
+  <arg name="map_frame" default="map" doc="the fixed frame of SLAM or localisation"/>
+  <arg name="base_frame" default="base_link" doc="the robot's base frame"/>
+  <arg name="move_base" default="move_base" doc="move_base's action namespace"/>
+  <arg name="goal_tolerance" default="0.15" doc="arrival at a waypoint [m], at most one tile; keep move_base's xy_goal_tolerance at most robot_radius"/>
+  <arg name="progress_timeout" default="30.0" doc="seconds without progress before a goal is retried, then given up"/>
+  <arg name="grid_origin" default="[-25.0, -25.0]" doc="tile grid corner [m] in map_frame"/>
+  <arg name="grid_size" default="[50.0, 50.0]" doc="tile grid extent [m]"/>
+  <arg name="max_range" default="8.0" doc="range limit of the laser for mapping [m]"/>
+  <arg name="output_dir" default="$(env HOME)/.ros/online_coverage" doc="where ~save and ~snapshot write"/>
+  <arg name="manager" default="" doc="an existing nodelet manager to load into (empty: a standalone nodelet)"/>
+  <arg name="rviz" default="false" doc="open rviz with rviz/coverage.rviz"/>
+
+  <node pkg="nodelet" type="nodelet" name="coverage" output="screen" required="true"
+        args="$(eval 'load online_coverage/CoverageNodelet ' + manager if manager else 'standalone online_coverage/CoverageNodelet')">
+    <rosparam command="load" file="$(find online_coverage)/config/coverage.yaml"/>
+    <param name="backtracking_planner" value="$(arg planner)"/>
+    <param name="criterion" value="$(arg criterion)"/>
+    <param name="robot_radius" value="$(arg robot_radius)"/>
+    <param name="scan_topic" value="$(arg scan)"/>
+    <param name="map_frame" value="$(arg map_frame)"/>
+    <param name="base_frame" value="$(arg base_frame)"/>
+    <param name="use_move_base" value="true"/>
+    <param name="move_base_action" value="$(arg move_base)"/>
+    <param name="goal_tolerance" value="$(arg goal_tolerance)"/>
+    <param name="progress_timeout" value="$(arg progress_timeout)"/>
+    <param name="max_range" value="$(arg max_range)"/>
+    <param name="output_dir" value="$(arg output_dir)"/>
+    <rosparam param="grid_origin" subst_value="true">$(arg grid_origin)</rosparam>
+    <rosparam param="grid_size" subst_value="true">$(arg grid_size)</rosparam>
+  </node>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find online_coverage)/rviz/coverage.rviz"/>
+</launch>
