@@ -43,6 +43,7 @@ add_library(online_coverage_core
   src/core/dstar_lite.cpp
   src/core/twps.cpp
   src/core/run.cpp
+  src/core/run_state.cpp
   src/core/sensor.cpp
 )
 target_include_directories(online_coverage_core PUBLIC include ${EIGEN3_INCLUDE_DIR} ${STB_INCLUDE_DIR})
@@ -106,7 +107,7 @@ if(CATKIN_ENABLE_TESTING)
   set(OC_TEST_DEFS MAPS_DIR="${PROJECT_SOURCE_DIR}/maps" TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/data"
       COVERAGE_BENCH="$<TARGET_FILE:coverage_bench>")
   foreach(t test_map_io test_backtracking_points test_boustrophedon test_planners test_coverage test_run_json
-            test_redirect)
+            test_redirect test_run_state)
     catkin_add_gtest(${t} test/${t}.cpp)
     if(TARGET ${t})
       target_link_libraries(${t} online_coverage_core)

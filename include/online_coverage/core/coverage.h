@@ -123,6 +123,43 @@ public:
   /// The whole path: every region's tiles and every backtrack's waypoints, in order, without repeats.
   std::vector<Tile> fullPath() const;
 
+  // ---- Persistence and resume (issue 9): save the engine's own state, rebuild it, continue after a restart ----
+
+  /// The engine's own state besides the model M: what a saved run needs to continue (run_state.h).
+  struct Progress
+  {
+    std::vector<Region> regions;
+    std::vector<Backtrack> backtracks;
+    Tile robot;                         //!< the engine's robot tile (the last step's target)
+    double heading = 0.0;               //!< [rad], map frame
+    bool complete = false;
+    std::size_t boustrophedon_steps = 0;
+    std::size_t fallback_points = 0;
+    std::size_t unreachable_points = 0;
+    std::size_t detection_work = 0;
+    std::size_t selection_expanded = 0;
+  };
+
+  /// A copy of the engine's own state (regions, backtracks, robot, counters).
+  Progress progress() const;
+
+  /**
+   * Rebuilds a fresh engine from a saved state. The model must already hold the saved tile states (covered
+   * tiles stay covered); the backtracking list is brought up to date from the model's journal.
+   * @throws std::logic_error when the engine has started; std::invalid_argument when the progress has no
+   *         region or one of its tiles lies outside the model's grid
+   */
+  void restore(const Progress& progress);
+
+  /**
+   * Continues a restored run from where the robot is now (it may have moved on since the state was saved):
+   * a backtrack from `current` to the nearest backtracking point (with the configured selection and
+   * fallback), which starts the next region, or kComplete when none is left. Sense at `current` first.
+   * @throws std::logic_error before start()/restore(); std::invalid_argument unless `current` is a free or
+   *         covered tile of the model
+   */
+  CoverageStep resumeFrom(const Tile& current);
+
 private:
   std::optional<Tile> nextBacktrackingPoint(bool& from_fallback);
   /// Picks and plans the next backtrack from the robot's tile; appends it and the new region.
