@@ -152,9 +152,12 @@ public:
   void restore(const Progress& progress);
 
   /**
-   * Continues a restored run from where the robot is now (it may have moved on since the state was saved):
-   * a backtrack from `current` to the nearest backtracking point (with the configured selection and
-   * fallback), which starts the next region, or kComplete when none is left. Sense at `current` first.
+   * Continues a restored run from where the robot is now (it may have moved on since the state was saved).
+   * On a covered tile: a backtrack from `current` to the nearest backtracking point (with the configured
+   * selection and fallback), which starts the next region, or kComplete when none is left. On a free tile
+   * (covered after the last save, so lost with the restart): the next region starts at `current` itself,
+   * after a backtrack of length 0 (a backtrack could fail there: the tiles sensed after the save are lost, so
+   * `current` may not be connected to the saved area in M yet). Sense at `current` first.
    * @throws std::logic_error before start()/restore(); std::invalid_argument unless `current` is a free or
    *         covered tile of the model
    */
