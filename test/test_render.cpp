@@ -3,6 +3,7 @@
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/core/planners.h>
 #include <online_coverage/core/run.h>
+#include <online_coverage/core/run_state.h>
 #include <online_coverage/core/sensor.h>
 #include <online_coverage/render/snapshot.h>
 
@@ -19,6 +20,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <set>
@@ -468,6 +470,109 @@ TEST_F(SnapshotCliTest, MalformedOrEmptyJson)
     EXPECT_NE(r.output.find(fragment), std::string::npos) << json << "\n" << r.output;
   }
   EXPECT_FALSE(fs::exists(out));
+}
+
+/// The u-trap coverage as a saved state under a map name that names no file: only its tile states can draw it.
+oc::RunState uTrapState(const oc::GroundTruth& truth)
+{
+  oc::CoverageModel model = oc::makeModel(truth);
+  oc::NeighbourSensor sensor(truth);
+  auto planner = oc::makePlanner("TWPS");
+  oc::OnlineCoverage engine(model, *planner);
+  auto sense = [&](const Tile& t) {
+    const Eigen::Vector2d c = model.tileCenter(t);
+    sensor.sense({ c.x(), c.y(), 0.0 }, model);
+  };
+  const Tile start = oc::defaultStart(truth);
+  sense(start);
+  engine.start(start);
+  for (int k = 0; k < 60; ++k)  // part of the way: unknown tiles are left
+  {
+    const oc::CoverageStep s = engine.step();
+    if (s.type == oc::StepType::kComplete)
+      break;
+    sense(s.to);
+  }
+  return oc::captureRunState(engine, model, "/nonexistent/u_trap_live.yaml", "map", "ros", 0.1, start,
+                             oc::computeMetrics(engine, model, oc::knownReachable(model, start), 1.0));
+}
+
+TEST_F(SnapshotCliTest, DrawsASavedStateOnItsOwnWithTheMapNameInTheTitle)
+{
+  const oc::RunState state = uTrapState(*truth_);
+  const std::string folder = (dir_ / "state").string();
+  oc::saveRunState(folder, state);
+  for (const std::string& args : { "--state " + folder, "--state " + folder + "/state.json", "--json " + folder,
+                                   "--json " + folder + "/state.json" })
+  {
+    const std::string out = (dir_ / "state.png").string();
+    fs::remove(out);
+    const Result r = runCli(args + " --out " + out + " --width 400");
+    EXPECT_EQ(r.status, 0) << args << "\n" << r.output;
+    int w = 0, h = 0, c = 0;
+    ASSERT_TRUE(stbi_info(out.c_str(), &w, &h, &c)) << args;
+    EXPECT_EQ(w, 400);
+  }
+  const oc::RunRecord run = oc::runRecordFromState(oc::loadRunState(folder).state);
+  EXPECT_EQ(run.tile_states.size(), static_cast<std::size_t>(run.cols) * run.rows);
+  EXPECT_EQ(ocr::defaultTitle(run).rfind("u_trap_live  |  TWPS", 0), 0u) << ocr::defaultTitle(run);
+  // Drawn from the states, the unknown tiles are grey: the run stopped part of the way.
+  const oc::CoverageModel model = oc::modelFromRunState(oc::loadRunState(folder).state);
+  ASSERT_GT(model.count(oc::TileState::kUnknown), 0u);
+  const ocr::Image image = ocr::renderSnapshot(run, model, quietOptions());
+  const ocr::SnapshotLayout layout = ocr::computeLayout(run.cols, run.rows, quietOptions());
+  for (std::size_t k = 0; k < model.size(); ++k)
+    if (model.stateAt(static_cast<int>(k)) == oc::TileState::kUnknown)
+    {
+      EXPECT_TRUE(near(pixelAt(image, layout.tileCenter(model.tileAt(static_cast<int>(k)))), ocr::kUnknownColour));
+      break;
+    }
+}
+
+TEST_F(SnapshotCliTest, DrawsARunJsonWithTileStatesWithoutItsMap)
+{
+  oc::RunRecord run = oc::runRecordFromState(uTrapState(*truth_));
+  run.map = "ros:map";  // what the nodelet's run.json said before: no file of that name
+  const std::string json = (dir_ / "nodelet_run.json").string();
+  oc::writeRunsJson(json, { run });
+  const std::vector<oc::RunRecord> back = oc::readRunsJson(json);
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].tile_states, run.tile_states);
+  const std::string out = (dir_ / "nodelet_run.png").string();
+  const Result r = runCli("--json " + json + " --out " + out + " --width 400");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out));
+  // Without tile states the map is needed, as before.
+  run.tile_states.clear();
+  oc::writeRunsJson(json, { run });
+  const Result no_states = runCli("--json " + json + " --out " + out);
+  EXPECT_EQ(no_states.status, 2);
+  EXPECT_NE(no_states.output.find("'ros:map' is found neither"), std::string::npos) << no_states.output;
+}
+
+TEST_F(SnapshotCliTest, ABadStateIsOneClearErrorAndIsKept)
+{
+  const std::string folder = (dir_ / "bad_state").string();
+  oc::saveRunState(folder, uTrapState(*truth_));
+  const std::string manifest = folder + "/state.json";
+  std::string text;
+  {
+    std::ifstream f(manifest);
+    text.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  }
+  std::ofstream(manifest, std::ios::trunc) << text.substr(0, text.size() / 2);
+  const std::string out = (dir_ / "bad_state.png").string();
+  const Result r = runCli("--state " + folder + " --out " + out);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(manifest + ": truncated"), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  std::ifstream f(manifest);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()),
+            text.substr(0, text.size() / 2));
+  const Result missing = runCli("--state " + (dir_ / "no_state_here").string() + " --out " + out);
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.output.find("no_state_here"), std::string::npos) << missing.output;
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include <online_coverage/core/run.h>
+#include <online_coverage/core/run_state.h>
 
 #include <nlohmann/json.hpp>
 
@@ -180,7 +181,7 @@ json runJson(const RunRecord& r)
                    { "unreachable_points", m.unreachable_points },
                    { "selection_expanded", m.selection_expanded },
                    { "skipped_readings", m.skipped_readings } };
-  return { { "map", r.map },
+  json out = { { "map", r.map },
            { "planner", r.planner },
            { "sensor", r.sensor },
            { "criterion", toString(r.criterion) },
@@ -193,6 +194,9 @@ json runJson(const RunRecord& r)
            { "regions", std::move(regions) },
            { "backtracks", std::move(backtracks) },
            { "metrics", std::move(metrics) } };
+  if (!r.tile_states.empty())
+    out["tile_states"] = { { "encoding", "rle" }, { "runs", encodeTileRuns(r.tile_states) } };
+  return out;
 }
 
 Tile tileFrom(const json& j, const std::string& what)
@@ -215,6 +219,22 @@ T field(const json& j, const char* key, const std::string& where)
   {
     throw std::runtime_error(where + ": field '" + key + "' has the wrong type");
   }
+}
+
+/// The optional "tile_states" of a run (issue 9): {"encoding": "rle", "runs": [state, count, ...]}.
+std::vector<TileState> tileStatesFrom(const json& t, std::size_t tiles, const std::string& where)
+{
+  const std::string w = where + ": tile_states";
+  if (!t.is_object() || t.value("encoding", std::string()) != "rle" || !t.contains("runs") || !t.at("runs").is_array())
+    throw std::runtime_error(w + " must be {\"encoding\": \"rle\", \"runs\": [state, count, ...]}");
+  std::vector<std::uint64_t> runs;
+  for (const json& v : t.at("runs"))
+  {
+    if (!v.is_number_unsigned())
+      throw std::runtime_error(w + ": runs must hold non-negative integers");
+    runs.push_back(v.get<std::uint64_t>());
+  }
+  return decodeTileRuns(runs, tiles, w);
 }
 
 RunRecord runFrom(const json& j, const std::string& where)
@@ -291,6 +311,8 @@ RunRecord runFrom(const json& j, const std::string& where)
   m.unreachable_points = metrics.value("unreachable_points", std::size_t{ 0 });
   m.selection_expanded = metrics.value("selection_expanded", std::size_t{ 0 });
   m.skipped_readings = metrics.value("skipped_readings", std::size_t{ 0 });
+  if (j.contains("tile_states"))
+    r.tile_states = tileStatesFrom(j.at("tile_states"), static_cast<std::size_t>(r.cols) * r.rows, where);
   return r;
 }
 

@@ -548,6 +548,7 @@ RunRecord runRecordFromState(const RunState& s)
   r.regions = s.progress.regions;
   r.backtracks = s.progress.backtracks;
   r.metrics = s.metrics;
+  r.tile_states = s.tiles;
   return r;
 }
 

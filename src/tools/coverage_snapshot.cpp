@@ -3,6 +3,7 @@
 #include <online_coverage/core/map_generator.h>
 #include <online_coverage/core/planners.h>
 #include <online_coverage/core/run.h>
+#include <online_coverage/core/run_state.h>
 #include <online_coverage/core/sensor.h>
 #include <online_coverage/render/snapshot.h>
 
@@ -13,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -27,16 +29,21 @@ namespace fs = std::filesystem;
 namespace
 {
 constexpr const char* kUsage = R"(usage: coverage_snapshot --json FILE --out FILE.png [options]
+       coverage_snapshot --state PATH --out FILE.png [options]
        coverage_snapshot --generate rooms:COLSxROWS[:SEED] --out FILE.png [--planner NAME] [options]
 
 Draws a coverage run as a PNG, offscreen (OSMesa; no display needed): obstacles dark, each region's
 tiles in its own colour with its boustrophedon lanes, S_i and E_i marked and labelled, backtracking
 paths in red, a title line with the metrics and a scale bar.
 
-  --json FILE       runs written by coverage_bench --json (an array or one object)
+  --json FILE       runs written by coverage_bench --json or the nodelet's ~save (an array or one object);
+                    a run that carries its tile states (the nodelet's run.json) is drawn on them, no map needed;
+                    a run state (state.json, or its folder) is read as with --state
+  --state PATH      a saved run state (a folder with state.json, or the state.json itself, as written by the
+                    nodelet's ~save and autosave or coverage_bench --save-state): drawn on its own tile states
   --run K           which run of the array, 0-based (default 0, the first)
-  --map FILE        the map_server YAML to draw on, instead of the run's "map" (which is used as
-                    given, else relative to the JSON's folder; "generated:rooms:..." is regenerated)
+  --map FILE        the map_server YAML to draw on, instead of the run's tile states or its "map" (which is
+                    used as given, else relative to the JSON's folder; "generated:rooms:..." is regenerated)
   --generate SPEC   no JSON: generate rooms:COLSxROWS[:SEED] and run the coverage first
   --planner NAME    with --generate: the backtracking planner (default TWPS)
   --robot-radius M  with --generate: robot radius [m] (default 0.1)
@@ -49,13 +56,14 @@ paths in red, a title line with the metrics and a scale bar.
   --timing [N]      render N times (default 5) and print the median render and write times on stderr
   -h, --help        this text
 
-Exit status: 0 written; 2 bad input (missing or malformed JSON, no such run, map not found or not
+Exit status: 0 written; 2 bad input (missing or malformed JSON or state, no such run, map not found or not
 matching the run, empty run, unwritable output) or no OSMesa context; one error line on stderr.
 )";
 
 struct Options
 {
   std::string json;
+  std::string state;
   std::size_t run = 0;
   std::string map;
   std::string generate;
@@ -87,6 +95,18 @@ long parseInt(const std::string& flag, const std::string& v, long lo, long hi)
   fail(flag + ": '" + v + "' is not an integer in " + std::to_string(lo) + ".." + std::to_string(hi));
 }
 
+/// A run state's folder, or a file that starts as a run state manifest does.
+bool isRunState(const std::string& path)
+{
+  if (fs::is_directory(path))
+    return true;
+  std::ifstream f(path);
+  std::string head(160, '\0');
+  f.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(f.gcount()));
+  return head.find(std::string("\"format\": \"") + oc::kRunStateFormat + "\"") != std::string::npos;
+}
+
 Options parse(int argc, char** argv)
 {
   Options o;
@@ -105,6 +125,8 @@ Options parse(int argc, char** argv)
     }
     else if (a == "--json")
       o.json = value(k);
+    else if (a == "--state")
+      o.state = value(k);
     else if (a == "--run")
       o.run = static_cast<std::size_t>(parseInt(a, value(k), 0, 1000000000));
     else if (a == "--map")
@@ -151,8 +173,10 @@ Options parse(int argc, char** argv)
   }
   if (o.out.empty())
     fail("--out FILE.png is required (see --help)");
-  if (o.json.empty() == o.generate.empty())
-    fail("give exactly one of --json FILE and --generate SPEC (see --help)");
+  if (!o.json.empty() && isRunState(o.json))
+    o.state = std::move(o.json);
+  if (int(!o.json.empty()) + int(!o.generate.empty()) + int(!o.state.empty()) != 1)
+    fail("give exactly one of --json FILE, --state PATH and --generate SPEC (see --help)");
   if (!o.snapshot.font_path.empty() && !fs::is_regular_file(o.snapshot.font_path))
     fail("--font: " + o.snapshot.font_path + " is not a file");
   return o;
@@ -194,7 +218,19 @@ int main(int argc, char** argv)
     ocr::checkWritable(opt.out);
     oc::RunRecord run;
     oc::GroundTruth truth;
-    if (!opt.json.empty())
+    std::optional<oc::CoverageModel> model;  // the grid from the run's own tile states, when there is no map
+    if (!opt.state.empty())
+    {
+      try
+      {
+        run = oc::runRecordFromState(oc::loadRunState(opt.state).state);
+      }
+      catch (const oc::RunStateError& e)
+      {
+        fail(e.what());
+      }
+    }
+    else if (!opt.json.empty())
     {
       if (!fs::is_regular_file(opt.json))
         fail(opt.json + ": no such file");
@@ -213,7 +249,8 @@ int main(int argc, char** argv)
         fail("--run " + std::to_string(opt.run) + ": " + opt.json + " holds " + std::to_string(runs.size()) +
              (runs.size() == 1 ? " run (0)" : " runs (0.." + std::to_string(runs.size() - 1) + ")"));
       run = std::move(runs[opt.run]);
-      truth = groundTruthOf(run, opt);
+      if (run.tile_states.empty() || !opt.map.empty())
+        truth = groundTruthOf(run, opt);
     }
     else
     {
@@ -236,12 +273,24 @@ int main(int argc, char** argv)
                      millis(std::chrono::steady_clock::now() - t0));
     }
 
+    if (!opt.state.empty() && !opt.map.empty())
+      truth = groundTruthOf(run, opt);
+    if (truth.cols == 0 && !run.tile_states.empty())
+    {
+      if (static_cast<std::size_t>(run.cols) * run.rows != run.tile_states.size())
+        fail((opt.json.empty() ? opt.state : opt.json) + ": the run's tile states do not fill its grid");
+      model.emplace(run.cols, run.rows, run.grid_origin, run.tile_size);
+      for (std::size_t k = 0; k < run.tile_states.size(); ++k)
+        if (run.tile_states[k] != oc::TileState::kUnknown)
+          model->setState(model->tileAt(static_cast<int>(k)), run.tile_states[k]);
+    }
+    const int cols = model ? model->cols() : truth.cols, rows = model ? model->rows() : truth.rows;
     ocr::Image image;
     std::vector<double> render_ms;
     for (int k = 0; k < std::max(1, opt.timing); ++k)
     {
       const auto t0 = std::chrono::steady_clock::now();
-      image = ocr::renderSnapshot(run, truth, opt.snapshot);
+      image = model ? ocr::renderSnapshot(run, *model, opt.snapshot) : ocr::renderSnapshot(run, truth, opt.snapshot);
       render_ms.push_back(millis(std::chrono::steady_clock::now() - t0));
     }
     const auto t1 = std::chrono::steady_clock::now();
@@ -253,7 +302,7 @@ int main(int argc, char** argv)
       std::fprintf(stderr,
                    "coverage_snapshot: %s: %dx%d tiles, %zu regions, %zu backtracks -> %dx%d px, %ju bytes; render "
                    "median %.1f ms (min %.1f, max %.1f, %zu runs), PNG write %.1f ms\n",
-                   opt.out.c_str(), truth.cols, truth.rows, run.regions.size(), run.backtracks.size(), image.width,
+                   opt.out.c_str(), cols, rows, run.regions.size(), run.backtracks.size(), image.width,
                    image.height, static_cast<std::uintmax_t>(fs::file_size(opt.out)), render_ms[render_ms.size() / 2],
                    render_ms.front(), render_ms.back(), render_ms.size(), write_ms);
     }

@@ -58,6 +58,9 @@ struct RunRecord
   std::vector<Region> regions;
   std::vector<Backtrack> backtracks;
   CoverageMetrics metrics;
+  /// Every tile's state, tile (i, j) at j * cols + i, when the run carries them (the nodelet's run.json, a run
+  /// state); empty otherwise. A run with tile states is drawn without its map. JSON: "tile_states", RLE.
+  std::vector<TileState> tile_states;
 };
 
 struct SimulationOptions
