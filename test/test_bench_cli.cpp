@@ -200,6 +200,35 @@ TEST_F(BenchCli, JsonIsAnArrayOfTheRuns)
   }
 }
 
+TEST_F(BenchCli, SaveStateWritesOneStatePerRunAndReportsItsCost)
+{
+  const std::string folder = dir_.file("states");
+  const Result r = run("--map " + room() + " --planner TWPS --planner AStar --save-state " + quote(folder));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const std::string planner : { "TWPS", "AStar" })
+  {
+    const std::string manifest = folder + "/room_eq5_" + planner + "/state.json";
+    ASSERT_TRUE(fs::exists(manifest)) << manifest;
+    const auto j = nlohmann::json::parse(readText(manifest));
+    EXPECT_EQ(j.at("format"), "online_coverage/run_state");
+    EXPECT_EQ(j.at("version"), 1);
+    EXPECT_EQ(j.at("state").at("grid").at("size"), nlohmann::json::array({ 6, 5 }));
+    EXPECT_EQ(j.at("state").at("planner"), planner);
+    EXPECT_EQ(j.at("state").at("engine").at("complete"), true);
+    EXPECT_NE(r.err.find("state " + manifest + ": " + std::to_string(fs::file_size(manifest)) + " bytes"),
+              std::string::npos)
+        << r.err;
+  }
+  EXPECT_NE(r.err.find("load + restore"), std::string::npos) << r.err;
+}
+
+TEST_F(BenchCli, SaveStateIntoAFileIsOneError)
+{
+  std::ofstream(dir_.file("a_file")) << "x";
+  expectOneError("--map " + room() + " --planner TWPS --save-state " + quote(dir_.file("a_file")),
+                 { "--save-state", "a_file" });
+}
+
 TEST_F(BenchCli, StartInsideTheRoom)
 {
   // Metres: (0.3, 0.3) is the centre of tile (1, 1), the south-west corner of the room: one region.

@@ -124,6 +124,8 @@ RunRecord simulateCoverage(const GroundTruth& truth, const std::string& map_name
       throw std::logic_error(map_name + ": coverage did not finish within " + std::to_string(max_steps) + " steps");
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (options.on_finish)
+    options.on_finish(engine, model);
 
   RunRecord r = makeRunRecord(engine, model, map_name, sensor.name(), truth.tile_size / 2.0, start);
   r.metrics = computeMetrics(engine, model, truth, start, seconds);

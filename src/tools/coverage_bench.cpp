@@ -6,9 +6,11 @@
 #include <online_coverage/core/map_generator.h>
 #include <online_coverage/core/planners.h>
 #include <online_coverage/core/run.h>
+#include <online_coverage/core/run_state.h>
 #include <online_coverage/core/sensor.h>
 #include <online_coverage/render/snapshot.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -44,6 +46,9 @@ the paper's Tables 1-3 side by side as Markdown (stdout); one progress line per 
 %s  --no-fallback       disable the completeness fallback (the paper's rule alone)
   --json FILE         write every run as JSON (an array, the schema of the core issue)
   --snapshots DIR     write a PNG of every run into DIR (created if missing), e.g. DIR/map1_eq5_TWPS.png
+  --save-state DIR    write the run state of every finished run into DIR/<run>/ (state.json; what the nodelet's
+                      ~save writes, without the OctoMap), load it back, and print its size and the write and
+                      load times on stderr
   --quiet             no progress lines
   -h, --help          this text
 )";
@@ -61,6 +66,7 @@ struct Options
   bool fallback = true;
   std::string json;
   std::string snapshots;  //!< folder for one PNG per run; empty: none
+  std::string save_state;  //!< folder for one run state per run; empty: none
   bool quiet = false;
 };
 
@@ -167,6 +173,8 @@ Options parse(int argc, char** argv)
       o.json = value(k);
     else if (a == "--snapshots")
       o.snapshots = value(k);
+    else if (a == "--save-state")
+      o.save_state = value(k);
     else if (a == "--quiet")
       o.quiet = true;
     else
@@ -196,6 +204,48 @@ oc::GroundTruth generate(const std::string& spec, double robot_radius)
   catch (const oc::MapLoadError& e)
   {
     fail(std::string("--generate: ") + e.what());
+  }
+}
+
+double millisSince(std::chrono::steady_clock::time_point t0)
+{
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// --save-state: writes the finished run's state, loads it back into a model and an engine, and reports.
+void saveAndReloadState(const std::string& folder, const oc::OnlineCoverage& engine, const oc::CoverageModel& model,
+                        const std::string& map, const std::string& sensor, double robot_radius, const oc::Tile& start,
+                        bool quiet)
+{
+  try
+  {
+    const auto t0 = std::chrono::steady_clock::now();
+    const oc::CoverageMetrics metrics = oc::computeMetrics(engine, model, std::vector<std::uint8_t>{}, 0.0);
+    const oc::RunState state = oc::captureRunState(engine, model, map, "map", sensor, robot_radius, start, metrics);
+    const double capture_ms = millisSince(t0);
+    const auto t1 = std::chrono::steady_clock::now();
+    const oc::RunStateFiles files = oc::saveRunState(folder, state);
+    const double write_ms = millisSince(t1);
+    const auto t2 = std::chrono::steady_clock::now();
+    const oc::LoadedRunState loaded = oc::loadRunState(folder);
+    oc::CoverageModel restored = oc::modelFromRunState(loaded.state);
+    auto planner = oc::makePlanner(loaded.state.planner);
+    oc::OnlineCoverage again(restored, *planner, engine.options());
+    again.restore(loaded.state.progress);
+    const double load_ms = millisSince(t2);
+    if (restored.count(oc::TileState::kCovered) != model.count(oc::TileState::kCovered) ||
+        again.regions().size() != engine.regions().size())
+      fail(files.manifest + ": the state loaded back differs from the run");
+    if (!quiet)
+      std::fprintf(stderr,
+                   "state %s: %ju bytes (%dx%d tiles, %zu regions, %zu backtracks); capture %.1f ms, write %.1f ms "
+                   "(atomic, fsync), load + restore %.1f ms\n",
+                   files.manifest.c_str(), static_cast<std::uintmax_t>(files.bytes), model.cols(), model.rows(),
+                   engine.regions().size(), engine.backtracks().size(), capture_ms, write_ms, load_ms);
+  }
+  catch (const oc::RunStateError& e)
+  {
+    fail(std::string("--save-state: ") + e.what());
   }
 }
 
@@ -275,6 +325,17 @@ int main(int argc, char** argv)
         sim.coverage.criterion = criterion;
         sim.coverage.fallback = opt.fallback;
         sim.coverage.selection = selection;
+        if (!opt.save_state.empty())
+          sim.on_finish = [&](const oc::OnlineCoverage& engine, const oc::CoverageModel& model) {
+            oc::RunRecord named;
+            named.map = job.name;
+            named.criterion = criterion;
+            named.selection = selection;
+            named.planner = planner_name;
+            const std::string stem = oc::render::snapshotFileName(named);
+            saveAndReloadState(opt.save_state + "/" + stem.substr(0, stem.size() - 4), engine, model, job.name,
+                               sensor->name(), opt.robot_radius, job.start, opt.quiet);
+          };
         oc::RunRecord run = oc::simulateCoverage(job.truth, job.name, *sensor, *planner, job.start, sim);
         run.robot_radius = opt.robot_radius;
         std::ostream quiet_log(nullptr);  // --quiet: no per-run sensor counters either

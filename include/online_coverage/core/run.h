@@ -68,6 +68,8 @@ struct SimulationOptions
   CoverageOptions coverage;
   /// Called after every step (progress, visualisation); may be empty.
   std::function<void(const OnlineCoverage&, const CoverageStep&)> on_step;
+  /// Called once when the coverage is complete, with the engine and its model (e.g. to save the run state).
+  std::function<void(const OnlineCoverage&, const CoverageModel&)> on_finish;
 };
 
 /**
