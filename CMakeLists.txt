@@ -223,6 +223,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/demo.test ARGS planner:=online_coverage/TWPS use_move_base:=true
     test_name:=coverage_run_TWPS_move_base DEPENDENCIES test_coverage_run online_coverage_nodelets coverage_watch)
   add_rostest(test/rostest/bag.test DEPENDENCIES test_bag_mode online_coverage_nodelets)
+  # issue 9: SIGKILL of the manager mid-run, relaunch with resume:=true (the test node runs both launches).
+  add_rostest(test/rostest/resume.test DEPENDENCIES online_coverage_nodelets online_coverage_planner_plugins
+    online_coverage_generate_messages_py)
   target_compile_definitions(test_ros_errors PRIVATE COVERAGE_NODE="$<TARGET_FILE:coverage_node>"
     SIMULATED_ROBOT_NODE="$<TARGET_FILE:simulated_robot_node>")
   add_rostest(test/rostest/errors.test DEPENDENCIES test_ros_errors coverage_node simulated_robot_node)

@@ -29,3 +29,6 @@ tf_timeout: 0.2            # double [s]: robot pose lookup
 output_dir: .              # string: ~save writes octomap.bt and run.json here, ~snapshot snapshot.png
 snapshot_period: 0.0       # double [s]: write output_dir/snapshot.png this often (0: only on ~snapshot)
 snapshot_width: 1200       # int [px]: width of the snapshots
+autosave_period: 30.0      # double [s]: write the run state (state.json + .bt) into output_dir this often (0: off)
+resume_from: ""            # string: a run state (its folder or state.json) to continue from; empty: a new run
+map_name: ""               # string: the map's name in saved runs (empty: "ros:" + the prior or scan topic)

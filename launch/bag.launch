@@ -9,6 +9,8 @@
   <arg name="output_dir" default="$(env HOME)/.ros/online_coverage"/>
   <arg name="grid_origin" default="[-1.0, -1.0]"/>
   <arg name="grid_size" default="[15.0, 15.0]"/>
+  <arg name="resume" default="false" doc="continue from the state saved in output_dir (~save or the autosave)"/>
+  <arg name="autosave_period" default="30.0" doc="[s] write the state into output_dir this often (0: off)"/>
 
   <param name="/use_sim_time" value="true"/>
   <node pkg="rosbag" type="play" name="player" args="--clock --rate=$(arg rate) $(arg bag)" required="false"/>
@@ -22,6 +24,9 @@
     <param name="output_dir" value="$(arg output_dir)"/>
     <rosparam param="grid_origin" subst_value="true">$(arg grid_origin)</rosparam>
     <rosparam param="grid_size" subst_value="true">$(arg grid_size)</rosparam>
+    <param name="map_name" value="$(arg bag)"/>
+    <param name="autosave_period" value="$(arg autosave_period)"/>
+    <param if="$(arg resume)" name="resume_from" value="$(arg output_dir)"/>
   </node>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find online_coverage)/rviz/coverage.rviz"/>
 </launch>

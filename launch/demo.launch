@@ -17,6 +17,10 @@
   <arg name="range_max" default="8.0"/>
   <arg name="scan_rate" default="10.0"/>
   <arg name="use_move_base" default="false" doc="drive the robot through its move_base action server instead of the goal topic"/>
+  <arg name="resume" default="false" doc="continue the run saved in output_dir (its state.json, by ~save or the autosave)"/>
+  <arg name="autosave_period" default="30.0" doc="[s] write the run state into output_dir this often (0: off)"/>
+  <arg name="start" default="" doc="the simulated robot's start [x, y] in metres (default: near the map centre)"/>
+  <arg name="start_yaw" default="0.0" doc="[rad]"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -31,6 +35,8 @@
     <param name="beams" value="$(arg beams)"/>
     <param name="range_max" value="$(arg range_max)"/>
     <param name="scan_rate" value="$(arg scan_rate)"/>
+    <param name="start_yaw" value="$(arg start_yaw)"/>
+    <rosparam if="$(eval start != '')" param="start" subst_value="true">$(arg start)</rosparam>
     <remap unless="$(arg use_move_base)" from="goal" to="coverage/goal"/>
     <remap if="$(arg use_move_base)" from="goal" to="simulated_robot/unused_goal"/>
   </node>
@@ -45,6 +51,9 @@
     <param name="use_move_base" value="$(arg use_move_base)"/>
     <rosparam param="grid_origin" subst_value="true">$(arg grid_origin)</rosparam>
     <rosparam param="grid_size" subst_value="true">$(arg grid_size)</rosparam>
+    <param name="map_name" value="$(arg map)"/>
+    <param name="autosave_period" value="$(arg autosave_period)"/>
+    <param if="$(arg resume)" name="resume_from" value="$(arg output_dir)"/>
   </node>
 
   <node if="$(arg watch)" pkg="online_coverage" type="coverage_watch" name="coverage_watch" output="screen" required="true">

@@ -148,5 +148,22 @@ void OnlineMap::writeBinary(const std::string& path) const
     throw std::runtime_error(path + ": writing the OctoMap failed");
 }
 
+void OnlineMap::restoreTree(std::unique_ptr<octomap::OcTree> tree)
+{
+  if (!tree)
+    throw std::invalid_argument("online map: restoreTree() needs a tree");
+  if (std::abs(tree->getResolution() - config_.resolution) > 1e-9 * config_.resolution)
+    throw std::invalid_argument("online map: the restored OctoMap has " + std::to_string(tree->getResolution()) +
+                                " m voxels, the map " + std::to_string(config_.resolution) + " m");
+  tree->setProbHit(config_.prob_hit);
+  tree->setProbMiss(config_.prob_miss);
+  tree->setOccupancyThres(config_.occupancy_thres);
+  tree->setClampingThresMin(config_.clamp_min);
+  tree->setClampingThresMax(config_.clamp_max);
+  tree->enableChangeDetection(true);
+  tree->resetChangeDetection();
+  tree_ = std::move(tree);
+}
+
 }  // namespace mapping
 }  // namespace online_coverage

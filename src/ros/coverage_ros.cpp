@@ -2,6 +2,8 @@
 
 #include <online_coverage/core/grid_search.h>
 #include <online_coverage/core/run.h>
+#include <online_coverage/core/run_state.h>
+#include <online_coverage/mapping/octomap_io.h>
 #include <online_coverage/render/snapshot.h>
 #include <online_coverage/ros/visualization.h>
 
@@ -14,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
@@ -77,6 +80,9 @@ CoverageRosParams CoverageRosParams::load(const ros::NodeHandle& pnh)
   pnh.param("output_dir", p.output_dir, p.output_dir);
   pnh.param("snapshot_period", p.snapshot_period, p.snapshot_period);
   pnh.param("snapshot_width", p.snapshot_width, p.snapshot_width);
+  pnh.param("autosave_period", p.autosave_period, p.autosave_period);
+  pnh.param("resume_from", p.resume_from, p.resume_from);
+  pnh.param("map_name", p.map_name, p.map_name);
   return p;
 }
 
@@ -117,6 +123,8 @@ void CoverageRosParams::validate() const
     bad("base_frame", "''", "must not be empty");
   if (!(snapshot_period >= 0.0) || !std::isfinite(snapshot_period))
     bad("snapshot_period", std::to_string(snapshot_period), "must be >= 0 (0: snapshots only on request)");
+  if (!(autosave_period >= 0.0) || !std::isfinite(autosave_period))
+    bad("autosave_period", std::to_string(autosave_period), "must be >= 0 seconds (0: no autosave)");
   if (snapshot_width < 200 || snapshot_width > 16000)
     bad("snapshot_width", std::to_string(snapshot_width), "must lie in [200, 16000] pixels");
   if (scan_topic.empty() && cloud_topic.empty())
@@ -149,6 +157,8 @@ CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
                                                          << ", robot radius " << params_.robot_radius << " m, "
                                                          << (params_.drive ? "driving" : "passive (no goals)"));
   resetState();
+  if (!params_.resume_from.empty())
+    resumeFromState(params_.resume_from);  // a state that does not fit stops the nodelet here: nothing is written
 
   goal_pub_ = pnh_.advertise<geometry_msgs::PoseStamped>("goal", 10, true);
   tiles_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("tiles", 1, true);
@@ -204,6 +214,8 @@ CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
       nh_.createTimer(ros::Duration(1.0 / params_.visualization_rate), &CoverageRos::onVisualization, this);
   if (params_.snapshot_period > 0.0)
     snapshot_timer_ = nh_.createTimer(ros::Duration(params_.snapshot_period), &CoverageRos::onSnapshotTimer, this);
+  if (params_.autosave_period > 0.0)
+    autosave_timer_ = nh_.createTimer(ros::Duration(params_.autosave_period), &CoverageRos::onAutosave, this);
 }
 
 CoverageRos::~CoverageRos()
@@ -211,6 +223,7 @@ CoverageRos::~CoverageRos()
   control_timer_.stop();
   visualization_timer_.stop();
   snapshot_timer_.stop();
+  autosave_timer_.stop();
 }
 
 void CoverageRos::resetState()
@@ -244,6 +257,10 @@ void CoverageRos::resetState()
   scans_since_arrival_ = 0;
   summary_logged_ = false;
   started_wall_ = ros::WallTime::now();
+  resume_pending_ = false;
+  resumed_seconds_ = 0.0;
+  saved_journal_size_ = 0;
+  saved_path_size_ = 0;
 }
 
 void CoverageRos::afterInsert(const SenseResult& result, const ros::Time& stamp, double cpu_seconds)
@@ -557,7 +574,9 @@ void CoverageRos::onControl(const ros::TimerEvent&)
   if (scans_since_arrival_ == 0)
     return;
   traveled_.clear();
-  beginStep(engine_->step(), robot);
+  // issue 9: the single call site of the resume. After ~resume_from or ~configure the first step is planned
+  // from the robot's tile (resumeStep -> OnlineCoverage::resumeFrom), every later one is engine_->step().
+  beginStep(resume_pending_ ? resumeStep(*tile) : engine_->step(), robot);
 }
 
 void CoverageRos::updatePassivePlan()
@@ -681,29 +700,7 @@ void CoverageRos::logSummary()
                                                        << m.total_seconds << " s");
 }
 
-std::string CoverageRos::writeOutputs()
-{
-  namespace fs = std::filesystem;
-  const fs::path dir(params_.output_dir);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec)
-    throw std::runtime_error("cannot create ~output_dir '" + dir.string() + "': " + ec.message());
-  const std::string octomap_path = (dir / "octomap.bt").string();
-  const std::string run_path = (dir / "run.json").string();
-  mapper_->map().writeBinary(octomap_path);
-  std::vector<RunRecord> runs;
-  if (engine_->started())
-  {
-    RunRecord r = makeRunRecord(*engine_, *model_, "ros:" + params_.map_frame, "ros", params_.robot_radius, start_);
-    r.planner = params_.backtracking_planner;
-    r.metrics = computeMetrics(*engine_, *model_, knownReachable(*model_, start_),
-                               (ros::WallTime::now() - started_wall_).toSec());
-    runs.push_back(std::move(r));
-  }
-  writeRunsJson(run_path, runs);
-  return octomap_path + " and " + run_path;
-}
+std::string CoverageRos::writeOutputs() { return saveNow(true); }
 
 std::string CoverageRos::writeSnapshotPng()
 {
@@ -781,7 +778,12 @@ bool CoverageRos::onConfigure(online_coverage::Configure::Request& req, online_c
                   joined(res.available_planners);
     return true;
   }
-  // The engine refers to the planner: drop it before the planner it uses.
+  // The map and the covered tiles stay; only the rest is planned anew (~reset is the full restart). The engine
+  // refers to the planner: take its progress and drop it before the planner it uses.
+  const bool started = engine_ && engine_->started();
+  OnlineCoverage::Progress progress;
+  if (started)
+    progress = engine_->progress();
   engine_.reset();
   preview_.reset();
   planner_ = loaded;
@@ -789,9 +791,32 @@ bool CoverageRos::onConfigure(online_coverage::Configure::Request& req, online_c
   params_.backtracking_planner = planner;
   params_.criterion = criterion;
   criterion_ = *parsed;
-  resetState();
+  planner_->reset();
+  CoverageOptions options;
+  options.criterion = criterion_;
+  options.selection = selection_;
+  options.fallback = params_.fallback;
+  engine_ = std::make_unique<OnlineCoverage>(*model_, *planner_, options);
+  preview_model_.reset();
+  preview_journal_size_ = 0;
+  if (started)
+  {
+    engine_->restore(progress);
+    // The goal being followed was planned by the old planner: drop it; the next control tick plans from the
+    // robot's tile with the new one.
+    goals_.clear();
+    traveled_.clear();
+    goal_index_ = 0;
+    following_ = false;
+    backtracking_ = false;
+    scans_since_arrival_ = std::max<std::size_t>(scans_since_arrival_, 1);
+    resume_pending_ = !progress.complete;
+    state_ = progress.complete ? "complete" : "resuming";
+  }
   res.success = true;
-  res.message = "restarted with " + planner + " and " + criterion;
+  res.message = "now " + planner + " and " + criterion + ": the map and " +
+                std::to_string(model_->count(TileState::kCovered)) +
+                " covered tiles kept, the rest planned from the robot's tile (~reset restarts from scratch)";
   ROS_INFO_STREAM_NAMED(kLogger, "~configure: " << res.message);
   return true;
 }
@@ -808,7 +833,7 @@ bool CoverageRos::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Respon
 
 bool CoverageRos::onSave(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
 {
-  std::lock_guard<std::mutex> lock(mutex_);
+  // No lock here: writeOutputs() captures under mutex_ and writes without it (see saveNow).
   try
   {
     res.message = "wrote " + writeOutputs();
@@ -822,6 +847,205 @@ bool CoverageRos::onSave(std_srvs::Trigger::Request&, std_srvs::Trigger::Respons
     ROS_ERROR_STREAM_NAMED(kLogger, "~save failed: " << e.what());
   }
   return true;
+}
+
+// ---- Persistence and resume (issue 9) ----
+
+std::string CoverageRos::mapName() const
+{
+  if (!params_.map_name.empty())
+    return params_.map_name;
+  const std::string topic = !params_.prior_topic.empty() ? params_.prior_topic
+                            : !params_.scan_topic.empty() ? params_.scan_topic
+                                                          : params_.cloud_topic;
+  return "ros:" + nh_.resolveName(topic);
+}
+
+CoverageRos::SaveJob CoverageRos::captureSave(bool full)
+{
+  SaveJob job;
+  job.folder = params_.output_dir;
+  job.full = full;
+  std::ostringstream bt;
+  if (!mapper_->map().tree().writeBinaryConst(bt))
+    throw std::runtime_error("serialising the OctoMap failed");
+  job.octomap = bt.str();
+  // Driving: the run itself. Passive (bag) mode: the plan on what has been seen, on the model it ran on.
+  const OnlineCoverage* shown = params_.drive ? engine_.get() : preview_.get();
+  const CoverageModel* model = params_.drive ? model_.get() : preview_model_.get();
+  if (shown && model && shown->started())
+  {
+    CoverageMetrics m = computeMetrics(*shown, *model, knownReachable(*model, start_),
+                                       resumed_seconds_ + (ros::WallTime::now() - started_wall_).toSec());
+    m.skipped_readings = readings_skipped_;
+    RunState state = captureRunState(*shown, *model, mapName(), params_.map_frame, "ros", params_.robot_radius,
+                                     start_, m);
+    state.planner = params_.backtracking_planner;
+    try
+    {
+      const auto tf = tf_buffer_.lookupTransform(params_.map_frame, params_.base_frame, ros::Time(0));
+      state.robot_pose = Pose2D{ tf.transform.translation.x, tf.transform.translation.y,
+                                 tf2::getYaw(tf.transform.rotation) };
+    }
+    catch (const tf2::TransformException&)
+    {
+    }
+    if (full)
+    {
+      RunRecord r = runRecordFromState(state);  // with the tile states: coverage_snapshot draws it without a map
+      job.runs.push_back(std::move(r));
+    }
+    job.state = std::move(state);
+  }
+  return job;
+}
+
+std::string CoverageRos::saveNow(bool full)
+{
+  namespace fs = std::filesystem;
+  std::lock_guard<std::mutex> save_lock(save_mutex_);
+  const auto t0 = SteadyClock::now();
+  SaveJob job;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!params_.drive && !preview_)
+      updatePassivePlan();  // bag mode saved before its first preview: plan now rather than write nothing
+    job = captureSave(full);
+    saved_journal_size_ = model_->journal().size();
+    if (engine_)
+      saved_path_size_ = engine_->regions().size() + engine_->backtracks().size() + engine_->boustrophedonSteps();
+  }
+  const double capture_ms = std::chrono::duration<double, std::milli>(SteadyClock::now() - t0).count();
+  const fs::path dir(job.folder);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec)
+    throw std::runtime_error("cannot create ~output_dir '" + dir.string() + "': " + ec.message());
+  std::string written;
+  if (job.state)
+  {
+    const RunStateFiles files = saveRunState(job.folder, *job.state, &job.octomap);
+    written = files.manifest + " (" + std::to_string(files.bytes) + " bytes with " + fs::path(files.octomap).filename().string() + ")";
+  }
+  if (job.full)
+  {
+    const std::string octomap_path = (dir / "octomap.bt").string();
+    const std::string run_path = (dir / "run.json").string();
+    writeFileAtomic(octomap_path, job.octomap);
+    writeFileAtomic(run_path, runsToJson(job.runs) + "\n");
+    written += (written.empty() ? "" : ", ") + octomap_path + " and " + run_path;
+  }
+  const double total_ms = std::chrono::duration<double, std::milli>(SteadyClock::now() - t0).count();
+  std::ostringstream out;
+  out << (written.empty() ? std::string("nothing") : written);
+  if (!job.state)
+    out << " (no run state: the coverage has not started)";
+  out << " in " << std::fixed << std::setprecision(1) << total_ms << " ms (" << capture_ms << " ms of it holding the map)";
+  return out.str();
+}
+
+void CoverageRos::onAutosave(const ros::TimerEvent&)
+{
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const bool running = params_.drive ? engine_ && engine_->started() : static_cast<bool>(preview_);
+    const std::size_t path_size =
+        engine_ ? engine_->regions().size() + engine_->backtracks().size() + engine_->boustrophedonSteps() : 0;
+    if (!running || (model_->journal().size() == saved_journal_size_ && path_size == saved_path_size_))
+      return;  // nothing new since the last save
+  }
+  try
+  {
+    ROS_INFO_STREAM_NAMED(kLogger, "autosave: wrote " << saveNow(false));
+  }
+  catch (const std::exception& e)
+  {
+    ROS_ERROR_STREAM_THROTTLE_NAMED(60.0, kLogger, "autosave failed: " << e.what());
+  }
+}
+
+void CoverageRos::resumeFromState(const std::string& path)
+{
+  const auto t0 = SteadyClock::now();
+  LoadedRunState loaded;
+  std::unique_ptr<octomap::OcTree> tree;
+  try
+  {
+    loaded = loadRunState(path);
+    checkRunStateFits(loaded.state, { model_->cols(), model_->rows(), model_->origin(), model_->tileSize(), params_.map_frame },
+                      loaded.manifest);
+    if (!loaded.octomap.empty())
+      tree = mapping::readOcTree(loaded.octomap);
+  }
+  catch (const std::exception& e)
+  {
+    throw std::runtime_error(std::string("~resume_from: ") + e.what() + " (the file is left as it is)");
+  }
+  const RunState& state = loaded.state;
+  CoverageModel restored = modelFromRunState(state);
+  if (!params_.drive)
+  {
+    // Passive mode covers nothing: the saved tiles marked covered were the preview's plan.
+    for (std::size_t k = 0; k < restored.size(); ++k)
+      if (restored.stateAt(static_cast<int>(k)) == TileState::kCovered)
+        restored.setState(restored.tileAt(static_cast<int>(k)), TileState::kFree);
+  }
+  engine_.reset();
+  model_ = std::make_unique<CoverageModel>(std::move(restored));
+  if (tree)
+  {
+    try
+    {
+      // ScanMapper exposes its map read-only; the object itself is not const. (After issue 10 is merged a
+      // ScanMapper::restoreTree that also re-projects would be the cleaner home for this.)
+      const_cast<mapping::OnlineMap&>(mapper_->map()).restoreTree(std::move(tree));
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw std::runtime_error("~resume_from: " + loaded.octomap + ": " + e.what() + " (~octomap_resolution)");
+    }
+  }
+  planner_->reset();
+  CoverageOptions options;
+  options.criterion = criterion_;
+  options.selection = selection_;
+  options.fallback = params_.fallback;
+  engine_ = std::make_unique<OnlineCoverage>(*model_, *planner_, options);
+  start_ = state.start;
+  if (params_.drive)
+  {
+    engine_->restore(state.progress);
+    resume_pending_ = !state.progress.complete;
+    state_ = state.progress.complete ? "complete" : "resuming";
+    resumed_seconds_ = state.metrics.total_seconds;
+  }
+  saved_journal_size_ = model_->journal().size();
+  saved_path_size_ = engine_->regions().size() + engine_->backtracks().size() + engine_->boustrophedonSteps();
+  std::ostringstream msg;
+  if (state.planner != params_.backtracking_planner || state.criterion != criterion_ || state.selection != selection_)
+    msg << "(planned so far with " << state.planner << ", " << toString(state.criterion) << ", "
+        << toString(state.selection) << "; it continues with the parameters' planner and criterion) ";
+  msg << model_->count(TileState::kCovered) << " covered tiles, " << state.progress.regions.size()
+      << " regions, OctoMap " << (loaded.octomap.empty() ? std::string("none") : loaded.octomap) << ", in "
+      << std::fixed << std::setprecision(1)
+      << std::chrono::duration<double, std::milli>(SteadyClock::now() - t0).count()
+      << " ms; the next step is planned from the robot's pose";
+  ROS_INFO_STREAM_NAMED(kLogger, "resumed from " << loaded.manifest << " (" << state.map << "): " << msg.str());
+}
+
+CoverageStep CoverageRos::resumeStep(const Tile& tile)
+{
+  resume_pending_ = false;
+  // The robot stands on this tile, so it is traversable whatever the map says of it yet.
+  if (!model_->traversable(tile))
+    model_->observe(tile, Observation::kFree);
+  const CoverageStep step = engine_->resumeFrom(tile);
+  ROS_INFO_STREAM_NAMED(kLogger, "resuming at tile (" << tile.i << ", " << tile.j << "): "
+                                                      << (step.type == StepType::kComplete
+                                                              ? std::string("nothing left to cover")
+                                                              : "next region from (" + std::to_string(step.to.i) + ", " +
+                                                                    std::to_string(step.to.j) + ")"));
+  return step;
 }
 
 }  // namespace online_coverage

@@ -1,7 +1,14 @@
 // rostest node: an unknown planner name fails with a message listing the available plugins; the
 // plugin description is found by rospack; bad parameters are named. The executables are run by path
 // (COVERAGE_NODE, SIMULATED_ROBOT_NODE), not through rosrun, which walks the whole package folder.
+#include <online_coverage/core/run_state.h>
+
 #include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <unistd.h>
 #include <ros/ros.h>
 
 #include <array>
@@ -56,6 +63,74 @@ TEST(RosErrors, BadParametersAreNamed)
   o = run(std::string("timeout 60 ") + SIMULATED_ROBOT_NODE + " __name:=bad_map _map:=/nonexistent/world.yaml");
   EXPECT_EQ(o.status, 1) << o.text;
   EXPECT_NE(o.text.find("/nonexistent/world.yaml"), std::string::npos) << o.text;
+}
+
+/// A small valid run state on the nodelet's default grid (50 x 50 m from (-25, -25), 0.2 m tiles).
+online_coverage::RunState defaultGridState(int cols = 250)
+{
+  online_coverage::RunState s;
+  s.map = "test";
+  s.planner = "online_coverage/TWPS";
+  s.cols = cols;
+  s.rows = 250;
+  s.origin = { -25.0, -25.0 };
+  s.tile_size = 0.2;
+  s.tiles.assign(static_cast<std::size_t>(cols) * 250, online_coverage::TileState::kUnknown);
+  s.tiles[static_cast<std::size_t>(125) * cols + 50] = online_coverage::TileState::kCovered;
+  s.start = { 50, 125 };
+  s.progress.robot = s.start;
+  s.progress.regions.push_back({ 1, s.start, s.start, { s.start } });
+  return s;
+}
+
+std::string readAll(const std::string& path)
+{
+  std::ifstream f(path);
+  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+}
+
+TEST(RosErrors, ResumeFromABadStateIsNamedAndTheFileIsKept)
+{
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("test_ros_errors_resume_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const std::string node = std::string("timeout 60 ") + COVERAGE_NODE + " __name:=resume_check _autosave_period:=0.5 ";
+
+  // Another grid: 100 x 250 tiles where the parameters give 250 x 250.
+  const online_coverage::RunState other = defaultGridState(100);
+  const std::string other_dir = (dir / "other_grid").string();
+  online_coverage::saveRunState(other_dir, other);
+  const std::string other_text = readAll(other_dir + "/state.json");
+  Output o = run(node + "_resume_from:=" + other_dir);
+  EXPECT_EQ(o.status, 1) << o.text;
+  EXPECT_NE(o.text.find(other_dir + "/state.json: the saved grid has 100 x 250 tiles, the parameters give 250 x 250"),
+            std::string::npos)
+      << o.text;
+  EXPECT_EQ(readAll(other_dir + "/state.json"), other_text);
+
+  // The right grid in another frame.
+  const std::string good_dir = (dir / "good").string();
+  online_coverage::saveRunState(good_dir, defaultGridState());
+  o = run(node + "_resume_from:=" + good_dir + " _map_frame:=odom");
+  EXPECT_EQ(o.status, 1) << o.text;
+  EXPECT_NE(o.text.find("frame 'map', the parameters use 'odom'"), std::string::npos) << o.text;
+
+  // Truncated, and of another version.
+  const std::string text = readAll(good_dir + "/state.json");
+  std::ofstream(good_dir + "/state.json", std::ios::trunc) << text.substr(0, text.size() / 2);
+  o = run(node + "_resume_from:=" + good_dir);
+  EXPECT_EQ(o.status, 1) << o.text;
+  EXPECT_NE(o.text.find(good_dir + "/state.json: truncated"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("the file is left as it is"), std::string::npos) << o.text;
+  EXPECT_EQ(readAll(good_dir + "/state.json"), text.substr(0, text.size() / 2));
+  std::string v2 = text;
+  v2.replace(v2.find("\"version\": 1"), 12, "\"version\": 7");
+  std::ofstream(good_dir + "/state.json", std::ios::trunc) << v2;
+  o = run(node + "_resume_from:=" + good_dir + "/state.json");
+  EXPECT_EQ(o.status, 1) << o.text;
+  EXPECT_NE(o.text.find("run state version 7, this build reads version 1 only"), std::string::npos) << o.text;
+  EXPECT_EQ(readAll(good_dir + "/state.json"), v2);
+  fs::remove_all(dir);
 }
 
 TEST(RosErrors, PluginDescriptionIsFound)

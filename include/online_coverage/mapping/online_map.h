@@ -80,6 +80,13 @@ public:
    */
   void writeBinary(const std::string& path) const;
 
+  /**
+   * Replaces the tree with one read back from a file (readOcTree; a resumed run): the config's sensor model is
+   * applied to it and change detection starts empty. The scan and ray counters are kept.
+   * @throws std::invalid_argument when the tree is null or its resolution is not the config's
+   */
+  void restoreTree(std::unique_ptr<octomap::OcTree> tree);
+
 private:
   OnlineMapConfig config_;
   std::unique_ptr<octomap::OcTree> tree_;

@@ -8,6 +8,7 @@
 #include <online_coverage/core/backtracking_planner.h>
 #include <online_coverage/core/coverage.h>
 #include <online_coverage/core/coverage_model.h>
+#include <online_coverage/core/run_state.h>
 #include <online_coverage/mapping/scan_mapper.h>
 
 #include <actionlib/client/simple_action_client.h>
@@ -65,6 +66,9 @@ struct CoverageRosParams
   std::string output_dir = ".";       //!< ~save writes octomap.bt and run.json here, ~snapshot snapshot.png
   double snapshot_period = 0.0;       //!< [s]: write ~snapshot's PNG this often (0: only on request)
   int snapshot_width = 1200;          //!< [px]
+  double autosave_period = 30.0;      //!< [s]: write the run state into output_dir this often (0: off)
+  std::string resume_from = "";       //!< a run state (folder or state.json) to continue from (empty: a new run)
+  std::string map_name = "";          //!< the map's name in the saved run (empty: "ros:" + the prior or scan topic)
 
   /// Reads every parameter (missing ones keep the defaults above).
   static CoverageRosParams load(const ros::NodeHandle& pnh);
@@ -110,6 +114,27 @@ private:
   void logSummary();
   std::string writeOutputs();
 
+  // ---- Persistence and resume (issue 9) ----
+  /// What a save writes, captured under mutex_ so that the (slow) writing runs without it.
+  struct SaveJob
+  {
+    std::string folder;
+    std::optional<RunState> state;  //!< none before the coverage (or the passive preview) has started
+    std::string octomap;            //!< the OcTree as .bt bytes
+    std::vector<RunRecord> runs;    //!< run.json
+    bool full = true;               //!< also octomap.bt and run.json (~save), not only the state (autosave)
+  };
+  SaveJob captureSave(bool full);  //!< needs mutex_
+  /// Takes save_mutex_, captures under mutex_, writes without it. @return what was written, with the time taken
+  std::string saveNow(bool full);
+  void onAutosave(const ros::TimerEvent&);
+  /// Loads ~resume_from, checks it against the parameters and restores the OctoMap, the model and the engine.
+  /// @throws std::runtime_error naming the file and the mismatch
+  void resumeFromState(const std::string& path);
+  /// The first step after a restore or ~configure: OnlineCoverage::resumeFrom at the robot's tile.
+  CoverageStep resumeStep(const Tile& tile);
+  std::string mapName() const;
+
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
   CoverageRosParams params_;
@@ -133,7 +158,8 @@ private:
   ros::Publisher goal_pub_, tiles_pub_, coverage_path_pub_, backtracking_path_pub_, markers_pub_,
       octomap_markers_pub_, status_pub_;
   ros::ServiceServer reset_srv_, save_srv_, snapshot_srv_, configure_srv_;
-  ros::Timer control_timer_, visualization_timer_, snapshot_timer_;
+  ros::Timer control_timer_, visualization_timer_, snapshot_timer_, autosave_timer_;
+  std::mutex save_mutex_;  //!< serialises saves (~save and autosave); taken before mutex_, never while holding it
 
   std::mutex mutex_;  //!< protects everything below
   std::unique_ptr<CoverageModel> model_;
@@ -158,6 +184,10 @@ private:
   bool summary_logged_ = false;
   ros::WallTime started_wall_;
   Eigen::Vector2d last_robot_{ 0, 0 };
+  bool resume_pending_ = false;          //!< the next step is resumeStep() (after ~resume_from or ~configure)
+  double resumed_seconds_ = 0.0;         //!< run time before the restart [s], from the saved metrics
+  std::size_t saved_journal_size_ = 0;   //!< the model's journal at the last save (autosave skips if unchanged)
+  std::size_t saved_path_size_ = 0;      //!< regions + backtracks + steps at the last save
 };
 
 }  // namespace online_coverage
