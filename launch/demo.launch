@@ -19,7 +19,7 @@
   <arg name="use_move_base" default="false" doc="drive the robot through its move_base action server instead of the goal topic"/>
   <arg name="resume" default="false" doc="continue the run saved in output_dir (its state.json, by ~save or the autosave)"/>
   <arg name="autosave_period" default="30.0" doc="[s] write the run state into output_dir this often (0: off)"/>
-  <arg name="start" default="" doc="the simulated robot's start [x, y] in metres (default: near the map centre)"/>
+  <arg name="start" default="[]" doc="the simulated robot's start [x, y] in metres ([]: near the map centre)"/>
   <arg name="start_yaw" default="0.0" doc="[rad]"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -36,7 +36,7 @@
     <param name="range_max" value="$(arg range_max)"/>
     <param name="scan_rate" value="$(arg scan_rate)"/>
     <param name="start_yaw" value="$(arg start_yaw)"/>
-    <rosparam if="$(eval start != '')" param="start" subst_value="true">$(arg start)</rosparam>
+    <rosparam param="start" subst_value="true">$(arg start)</rosparam>
     <remap unless="$(arg use_move_base)" from="goal" to="coverage/goal"/>
     <remap if="$(arg use_move_base)" from="goal" to="simulated_robot/unused_goal"/>
   </node>
