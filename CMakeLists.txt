@@ -44,6 +44,7 @@ add_library(online_coverage_core
   src/core/twps.cpp
   src/core/run.cpp
   src/core/executor.cpp
+  src/core/run_state.cpp
   src/core/sensor.cpp
 )
 target_include_directories(online_coverage_core PUBLIC include ${EIGEN3_INCLUDE_DIR} ${STB_INCLUDE_DIR})
@@ -107,7 +108,7 @@ if(CATKIN_ENABLE_TESTING)
   set(OC_TEST_DEFS MAPS_DIR="${PROJECT_SOURCE_DIR}/maps" TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/data"
       COVERAGE_BENCH="$<TARGET_FILE:coverage_bench>")
   foreach(t test_map_io test_backtracking_points test_boustrophedon test_planners test_coverage test_run_json
-            test_redirect test_executor)
+            test_redirect test_executor test_run_state test_resume)
     catkin_add_gtest(${t} test/${t}.cpp)
     if(TARGET ${t})
       target_link_libraries(${t} online_coverage_core)
@@ -236,6 +237,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/demo.test ARGS scenario:=pause
     test_name:=coverage_run_paused DEPENDENCIES test_coverage_run online_coverage_nodelets coverage_watch)
   add_rostest(test/rostest/bag.test DEPENDENCIES test_bag_mode online_coverage_nodelets)
+  # issue 9: SIGKILL of the manager mid-run, relaunch with resume:=true (the test node runs both launches).
+  add_rostest(test/rostest/resume.test DEPENDENCIES online_coverage_nodelets online_coverage_planner_plugins
+    online_coverage_generate_messages_py)
   target_compile_definitions(test_ros_errors PRIVATE COVERAGE_NODE="$<TARGET_FILE:coverage_node>"
     SIMULATED_ROBOT_NODE="$<TARGET_FILE:simulated_robot_node>")
   add_rostest(test/rostest/errors.test DEPENDENCIES test_ros_errors coverage_node simulated_robot_node)

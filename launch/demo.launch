@@ -24,6 +24,10 @@
   <arg name="continuous_lanes" default="true" doc="one goal per lane (false: one goal per tile)"/>
   <arg name="xy_goal_tolerance" default="0.1" doc="the simulated move_base's goal tolerance [m]"/>
   <arg name="abort_every" default="0" doc="the simulated move_base aborts every n-th goal (0: never)"/>
+  <arg name="resume" default="false" doc="continue the run saved in output_dir (its state.json, by ~save or the autosave)"/>
+  <arg name="autosave_period" default="30.0" doc="[s] write the run state into output_dir this often (0: off)"/>
+  <arg name="start" default="[]" doc="the simulated robot's start [x, y] in metres ([]: near the map centre)"/>
+  <arg name="start_yaw" default="0.0" doc="[rad]"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -42,6 +46,8 @@
     <param name="max_speed" value="$(arg max_speed)"/>
     <param name="xy_goal_tolerance" value="$(arg xy_goal_tolerance)"/>
     <param name="abort_every" value="$(arg abort_every)"/>
+    <param name="start_yaw" value="$(arg start_yaw)"/>
+    <rosparam param="start" subst_value="true">$(arg start)</rosparam>
     <remap unless="$(arg use_move_base)" from="goal" to="coverage/goal"/>
     <remap if="$(arg use_move_base)" from="goal" to="simulated_robot/unused_goal"/>
   </node>
@@ -60,6 +66,9 @@
     <param name="continuous_lanes" value="$(arg continuous_lanes)"/>
     <rosparam param="grid_origin" subst_value="true">$(arg grid_origin)</rosparam>
     <rosparam param="grid_size" subst_value="true">$(arg grid_size)</rosparam>
+    <param name="map_name" value="$(arg map)"/>
+    <param name="autosave_period" value="$(arg autosave_period)"/>
+    <param if="$(arg resume)" name="resume_from" value="$(arg output_dir)"/>
   </node>
 
   <node if="$(arg watch)" pkg="online_coverage" type="coverage_watch" name="coverage_watch" output="screen" required="true">

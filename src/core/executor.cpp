@@ -250,6 +250,32 @@ void CoverageExecutor::update(const Pose2D& pose, double now)
     if (!engine_.started())
       return;
   }
+  if (resume_pending_ && !paused_)
+  {
+    // A restored run: the robot's own tile is traversable whatever the map says of it yet (it stands there).
+    const auto t = model_.worldToTile(robot);
+    if (!t)
+      return;
+    if (!model_.traversable(*t))
+      model_.observe(*t, Observation::kFree);
+    if (!model_.traversable(*t))
+      return;  // an obstacle tile under the robot: wait for sensing to clear it
+    resume_pending_ = false;
+    stats_.started_at = now;
+    phase_ = Phase::kLane;
+    goal_.reset();
+    join_.clear();
+    traveled_.clear();
+    const CoverageStep step = engine_.resumeFrom(*t);
+    event("resuming at tile " + tileText(*t) +
+          (step.type == StepType::kComplete ? std::string(": nothing left to cover")
+                                            : ": next region from " + tileText(step.to)));
+    if (step.type == StepType::kBacktrack)
+      beginBacktrack(step, robot, now);
+    else
+      finishOrReopen(now);
+    return;
+  }
   stats_.travelled += (robot - previous).norm();
   if (robot_path_.empty() || (robot - robot_path_.back()).norm() >= 0.25 * model_.tileSize())
     robot_path_.push_back(robot);

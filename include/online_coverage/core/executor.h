@@ -136,6 +136,9 @@ public:
   bool resume(double now, std::string& why);
   /// Stop for good (until the owner resets): the goal is withdrawn. @return false with the reason
   bool stop(std::string& why);
+  /// The engine was restored (a saved run, or another planner): the next update continues it from the
+  /// robot's tile with OnlineCoverage::resumeFrom, a backtrack to the nearest backtracking point.
+  void resumeFromRobot() { resume_pending_ = true; }
 
   ExecutionState state() const;
   /// The goal to follow now; empty while waiting, holding for a scan, paused, stopped or complete.
@@ -198,6 +201,7 @@ private:
   Phase phase_ = Phase::kLane;
   bool paused_ = false, stopped_ = false, complete_ = false;
   bool cancel_pending_ = false;
+  bool resume_pending_ = false;
   std::optional<MotionGoal> goal_;
   std::optional<MotionGoal> held_;  //!< the goal withdrawn by pause()
   std::optional<std::pair<std::uint64_t, MotionOutcome>> pending_;  //!< an outcome of goal_ not yet handled

@@ -59,6 +59,9 @@ struct RunRecord
   std::vector<Region> regions;
   std::vector<Backtrack> backtracks;
   CoverageMetrics metrics;
+  /// Every tile's state, tile (i, j) at j * cols + i, when the run carries them (the nodelet's run.json, a run
+  /// state); empty otherwise. A run with tile states is drawn without its map. JSON: "tile_states", RLE.
+  std::vector<TileState> tile_states;
 };
 
 struct SimulationOptions
@@ -66,6 +69,8 @@ struct SimulationOptions
   CoverageOptions coverage;
   /// Called after every step (progress, visualisation); may be empty.
   std::function<void(const OnlineCoverage&, const CoverageStep&)> on_step;
+  /// Called once when the coverage is complete, with the engine and its model (e.g. to save the run state).
+  std::function<void(const OnlineCoverage&, const CoverageModel&)> on_finish;
 };
 
 /**
