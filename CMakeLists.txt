@@ -166,6 +166,10 @@ if(benchmark_FOUND)
   target_link_libraries(mapping_bench online_coverage_mapping benchmark::benchmark)
   target_compile_definitions(mapping_bench PRIVATE ONLINE_COVERAGE_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps")
 endif()
+# The execution layer against a kinematic robot, in simulated time (no ROS): lanes against stop and go.
+add_executable(execution_bench src/tools/execution_bench.cpp)
+target_link_libraries(execution_bench online_coverage_mapping)
+install(TARGETS execution_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # ---- end of online OctoMap mapping (issue 3) ----
 
 # ---- Offscreen snapshots (issue 5) ----
