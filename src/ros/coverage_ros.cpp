@@ -45,7 +45,6 @@ Eigen::Isometry3d toEigen(const geometry_msgs::TransformStamped& tf)
   return T;
 }
 
-Eigen::Vector2d tileUnits(const CoverageModel& m, const Eigen::Vector2d& p) { return (p - m.origin()) / m.tileSize(); }
 
 }  // namespace
 
