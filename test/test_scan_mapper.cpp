@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
+#include <tuple>
 
 namespace oc = online_coverage;
 namespace ocm = online_coverage::mapping;
@@ -128,6 +130,160 @@ TEST(ScanMapper, ModelOfAnotherGridIsRejected)
   ocm::ScanMapperConfig bad;
   bad.map.resolution = -1.0;
   EXPECT_THROW(ocm::ScanMapper(model, bad), std::invalid_argument);
+}
+
+namespace
+{
+/// A scan from (x, y) at 0.15 m with beams every 0.5 degrees over +-half_fov [rad], each reading `range`.
+ocm::LaserScan uniformScan(double x, double y, double yaw, double range, double max_range, double half_fov = 0.5)
+{
+  ocm::LaserScan scan;
+  scan.pose = { x, y, yaw };
+  scan.mount_height = 0.15;
+  scan.min_range = 0.05;
+  scan.max_range = max_range;
+  for (double a = -half_fov; a <= half_fov + 1e-9; a += kPi / 360.0)
+  {
+    scan.angles.push_back(a);
+    scan.ranges.push_back(range);
+  }
+  return scan;
+}
+
+/// The leaves of a tree as (key, occupied) at the finest depth, for comparisons.
+std::map<std::tuple<unsigned, unsigned, unsigned>, float> leaves(const octomap::OcTree& tree)
+{
+  std::map<std::tuple<unsigned, unsigned, unsigned>, float> out;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it)
+  {
+    const octomap::OcTreeKey k = it.getKey();
+    out[{ k[0], k[1], k[2] + 100000u * it.getDepth() }] = it->getLogOdds();
+  }
+  return out;
+}
+}  // namespace
+
+TEST(RangeLimit, WithoutALimitTheTreeIsOctoMapsInsertPointCloud)
+{
+  // The mapper casts the beams itself (to clip them); with no limit and no extent the tree must be the
+  // one octomap::OcTree::insertPointCloud builds from the same end points.
+  ocm::OnlineMap map;
+  octomap::OcTree ref(0.05);
+  ocm::LaserScan scan = uniformScan(1.03, 2.01, 0.3, 2.5, 8.0, kPi);
+  for (std::size_t k = 0; k < scan.ranges.size(); k += 7)
+    scan.ranges[k] = 8.0;  // some no-returns
+  for (int s = 0; s < 3; ++s)
+  {
+    scan.pose.x += 0.11;
+    map.insertScan(scan);
+    octomap::Pointcloud cloud;
+    for (std::size_t k = 0; k < scan.size(); ++k)
+    {
+      const double d = scan.ranges[k] == scan.max_range ? 1.5 * scan.max_range : scan.ranges[k];
+      const double a = scan.pose.yaw + scan.angles[k];
+      cloud.push_back(static_cast<float>(scan.pose.x + d * std::cos(a)), static_cast<float>(scan.pose.y + d * std::sin(a)),
+                      0.15f);
+    }
+    ref.insertPointCloud(cloud, octomap::point3d(static_cast<float>(scan.pose.x), static_cast<float>(scan.pose.y), 0.15f),
+                         scan.max_range, false, false);
+  }
+  EXPECT_EQ(map.tree().size(), ref.size());
+  EXPECT_EQ(leaves(map.tree()), leaves(ref));
+}
+
+TEST(RangeLimit, NoReturnAndFarHitsClearOnlyUpToTheLimit)
+{
+  ocm::OnlineMapConfig config;
+  config.max_range = 2.0;
+  ocm::OnlineMap map(config);
+  // A real laser: 81.8 m maximum; half the beams read no return, half a wall at 20 m.
+  ocm::LaserScan scan = uniformScan(0.0, 0.0, 0.0, 20.0, 81.8, 0.2);
+  for (std::size_t k = 0; k < scan.ranges.size(); k += 2)
+    scan.ranges[k] = 81.8;
+  const ocm::InsertStats st = map.insertScan(scan);
+  EXPECT_FALSE(st.scan_rejected);
+  EXPECT_EQ(st.clipped, scan.size() / 2);  // the far hits; no-returns are not "clipped"
+  const octomap::OcTree& tree = map.tree();
+  const octomap::OcTreeNode* near = tree.search(1.5, 0.0, 0.15);
+  ASSERT_NE(near, nullptr);
+  EXPECT_FALSE(tree.isNodeOccupied(near));
+  EXPECT_EQ(tree.search(2.2, 0.0, 0.15), nullptr) << "cleared beyond the 2 m limit";
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it)
+  {
+    EXPECT_FALSE(tree.isNodeOccupied(*it)) << "a far hit was marked at " << it.getCoordinate();
+    EXPECT_LE(it.getCoordinate().norm(), 2.0 + 0.1);
+  }
+}
+
+TEST(RangeLimit, HitsInsideTheLimitAreMarked)
+{
+  ocm::OnlineMapConfig config;
+  config.max_range = 3.0;
+  ocm::OnlineMap map(config);
+  map.insertScan(uniformScan(0.0, 0.0, 0.0, 2.52, 81.8, 0.1));
+  const octomap::OcTreeNode* wall = map.tree().search(2.52, 0.0, 0.15);
+  ASSERT_NE(wall, nullptr);
+  EXPECT_TRUE(map.tree().isNodeOccupied(wall));
+}
+
+TEST(RangeLimit, TheExtentBoundsTheTree)
+{
+  ocm::OnlineMapConfig config;
+  config.extent = Eigen::AlignedBox2d(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(4.0, 4.0));
+  ocm::OnlineMap map(config);
+  // Looking towards -x from inside: a wall at x = -3 lies outside the box.
+  const ocm::InsertStats st = map.insertScan(uniformScan(1.0, 2.0, kPi, 4.0, 8.0, 0.3));
+  EXPECT_EQ(st.clipped, st.hits);
+  const octomap::OcTreeNode* inside = map.tree().search(0.5, 2.0, 0.15);
+  ASSERT_NE(inside, nullptr);
+  EXPECT_FALSE(map.tree().isNodeOccupied(inside));
+  for (auto it = map.tree().begin_leafs(), end = map.tree().end_leafs(); it != end; ++it)
+  {
+    EXPECT_GE(it.getCoordinate().x(), -0.05) << "voxel outside the extent";
+    EXPECT_FALSE(map.tree().isNodeOccupied(*it));
+  }
+  // From outside the box, the part of each beam inside it is inserted.
+  ocm::OnlineMap map2(config);
+  map2.insertScan(uniformScan(-1.0, 2.0, 0.0, 3.02, 8.0, 0.05));
+  const octomap::OcTreeNode* wall = map2.tree().search(2.02, 2.0, 0.15);
+  ASSERT_NE(wall, nullptr);
+  EXPECT_TRUE(map2.tree().isNodeOccupied(wall));
+  EXPECT_EQ(map2.tree().search(-0.5, 2.0, 0.15), nullptr);
+}
+
+TEST(RangeLimit, TheMemoryBoundKeepsTheTreeAndDropsLaterScans)
+{
+  oc::CoverageModel model(20, 20, Eigen::Vector2d::Zero(), 0.2);
+  ocm::ScanMapperConfig config;
+  config.map.max_memory_mb = 0.001;  // ~1 kB: the first scan reaches it
+  ocm::ScanMapper mapper(model, config);
+  mapper.insertScan(uniformScan(1.0, 2.0, 0.0, 2.0, 8.0), model);
+  ASSERT_TRUE(mapper.map().memoryFull());
+  EXPECT_GE(mapper.map().memoryBytes(), 1000u);
+  const std::size_t nodes = mapper.map().tree().size();
+  const std::size_t known = model.size() - model.count(TileState::kUnknown);
+  const oc::SenseResult r = mapper.insertScan(uniformScan(3.0, 2.0, kPi, 2.5, 8.0), model);
+  EXPECT_EQ(r.changed_tiles, 0u);
+  EXPECT_EQ(mapper.stats().dropped_scans, 1u);
+  EXPECT_EQ(mapper.stats().rejected_scans, 0u);
+  EXPECT_EQ(mapper.map().tree().size(), nodes);
+  EXPECT_EQ(model.size() - model.count(TileState::kUnknown), known);
+}
+
+TEST(RangeLimit, InvalidLimitsThrow)
+{
+  ocm::OnlineMapConfig c;
+  c.max_range = 0.0;
+  EXPECT_THROW(ocm::OnlineMap{ c }, std::invalid_argument);
+  c = {};
+  c.max_range = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(ocm::OnlineMap{ c }, std::invalid_argument);
+  c = {};
+  c.max_memory_mb = -1.0;
+  EXPECT_THROW(ocm::OnlineMap{ c }, std::invalid_argument);
+  c = {};
+  c.extent = Eigen::AlignedBox2d(Eigen::Vector2d(1.0, 0.0), Eigen::Vector2d(0.0, 1.0));
+  EXPECT_THROW(ocm::OnlineMap{ c }, std::invalid_argument);
 }
 
 int main(int argc, char** argv)

@@ -1,5 +1,6 @@
 #include <online_coverage/mapping/online_map.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -27,6 +28,13 @@ void OnlineMapConfig::validate() const
     bad("occupancy threshold must be in (0, 1)");
   if (!(clamp_min > 0.0 && clamp_min < occupancy_thres) || !(clamp_max > occupancy_thres && clamp_max < 1.0))
     bad("clamping bounds must satisfy 0 < min < threshold < max < 1");
+  if (!(max_range > 0.0))
+    bad("range limit " + std::to_string(max_range) + " m must be positive (infinity: none)");
+  if (extent && (!extent->min().allFinite() || !extent->max().allFinite() || !(extent->min().x() < extent->max().x()) ||
+                 !(extent->min().y() < extent->max().y())))
+    bad("extent must be a finite box with min < max");
+  if (!(max_memory_mb > 0.0))
+    bad("memory bound " + std::to_string(max_memory_mb) + " MiB must be positive (infinity: none)");
 }
 
 OnlineMap::OnlineMap(const OnlineMapConfig& config) : config_(config)
@@ -46,21 +54,29 @@ InsertStats OnlineMap::insertScan(const LaserScan& scan)
   InsertStats st;
   // The tree addresses +-2^15 voxels around the origin; keep every beam inside with a margin.
   const double half_extent = 32767.0 * config_.resolution - 2.0 * config_.resolution;
+  const double limit = std::min(config_.max_range, scan.max_range);
   const bool pose_ok = std::isfinite(scan.pose.x) && std::isfinite(scan.pose.y) && std::isfinite(scan.pose.yaw) &&
                        std::isfinite(scan.mount_height);
   const bool range_ok = std::isfinite(scan.min_range) && scan.min_range >= 0.0 && std::isfinite(scan.max_range) &&
                         scan.max_range > scan.min_range;
   if (!pose_ok || !range_ok || scan.ranges.empty() || scan.angles.size() != scan.ranges.size() ||
-      std::abs(scan.pose.x) + scan.max_range > half_extent || std::abs(scan.pose.y) + scan.max_range > half_extent ||
+      std::abs(scan.pose.x) + limit > half_extent || std::abs(scan.pose.y) + limit > half_extent ||
       std::abs(scan.mount_height) > half_extent)
   {
     st.scan_rejected = true;
     st.skipped = scan.ranges.empty() ? 1 : scan.ranges.size();
     return st;
   }
-  cloud_.clear();
-  cloud_.reserve(scan.ranges.size());
-  const double beyond = 1.5 * scan.max_range;  // where a no-return beam is put: insertPointCloud clears it to max_range
+  if (memory_full_)
+  {
+    st.memory_full = true;
+    return st;
+  }
+  const octomap::point3d origin(static_cast<float>(scan.pose.x), static_cast<float>(scan.pose.y),
+                                static_cast<float>(scan.mount_height));
+  beams_.clear();
+  beams_.reserve(scan.ranges.size());
+  const double beyond = 1.5 * scan.max_range;  // a no-return beam's direction point; it is cut to the limit below
   for (std::size_t k = 0; k < scan.ranges.size(); ++k)
   {
     const double r = scan.ranges[k];
@@ -70,22 +86,26 @@ InsertStats OnlineMap::insertScan(const LaserScan& scan)
       ++st.skipped;
       continue;
     }
-    const double d = (r == scan.max_range) ? beyond : r;
-    if (r == scan.max_range)
+    const bool no_return = r == scan.max_range;
+    const double d = no_return ? beyond : r;
+    if (no_return)
       ++st.no_returns;
     else
       ++st.hits;
-    cloud_.push_back(static_cast<float>(scan.pose.x + d * std::cos(a)), static_cast<float>(scan.pose.y + d * std::sin(a)),
-                     static_cast<float>(scan.mount_height));
+    const octomap::point3d p(static_cast<float>(scan.pose.x + d * std::cos(a)),
+                             static_cast<float>(scan.pose.y + d * std::sin(a)), static_cast<float>(scan.mount_height));
+    // As insertPointCloud with maxrange: a point farther than the limit clears space up to the limit only.
+    if (static_cast<double>((p - origin).norm()) <= limit)
+      beams_.push_back({ p, true });
+    else
+    {
+      if (!no_return)
+        ++st.clipped;
+      beams_.push_back({ origin + (p - origin).normalized() * static_cast<float>(limit), false });
+    }
   }
-  if (cloud_.size() > 0)
-  {
-    const octomap::point3d origin(static_cast<float>(scan.pose.x), static_cast<float>(scan.pose.y),
-                                  static_cast<float>(scan.mount_height));
-    tree_->insertPointCloud(cloud_, origin, scan.max_range, /*lazy_eval=*/false, /*discretize=*/false);
-    ++scans_;
-    rays_ += cloud_.size();
-  }
+  if (!beams_.empty())
+    castBeams(origin, st);
   st.changed_voxels = tree_->numChangesDetected();
   return st;
 }
@@ -95,38 +115,128 @@ InsertStats OnlineMap::insertPoints(const Eigen::Vector3d& origin, const std::ve
 {
   InsertStats st;
   const double half_extent = 32767.0 * config_.resolution - 2.0 * config_.resolution;
+  const double limit = std::min(max_range, config_.max_range);
   if (!origin.allFinite() || !std::isfinite(max_range) || !(max_range > 0.0) ||
-      origin.cwiseAbs().maxCoeff() + max_range > half_extent)
+      origin.cwiseAbs().maxCoeff() + limit > half_extent)
   {
     st.scan_rejected = true;
     st.skipped = points.empty() ? 1 : points.size();
     return st;
   }
-  cloud_.clear();
-  cloud_.reserve(points.size());
-  for (const Eigen::Vector3d& p : points)
+  if (memory_full_)
   {
-    if (!p.allFinite() || (p - origin).cwiseAbs().maxCoeff() > half_extent / 2)
+    st.memory_full = true;
+    return st;
+  }
+  const octomap::point3d o(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
+                           static_cast<float>(origin.z()));
+  beams_.clear();
+  beams_.reserve(points.size());
+  for (const Eigen::Vector3d& q : points)
+  {
+    if (!q.allFinite() || (q - origin).cwiseAbs().maxCoeff() > half_extent / 2)
     {
       ++st.skipped;
       continue;
     }
-    if ((p - origin).norm() > max_range)
-      ++st.no_returns;
-    else
+    const octomap::point3d p(static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z()));
+    if (static_cast<double>((p - o).norm()) <= limit)
+    {
       ++st.hits;
-    cloud_.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+      beams_.push_back({ p, true });
+    }
+    else
+    {
+      ++st.no_returns;
+      beams_.push_back({ o + (p - o).normalized() * static_cast<float>(limit), false });
+    }
   }
-  if (cloud_.size() > 0)
-  {
-    const octomap::point3d o(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
-                             static_cast<float>(origin.z()));
-    tree_->insertPointCloud(cloud_, o, max_range, /*lazy_eval=*/false, /*discretize=*/false);
-    ++scans_;
-    rays_ += cloud_.size();
-  }
+  if (!beams_.empty())
+    castBeams(o, st);
   st.changed_voxels = tree_->numChangesDetected();
   return st;
+}
+
+bool OnlineMap::clipToExtent(const octomap::point3d& origin, octomap::point3d& start, octomap::point3d& end,
+                             bool& hit) const
+{
+  // Liang-Barsky in (x, y): the part [t0, t1] of origin + t (end - origin), t in [0, 1], inside the box.
+  const Eigen::AlignedBox2d& box = *config_.extent;
+  const double o[2] = { origin.x(), origin.y() };
+  const double d[2] = { static_cast<double>(end.x()) - o[0], static_cast<double>(end.y()) - o[1] };
+  double t0 = 0.0, t1 = 1.0;
+  for (int a = 0; a < 2; ++a)
+  {
+    const double lo = box.min()[a], hi = box.max()[a];
+    if (d[a] == 0.0)
+    {
+      if (o[a] < lo || o[a] > hi)
+        return false;
+      continue;
+    }
+    double ta = (lo - o[a]) / d[a], tb = (hi - o[a]) / d[a];
+    if (ta > tb)
+      std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1)
+      return false;
+  }
+  const octomap::point3d dir = end - origin;
+  start = t0 > 0.0 ? origin + dir * static_cast<float>(t0) : origin;  // a sensor outside the box
+  if (t1 < 1.0)
+  {
+    end = origin + dir * static_cast<float>(t1);
+    hit = false;
+  }
+  return true;
+}
+
+void OnlineMap::castBeams(const octomap::point3d& origin, InsertStats& st)
+{
+  free_keys_.clear();
+  hit_keys_.clear();
+  for (Beam& b : beams_)
+  {
+    octomap::point3d start = origin;
+    if (config_.extent)
+    {
+      const bool was_hit = b.hit;
+      const octomap::point3d was_end = b.end;
+      if (!clipToExtent(origin, start, b.end, b.hit))
+      {
+        ++st.clipped;
+        continue;
+      }
+      st.clipped += (was_hit != b.hit || !(was_end == b.end) || !(start == origin)) ? 1 : 0;
+    }
+    if (tree_->computeRayKeys(start, b.end, ray_))
+      free_keys_.insert(ray_.begin(), ray_.end());
+    octomap::OcTreeKey key;
+    if (b.hit && tree_->coordToKeyChecked(b.end, key))
+      hit_keys_.insert(key);
+  }
+  // OctoMap's rule: a voxel that holds a hit of this scan is not also cleared by it.
+  for (const octomap::OcTreeKey& k : free_keys_)
+    if (hit_keys_.find(k) == hit_keys_.end())
+      tree_->updateNode(k, false, /*lazy_eval=*/false);
+  for (const octomap::OcTreeKey& k : hit_keys_)
+    tree_->updateNode(k, true, /*lazy_eval=*/false);
+  ++scans_;
+  rays_ += beams_.size();
+  refreshMemory(false);
+}
+
+void OnlineMap::refreshMemory(bool force)
+{
+  const std::size_t n = tree_->size();
+  if (force || n > counted_size_ + counted_size_ / 16 || n < counted_size_)
+  {
+    memory_bytes_ = tree_->memoryUsage();
+    counted_size_ = n;
+  }
+  if (static_cast<double>(memory_bytes_) >= config_.max_memory_mb * 1024.0 * 1024.0)
+    memory_full_ = true;
 }
 
 std::vector<octomap::OcTreeKey> OnlineMap::takeChangedKeys()

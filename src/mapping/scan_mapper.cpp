@@ -66,9 +66,15 @@ SenseResult ScanMapper::apply(const InsertStats& ins, double insert_seconds, Cov
   result.skipped_readings = ins.skipped;
   stats_.skipped_readings += ins.skipped;
   stats_.rays += ins.hits + ins.no_returns;
+  stats_.clipped_beams += ins.clipped;
   if (ins.scan_rejected)
   {
     ++stats_.rejected_scans;
+    return result;
+  }
+  if (ins.memory_full)
+  {
+    ++stats_.dropped_scans;
     return result;
   }
   const auto t0 = Clock::now();

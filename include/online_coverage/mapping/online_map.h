@@ -7,8 +7,12 @@
 
 #include <Eigen/Core>
 
+#include <Eigen/Geometry>
+
 #include <cstddef>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +30,18 @@ struct OnlineMapConfig
   double clamp_min = 0.1192;     //!< lower clamping bound, in (0, occupancy_thres)
   double clamp_max = 0.971;      //!< upper clamping bound, in (occupancy_thres, 1)
 
+  // Range and memory limits (octomap_server's sensor_model/max_range, plus a bounded extent).
+  /// Clearing and insertion limit of every beam [m], > 0: a hit farther than this clears space up to it
+  /// and marks nothing occupied; a no-return beam clears only up to min(max_range, the scan's max_range).
+  /// Infinity: the scan's own max_range (the simulated laser's behaviour).
+  double max_range = std::numeric_limits<double>::infinity();
+  /// The map-frame (x, y) box the tree may hold [m]; rays are clipped to it, so the tree never grows
+  /// beyond it (a beam leaving the box clears space up to its border and marks nothing). Unset: unbounded.
+  std::optional<Eigen::AlignedBox2d> extent;
+  /// Memory bound of the tree [MiB], > 0 (OcTree::memoryUsage()); once reached, further scans are not
+  /// inserted (InsertStats::memory_full), the tree is kept. Infinity: no bound.
+  double max_memory_mb = std::numeric_limits<double>::infinity();
+
   /// @throws std::invalid_argument naming the field at fault
   void validate() const;
 };
@@ -38,13 +54,18 @@ struct InsertStats
   std::size_t skipped = 0;          //!< invalid readings skipped (NaN, inf, out of [min, max] range, bad scan)
   bool scan_rejected = false;       //!< the whole scan was rejected (zero beams, non-finite pose, size mismatch)
   std::size_t changed_voxels = 0;   //!< voxels created or flipped between free and occupied
+  std::size_t clipped = 0;          //!< beams cut short by max_range or the extent (free space only)
+  bool memory_full = false;         //!< not inserted: the tree had reached max_memory_mb
 };
 
 /**
  * Owns the OcTree built online. insertScan() validates a scan, then inserts its valid beams with
- * OctoMap's ray casting (octomap::OcTree::insertPointCloud): free space along every beam, the end
- * voxel occupied for a hit; a no-return beam (range exactly max_range) clears space up to max_range and
- * marks nothing occupied. Within a scan a voxel that holds a hit is never also cleared (OctoMap's rule).
+ * OctoMap's ray casting (OcTree::computeRayKeys, OcTree::updateNode, as OcTree::insertPointCloud does):
+ * free space along every beam, the end voxel occupied for a hit; a no-return beam (range exactly the
+ * scan's max_range) clears space up to the range limit and marks nothing occupied. The range limit is
+ * min(config max_range, the scan's max_range); a hit beyond it is cut to it like a no-return beam, and
+ * so is a beam leaving the config's extent (at the border). Within a scan a voxel that holds a hit is
+ * never also cleared (OctoMap's rule).
  * Change detection is on: the keys of voxels that were created or flipped between free and occupied
  * since the last takeChangedKeys() are available to the tile projection.
  *
@@ -71,6 +92,11 @@ public:
 
   const octomap::OcTree& tree() const { return *tree_; }
   const OnlineMapConfig& config() const { return config_; }
+  /// The tree's memory [bytes] (OcTree::memoryUsage(), refreshed when the tree has grown by 1/16 since
+  /// the last count and after every insertion that reached the bound).
+  std::size_t memoryBytes() const { return memory_bytes_; }
+  /// Whether max_memory_mb has been reached (then no scan is inserted any more).
+  bool memoryFull() const { return memory_full_; }
   std::size_t scansInserted() const { return scans_; }
   std::size_t raysInserted() const { return rays_; }
 
@@ -83,7 +109,25 @@ public:
 private:
   OnlineMapConfig config_;
   std::unique_ptr<octomap::OcTree> tree_;
-  octomap::Pointcloud cloud_;  //!< scratch: the valid end points of a scan
+  /// One beam: from origin towards end; a hit marks end occupied, otherwise space is cleared up to end only.
+  struct Beam
+  {
+    octomap::point3d end;
+    bool hit;
+  };
+  /// Casts the beams from origin into the tree (free space first, hits win) and counts the memory.
+  void castBeams(const octomap::point3d& origin, InsertStats& st);
+  /// Cuts the segment origin -> end to the extent (start: where it enters, end: where it leaves, then no
+  /// hit); false when nothing of it lies inside.
+  bool clipToExtent(const octomap::point3d& origin, octomap::point3d& start, octomap::point3d& end, bool& hit) const;
+  void refreshMemory(bool force);
+
+  std::vector<Beam> beams_;     //!< scratch: the valid beams of a scan
+  octomap::KeySet free_keys_, hit_keys_;  //!< scratch
+  octomap::KeyRay ray_;                   //!< scratch
+  std::size_t memory_bytes_ = 0;
+  std::size_t counted_size_ = 0;  //!< tree size at the last memory count
+  bool memory_full_ = false;
   std::size_t scans_ = 0;
   std::size_t rays_ = 0;
 };

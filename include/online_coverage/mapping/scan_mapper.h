@@ -38,6 +38,8 @@ struct ScanMapperStats
 {
   std::size_t scans = 0;                 //!< scans and clouds given
   std::size_t rejected_scans = 0;        //!< rejected whole (bad pose, no beams, size mismatch)
+  std::size_t dropped_scans = 0;         //!< valid but not inserted: the OcTree reached its memory bound
+  std::size_t clipped_beams = 0;         //!< beams cut short by the range limit or the extent
   std::size_t skipped_readings = 0;      //!< beams or points skipped as invalid, plus one per rejected empty scan
   std::size_t rays = 0;                  //!< beams inserted into the OcTree
   std::size_t tile_changes = 0;          //!< projected tile classes that changed
