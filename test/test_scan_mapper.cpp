@@ -286,6 +286,90 @@ TEST(RangeLimit, InvalidLimitsThrow)
   EXPECT_THROW(ocm::OnlineMap{ c }, std::invalid_argument);
 }
 
+/// A person at x = 2.5 m in front of a wall at x = 3.5 m, both seen from (1, 2.1) along +x (+-14 degrees).
+struct Reopen : ::testing::Test
+{
+  oc::CoverageModel model{ 25, 20, Eigen::Vector2d::Zero(), 0.2 };
+  ocm::LaserScan person = uniformScan(1.0, 2.1, 0.0, 1.52, 8.0, 0.25);
+  ocm::LaserScan wall = uniformScan(1.0, 2.1, 0.0, 2.52, 8.0, 0.25);
+  static constexpr int kPersonTile = 12;  // x = 2.47 - 2.52 m: tile column 12, row 10 (y 2.0 - 2.2)
+
+  ocm::ScanMapperConfig config(bool clear) const
+  {
+    ocm::ScanMapperConfig c;
+    c.clear_obstacles = clear;
+    return c;
+  }
+  oc::TileState personTile() const { return model.state({ kPersonTile, 10 }); }
+};
+
+TEST_F(Reopen, AnObstacleTileBecomesFreeOnceItsVoxelsAreClearlyFree)
+{
+  ocm::ScanMapper mapper(model, config(true));
+  for (int k = 0; k < 3; ++k)
+    mapper.insertScan(person, model);
+  ASSERT_EQ(personTile(), TileState::kObstacle);
+  // The person leaves: beams pass the tile to the wall. The voxels first fall below 0.5 (the projection
+  // says free), and only some scans later below 0.2: hysteresis keeps the obstacle until then.
+  int scans = 0, projected_free = 0;
+  while (personTile() == TileState::kObstacle && scans < 40)
+  {
+    mapper.insertScan(wall, model);
+    ++scans;
+    if (projected_free == 0 && mapper.projection().at(kPersonTile, 10) == ocm::TileClass::kFree)
+      projected_free = scans;
+  }
+  EXPECT_EQ(personTile(), TileState::kFree) << "still an obstacle after " << scans << " clearing scans";
+  ASSERT_GT(projected_free, 0);
+  EXPECT_GT(scans, projected_free) << "re-opened without hysteresis";
+  EXPECT_LT(scans, 20);
+  EXPECT_GE(mapper.stats().reopened_obstacles, 1u);  // the person spans a few tiles of column 12
+  // The wall itself stays an obstacle.
+  EXPECT_EQ(model.state({ 17, 10 }), TileState::kObstacle);
+}
+
+TEST_F(Reopen, OffTheObstacleStaysAndCoveredStaysCovered)
+{
+  ocm::ScanMapper mapper(model, config(false));
+  for (int k = 0; k < 3; ++k)
+    mapper.insertScan(person, model);
+  for (int k = 0; k < 30; ++k)
+    mapper.insertScan(wall, model);
+  EXPECT_EQ(personTile(), TileState::kObstacle);
+  EXPECT_GT(mapper.stats().kept_obstacles, 0u);
+  EXPECT_EQ(mapper.stats().reopened_obstacles, 0u);
+
+  // With clearing on, a covered tile is never made an obstacle nor anything else.
+  oc::CoverageModel other(25, 20, Eigen::Vector2d::Zero(), 0.2);
+  ocm::ScanMapper on(other, config(true));
+  on.insertScan(wall, other);
+  ASSERT_TRUE(other.markCovered({ kPersonTile, 10 }));
+  for (int k = 0; k < 3; ++k)
+    on.insertScan(person, other);
+  for (int k = 0; k < 30; ++k)
+    on.insertScan(wall, other);
+  EXPECT_EQ(other.state({ kPersonTile, 10 }), TileState::kCovered);
+}
+
+TEST_F(Reopen, AnObstacleThatIsStillThereIsNotReopened)
+{
+  // A thin obstacle hit by some beams and passed by others: its voxels never fall to the re-open level.
+  ocm::ScanMapper mapper(model, config(true));
+  for (int k = 0; k < 40; ++k)
+    mapper.insertScan(k % 2 ? wall : person, model);
+  EXPECT_EQ(personTile(), TileState::kObstacle);
+}
+
+TEST(ScanMapper, ReopenProbabilityIsChecked)
+{
+  oc::CoverageModel model(20, 20, Eigen::Vector2d::Zero(), 0.2);
+  ocm::ScanMapperConfig c;
+  c.reopen_probability = 0.5;
+  EXPECT_THROW(ocm::ScanMapper(model, c), std::invalid_argument);
+  c.reopen_probability = 0.0;
+  EXPECT_THROW(ocm::ScanMapper(model, c), std::invalid_argument);
+}
+
 int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);

@@ -221,7 +221,10 @@ void OnlineMap::castBeams(const octomap::point3d& origin, InsertStats& st)
     if (hit_keys_.find(k) == hit_keys_.end())
       tree_->updateNode(k, false, /*lazy_eval=*/false);
   for (const octomap::OcTreeKey& k : hit_keys_)
+  {
     tree_->updateNode(k, true, /*lazy_eval=*/false);
+    free_keys_.insert(k);  // lastRayKeys(): every voxel this scan touched
+  }
   ++scans_;
   rays_ += beams_.size();
   refreshMemory(false);

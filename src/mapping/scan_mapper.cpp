@@ -1,5 +1,6 @@
 #include <online_coverage/mapping/scan_mapper.h>
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <string>
@@ -18,6 +19,10 @@ void ScanMapperConfig::validate() const
 {
   map.validate();
   projection.validate();
+  if (!(reopen_probability > 0.0 && reopen_probability < map.occupancy_thres))
+    throw std::invalid_argument("mapper: re-open probability " + std::to_string(reopen_probability) +
+                                " must lie in (0, the occupancy threshold " + std::to_string(map.occupancy_thres) +
+                                ")");
 }
 
 ScanMapper::ScanMapper(int cols, int rows, const Eigen::Vector2d& origin, double tile_size,
@@ -25,6 +30,7 @@ ScanMapper::ScanMapper(int cols, int rows, const Eigen::Vector2d& origin, double
   : config_((config.validate(), config))
   , map_(config.map)
   , projection_(cols, rows, origin, tile_size, config.map.resolution, config.projection)
+  , pending_(static_cast<std::size_t>(cols) * rows, 0)
 {
 }
 
@@ -93,15 +99,81 @@ SenseResult ScanMapper::apply(const InsertStats& ins, double insert_seconds, Cov
     }
     else if (c.after == TileClass::kFree)
     {
-      if (model.state(t) == TileState::kObstacle && !config_.clear_obstacles)
-        ++stats_.kept_obstacles;
+      if (model.state(t) == TileState::kObstacle)
+        changed = reopen(c.index, model);
       else
         changed = model.observe(t, Observation::kFree);
     }
+    if (c.after != TileClass::kFree && pending_[c.index])
+    {
+      pending_[c.index] = 0;
+      --pending_count_;
+    }
     result.changed_tiles += changed ? 1 : 0;
   }
+  if (pending_count_ > 0)
+    result.changed_tiles += recheckPending(model);
   stats_.projection_seconds += since(t0);
   return result;
+}
+
+bool ScanMapper::reopen(int index, CoverageModel& model)
+{
+  const int cols = projection_.cols();
+  const float max_logodds = octomap::logodds(config_.reopen_probability);
+  if (config_.clear_obstacles && projection_.clearlyFree(map_.tree(), index % cols, index / cols, max_logodds) &&
+      model.observe(model.tileAt(index), Observation::kFree))
+  {
+    ++stats_.reopened_obstacles;
+    if (pending_[index])
+    {
+      pending_[index] = 0;
+      --pending_count_;
+    }
+    return true;
+  }
+  ++stats_.kept_obstacles;
+  if (config_.clear_obstacles && !pending_[index])
+  {
+    pending_[index] = 1;
+    ++pending_count_;
+  }
+  return false;
+}
+
+std::size_t ScanMapper::recheckPending(CoverageModel& model)
+{
+  touched_.clear();
+  const int cols = projection_.cols();
+  for (const octomap::OcTreeKey& key : map_.lastRayKeys())
+  {
+    int i0, i1, j0, j1;
+    if (!projection_.tilesOf(key, i0, i1, j0, j1))
+      continue;
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i)
+        if (pending_[j * cols + i] == 1)
+        {
+          pending_[j * cols + i] = 2;  // seen in this scan
+          touched_.push_back(j * cols + i);
+        }
+  }
+  std::sort(touched_.begin(), touched_.end());  // deterministic order
+  std::size_t changed = 0;
+  for (const int index : touched_)
+  {
+    pending_[index] = 1;
+    if (model.state(model.tileAt(index)) != TileState::kObstacle || projection_.classes()[index] != TileClass::kFree)
+    {
+      pending_[index] = 0;  // no longer an obstacle of M, or the projection is no longer free
+      --pending_count_;
+      continue;
+    }
+    const std::size_t kept = stats_.kept_obstacles;  // counted when it was kept first
+    changed += reopen(index, model) ? 1 : 0;
+    stats_.kept_obstacles = kept;
+  }
+  return changed;
 }
 
 }  // namespace mapping

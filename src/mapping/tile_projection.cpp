@@ -177,6 +177,26 @@ TileClass TileProjection::classify(const octomap::OcTree& tree, int i, int j) co
   return decide(0, free_cells, cells);
 }
 
+bool TileProjection::tilesOf(const octomap::OcTreeKey& key, int& i0, int& i1, int& j0, int& j1) const
+{
+  return key[2] >= kz_lo_ && key[2] <= kz_hi_ && overlappedX(key[0], i0, i1) && overlappedY(key[1], j0, j1);
+}
+
+bool TileProjection::clearlyFree(const octomap::OcTree& tree, int i, int j, float max_logodds) const
+{
+  if (i < 0 || j < 0 || i >= cols_ || j >= rows_ || classify(tree, i, j) != TileClass::kFree)
+    return false;
+  for (unsigned kx = ox_lo_[i]; kx <= ox_hi_[i]; ++kx)
+    for (unsigned ky = oy_lo_[j]; ky <= oy_hi_[j]; ++ky)
+      for (unsigned kz = kz_lo_; kz <= kz_hi_; ++kz)
+      {
+        const octomap::OcTreeNode* node = tree.search(octomap::OcTreeKey(kx, ky, kz));
+        if (node && node->getLogOdds() > max_logodds)
+          return false;
+      }
+  return true;
+}
+
 std::vector<TileProjection::Change> TileProjection::update(const octomap::OcTree& tree,
                                                            const std::vector<octomap::OcTreeKey>& changed)
 {

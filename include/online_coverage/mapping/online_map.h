@@ -95,6 +95,8 @@ public:
   /// The tree's memory [bytes] (OcTree::memoryUsage(), refreshed when the tree has grown by 1/16 since
   /// the last count and after every insertion that reached the bound).
   std::size_t memoryBytes() const { return memory_bytes_; }
+  /// The voxels the last inserted scan or cloud cleared or hit (finest keys; until the next insertion).
+  const octomap::KeySet& lastRayKeys() const { return free_keys_; }
   /// Whether max_memory_mb has been reached (then no scan is inserted any more).
   bool memoryFull() const { return memory_full_; }
   std::size_t scansInserted() const { return scans_; }

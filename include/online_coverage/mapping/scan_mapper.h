@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace online_coverage
@@ -28,6 +29,10 @@ struct ScanMapperConfig
   /// between occupied and free; clearing would let the robot into that tile. Turn it on for noisy ranges
   /// (false obstacles near walls then heal) at that risk.
   bool clear_obstacles = false;
+  /// Hysteresis of clear_obstacles: an obstacle tile of M becomes free only when every known voxel of its
+  /// band is at most this occupancy probability, in (0, the tree's occupancy threshold). The default 0.2
+  /// takes about 6 clearing beams after one hit and 12 after a clamped wall voxel.
+  double reopen_probability = 0.2;
 
   /// @throws std::invalid_argument naming the field at fault
   void validate() const;
@@ -44,7 +49,8 @@ struct ScanMapperStats
   std::size_t rays = 0;                  //!< beams inserted into the OcTree
   std::size_t tile_changes = 0;          //!< projected tile classes that changed
   std::size_t suppressed_obstacles = 0;  //!< obstacle projections not applied to covered tiles (see the policy)
-  std::size_t kept_obstacles = 0;        //!< free projections not applied to obstacle tiles (clear_obstacles off)
+  std::size_t kept_obstacles = 0;        //!< free projections not applied to obstacle tiles (off, or not yet clear)
+  std::size_t reopened_obstacles = 0;    //!< obstacle tiles of M made free again (clear_obstacles)
   double insert_seconds = 0.0;           //!< OcTree insertion [s]
   double projection_seconds = 0.0;       //!< incremental projection and model update [s]
 };
@@ -58,7 +64,9 @@ struct ScanMapperStats
  *     there, so the cell is known traversable and the reading is counted in suppressed_obstacles instead
  *     (this also keeps the tile the robot stands on traversable);
  *   - projected free: observe(kFree) on an unknown tile; an obstacle tile stays an obstacle (counted in
- *     kept_obstacles) unless clear_obstacles is set; a covered tile stays covered;
+ *     kept_obstacles) unless clear_obstacles is set and all its band voxels have fallen to
+ *     reopen_probability (hysteresis: such tiles are re-checked whenever a later scan passes them,
+ *     since a voxel growing more certainly free is no OctoMap change); a covered tile stays covered;
  *   - projected unknown: nothing (M has no "unobserve"; a tile keeps its last sensed state).
  * Invalid readings are skipped and counted; a rejected scan leaves the tree and M untouched.
  */
@@ -91,11 +99,18 @@ public:
 private:
   void checkGrid(const CoverageModel& model) const;
   SenseResult apply(const InsertStats& inserted, double insert_seconds, CoverageModel& model);
+  /// clear_obstacles: whether an obstacle tile of M may become free now; observes it if so.
+  bool reopen(int index, CoverageModel& model);
+  /// Re-checks the pending obstacle tiles the last scan passed.
+  std::size_t recheckPending(CoverageModel& model);
 
   ScanMapperConfig config_;
   OnlineMap map_;
   TileProjection projection_;
   ScanMapperStats stats_;
+  std::vector<std::uint8_t> pending_;  //!< per tile: an obstacle of M the projection calls free
+  std::size_t pending_count_ = 0;
+  std::vector<int> touched_;           //!< scratch
 };
 
 }  // namespace mapping

@@ -84,6 +84,16 @@ public:
   /// Classifies one tile by searching the tree.
   TileClass classify(const octomap::OcTree& tree, int i, int j) const;
 
+  /// The tiles [i0, i1] x [j0, j1] whose footprint the cell of a key (in the band) overlaps; false when none.
+  bool tilesOf(const octomap::OcTreeKey& key, int& i0, int& i1, int& j0, int& j1) const;
+
+  /**
+   * Whether tile (i, j) is free with a margin: it classifies free, and every known voxel of the band in
+   * the cells overlapping it has an occupancy log-odds of at most max_logodds (below the tree's
+   * occupancy threshold: the hysteresis of re-opening an obstacle tile).
+   */
+  bool clearlyFree(const octomap::OcTree& tree, int i, int j, float max_logodds) const;
+
   /// Re-classifies every tile (the incremental state after it equals fullProjection()).
   std::vector<Change> reset(const octomap::OcTree& tree);
 
