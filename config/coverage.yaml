@@ -17,7 +17,7 @@ octomap_resolution: 0.05   # double [m]: voxel side of the online OcTree
 z_min: 0.0                 # double [m]: bottom of the robot's height band
 z_max: 0.5                 # double [m]: top of the robot's height band
 free_fraction: 1.0         # double (0, 1]: share of a tile's cells that must be seen free
-max_range: 8.0             # double [m]: ray length limit for point clouds
+max_range: 8.0             # double [m]: clearing and insertion limit of every beam (scans and clouds); no-return beams clear to it
 drive: true                # bool: false = passive mode (bags): map and preview the plan, no goals
 use_move_base: false       # bool: also send goals to a move_base action server
 move_base_action: move_base  # string: its action namespace
@@ -29,3 +29,9 @@ tf_timeout: 0.2            # double [s]: robot pose lookup
 output_dir: .              # string: ~save writes octomap.bt and run.json here, ~snapshot snapshot.png
 snapshot_period: 0.0       # double [s]: write output_dir/snapshot.png this often (0: only on ~snapshot)
 snapshot_width: 1200       # int [px]: width of the snapshots
+# scan budget
+max_octree_mb: 512.0       # double [MiB]: memory bound of the OctoMap; once reached, later scans are dropped (map kept)
+scan_queue_size: 10        # int: scans waiting for the mapping thread; when full the oldest is dropped and counted
+tf_cache: 30.0             # double [s]: tf buffer length; a scan older than the newest transform by more is rejected
+clear_obstacles: true      # bool: obstacle tiles whose voxels are all seen free again become free (covered stays covered)
+reopen_probability: 0.2    # double (0, 0.5): ... once every voxel of the tile is at most this occupancy probability

@@ -31,5 +31,15 @@ float64 planner_seconds
 uint32 scans_inserted
 uint32 scans_rejected          # whole scans rejected (no tf, bad message)
 uint32 readings_skipped        # NaN / out-of-range beams or points skipped
-float64 last_scan_seconds      # CPU time of the last scan: insertion + projection [s]
+float64 last_scan_seconds      # CPU time of the last scan (the mapping thread's): insertion + projection [s]
 float64 scan_to_tiles_latency  # wall time from the scan's stamp to the updated tiles [s]
+
+# scan budget (appended)
+uint32 scans_dropped           # valid scans not inserted: the mapping queue was full (oldest dropped) or the
+                               # OctoMap reached ~max_octree_mb
+float64 last_scan_wall_seconds # wall time of the last scan: insertion + projection [s]
+float64 max_scan_seconds       # the largest CPU time of one scan so far [s]
+uint64 octomap_nodes           # nodes of the OctoMap
+uint64 octomap_bytes           # its memory (octomap::OcTree::memoryUsage, recounted as it grows) [bytes]
+uint32 scan_queue              # messages waiting for the mapping now
+uint32 scan_queue_peak         # the most that ever waited (at most ~scan_queue_size)

@@ -13,6 +13,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
+#include <iterator>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
@@ -77,6 +79,11 @@ CoverageRosParams CoverageRosParams::load(const ros::NodeHandle& pnh)
   pnh.param("output_dir", p.output_dir, p.output_dir);
   pnh.param("snapshot_period", p.snapshot_period, p.snapshot_period);
   pnh.param("snapshot_width", p.snapshot_width, p.snapshot_width);
+  pnh.param("max_octree_mb", p.max_octree_mb, p.max_octree_mb);
+  pnh.param("scan_queue_size", p.scan_queue_size, p.scan_queue_size);
+  pnh.param("tf_cache", p.tf_cache, p.tf_cache);
+  pnh.param("clear_obstacles", p.clear_obstacles, p.clear_obstacles);
+  pnh.param("reopen_probability", p.reopen_probability, p.reopen_probability);
   return p;
 }
 
@@ -121,6 +128,13 @@ void CoverageRosParams::validate() const
     bad("snapshot_width", std::to_string(snapshot_width), "must lie in [200, 16000] pixels");
   if (scan_topic.empty() && cloud_topic.empty())
     bad("scan_topic", "''", "~scan_topic and ~cloud_topic are both empty: no range data");
+  positive("max_octree_mb", max_octree_mb);
+  if (!(tf_cache >= 1.0) || !std::isfinite(tf_cache))
+    bad("tf_cache", std::to_string(tf_cache), "must be at least 1 s");
+  if (!(reopen_probability > 0.0 && reopen_probability < 0.5))
+    bad("reopen_probability", std::to_string(reopen_probability), "must lie in (0, 0.5), below the occupancy threshold");
+  if (scan_queue_size < 1 || scan_queue_size > 10000)
+    bad("scan_queue_size", std::to_string(scan_queue_size), "must lie in [1, 10000] messages");
 }
 
 CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
@@ -128,8 +142,11 @@ CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   , pnh_(pnh)
   , params_(CoverageRosParams::load(pnh))
   , loader_("online_coverage", "online_coverage::BacktrackingPlanner")
+  , tf_buffer_(ros::Duration(std::max(1.0, std::isfinite(params_.tf_cache) ? params_.tf_cache : 1.0)))
   , tf_listener_(tf_buffer_)
+  , scan_nh_(nh)
 {
+  scan_nh_.setCallbackQueue(&scan_queue_);
   params_.validate();
   criterion_ = *parseCriterion(params_.criterion);
   selection_ = *parseSelection(params_.selection);
@@ -166,34 +183,32 @@ CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   // action server of the same name is being constructed in the same nodelet manager (the simulated
   // robot) can deadlock both constructors.
 
+  // Range data have a callback queue and a thread of their own (scan_spinner_), so no coverage callback
+  // holding mutex_ can keep them waiting. The subscriber and filter queues only hold what arrives while
+  // the filter callback (a lookup and a push) runs, or a message waiting for its transform; the bounded queue of the mapping thread is
+  // ~scan_queue_size. A message waits for tf at most until the filter drops it (OutTheBack: older than
+  // the tf buffer; Unknown: pushed out of the filter's queue while still waiting).
   if (!params_.scan_topic.empty())
   {
-    scan_sub_.subscribe(nh_, params_.scan_topic, 50);
+    scan_sub_.subscribe(scan_nh_, params_.scan_topic, 50);
     scan_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::LaserScan>>(scan_sub_, tf_buffer_,
-                                                                                  params_.map_frame, 100, nh_);
+                                                                                  params_.map_frame, 100, scan_nh_);
     scan_filter_->setTolerance(ros::Duration(0.0));
     scan_filter_->registerCallback(&CoverageRos::onScan, this);
     scan_filter_->registerFailureCallback(
-        [this](const sensor_msgs::LaserScan::ConstPtr& msg, tf2_ros::filter_failure_reasons::FilterFailureReason) {
-          std::lock_guard<std::mutex> lock(mutex_);
-          ++scans_rejected_;
-          ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "no transform " << params_.map_frame << " <- "
-                                                                       << msg->header.frame_id << " at "
-                                                                       << msg->header.stamp << ": scan dropped");
+        [this](const sensor_msgs::LaserScan::ConstPtr& msg, tf2_ros::filter_failure_reasons::FilterFailureReason r) {
+          onFilterFailure(msg->header, "scan", r);
         });
   }
   if (!params_.cloud_topic.empty())
   {
-    cloud_sub_.subscribe(nh_, params_.cloud_topic, 10);
+    cloud_sub_.subscribe(scan_nh_, params_.cloud_topic, 10);
     cloud_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>>(cloud_sub_, tf_buffer_,
-                                                                                     params_.map_frame, 20, nh_);
+                                                                                     params_.map_frame, 20, scan_nh_);
     cloud_filter_->registerCallback(&CoverageRos::onCloud, this);
     cloud_filter_->registerFailureCallback(
-        [this](const sensor_msgs::PointCloud2::ConstPtr& msg, tf2_ros::filter_failure_reasons::FilterFailureReason) {
-          std::lock_guard<std::mutex> lock(mutex_);
-          ++scans_rejected_;
-          ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "no transform " << params_.map_frame << " <- "
-                                                                       << msg->header.frame_id << ": cloud dropped");
+        [this](const sensor_msgs::PointCloud2::ConstPtr& msg, tf2_ros::filter_failure_reasons::FilterFailureReason r) {
+          onFilterFailure(msg->header, "cloud", r);
         });
   }
   if (!params_.prior_topic.empty())
@@ -204,10 +219,22 @@ CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
       nh_.createTimer(ros::Duration(1.0 / params_.visualization_rate), &CoverageRos::onVisualization, this);
   if (params_.snapshot_period > 0.0)
     snapshot_timer_ = nh_.createTimer(ros::Duration(params_.snapshot_period), &CoverageRos::onSnapshotTimer, this);
+  mapping_thread_ = std::thread(&CoverageRos::mappingLoop, this);
+  scan_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &scan_queue_);
+  scan_spinner_->start();
 }
 
 CoverageRos::~CoverageRos()
 {
+  if (scan_spinner_)
+    scan_spinner_->stop();
+  {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    stopping_ = true;
+  }
+  queue_cv_.notify_all();
+  if (mapping_thread_.joinable())
+    mapping_thread_.join();
   control_timer_.stop();
   visualization_timer_.stop();
   snapshot_timer_.stop();
@@ -225,6 +252,14 @@ void CoverageRos::resetState()
   mapper.projection.z_min = params_.z_min;
   mapper.projection.z_max = params_.z_max;
   mapper.projection.free_fraction = params_.free_fraction;
+  mapper.map.max_range = params_.max_range;
+  mapper.clear_obstacles = params_.clear_obstacles;
+  mapper.reopen_probability = params_.reopen_probability;
+  mapper.map.max_memory_mb = params_.max_octree_mb;
+  // The tree holds the grid and one tile around it: nothing beyond can change a tile.
+  mapper.map.extent = Eigen::AlignedBox2d(origin - Eigen::Vector2d::Constant(tile),
+                                          origin + Eigen::Vector2d(cols + 1, rows + 1) * tile);
+  memory_warned_ = false;
   mapper_ = std::make_unique<mapping::ScanMapper>(*model_, mapper);
   planner_->reset();
   CoverageOptions options;
@@ -246,18 +281,31 @@ void CoverageRos::resetState()
   started_wall_ = ros::WallTime::now();
 }
 
-void CoverageRos::afterInsert(const SenseResult& result, const ros::Time& stamp, double cpu_seconds)
+void CoverageRos::afterInsert(const SenseResult& result, const ros::Time& stamp, double wall_seconds,
+                              double cpu_seconds)
 {
   ++scans_inserted_;
   ++scans_since_arrival_;
   readings_skipped_ += result.skipped_readings;
   last_scan_seconds_ = cpu_seconds;
+  last_scan_wall_seconds_ = wall_seconds;
+  max_scan_seconds_ = std::max(max_scan_seconds_, cpu_seconds);
   last_latency_ = (ros::Time::now() - stamp).toSec();
   if (result.skipped_readings > 0)
     ROS_WARN_STREAM_THROTTLE_NAMED(10.0, kLogger, result.skipped_readings
                                                       << " invalid readings (NaN, infinite or out of range) skipped "
                                                          "in the last scan; "
                                                       << readings_skipped_ << " in all");
+  if (mapper_->map().memoryFull() && !memory_warned_)
+  {
+    memory_warned_ = true;
+    ROS_ERROR_STREAM_NAMED(kLogger, "the OctoMap reached " << mapper_->map().memoryBytes() / (1024.0 * 1024.0)
+                                                           << " MiB, the bound ~max_octree_mb = " << params_.max_octree_mb
+                                                           << ": later scans are dropped (counted in ~status "
+                                                              "scans_dropped), the map so far is kept. Raise "
+                                                              "~max_octree_mb, or lower ~grid_size or raise "
+                                                              "~octomap_resolution.");
+  }
 }
 
 std::optional<geometry_msgs::TransformStamped> CoverageRos::sensorTransform(const std_msgs::Header& header,
@@ -270,57 +318,165 @@ std::optional<geometry_msgs::TransformStamped> CoverageRos::sensorTransform(cons
   catch (const tf2::TransformException& e)
   {
     ++scans_rejected_;
-    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, what << " dropped: " << e.what());
+    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, what << " rejected: " << e.what());
     return std::nullopt;
   }
 }
 
+void CoverageRos::onFilterFailure(const std_msgs::Header& header, const char* what,
+                                  tf2_ros::filter_failure_reasons::FilterFailureReason reason)
+{
+  ++scans_rejected_;
+  const char* why = "its transform did not arrive before newer messages pushed it out of the tf filter's queue";
+  if (reason == tf2_ros::filter_failure_reasons::OutTheBack)
+    why = "it is older than the tf buffer holds";
+  else if (reason == tf2_ros::filter_failure_reasons::EmptyFrameID)
+    why = "its frame_id is empty";
+  ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, what << " at " << header.stamp << " in frame '" << header.frame_id
+                                                    << "' rejected (no transform to " << params_.map_frame
+                                                    << "): " << why << "; " << scans_rejected_.load() << " rejected in all");
+}
+
 void CoverageRos::onScan(const sensor_msgs::LaserScan::ConstPtr& msg)
 {
-  std::lock_guard<std::mutex> lock(mutex_);
+  auto tf = sensorTransform(msg->header, "scan");
+  if (tf)
+    enqueue({ msg, nullptr, std::move(*tf), msg->header.stamp });
+}
+
+void CoverageRos::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg)
+{
+  auto tf = sensorTransform(msg->header, "cloud");
+  if (tf)
+    enqueue({ nullptr, msg, std::move(*tf), msg->header.stamp });
+}
+
+void CoverageRos::enqueue(PendingScan item)
+{
+  std::size_t dropped = 0;
+  {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    // Stamp order: the filter's callbacks may run on several threads of the manager.
+    auto at = queue_.end();
+    while (at != queue_.begin() && std::prev(at)->stamp > item.stamp)
+      --at;
+    queue_.insert(at, std::move(item));
+    if (queue_.size() > static_cast<std::size_t>(params_.scan_queue_size))
+    {
+      queue_.pop_front();
+      dropped = ++scans_dropped_;
+    }
+    queue_peak_ = std::max(queue_peak_, queue_.size());
+  }
+  queue_cv_.notify_one();
+  if (dropped == 1)
+    ROS_WARN_STREAM_NAMED(kLogger, "the mapping cannot keep up with the range data: the oldest waiting message was "
+                                   "dropped (~scan_queue_size = "
+                                       << params_.scan_queue_size
+                                       << " full). Dropped messages are counted in ~status scans_dropped; lower "
+                                          "~max_range or raise ~octomap_resolution to map faster.");
+  else if (dropped > 1)
+    ROS_WARN_STREAM_THROTTLE_NAMED(10.0, kLogger, dropped << " range messages dropped so far: the mapping cannot keep up");
+}
+
+void CoverageRos::mappingLoop()
+{
+  for (;;)
+  {
+    PendingScan item;
+    {
+      std::unique_lock<std::mutex> lock(queue_mutex_);
+      queue_cv_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+      if (stopping_)
+        return;
+      item = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    try
+    {
+      if (item.scan)
+        insertScan(*item.scan, item.tf);
+      else if (item.cloud)
+        insertCloud(*item.cloud, item.tf);
+    }
+    catch (const std::exception& e)
+    {
+      ++scans_rejected_;
+      ROS_ERROR_STREAM_THROTTLE_NAMED(5.0, kLogger, "range message at " << item.stamp << " rejected: " << e.what());
+    }
+  }
+}
+
+namespace
+{
+/// CPU time of the calling thread [s].
+double threadCpuSeconds()
+{
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
+
+void CoverageRos::insertScan(const sensor_msgs::LaserScan& msg, const geometry_msgs::TransformStamped& tf)
+{
   const auto t0 = SteadyClock::now();
-  const auto found = sensorTransform(msg->header, "scan");
-  if (!found)
-    return;
-  const geometry_msgs::TransformStamped& tf = *found;
+  const double c0 = threadCpuSeconds();
   mapping::LaserScan scan;
   scan.pose.x = tf.transform.translation.x;
   scan.pose.y = tf.transform.translation.y;
   scan.pose.yaw = tf2::getYaw(tf.transform.rotation);
   scan.mount_height = tf.transform.translation.z;
-  scan.min_range = msg->range_min;
-  scan.max_range = msg->range_max;
-  scan.angles.reserve(msg->ranges.size());
-  scan.ranges.reserve(msg->ranges.size());
-  for (std::size_t k = 0; k < msg->ranges.size(); ++k)
+  scan.min_range = msg.range_min;
+  scan.max_range = msg.range_max;
+  // A beam count the angles cannot hold (angle_min + k increment beyond angle_max) is a broken message.
+  const double span = msg.angle_min + (msg.ranges.empty() ? 0.0 : (msg.ranges.size() - 1.0) * msg.angle_increment);
+  if (!msg.ranges.empty() && std::abs(msg.angle_increment) > 0 && std::isfinite(msg.angle_max) &&
+      std::abs(span - msg.angle_max) > std::abs(msg.angle_increment) * 1.5 + 1e-6)
   {
-    scan.angles.push_back(msg->angle_min + static_cast<double>(k) * msg->angle_increment);
-    double r = msg->ranges[k];
+    ++scans_rejected_;
+    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "scan at " << msg.header.stamp << " rejected: " << msg.ranges.size()
+                                                            << " beams from angle_min " << msg.angle_min << " by "
+                                                            << msg.angle_increment << " rad end at " << span
+                                                            << ", not at angle_max " << msg.angle_max);
+    return;
+  }
+  scan.angles.reserve(msg.ranges.size());
+  scan.ranges.reserve(msg.ranges.size());
+  for (std::size_t k = 0; k < msg.ranges.size(); ++k)
+  {
+    scan.angles.push_back(msg.angle_min + static_cast<double>(k) * msg.angle_increment);
+    double r = msg.ranges[k];
     // REP 117: +inf is "no return"; the mapper reads a beam of exactly max_range as one.
     if (std::isinf(r) && r > 0)
       r = scan.max_range;
     scan.ranges.push_back(r);
   }
+  const std::size_t dropped_before = mapper_->stats().dropped_scans;
   const SenseResult result = mapper_->insertScan(scan, *model_);
-  if (result.skipped_readings == msg->ranges.size() && !msg->ranges.empty())
+  if (mapper_->stats().dropped_scans != dropped_before)
+  {
+    ++scans_dropped_;
+    return;
+  }
+  if (result.skipped_readings == msg.ranges.size() && !msg.ranges.empty())
     ++scans_rejected_;
-  afterInsert(result, msg->header.stamp, std::chrono::duration<double>(SteadyClock::now() - t0).count());
+  afterInsert(result, msg.header.stamp, std::chrono::duration<double>(SteadyClock::now() - t0).count(),
+              threadCpuSeconds() - c0);
 }
 
-void CoverageRos::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg)
+void CoverageRos::insertCloud(const sensor_msgs::PointCloud2& msg, const geometry_msgs::TransformStamped& tf)
 {
-  std::lock_guard<std::mutex> lock(mutex_);
   const auto t0 = SteadyClock::now();
-  const auto found = sensorTransform(msg->header, "cloud");
-  if (!found)
-    return;
-  const Eigen::Isometry3d T = toEigen(*found);
+  const double c0 = threadCpuSeconds();
+  const Eigen::Isometry3d T = toEigen(tf);
   std::vector<Eigen::Vector3d> points;
   std::size_t invalid = 0;
   try
   {
-    points.reserve(static_cast<std::size_t>(msg->width) * msg->height);
-    for (sensor_msgs::PointCloud2ConstIterator<float> x(*msg, "x"), y(*msg, "y"), z(*msg, "z"); x != x.end();
+    points.reserve(static_cast<std::size_t>(msg.width) * msg.height);
+    for (sensor_msgs::PointCloud2ConstIterator<float> x(msg, "x"), y(msg, "y"), z(msg, "z"); x != x.end();
          ++x, ++y, ++z)
     {
       const Eigen::Vector3d p(*x, *y, *z);
@@ -338,9 +494,16 @@ void CoverageRos::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg)
     ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "cloud without float x, y, z fields dropped: " << e.what());
     return;
   }
+  const std::size_t dropped_before = mapper_->stats().dropped_scans;
   SenseResult result = mapper_->insertCloud(T.translation(), points, params_.max_range, *model_);
+  if (mapper_->stats().dropped_scans != dropped_before)
+  {
+    ++scans_dropped_;
+    return;
+  }
   result.skipped_readings += invalid;
-  afterInsert(result, msg->header.stamp, std::chrono::duration<double>(SteadyClock::now() - t0).count());
+  afterInsert(result, msg.header.stamp, std::chrono::duration<double>(SteadyClock::now() - t0).count(),
+              threadCpuSeconds() - c0);
 }
 
 void CoverageRos::onPrior(const nav_msgs::OccupancyGrid::ConstPtr& msg)
@@ -655,10 +818,20 @@ void CoverageRos::publishStatus()
     s.planner_seconds = m.planner_seconds;
   }
   s.scans_inserted = static_cast<uint32_t>(scans_inserted_);
-  s.scans_rejected = static_cast<uint32_t>(scans_rejected_);
+  s.scans_rejected = static_cast<uint32_t>(scans_rejected_.load());
   s.readings_skipped = static_cast<uint32_t>(readings_skipped_);
   s.last_scan_seconds = last_scan_seconds_;
   s.scan_to_tiles_latency = last_latency_;
+  s.scans_dropped = static_cast<uint32_t>(scans_dropped_.load());
+  s.last_scan_wall_seconds = last_scan_wall_seconds_;
+  s.max_scan_seconds = max_scan_seconds_;
+  s.octomap_nodes = mapper_->map().tree().size();
+  s.octomap_bytes = mapper_->map().memoryBytes();
+  {
+    std::lock_guard<std::mutex> queue_lock(queue_mutex_);
+    s.scan_queue = static_cast<uint32_t>(queue_.size());
+    s.scan_queue_peak = static_cast<uint32_t>(queue_peak_);
+  }
   status_pub_.publish(s);
 }
 

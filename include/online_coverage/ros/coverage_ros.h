@@ -16,6 +16,7 @@
 #include <move_base_msgs/MoveBaseAction.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <pluginlib/class_loader.hpp>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/PointCloud2.h>
@@ -26,8 +27,12 @@
 
 #include <Eigen/Core>
 
+#include <atomic>
+#include <condition_variable>
+#include <deque>
 #include <memory>
 #include <mutex>
+#include <thread>
 #include <optional>
 #include <string>
 #include <vector>
@@ -53,7 +58,7 @@ struct CoverageRosParams
   double z_min = 0.0;                 //!< robot height band [m]
   double z_max = 0.5;                 //!< [m]
   double free_fraction = 1.0;         //!< share of a tile's cells that must be seen free
-  double max_range = 8.0;             //!< point-cloud ray length limit [m]
+  double max_range = 8.0;             //!< clearing and insertion limit of scans and clouds [m] (see below)
   bool drive = true;                  //!< false: passive (bag) mode, no goals
   bool use_move_base = false;         //!< also send goals to a move_base action server
   std::string move_base_action = "move_base";
@@ -66,6 +71,19 @@ struct CoverageRosParams
   double snapshot_period = 0.0;       //!< [s]: write ~snapshot's PNG this often (0: only on request)
   int snapshot_width = 1200;          //!< [px]
 
+  // Scan budget: how much the mapping may hold and wait for. ~max_range (above) caps every beam: a hit
+  // farther away and a no-return beam (+inf, or a LaserScan's range_max) clear space up to it and mark
+  // nothing; the OctoMap holds only the tile grid's extent (plus one tile).
+  double max_octree_mb = 512.0;       //!< memory bound of the OctoMap [MiB]; once reached, scans are dropped
+  int scan_queue_size = 10;           //!< scans and clouds waiting for the mapping; when full the oldest is dropped
+  /// How long the tf buffer keeps transforms [s] of ROS time (tf2's default is 10 s): a scan older than
+  /// the newest transform by more is rejected, so a bag played at 20x leaves only 10 / 20 s of wall time.
+  double tf_cache = 30.0;
+  /// Obstacle tiles whose voxels are all seen free again (at most ~reopen_probability) become free: people
+  /// walking past do not leave obstacles behind. Covered tiles stay covered.
+  bool clear_obstacles = true;
+  double reopen_probability = 0.2;  //!< in (0, 0.5): the hysteresis below OctoMap's occupancy threshold
+
   /// Reads every parameter (missing ones keep the defaults above).
   static CoverageRosParams load(const ros::NodeHandle& pnh);
   /// @throws std::invalid_argument with a message naming the parameter and its value
@@ -75,6 +93,11 @@ struct CoverageRosParams
 /**
  * The coverage nodelet's work. Threading: a nodelet manager may call the callbacks from several
  * threads; every callback takes mutex_, which protects all core state (model, map, engine, goals).
+ * Range data take another way, on a callback queue and thread of their own (scan_queue_): the tf
+ * MessageFilter's callback only looks up the transform the filter
+ * has just found available and queues the message with it (queue_mutex_, bounded by ~scan_queue_size,
+ * the oldest dropped when full); one mapping thread inserts the queued messages in stamp order under
+ * mutex_. A slow scan therefore never holds the subscriber queue or waits past the tf buffer.
  */
 class CoverageRos
 {
@@ -85,12 +108,28 @@ public:
 
 private:
   void resetState();
+  /// A message that passed the tf filter, with the transform map_frame <- its frame at its stamp.
+  struct PendingScan
+  {
+    sensor_msgs::LaserScan::ConstPtr scan;    //!< either a scan
+    sensor_msgs::PointCloud2::ConstPtr cloud;  //!< or a cloud
+    geometry_msgs::TransformStamped tf;
+    ros::Time stamp;
+  };
   void onScan(const sensor_msgs::LaserScan::ConstPtr& msg);
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
+  /// The tf filter gave up on a message: counts it rejected with the filter's reason (throttled warning).
+  void onFilterFailure(const std_msgs::Header& header, const char* what,
+                       tf2_ros::filter_failure_reasons::FilterFailureReason reason);
+  void enqueue(PendingScan item);
+  void mappingLoop();  //!< the mapping thread
+  void insertScan(const sensor_msgs::LaserScan& msg, const geometry_msgs::TransformStamped& tf);
+  void insertCloud(const sensor_msgs::PointCloud2& msg, const geometry_msgs::TransformStamped& tf);
   void onPrior(const nav_msgs::OccupancyGrid::ConstPtr& msg);
-  /// map_frame <- the sensor's frame at the message stamp; counts and warns (throttled) when missing.
+  /// map_frame <- the sensor's frame at the message stamp (no waiting: the filter has found it available);
+  /// counts and warns (throttled) when missing. Takes mutex_.
   std::optional<geometry_msgs::TransformStamped> sensorTransform(const std_msgs::Header& header, const char* what);
-  void afterInsert(const SenseResult& result, const ros::Time& stamp, double cpu_seconds);
+  void afterInsert(const SenseResult& result, const ros::Time& stamp, double wall_seconds, double cpu_seconds);
   void onControl(const ros::TimerEvent&);
   void onVisualization(const ros::TimerEvent&);
   bool onReset(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
@@ -123,6 +162,9 @@ private:
 
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
+  ros::CallbackQueue scan_queue_;    //!< the range data's subscribers and tf filters
+  ros::NodeHandle scan_nh_;          //!< nh_ on scan_queue_
+  std::unique_ptr<ros::AsyncSpinner> scan_spinner_;  //!< one thread for scan_queue_, started last in the constructor
   message_filters::Subscriber<sensor_msgs::LaserScan> scan_sub_;
   std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::LaserScan>> scan_filter_;
   message_filters::Subscriber<sensor_msgs::PointCloud2> cloud_sub_;
@@ -153,11 +195,24 @@ private:
   bool action_goal_sent_ = false;         //!< last_goal_ went to move_base
   bool backtracking_ = false;
   std::size_t scans_since_arrival_ = 0;
-  std::size_t scans_inserted_ = 0, scans_rejected_ = 0, readings_skipped_ = 0;
+  std::size_t scans_inserted_ = 0, readings_skipped_ = 0;
+  std::atomic<std::size_t> scans_rejected_{ 0 };  //!< also counted by the range data's thread
   double last_scan_seconds_ = 0.0, last_latency_ = 0.0;
   bool summary_logged_ = false;
   ros::WallTime started_wall_;
   Eigen::Vector2d last_robot_{ 0, 0 };
+  double last_scan_wall_seconds_ = 0.0;
+  double max_scan_seconds_ = 0.0;  //!< the largest CPU time of one scan [s]
+  bool memory_warned_ = false;
+
+  // The mapping queue (see the class comment); protected by queue_mutex_, never held with mutex_ waiting.
+  std::mutex queue_mutex_;
+  std::condition_variable queue_cv_;
+  std::deque<PendingScan> queue_;
+  std::size_t queue_peak_ = 0;
+  bool stopping_ = false;
+  std::atomic<std::size_t> scans_dropped_{ 0 };  //!< by the queue and by the OctoMap's memory bound
+  std::thread mapping_thread_;  //!< started last in the constructor, joined in the destructor
 };
 
 }  // namespace online_coverage
