@@ -254,3 +254,14 @@ if(CATKIN_ENABLE_TESTING)
   endif()
 endif()
 # ---- end of rviz panel ----
+
+# ---- Real laser data (issue 10) ----
+# scripts/carmen_to_bag.py: CARMEN logs -> bags; its unit test runs with Debian's python3 (rosunit writes JUnit).
+install(PROGRAMS scripts/carmen_to_bag.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+if(CATKIN_ENABLE_TESTING)
+  catkin_run_tests_target("pyunit" test_carmen_to_bag "pyunit-test_carmen_to_bag.xml"
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/test_carmen_to_bag.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_carmen_to_bag.xml")
+  # The short real bag replayed twice: the same OctoMap, no scan rejected or dropped, free tiles in range.
+  add_rostest(test/rostest/bag_replay.test DEPENDENCIES online_coverage_nodelets ${PROJECT_NAME}_generate_messages_py)
+endif()
+# ---- end of real laser data ----

@@ -9,9 +9,16 @@
   <arg name="output_dir" default="$(env HOME)/.ros/online_coverage"/>
   <arg name="grid_origin" default="[-1.0, -1.0]"/>
   <arg name="grid_size" default="[15.0, 15.0]"/>
+  <arg name="topics" default="/scan /tf /tf_static" doc="the bag's topics to play"/>
+  <arg name="wait" default="true"
+       doc="start playing only when every played topic has a subscriber (the nodelet is up): no scan is lost"/>
+  <arg name="max_range" default="8.0" doc="~max_range: clearing and insertion limit of every beam [m]"/>
 
   <param name="/use_sim_time" value="true"/>
-  <node pkg="rosbag" type="play" name="player" args="--clock --rate=$(arg rate) $(arg bag)" required="false"/>
+  <node if="$(arg wait)" pkg="rosbag" type="play" name="player" required="false"
+        args="--clock --rate=$(arg rate) --wait-for-subscribers $(arg bag) --topics $(arg topics)"/>
+  <node unless="$(arg wait)" pkg="rosbag" type="play" name="player" required="false"
+        args="--clock --rate=$(arg rate) $(arg bag) --topics $(arg topics)"/>
   <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen"/>
   <node pkg="nodelet" type="nodelet" name="coverage" output="screen"
         args="load online_coverage/CoverageNodelet manager --no-bond">
@@ -20,6 +27,7 @@
     <param name="backtracking_planner" value="$(arg planner)"/>
     <param name="criterion" value="$(arg criterion)"/>
     <param name="output_dir" value="$(arg output_dir)"/>
+    <param name="max_range" value="$(arg max_range)"/>
     <rosparam param="grid_origin" subst_value="true">$(arg grid_origin)</rosparam>
     <rosparam param="grid_size" subst_value="true">$(arg grid_size)</rosparam>
   </node>

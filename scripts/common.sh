@@ -23,6 +23,10 @@ OC_DEBS=(
   # launch, bags, rostest
   python3-roslaunch python3-rosbag librosbag-dev python3-rostest librostest-dev python3-rostopic python3-rosnode
   python3-rospy python3-std-msgs
+  # scripts/carmen_to_bag.py (writes LaserScan and tf messages from Python)
+  python3-sensor-msgs python3-geometry-msgs python3-tf2-msgs python3-rosunit
+  # test/ros/test_bag_replay.py (the real-bag replay rostest)
+  python3-nav-msgs python3-std-srvs
   # the rviz panel (Qt5, librviz) and its Xvfb test
   librviz-dev rviz qtbase5-dev xvfb xauth x11-apps
 )
