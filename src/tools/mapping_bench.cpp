@@ -1,19 +1,27 @@
 // mapping_bench: micro-measurements of the online OctoMap mapping (Google Benchmark; not tests).
 //   ray casting (rays/s), scan insertion (360 beams, 8 m, 0.05 m voxels), the incremental tile projection
 //   per scan against a full re-projection on a 60 x 60-tile map, a whole online laser coverage of map1,
-//   and the OcTree's memory. Run: mapping_bench [--benchmark_format=json ...]
+//   and the OcTree's memory; a Hokuyo UTM-30LX (1081 beams, 10 m clearing) on a real log's geometry
+//   (OC_REAL_LOG). Run: mapping_bench [--benchmark_format=json ...]
 #include <online_coverage/core/map_generator.h>
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/core/planners.h>
 #include <online_coverage/core/run.h>
 #include <online_coverage/core/sensor.h>
 #include <online_coverage/mapping/laser_sensor.h>
+#include <online_coverage/mapping/scan_mapper.h>
 
 #include <benchmark/benchmark.h>
 
 #include <sys/resource.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -181,5 +189,127 @@ void BM_OnlineCoverageMap1(benchmark::State& state)
 BENCHMARK(BM_OnlineCoverageMap1)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
+
+// ---- A Hokuyo UTM-30LX on a real log's geometry (issue 10) ----
+// The scans of a CARMEN log (OC_REAL_LOG, e.g. ../shared/data-real/intel-corrected.log.gz, plain or
+// gzip'ed through zcat) re-sampled to 1081 beams over 270 degrees: a beam inside the logged 180 degrees
+// reads the logged range linearly interpolated between its two neighbours (no return when either is
+// one), a beam outside them no return. Inserted with a 10 m clearing range, 0.05 m voxels and 0.2 m
+// tiles over the log's poses; one iteration is one scan, timed with the thread's CPU clock (manual time),
+// and the counters give the median, p99 and maximum CPU per scan. The target: p99 under 25 ms (40 Hz).
+struct LogScan
+{
+  oc::Pose2D pose;
+  std::vector<double> ranges;
+};
+
+std::vector<LogScan> readCarmen(const std::string& path)
+{
+  std::vector<LogScan> out;
+  FILE* f = popen(("zcat -f '" + path + "'").c_str(), "r");
+  if (!f)
+    return out;
+  std::vector<char> line(1 << 16);
+  while (fgets(line.data(), static_cast<int>(line.size()), f))
+  {
+    std::istringstream in(line.data());
+    std::string kind;
+    int n = 0;
+    if (!(in >> kind) || kind != "FLASER" || !(in >> n) || n < 2)
+      continue;
+    LogScan s;
+    s.ranges.resize(n);
+    bool ok = true;
+    for (double& r : s.ranges)
+      ok = ok && static_cast<bool>(in >> r);
+    ok = ok && static_cast<bool>(in >> s.pose.x >> s.pose.y >> s.pose.yaw);
+    if (ok)
+      out.push_back(std::move(s));
+  }
+  pclose(f);
+  return out;
+}
+
+double threadCpu()
+{
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+void BM_HokuyoOnRealLog(benchmark::State& state)
+{
+  const char* path = std::getenv("OC_REAL_LOG");
+  const std::vector<LogScan> log = path ? readCarmen(path) : std::vector<LogScan>{};
+  if (log.empty())
+  {
+    state.SkipWithError("set OC_REAL_LOG to a CARMEN log (FLASER lines), e.g. intel-corrected.log.gz");
+    return;
+  }
+  constexpr int kBeams = 1081;
+  constexpr double kPi = 3.14159265358979323846;
+  constexpr double kFov = 1.5 * kPi;
+  const double clear_range = static_cast<double>(state.range(0));
+  double no_return = 0.0;
+  Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
+  for (const LogScan& s : log)
+  {
+    for (double r : s.ranges)
+      no_return = std::max(no_return, r);
+    lo = lo.cwiseMin(Eigen::Vector2d(s.pose.x, s.pose.y));
+    hi = hi.cwiseMax(Eigen::Vector2d(s.pose.x, s.pose.y));
+  }
+  const double margin = clear_range + 1.0, tile = 0.2;
+  const Eigen::Vector2d origin = lo - Eigen::Vector2d::Constant(margin);
+  const int cols = static_cast<int>(std::ceil((hi.x() - lo.x() + 2 * margin) / tile));
+  const int rows = static_cast<int>(std::ceil((hi.y() - lo.y() + 2 * margin) / tile));
+  oc::CoverageModel model(cols, rows, origin, tile);
+  ocm::ScanMapperConfig config;
+  config.map.max_range = clear_range;
+  config.map.extent = Eigen::AlignedBox2d(origin, origin + Eigen::Vector2d(cols, rows) * tile);
+  config.clear_obstacles = true;
+  ocm::ScanMapper mapper(model, config);
+  std::vector<double> cpu;
+  std::size_t k = 0;
+  for (auto _ : state)
+  {
+    const LogScan& src = log[k++ % log.size()];
+    const int n = static_cast<int>(src.ranges.size());
+    ocm::LaserScan scan;
+    scan.pose = src.pose;
+    scan.mount_height = 0.2;
+    scan.min_range = 0.02;
+    scan.max_range = no_return;
+    for (int b = 0; b < kBeams; ++b)
+    {
+      const double a = -kFov / 2 + kFov * b / (kBeams - 1);
+      const double u = (a + kPi / 2) / (kPi / n);  // position among the logged beams
+      double r = no_return;
+      if (u >= 0.0 && u <= n - 1)
+      {
+        const int i = std::min(n - 2, static_cast<int>(u));
+        const double t = u - i;
+        if (src.ranges[i] < no_return && src.ranges[i + 1] < no_return)
+          r = (1 - t) * src.ranges[i] + t * src.ranges[i + 1];
+      }
+      scan.angles.push_back(a);
+      scan.ranges.push_back(r);
+    }
+    const double c0 = threadCpu();
+    mapper.insertScan(scan, model);
+    const double dt = threadCpu() - c0;
+    cpu.push_back(dt);
+    state.SetIterationTime(dt);
+  }
+  std::sort(cpu.begin(), cpu.end());
+  auto q = [&](double p) { return 1e3 * cpu[std::min(cpu.size() - 1, static_cast<std::size_t>(p * cpu.size()))]; };
+  state.counters["cpu_ms_p50"] = q(0.5);
+  state.counters["cpu_ms_p99"] = q(0.99);
+  state.counters["cpu_ms_max"] = 1e3 * cpu.back();
+  state.counters["octree_mib"] = mapper.map().memoryBytes() / (1024.0 * 1024.0);
+  state.counters["scans"] = static_cast<double>(cpu.size());
+}
+// Two passes over the Intel log (910 scans); the argument is the clearing range [m].
+BENCHMARK(BM_HokuyoOnRealLog)->Arg(10)->Iterations(1820)->UseManualTime()->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
