@@ -185,9 +185,9 @@ CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
 
   // Range data have a callback queue and a thread of their own (scan_spinner_), so no coverage callback
   // holding mutex_ can keep them waiting. The subscriber and filter queues only hold what arrives while
-  // the filter callback (a lookup and a push) runs, or a message waiting for its transform; the bounded queue of the mapping thread is
-  // ~scan_queue_size. A message waits for tf at most until the filter drops it (OutTheBack: older than
-  // the tf buffer; Unknown: pushed out of the filter's queue while still waiting).
+  // the filter callback (a lookup and a push) runs, or a message waiting for its transform; the bounded
+  // queue of the mapping thread is ~scan_queue_size. A message waits for tf at most until the filter
+  // drops it (OutTheBack: older than the tf buffer; Unknown: pushed out of the filter's queue).
   if (!params_.scan_topic.empty())
   {
     scan_sub_.subscribe(scan_nh_, params_.scan_topic, 50);

@@ -127,7 +127,7 @@ private:
   void insertCloud(const sensor_msgs::PointCloud2& msg, const geometry_msgs::TransformStamped& tf);
   void onPrior(const nav_msgs::OccupancyGrid::ConstPtr& msg);
   /// map_frame <- the sensor's frame at the message stamp (no waiting: the filter has found it available);
-  /// counts and warns (throttled) when missing. Takes mutex_.
+  /// counts and warns (throttled) when missing. Runs on the range data's thread; takes no lock.
   std::optional<geometry_msgs::TransformStamped> sensorTransform(const std_msgs::Header& header, const char* what);
   void afterInsert(const SenseResult& result, const ros::Time& stamp, double wall_seconds, double cpu_seconds);
   void onControl(const ros::TimerEvent&);
