@@ -44,9 +44,11 @@ add_library(online_coverage_core
   src/core/twps.cpp
   src/core/run.cpp
   src/core/sensor.cpp
+  src/core/limits.cpp
 )
 target_include_directories(online_coverage_core PUBLIC include ${EIGEN3_INCLUDE_DIR} ${STB_INCLUDE_DIR})
-target_link_libraries(online_coverage_core PUBLIC ${STB_LIBRARY} yaml-cpp PRIVATE nlohmann_json::nlohmann_json)
+find_package(ZLIB REQUIRED)  # bounds a PNG's inflated size before stb_image decodes it
+target_link_libraries(online_coverage_core PUBLIC ${STB_LIBRARY} yaml-cpp PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)
 
 # ---- The pluginlib exports of the planners (loaded by pluginlib, linked by nobody) ----
 add_library(online_coverage_planner_plugins src/plugins/planner_plugins.cpp)
@@ -254,3 +256,14 @@ if(CATKIN_ENABLE_TESTING)
   endif()
 endif()
 # ---- end of rviz panel ----
+
+# ---- Hardening (issue 12): hostile-input fixtures, the loaders' budget ----
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_hostile_inputs test/test_hostile_inputs.cpp)
+  if(TARGET test_hostile_inputs)
+    target_link_libraries(test_hostile_inputs online_coverage_mapping)
+    target_compile_definitions(test_hostile_inputs PRIVATE ${OC_TEST_DEFS})
+    add_dependencies(test_hostile_inputs coverage_bench)
+  endif()
+endif()
+# ---- end of hardening ----

@@ -36,6 +36,7 @@
   <depend>freetype</depend>
   <depend>libpng-dev</depend>
   <depend>rviz</depend>
+  <depend>zlib</depend>
   <build_depend>message_generation</build_depend>
   <build_depend>eigen</build_depend>
   <build_depend>libstb-dev</build_depend>

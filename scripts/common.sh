@@ -10,7 +10,7 @@ OC_DEBS=(
   # toolchain and catkin
   g++ cmake make pkg-config python3 python3-catkin-pkg catkin rospack-tools rosbash
   # the ROS-free core, its tests and benchmarks
-  libeigen3-dev libyaml-cpp-dev libstb-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
+  libeigen3-dev libyaml-cpp-dev libstb-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev zlib1g-dev
   # online OctoMap mapping
   liboctomap-dev octomap-tools
   # offscreen snapshots
@@ -27,12 +27,16 @@ OC_DEBS=(
   librviz-dev rviz qtbase5-dev xvfb xauth x11-apps
 )
 
+# Only for scripts/test.sh --sanitize and scripts/fuzz.sh (libFuzzer and the sanitizer runtimes of clang).
+OC_SANITIZE_DEBS=(clang libclang-rt-14-dev)
+
 oc_log() { printf '[online_coverage] %s\n' "$*" >&2; }
 
-# Installs the packages of OC_DEBS that are missing (as root, from Debian's archive).
+# Installs the packages of OC_DEBS (or the packages given) that are missing (as root, from Debian's archive).
 oc_install_deps() {
   local missing=() p
-  for p in "${OC_DEBS[@]}"; do
+  [ $# -gt 0 ] || set -- "${OC_DEBS[@]}"
+  for p in "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   [ ${#missing[@]} -eq 0 ] && return 0

@@ -1,5 +1,7 @@
 #include <online_coverage/core/coverage_model.h>
 
+#include <online_coverage/core/limits.h>
+
 #include <atomic>
 #include <cmath>
 #include <stdexcept>
@@ -46,20 +48,35 @@ Eigen::Vector2d CoverageModel::tileCenter(const Tile& t) const
   return origin_ + Eigen::Vector2d((t.i + 0.5) * tile_size_, (t.j + 0.5) * tile_size_);
 }
 
+namespace
+{
+/// floor(x) saturated to +-kTileSaturation (NaN to the lower end): far outside any grid, yet small enough
+/// that neighbour offsets and distances of such a tile cannot overflow an int.
+constexpr int kTileSaturation = 1 << 30;
+
+int saturatedFloor(double x)
+{
+  if (auto v = floorToInt(x, -kTileSaturation, kTileSaturation))
+    return *v;
+  return x > 0.0 ? kTileSaturation : -kTileSaturation;
+}
+}  // namespace
+
 Tile CoverageModel::worldToTileUnchecked(const Eigen::Vector2d& p) const
 {
   const Eigen::Vector2d q = (p - origin_) / tile_size_;
-  return { static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())) };
+  return { saturatedFloor(q.x()), saturatedFloor(q.y()) };
 }
 
 std::optional<Tile> CoverageModel::worldToTile(const Eigen::Vector2d& p) const
 {
-  if (!p.allFinite())
+  // The range is checked on the doubles, before any cast; NaN and inf fail it.
+  const Eigen::Vector2d q = (p - origin_) / tile_size_;
+  const auto i = floorToInt(q.x(), 0, cols_ - 1);
+  const auto j = floorToInt(q.y(), 0, rows_ - 1);
+  if (!i || !j)
     return std::nullopt;
-  const Tile t = worldToTileUnchecked(p);
-  if (!contains(t))
-    return std::nullopt;
-  return t;
+  return Tile{ *i, *j };
 }
 
 bool CoverageModel::apply(int idx, TileState s)

@@ -1,6 +1,9 @@
 #include <online_coverage/core/map_generator.h>
 
+#include <online_coverage/core/limits.h>
+
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <sstream>
 #include <string>
@@ -12,6 +15,12 @@ GroundTruth generateRooms(int cols, int rows, std::uint32_t seed, int room_side,
   if (cols < 8 || rows < 8 || room_side < 6)
     throw MapLoadError("generated rooms: " + std::to_string(cols) + " x " + std::to_string(rows) +
                        " tiles with rooms of " + std::to_string(room_side) + " is too small");
+  const std::uint64_t tiles = static_cast<std::uint64_t>(cols) * static_cast<std::uint64_t>(rows);
+  if (tiles > loadLimits().max_tiles)
+    throw MapLoadError("generated rooms: " + std::to_string(cols) + " x " + std::to_string(rows) +
+                       " tiles is more than the limit of " + std::to_string(loadLimits().max_tiles));
+  if (!(tile_size > 0.0) || !std::isfinite(tile_size))
+    throw MapLoadError("generated rooms: tile size " + std::to_string(tile_size) + " m must be positive");
   std::mt19937 rng(seed);
   auto uniform = [&](int lo, int hi) {  // inclusive, from raw draws so that it is the same everywhere
     return lo + static_cast<int>(rng() % static_cast<std::uint32_t>(hi - lo + 1));
@@ -85,7 +94,14 @@ GroundTruth generateFromSpec(const std::string& spec, double tile_size)
   }
   if (in.peek() != std::char_traits<char>::eof())
     throw MapLoadError(bad);
-  return generateRooms(cols, rows, seed, 24, tile_size);
+  try
+  {
+    return generateRooms(cols, rows, seed, 24, tile_size);
+  }
+  catch (const MapLoadError& e)
+  {
+    throw MapLoadError("'" + spec + "': " + e.what());
+  }
 }
 
 }  // namespace online_coverage

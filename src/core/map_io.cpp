@@ -1,7 +1,10 @@
 #include <online_coverage/core/map_io.h>
 
+#include <online_coverage/core/limits.h>
+
 #include <stb/stb_image.h>
 #include <yaml-cpp/yaml.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
@@ -31,16 +34,177 @@ T readScalar(const YAML::Node& root, const std::string& key, const std::string& 
   }
   catch (const YAML::Exception&)
   {
-    throw MapLoadError(file + ": key '" + key + "' has an invalid value '" + YAML::Dump(node) + "'");
+    throw MapLoadError(file + ": key '" + key + "' has an invalid value '" + YAML::Dump(node).substr(0, 60) + "'");
   }
+}
+
+std::string count(std::uint64_t n) { return std::to_string(n); }
+
+/// Where the pixel data of a binary PNM (P5/P6) starts, and its bytes per sample: stb_image's own header
+/// walk (stbi__pnm_info), repeated byte for byte, because stb does not report a short read of the data.
+struct PnmLayout
+{
+  std::uint64_t data_offset = 0;
+  int bytes_per_sample = 1;
+};
+
+std::optional<PnmLayout> pnmLayout(std::istream& in)
+{
+  std::uint64_t pos = 0;
+  bool eof = false;
+  auto get = [&]() -> char {  // stbi__get8: 0 at the end, without moving on
+    const int c = in.get();
+    if (c == std::char_traits<char>::eof())
+    {
+      eof = true;
+      return 0;
+    }
+    ++pos;
+    return static_cast<char>(c);
+  };
+  auto atEof = [&]() { return eof || in.peek() == std::char_traits<char>::eof(); };
+  auto space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\v' || c == '\f' || c == '\r'; };
+  auto skip = [&](char& c) {
+    for (;;)
+    {
+      while (!atEof() && space(c))
+        c = get();
+      if (atEof() || c != '#')
+        break;
+      while (!atEof() && c != '\n' && c != '\r')
+        c = get();
+    }
+  };
+  auto integer = [&](char& c) {
+    std::uint64_t v = 0;
+    while (!atEof() && c >= '0' && c <= '9')
+    {
+      v = std::min<std::uint64_t>(v * 10 + static_cast<std::uint64_t>(c - '0'), 1u << 30);
+      c = get();
+    }
+    return v;
+  };
+  const char p = get(), t = get();
+  if (p != 'P' || (t != '5' && t != '6'))
+    return std::nullopt;
+  char c = get();
+  skip(c);
+  integer(c);
+  skip(c);
+  integer(c);
+  skip(c);
+  const std::uint64_t maxv = integer(c);
+  PnmLayout layout;
+  layout.data_offset = pos;
+  layout.bytes_per_sample = maxv > 255 ? 2 : 1;
+  return layout;
+}
+
+/**
+ * Inflates a PNG's image data (its IDAT chunks) into a small scratch buffer, only counting: false when it
+ * would expand beyond `limit` bytes. stb_image inflates the whole stream into memory, growing the buffer as
+ * long as the stream goes on, so a few kilobytes of deflate could otherwise take gigabytes.
+ */
+bool pngDataWithin(std::istream& in, std::uint64_t limit)
+{
+  in.clear();
+  in.seekg(8);  // after the signature
+  z_stream z{};
+  if (inflateInit(&z) != Z_OK)
+    return false;
+  std::vector<unsigned char> chunk, out(1 << 16);
+  std::uint64_t total = 0;
+  bool ok = true, done = false;
+  while (ok && !done)
+  {
+    unsigned char head[8];
+    if (!in.read(reinterpret_cast<char*>(head), 8))
+      break;  // stb reports the missing end itself
+    const std::uint32_t length = (std::uint32_t{ head[0] } << 24) | (std::uint32_t{ head[1] } << 16) |
+                                 (std::uint32_t{ head[2] } << 8) | head[3];
+    const bool idat = std::equal(head + 4, head + 8, "IDAT");
+    if (std::equal(head + 4, head + 8, "IEND"))
+      break;
+    if (!idat)
+    {
+      in.seekg(static_cast<std::streamoff>(length) + 4, std::ios::cur);
+      continue;
+    }
+    std::uint32_t left = length;
+    while (ok && !done && left > 0)
+    {
+      chunk.resize(std::min<std::uint32_t>(left, 1 << 16));
+      if (!in.read(reinterpret_cast<char*>(chunk.data()), static_cast<std::streamsize>(chunk.size())))
+      {
+        done = true;
+        break;
+      }
+      left -= static_cast<std::uint32_t>(chunk.size());
+      z.next_in = chunk.data();
+      z.avail_in = static_cast<uInt>(chunk.size());
+      while (z.avail_in > 0)
+      {
+        z.next_out = out.data();
+        z.avail_out = static_cast<uInt>(out.size());
+        const int rc = inflate(&z, Z_NO_FLUSH);
+        total += out.size() - z.avail_out;
+        if (total > limit)
+        {
+          ok = false;
+          break;
+        }
+        if (rc == Z_STREAM_END || (rc != Z_OK && rc != Z_BUF_ERROR))
+        {
+          done = true;  // the end, or an error stb will report
+          break;
+        }
+        if (rc == Z_BUF_ERROR && z.avail_out > 0)
+          break;
+      }
+    }
+    in.seekg(static_cast<std::streamoff>(left) + 4, std::ios::cur);  // the rest (if done early) and the CRC
+  }
+  inflateEnd(&z);
+  return ok;
+}
+
+/// Channels and bit depth of a PNG from its IHDR; nothing when the header is not there.
+std::optional<std::pair<int, int>> pngSamples(std::istream& in)
+{
+  in.clear();
+  in.seekg(8);
+  unsigned char ihdr[8 + 13];
+  if (!in.read(reinterpret_cast<char*>(ihdr), sizeof ihdr) || !std::equal(ihdr + 4, ihdr + 8, "IHDR"))
+    return std::nullopt;
+  const int depth = ihdr[8 + 8], colour = ihdr[8 + 9];
+  const int channels = colour == 0 ? 1 : colour == 2 ? 3 : colour == 3 ? 1 : colour == 4 ? 2 : colour == 6 ? 4 : 0;
+  if (channels == 0 || depth < 1 || depth > 16)
+    return std::nullopt;
+  return std::make_pair(channels, depth);
 }
 
 }  // namespace
 
+std::optional<Tile> GroundTruth::tileAt(const Eigen::Vector2d& p) const
+{
+  if (!(tile_size > 0.0))
+    return std::nullopt;
+  const auto i = floorToInt((p.x() - origin.x()) / tile_size, 0, cols - 1);
+  const auto j = floorToInt((p.y() - origin.y()) / tile_size, 0, rows - 1);
+  if (!i || !j)
+    return std::nullopt;
+  return Tile{ *i, *j };
+}
+
 MapMetadata loadMapMetadata(const std::string& yaml_path)
 {
-  if (!fs::exists(yaml_path))
-    throw MapLoadError(yaml_path + ": no such file");
+  std::string why;
+  const auto bytes = regularFileSize(yaml_path, why);
+  if (!bytes)
+    throw MapLoadError(yaml_path + ": " + why);
+  if (*bytes > loadLimits().max_yaml_bytes)
+    throw MapLoadError(yaml_path + ": " + count(*bytes) + " bytes is more than a map YAML may have (" +
+                       count(loadLimits().max_yaml_bytes) + ")");
   YAML::Node root;
   try
   {
@@ -56,6 +220,8 @@ MapMetadata loadMapMetadata(const std::string& yaml_path)
   MapMetadata m;
   m.yaml_path = yaml_path;
   const auto image = readScalar<std::string>(root, "image", yaml_path);
+  if (image.empty() || image.find('\0') != std::string::npos)
+    throw MapLoadError(yaml_path + ": key 'image' must name a file");
   fs::path image_path(image);
   if (image_path.is_relative())
     image_path = fs::path(yaml_path).parent_path() / image_path;
@@ -122,17 +288,63 @@ MapMetadata loadMapMetadata(const std::string& yaml_path)
 
 OccupancyImage loadOccupancyImage(const MapMetadata& m)
 {
-  if (!fs::exists(m.image_path))
-    throw MapLoadError(m.yaml_path + ": image '" + m.image_path + "' does not exist");
+  const std::string& path = m.image_path;
+  std::string why;
+  const auto file_bytes = regularFileSize(path, why);
+  if (!file_bytes)
+    throw MapLoadError(m.yaml_path + ": image '" + path + "': " + why);
+  // Only PNG and binary PGM/PPM: stb_image decodes a dozen more formats, none of which a map needs.
+  std::ifstream in(path, std::ios::binary);
+  char magic[8] = {};
+  in.read(magic, sizeof magic);
+  const bool png = in.gcount() == 8 && std::equal(magic, magic + 8, "\x89PNG\r\n\x1a\n");
+  const bool pnm = in.gcount() >= 2 && magic[0] == 'P' && (magic[1] == '5' || magic[1] == '6');
+  if (!png && !pnm)
+    throw MapLoadError(path + ": not a PNG or binary PGM/PPM image");
   int w = 0, h = 0, n = 0;
-  std::unique_ptr<unsigned char, void (*)(void*)> data(stbi_load(m.image_path.c_str(), &w, &h, &n, 0), stbi_image_free);
-  if (!data)
+  if (!stbi_info(path.c_str(), &w, &h, &n))
   {
-    const char* why = stbi_failure_reason();
-    throw MapLoadError(m.image_path + ": cannot decode image (" + std::string(why ? why : "unknown reason") + ")");
+    const char* reason = stbi_failure_reason();
+    throw MapLoadError(path + ": cannot decode image (" + std::string(reason ? reason : "unknown reason") + ")");
   }
   if (w <= 0 || h <= 0 || n < 1 || n > 4)
-    throw MapLoadError(m.image_path + ": unsupported image layout");
+    throw MapLoadError(path + ": unsupported image layout (" + std::to_string(w) + " x " + std::to_string(h) + " x " +
+                       std::to_string(n) + ")");
+  const std::uint64_t pixels = static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h);
+  if (pixels > loadLimits().max_pixels)
+    throw MapLoadError(path + ": " + std::to_string(w) + " x " + std::to_string(h) + " pixels is more than the limit of " +
+                       count(loadLimits().max_pixels));
+  if (pnm)
+  {
+    in.clear();
+    in.seekg(0);
+    const auto layout = pnmLayout(in);
+    const std::uint64_t need = pixels * static_cast<std::uint64_t>(n) * layout->bytes_per_sample;
+    const std::uint64_t have = *file_bytes > layout->data_offset ? *file_bytes - layout->data_offset : 0;
+    if (have < need)
+      throw MapLoadError(path + ": truncated: " + count(have) + " bytes of pixel data, the header's " + std::to_string(w) +
+                         " x " + std::to_string(h) + " needs " + count(need));
+  }
+  if (png)
+  {
+    // The filtered rows of every pass (Adam7 adds at most a few bytes per row and pass), with slack.
+    const auto samples = pngSamples(in);
+    if (!samples)
+      throw MapLoadError(path + ": cannot decode image (bad PNG header)");
+    const std::uint64_t row = (static_cast<std::uint64_t>(w) * samples->first * samples->second + 7) / 8 + 1;
+    const std::uint64_t limit = row * static_cast<std::uint64_t>(h) + 16 * (static_cast<std::uint64_t>(h) + 8) + 1024;
+    if (!pngDataWithin(in, limit))
+      throw MapLoadError(path + ": the PNG's image data inflates to more than its " + std::to_string(w) + " x " +
+                         std::to_string(h) + " pixels need (" + count(limit) + " bytes)");
+  }
+  std::unique_ptr<unsigned char, void (*)(void*)> data(stbi_load(path.c_str(), &w, &h, &n, 0), stbi_image_free);
+  if (!data)
+  {
+    const char* reason = stbi_failure_reason();
+    throw MapLoadError(path + ": cannot decode image (" + std::string(reason ? reason : "unknown reason") + ")");
+  }
+  if (w <= 0 || h <= 0 || n < 1 || n > 4 || static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h) != pixels)
+    throw MapLoadError(path + ": unsupported image layout");
 
   const bool has_alpha = (n == 2 || n == 4);
   const int colour_channels = has_alpha ? n - 1 : n;
@@ -175,12 +387,20 @@ GroundTruth tileMap(const MapMetadata& m, OccupancyImage image, double tile_size
 {
   if (!(tile_size > 0.0) || !std::isfinite(tile_size))
     throw MapLoadError(m.yaml_path + ": tile size " + std::to_string(tile_size) + " must be positive");
+  if (image.width <= 0 || image.height <= 0 ||
+      image.cells.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height))
+    throw MapLoadError(m.yaml_path + ": the occupancy image is empty or inconsistent");
   const double width_m = image.width * m.resolution;
   const double height_m = image.height * m.resolution;
   const double cols_d = std::ceil(width_m / tile_size - kTilingEpsilon);
   const double rows_d = std::ceil(height_m / tile_size - kTilingEpsilon);
-  if (cols_d * rows_d > 1e9)
-    throw MapLoadError(m.yaml_path + ": tile size " + std::to_string(tile_size) + " m gives too many tiles");
+  // Checked before anything is allocated; NaN and inf fail the comparison.
+  const double max_tiles = static_cast<double>(loadLimits().max_tiles);
+  if (!(cols_d * rows_d <= max_tiles))
+    throw MapLoadError(m.yaml_path + ": tile size " + std::to_string(tile_size) + " m gives " + std::to_string(cols_d) +
+                       " x " + std::to_string(rows_d) + " tiles, more than the limit of " + count(loadLimits().max_tiles));
+  if (!(cols_d >= 1.0 && rows_d >= 1.0))
+    throw MapLoadError(m.yaml_path + ": tile size " + std::to_string(tile_size) + " m is far larger than the map");
 
   GroundTruth gt;
   gt.metadata = m;
@@ -190,31 +410,39 @@ GroundTruth tileMap(const MapMetadata& m, OccupancyImage image, double tile_size
   gt.tile_size = tile_size;
 
   const std::size_t n_tiles = static_cast<std::size_t>(gt.cols) * gt.rows;
-  std::vector<std::uint32_t> centres(n_tiles, 0);
   gt.free.assign(n_tiles, 1);
 
-  // Tile column of every pixel column and tile row of every pixel row, by pixel centre.
+  // Tile column of every pixel column and tile row of every pixel row, by pixel centre; -1 outside the grid.
+  // A tile holds a pixel centre exactly when its column holds one and its row holds one.
   std::vector<int> tile_of_col(image.width), tile_of_row(image.height);
+  std::vector<std::uint8_t> col_has_centre(gt.cols, 0), row_has_centre(gt.rows, 0);
   for (int c = 0; c < image.width; ++c)
-    tile_of_col[c] = static_cast<int>(std::floor((c + 0.5) * m.resolution / tile_size + kTilingEpsilon));
+  {
+    const auto i = floorToInt((c + 0.5) * m.resolution / tile_size + kTilingEpsilon, 0, gt.cols - 1);
+    tile_of_col[c] = i ? *i : -1;
+    if (i)
+      col_has_centre[*i] = 1;
+  }
   for (int r = 0; r < image.height; ++r)
-    tile_of_row[r] =
-        static_cast<int>(std::floor((image.height - 1 - r + 0.5) * m.resolution / tile_size + kTilingEpsilon));
+  {
+    const auto j = floorToInt((image.height - 1 - r + 0.5) * m.resolution / tile_size + kTilingEpsilon, 0, gt.rows - 1);
+    tile_of_row[r] = j ? *j : -1;
+    if (j)
+      row_has_centre[*j] = 1;
+  }
 
   for (int r = 0; r < image.height; ++r)
   {
     const int j = tile_of_row[r];
-    if (j < 0 || j >= gt.rows)
+    if (j < 0)
       continue;
     for (int c = 0; c < image.width; ++c)
     {
       const int i = tile_of_col[c];
-      if (i < 0 || i >= gt.cols)
+      if (i < 0)
         continue;
-      const std::size_t t = static_cast<std::size_t>(j) * gt.cols + i;
-      ++centres[t];
       if (!image.isFree(c, r))
-        gt.free[t] = 0;
+        gt.free[static_cast<std::size_t>(j) * gt.cols + i] = 0;
     }
   }
   for (int j = 0; j < gt.rows; ++j)
@@ -226,7 +454,7 @@ GroundTruth tileMap(const MapMetadata& m, OccupancyImage image, double tile_size
       const std::size_t t = static_cast<std::size_t>(j) * gt.cols + i;
       if (past_x || past_y)
         gt.free[t] = 0;
-      else if (centres[t] == 0)
+      else if (!col_has_centre[i] || !row_has_centre[j])
         throw MapLoadError(m.yaml_path + ": tile size " + std::to_string(tile_size) + " m is smaller than a pixel (" +
                            std::to_string(m.resolution) + " m): tile (" + std::to_string(i) + ", " +
                            std::to_string(j) + ") holds no pixel centre; use a larger robot radius");
@@ -250,6 +478,8 @@ GroundTruth groundTruthFromTiles(int cols, int rows, std::vector<std::uint8_t> f
 {
   if (cols <= 0 || rows <= 0 || free.size() != static_cast<std::size_t>(cols) * rows)
     throw MapLoadError("tile pattern: size does not match " + std::to_string(cols) + " x " + std::to_string(rows));
+  if (!(tile_size > 0.0) || !std::isfinite(tile_size) || !origin.allFinite())
+    throw MapLoadError("tile pattern: tile size " + std::to_string(tile_size) + " m and origin must be finite, the size positive");
   GroundTruth gt;
   gt.cols = cols;
   gt.rows = rows;

@@ -1,10 +1,17 @@
 #include <online_coverage/core/run.h>
 
+#include <online_coverage/core/limits.h>
+
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <limits>
+#include <optional>
 #include <stdexcept>
+#include <type_traits>
 
 namespace online_coverage
 {
@@ -195,26 +202,120 @@ json runJson(const RunRecord& r)
            { "metrics", std::move(metrics) } };
 }
 
-Tile tileFrom(const json& j, const std::string& what)
+/// A JSON value as T, strictly: integers must be JSON integers within T's range (a double such as 2.5 or
+/// 1e300 is an error, never a truncating cast), floating point any finite number. Empty on a mismatch.
+template <typename T>
+std::optional<T> strictValue(const json& v)
 {
-  if (!j.is_array() || j.size() != 2 || !j[0].is_number_integer() || !j[1].is_number_integer())
-    throw std::runtime_error(what + " must be [column, row]");
-  return { j[0].get<int>(), j[1].get<int>() };
+  if constexpr (std::is_same_v<T, bool>)
+  {
+    if (v.is_boolean())
+      return v.get<bool>();
+    return std::nullopt;
+  }
+  else if constexpr (std::is_integral_v<T>)
+  {
+    if (v.is_number_unsigned())
+    {
+      const auto u = v.get<std::uint64_t>();
+      if (u <= static_cast<std::uint64_t>(std::numeric_limits<T>::max()))
+        return static_cast<T>(u);
+    }
+    else if (v.is_number_integer())
+    {
+      const auto i = v.get<std::int64_t>();
+      if (std::is_signed_v<T> && i >= static_cast<std::int64_t>(std::numeric_limits<T>::min()) &&
+          i <= static_cast<std::int64_t>(std::numeric_limits<T>::max()))
+        return static_cast<T>(i);
+    }
+    return std::nullopt;
+  }
+  else if constexpr (std::is_floating_point_v<T>)
+  {
+    if (v.is_number() && std::isfinite(v.get<double>()))
+      return static_cast<T>(v.get<double>());
+    return std::nullopt;
+  }
+  else
+  {
+    if (v.is_string())
+      return v.get<std::string>();
+    return std::nullopt;
+  }
+}
+
+template <typename T>
+const char* typeName()
+{
+  if constexpr (std::is_same_v<T, bool>)
+    return "a boolean";
+  else if constexpr (std::is_integral_v<T> && std::is_unsigned_v<T>)
+    return "a non-negative integer";
+  else if constexpr (std::is_integral_v<T>)
+    return "an integer";
+  else if constexpr (std::is_floating_point_v<T>)
+    return "a finite number";
+  else
+    return "a string";
+}
+
+std::string shortDump(const json& v)
+{
+  const std::string d = v.dump();
+  return d.size() > 40 ? d.substr(0, 40) + "..." : d;
 }
 
 template <typename T>
 T field(const json& j, const char* key, const std::string& where)
 {
-  if (!j.contains(key))
+  if (!j.is_object() || !j.contains(key))
     throw std::runtime_error(where + ": missing field '" + key + "'");
-  try
-  {
-    return j.at(key).get<T>();
-  }
-  catch (const json::exception&)
-  {
-    throw std::runtime_error(where + ": field '" + key + "' has the wrong type");
-  }
+  const json& v = j.at(key);
+  if (auto t = strictValue<T>(v))
+    return *t;
+  throw std::runtime_error(where + ": field '" + key + "' must be " + typeName<T>() + ", not " + shortDump(v));
+}
+
+/// An optional field: the default when it is absent, an error when it has the wrong type.
+template <typename T>
+T optionalField(const json& j, const char* key, const T& fallback, const std::string& where)
+{
+  if (!j.contains(key))
+    return fallback;
+  return field<T>(j, key, where);
+}
+
+const json& member(const json& j, const char* key, const std::string& where, bool array)
+{
+  if (!j.is_object() || !j.contains(key))
+    throw std::runtime_error(where + ": missing field '" + key + "'");
+  const json& v = j.at(key);
+  if (array ? !v.is_array() : !v.is_object())
+    throw std::runtime_error(where + ": field '" + key + "' must be " + (array ? "an array" : "an object"));
+  return v;
+}
+
+/// A [column, row] pair within the run's grid.
+Tile tileFrom(const json& j, const std::string& what, int cols, int rows)
+{
+  if (!j.is_array() || j.size() != 2)
+    throw std::runtime_error(what + " must be [column, row]");
+  const auto i = strictValue<int>(j[0]), r = strictValue<int>(j[1]);
+  if (!i || !r)
+    throw std::runtime_error(what + " must be [column, row] of integers, not " + shortDump(j));
+  if (*i < 0 || *r < 0 || *i >= cols || *r >= rows)
+    throw std::runtime_error(what + " " + shortDump(j) + " lies outside the " + std::to_string(cols) + " x " +
+                             std::to_string(rows) + " grid");
+  return { *i, *r };
+}
+
+double finiteAt(const json& a, std::size_t k, const std::string& what)
+{
+  if (!a.is_array() || k >= a.size())
+    throw std::runtime_error(what + " is too short");
+  if (auto v = strictValue<double>(a[k]))
+    return *v;
+  throw std::runtime_error(what + " must hold finite numbers, not " + shortDump(a[k]));
 }
 
 RunRecord runFrom(const json& j, const std::string& where)
@@ -224,73 +325,86 @@ RunRecord runFrom(const json& j, const std::string& where)
   RunRecord r;
   r.map = field<std::string>(j, "map", where);
   r.planner = field<std::string>(j, "planner", where);
-  r.sensor = j.value("sensor", std::string("neighbours"));
+  r.sensor = optionalField<std::string>(j, "sensor", "neighbours", where);
   const auto crit = parseCriterion(field<std::string>(j, "criterion", where));
   if (!crit)
     throw std::runtime_error(where + ": criterion must be eq2 or eq5");
   r.criterion = *crit;
-  const auto sel = parseSelection(j.value("selection", std::string("euclidean")));
+  const auto sel = parseSelection(optionalField<std::string>(j, "selection", "euclidean", where));
   if (!sel)
     throw std::runtime_error(where + ": selection must be euclidean or geodesic");
   r.selection = *sel;
   r.robot_radius = field<double>(j, "robot_radius", where);
   r.tile_size = field<double>(j, "tile_size", where);
-  const auto origin = field<std::vector<double>>(j, "grid_origin", where);
-  const auto size = field<std::vector<int>>(j, "grid_size", where);
-  if (origin.size() != 2 || size.size() != 2 || size[0] <= 0 || size[1] <= 0 || !(r.tile_size > 0))
-    throw std::runtime_error(where + ": grid_origin, grid_size or tile_size is invalid");
-  r.grid_origin = { origin[0], origin[1] };
-  r.cols = size[0];
-  r.rows = size[1];
-  r.start = tileFrom(field<json>(j, "start", where), where + ": start");
-  for (const json& g : field<json>(j, "regions", where))
+  if (!(r.robot_radius > 0.0) || !(r.tile_size > 0.0))
+    throw std::runtime_error(where + ": robot_radius and tile_size must be positive");
+  const json& origin = member(j, "grid_origin", where, true);
+  const json& size = member(j, "grid_size", where, true);
+  if (origin.size() != 2 || size.size() != 2)
+    throw std::runtime_error(where + ": grid_origin must be [x, y] and grid_size [columns, rows]");
+  r.grid_origin = { finiteAt(origin, 0, where + ": grid_origin"), finiteAt(origin, 1, where + ": grid_origin") };
+  const auto cols = strictValue<int>(size[0]), rows = strictValue<int>(size[1]);
+  if (!cols || !rows || *cols <= 0 || *rows <= 0)
+    throw std::runtime_error(where + ": grid_size must be two positive integers, not " + shortDump(size));
+  if (static_cast<std::uint64_t>(*cols) * static_cast<std::uint64_t>(*rows) > loadLimits().max_tiles)
+    throw std::runtime_error(where + ": grid_size " + std::to_string(*cols) + " x " + std::to_string(*rows) +
+                             " is more tiles than the limit of " + std::to_string(loadLimits().max_tiles));
+  r.cols = *cols;
+  r.rows = *rows;
+  r.start = tileFrom(member(j, "start", where, true), where + ": start", r.cols, r.rows);
+  for (const json& g : member(j, "regions", where, true))
   {
     Region region;
     region.index = field<int>(g, "index", where + ": region");
-    region.start = tileFrom(field<json>(g, "start", where), where + ": region start");
-    region.end = tileFrom(field<json>(g, "end", where), where + ": region end");
-    for (const json& t : field<json>(g, "tiles", where))
-      region.tiles.push_back(tileFrom(t, where + ": region tile"));
+    region.start = tileFrom(member(g, "start", where, true), where + ": region start", r.cols, r.rows);
+    region.end = tileFrom(member(g, "end", where, true), where + ": region end", r.cols, r.rows);
+    for (const json& t : member(g, "tiles", where, true))
+      region.tiles.push_back(tileFrom(t, where + ": region tile", r.cols, r.rows));
     r.regions.push_back(std::move(region));
   }
-  for (const json& b : field<json>(j, "backtracks", where))
+  for (const json& b : member(j, "backtracks", where, true))
   {
     Backtrack bt;
-    bt.from = tileFrom(field<json>(b, "from", where), where + ": backtrack from");
-    bt.to = tileFrom(field<json>(b, "to", where), where + ": backtrack to");
-    for (const auto& p : field<std::vector<std::vector<double>>>(b, "waypoints", where))
+    bt.from = tileFrom(member(b, "from", where, true), where + ": backtrack from", r.cols, r.rows);
+    bt.to = tileFrom(member(b, "to", where, true), where + ": backtrack to", r.cols, r.rows);
+    for (const json& p : member(b, "waypoints", where, true))
     {
-      if (p.size() != 2)
+      if (!p.is_array() || p.size() != 2)
         throw std::runtime_error(where + ": a waypoint must be [x, y]");
-      bt.waypoints.push_back({ static_cast<int>(std::floor((p[0] - r.grid_origin.x()) / r.tile_size)),
-                               static_cast<int>(std::floor((p[1] - r.grid_origin.y()) / r.tile_size)) });
+      // Tile of the waypoint, range-checked on the doubles before the cast.
+      const auto i = floorToInt((finiteAt(p, 0, where + ": waypoint") - r.grid_origin.x()) / r.tile_size, 0, r.cols - 1);
+      const auto k = floorToInt((finiteAt(p, 1, where + ": waypoint") - r.grid_origin.y()) / r.tile_size, 0, r.rows - 1);
+      if (!i || !k)
+        throw std::runtime_error(where + ": waypoint " + shortDump(p) + " lies outside the grid");
+      bt.waypoints.push_back({ *i, *k });
     }
     bt.length = field<double>(b, "length", where);
-    bt.stats.expanded = b.value("expanded", std::size_t{ 0 });
-    bt.stats.peak_held = b.value("peak_held", std::size_t{ 0 });
-    bt.stats.seconds = b.value("seconds", 0.0);
-    bt.fallback = b.value("fallback", false);
+    bt.stats.expanded = optionalField<std::size_t>(b, "expanded", 0, where);
+    bt.stats.peak_held = optionalField<std::size_t>(b, "peak_held", 0, where);
+    bt.stats.seconds = optionalField<double>(b, "seconds", 0.0, where);
+    bt.fallback = optionalField<bool>(b, "fallback", false, where);
     r.backtracks.push_back(std::move(bt));
   }
-  const json metrics = field<json>(j, "metrics", where);
+  const json& metrics = member(j, "metrics", where, false);
+  const std::string mw = where + ": metrics";
   CoverageMetrics& m = r.metrics;
-  m.coverage_length = field<double>(metrics, "coverage_length", where);
-  m.boustrophedon_length = metrics.value("boustrophedon_length", 0.0);
-  m.backtracking_length = metrics.value("backtracking_length", 0.0);
-  m.regions = metrics.value("regions", r.regions.size());
-  m.backtracks = metrics.value("backtracks", r.backtracks.size());
-  m.covered_tiles = metrics.value("covered_tiles", std::size_t{ 0 });
-  m.reachable_tiles = metrics.value("reachable_tiles", std::size_t{ 0 });
-  m.coverage_rate = metrics.value("coverage_rate", 0.0);
-  m.expanded = metrics.value("expanded", std::size_t{ 0 });
-  m.peak_held = metrics.value("peak_held", std::size_t{ 0 });
-  m.planner_seconds = metrics.value("planner_seconds", 0.0);
-  m.total_seconds = metrics.value("total_seconds", 0.0);
-  m.turns = metrics.value("turns", std::size_t{ 0 });
-  m.fallback_points = metrics.value("fallback_points", std::size_t{ 0 });
-  m.unreachable_points = metrics.value("unreachable_points", std::size_t{ 0 });
-  m.selection_expanded = metrics.value("selection_expanded", std::size_t{ 0 });
-  m.skipped_readings = metrics.value("skipped_readings", std::size_t{ 0 });
+  m.coverage_length = field<double>(metrics, "coverage_length", mw);
+  m.boustrophedon_length = optionalField<double>(metrics, "boustrophedon_length", 0.0, mw);
+  m.backtracking_length = optionalField<double>(metrics, "backtracking_length", 0.0, mw);
+  m.regions = optionalField<std::size_t>(metrics, "regions", r.regions.size(), mw);
+  m.backtracks = optionalField<std::size_t>(metrics, "backtracks", r.backtracks.size(), mw);
+  m.covered_tiles = optionalField<std::size_t>(metrics, "covered_tiles", 0, mw);
+  m.reachable_tiles = optionalField<std::size_t>(metrics, "reachable_tiles", 0, mw);
+  m.coverage_rate = optionalField<double>(metrics, "coverage_rate", 0.0, mw);
+  m.expanded = optionalField<std::size_t>(metrics, "expanded", 0, mw);
+  m.peak_held = optionalField<std::size_t>(metrics, "peak_held", 0, mw);
+  m.planner_seconds = optionalField<double>(metrics, "planner_seconds", 0.0, mw);
+  m.total_seconds = optionalField<double>(metrics, "total_seconds", 0.0, mw);
+  m.turns = optionalField<std::size_t>(metrics, "turns", 0, mw);
+  m.fallback_points = optionalField<std::size_t>(metrics, "fallback_points", 0, mw);
+  m.unreachable_points = optionalField<std::size_t>(metrics, "unreachable_points", 0, mw);
+  m.selection_expanded = optionalField<std::size_t>(metrics, "selection_expanded", 0, mw);
+  m.skipped_readings = optionalField<std::size_t>(metrics, "skipped_readings", 0, mw);
   return r;
 }
 
@@ -316,6 +430,13 @@ void writeRunsJson(const std::string& path, const std::vector<RunRecord>& runs)
 
 std::vector<RunRecord> readRunsJson(const std::string& path)
 {
+  std::string why;
+  const auto bytes = regularFileSize(path, why);
+  if (!bytes)
+    throw std::runtime_error(path + ": " + why);
+  if (*bytes > loadLimits().max_json_bytes)
+    throw std::runtime_error(path + ": " + std::to_string(*bytes) + " bytes is more than a run JSON may have (" +
+                             std::to_string(loadLimits().max_json_bytes) + ")");
   std::ifstream f(path);
   if (!f)
     throw std::runtime_error(path + ": cannot open");

@@ -1,10 +1,15 @@
 #include <online_coverage/mapping/octomap_io.h>
 
+#include <online_coverage/core/limits.h>
+
+#include <octomap/AbstractOcTree.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <sstream>
 #include <vector>
@@ -18,12 +23,45 @@ namespace
 constexpr const char* kBinaryHeader = "# Octomap OcTree binary file";
 constexpr const char* kFullHeader = "# Octomap OcTree file";
 constexpr unsigned kMaxDepth = 16;
+// OctoMap keys are 16 bits around the centre key 32768; a tree spans +-32768 voxels.
+constexpr long kCentreKey = 32768;
+constexpr long kMaxKey = 65535;
+// Voxel sides accepted from a file [m]: beyond these the key arithmetic of OctoMap leaves the double range.
+constexpr double kMinResolution = 1e-4;
+constexpr double kMaxResolution = 1e3;
+
+/// Silences std::cerr while OctoMap parses (it prints its own complaints there), restoring it on scope exit.
+/// std::cerr is process-wide: nothing else of the package writes to it while a file is read.
+class QuietCerr
+{
+public:
+  QuietCerr() : saved_(std::cerr.rdbuf(nullptr)) {}
+  ~QuietCerr() { std::cerr.rdbuf(saved_); }
+  QuietCerr(const QuietCerr&) = delete;
+  QuietCerr& operator=(const QuietCerr&) = delete;
+
+private:
+  std::streambuf* saved_;
+};
+
+/// OctoMap's own header parser (a protected static of AbstractOcTree), so that the package checks exactly
+/// the bytes OctoMap will read as data: the stream is left where OctoMap's readers start the node data.
+struct HeaderReader : octomap::AbstractOcTree
+{
+  static bool read(std::istream& s, std::string& id, unsigned& size, double& res)
+  {
+    return AbstractOcTree::readHeader(s, id, size, res);
+  }
+};
 
 /// Walks a node stream without building anything; false when it ends early or nests too deep.
 class StreamCheck
 {
 public:
-  StreamCheck(const std::string& data, std::size_t pos) : data_(data), pos_(pos) {}
+  StreamCheck(const std::string& data, std::size_t pos, std::size_t max_nodes)
+    : data_(data), pos_(pos), max_nodes_(max_nodes)
+  {
+  }
 
   /// .bt: per node two bytes of 2-bit child codes (11 = has children).
   bool binaryNode(unsigned depth)
@@ -36,8 +74,8 @@ public:
     for (unsigned c = 0; c < 8; ++c)
     {
       const unsigned code = (bits >> (2 * c)) & 3u;
-      if (code != 0)
-        ++nodes_;
+      if (code != 0 && ++nodes_ > max_nodes_)
+        return false;
       if (code == 3 && !binaryNode(depth + 1))
         return false;
     }
@@ -56,18 +94,19 @@ public:
     for (unsigned c = 0; c < 8; ++c)
       if (children & (1u << c))
       {
-        ++nodes_;
-        if (!fullNode(depth + 1))
+        if (++nodes_ > max_nodes_ || !fullNode(depth + 1))
           return false;
       }
     return true;
   }
 
   std::size_t nodes() const { return nodes_; }
+  bool overBudget() const { return nodes_ > max_nodes_; }
 
 private:
   const std::string& data_;
   std::size_t pos_;
+  std::size_t max_nodes_;
   std::size_t nodes_ = 1;  // the root
 };
 
@@ -87,62 +126,59 @@ bool isOctomapPath(const std::string& path)
 
 std::unique_ptr<octomap::OcTree> readOcTree(const std::string& path)
 {
+  const LoadLimits& limits = loadLimits();
+  std::string why;
+  const auto file_bytes = regularFileSize(path, why);
+  if (!file_bytes)
+    throw MapLoadError(path + ": " + why);
+  // A node takes at least 2 bytes (.bt, 8 nodes per 2 bytes at most) and at most 5 (.ot): the file size alone
+  // bounds what the check below has to read.
+  const std::uint64_t max_bytes = 8 * limits.max_octree_nodes + (1u << 20);
+  if (*file_bytes > max_bytes)
+    throw MapLoadError(path + ": " + std::to_string(*file_bytes) + " bytes is more than an OctoMap of " +
+                       std::to_string(limits.max_octree_nodes) + " nodes (the limit) can take");
   std::ifstream f(path, std::ios::binary);
   if (!f)
     throw MapLoadError(path + ": cannot open the OctoMap file");
-  const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   std::istringstream header(bytes);
   std::string line;
   std::getline(header, line);
-  if (!line.empty() && line.back() == '\r')
-    line.pop_back();
-  const bool binary = line.rfind(kBinaryHeader, 0) == 0;
-  const bool full = !binary && line.rfind(kFullHeader, 0) == 0;
+  // The first line as OctoMap tests it: a prefix comparison.
+  const bool binary = line.compare(0, std::string(kBinaryHeader).size(), kBinaryHeader) == 0;
+  const bool full = !binary && line.compare(0, std::string(kFullHeader).size(), kFullHeader) == 0;
   if (!binary && !full)
     throw MapLoadError(path + ": not an OctoMap file (the first line is not '" + kBinaryHeader + "' or '" +
                        kFullHeader + "')");
   std::string id;
+  unsigned size = 0;
   double res = 0.0;
-  long long size = -1;
-  bool data = false;
-  while (std::getline(header, line))
+  bool header_ok = false;
   {
-    if (!line.empty() && line.back() == '\r')
-      line.pop_back();
-    if (line.empty() || line[0] == '#')
-      continue;
-    std::istringstream kv(line);
-    std::string key;
-    kv >> key;
-    if (key == "data")
-    {
-      data = true;
-      break;
-    }
-    if (key == "id")
-      kv >> id;
-    else if (key == "size")
-      kv >> size;
-    else if (key == "res")
-      kv >> res;
-    else
-      throw MapLoadError(path + ": unknown OctoMap header line '" + line.substr(0, 60) + "'");
-    if (!kv)
-      throw MapLoadError(path + ": bad value in the OctoMap header line '" + line.substr(0, 60) + "'");
+    const QuietCerr quiet;  // the MapLoadError below is the one message
+    header_ok = HeaderReader::read(header, id, size, res);
   }
-  if (!data)
-    throw MapLoadError(path + ": the OctoMap header has no 'data' line (truncated?)");
+  if (!header_ok)
+    throw MapLoadError(path + ": bad OctoMap header (no 'data' line, no 'id', or a resolution that is not positive)");
   if (id != "OcTree")
-    throw MapLoadError(path + ": OctoMap tree type '" + id + "' is not supported (only OcTree)");
-  if (!(res > 0.0) || !std::isfinite(res))
-    throw MapLoadError(path + ": OctoMap resolution " + std::to_string(res) + " m is not positive");
-  if (size < 0)
-    throw MapLoadError(path + ": the OctoMap header has no valid 'size'");
-  const std::size_t payload = static_cast<std::size_t>(header.tellg());
-  if (size > 0)
+    throw MapLoadError(path + ": OctoMap tree type '" + id.substr(0, 40) + "' is not supported (only OcTree)");
+  if (!(res >= kMinResolution && res <= kMaxResolution))
+    throw MapLoadError(path + ": OctoMap resolution " + std::to_string(res) + " m is outside [" +
+                       std::to_string(kMinResolution) + ", " + std::to_string(kMaxResolution) + "] m");
+  if (size > limits.max_octree_nodes)
+    throw MapLoadError(path + ": the OctoMap header says " + std::to_string(size) + " nodes, more than the limit of " +
+                       std::to_string(limits.max_octree_nodes));
+  // Where OctoMap's readers start reading nodes; the header parser may have run to the end.
+  const std::streamoff at = header.tellg();
+  const std::size_t payload = at < 0 ? bytes.size() : static_cast<std::size_t>(at);
+  // OctoMap reads a binary tree's nodes only when the header's size is not 0, a full tree's nodes always.
+  if (size > 0 || full)
   {
-    StreamCheck check(bytes, payload);
+    StreamCheck check(bytes, payload, limits.max_octree_nodes);
     const bool ok = binary ? check.binaryNode(0) : check.fullNode(0);
+    if (check.overBudget())
+      throw MapLoadError(path + ": the OctoMap data holds more than " + std::to_string(limits.max_octree_nodes) +
+                         " nodes (the limit)");
     if (!ok)
       throw MapLoadError(path + ": the OctoMap data ends early or nests deeper than 16 levels (truncated or corrupt)");
     if (check.nodes() != static_cast<std::size_t>(size))
@@ -150,6 +186,9 @@ std::unique_ptr<octomap::OcTree> readOcTree(const std::string& path)
                          std::to_string(size) + " (truncated or corrupt)");
   }
   std::istringstream in(bytes);
+  bytes.clear();
+  bytes.shrink_to_fit();
+  const QuietCerr quiet;
   if (binary)
   {
     auto tree = std::make_unique<octomap::OcTree>(res);
@@ -172,28 +211,44 @@ void sliceOcTree(const octomap::OcTree& tree, double z_min, double z_max, const 
     throw MapLoadError(name + ": the OctoMap is empty");
   if (!(z_max >= z_min))
     throw MapLoadError(name + ": the height band is empty");
+  const double res = tree.getResolution();
+  if (!(res >= kMinResolution && res <= kMaxResolution))
+    throw MapLoadError(name + ": OctoMap resolution " + std::to_string(res) + " m is outside [" +
+                       std::to_string(kMinResolution) + ", " + std::to_string(kMaxResolution) + "] m");
+  // OctoMap's coordToKey, for coordinates within the tree; outside it the key saturates at -1 or 65536
+  // (OctoMap's own cast would overflow there).
+  const double factor = 1.0 / res;
+  auto keyOf = [&](double c) -> long {
+    const auto v = floorToInt(factor * c, -static_cast<int>(kCentreKey), static_cast<int>(kMaxKey - kCentreKey));
+    if (v)
+      return tree.coordToKey(c);
+    return factor * c > 0.0 ? kMaxKey + 1 : -1;
+  };
   double x0, y0, z0, x1, y1, z1;
   tree.getMetricMin(x0, y0, z0);
   tree.getMetricMax(x1, y1, z1);
-  const double res = tree.getResolution();
-  octomap::OcTreeKey kmin = tree.coordToKey(x0 + res / 2, y0 + res / 2, std::max(z0, z_min) + 0.0);
+  long kmin[2] = { keyOf(x0 + res / 2), keyOf(y0 + res / 2) };
+  const long kmax[2] = { keyOf(x1 - res / 2), keyOf(y1 - res / 2) };
+  for (int a = 0; a < 2; ++a)
+    if (kmin[a] < 0 || kmax[a] > kMaxKey || kmax[a] < kmin[a])
+      throw MapLoadError(name + ": the OctoMap's extent is not a valid key range");
   const double voxels_per_align = align / res;
-  if (align > 0.0 && std::abs(voxels_per_align - std::round(voxels_per_align)) < 1e-6)
+  if (align > 0.0 && voxels_per_align <= kMaxKey && std::abs(voxels_per_align - std::round(voxels_per_align)) < 1e-6)
   {
     const long n = std::lround(voxels_per_align);
     for (int a = 0; a < 2; ++a)
     {
-      const long k = static_cast<long>(kmin[a]) - 32768;  // voxel index of the lower corner
+      const long k = kmin[a] - kCentreKey;  // voxel index of the lower corner
       const long floored = (k >= 0 ? k / n : -((-k + n - 1) / n)) * n;
-      kmin[a] = static_cast<octomap::key_type>(floored + 32768);
+      kmin[a] = floored + kCentreKey;  // may lie below key 0: the padding is unknown space
     }
   }
-  const octomap::OcTreeKey kmax = tree.coordToKey(x1 - res / 2, y1 - res / 2, std::min(z1, z_max));
-  // Band keys by voxel centre, as in TileProjection.
-  unsigned kz_lo = 1, kz_hi = 0;
-  for (unsigned k = tree.coordToKey(z_min - 2 * res); k <= tree.coordToKey(z_max + 2 * res); ++k)
+  // Band keys by voxel centre, as in TileProjection; only keys the tree has.
+  long kz_lo = 1, kz_hi = 0;
+  const long kz_from = std::max(0L, keyOf(z_min - 2 * res)), kz_to = std::min(kMaxKey, keyOf(z_max + 2 * res));
+  for (long k = kz_from; k <= kz_to; ++k)
   {
-    const double z = tree.keyToCoord(k);
+    const double z = tree.keyToCoord(static_cast<octomap::key_type>(k));
     if (z < z_min || z > z_max)
       continue;
     if (kz_lo > kz_hi)
@@ -204,20 +259,25 @@ void sliceOcTree(const octomap::OcTree& tree, double z_min, double z_max, const 
   if (kz_lo > kz_hi)
     throw MapLoadError(name + ": the height band [" + std::to_string(z_min) + ", " + std::to_string(z_max) +
                        "] m holds no voxel layer");
-  const unsigned w = kmax[0] - kmin[0] + 1, h = kmax[1] - kmin[1] + 1;
-  std::vector<std::uint8_t> cell(static_cast<std::size_t>(w) * h, 0);  // 0 unknown, 1 free, 2 occupied
+  const long w = kmax[0] - kmin[0] + 1, h = kmax[1] - kmin[1] + 1;
+  const std::uint64_t pixels = static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h);
+  if (pixels > loadLimits().max_pixels)
+    throw MapLoadError(name + ": the OctoMap's slice is " + std::to_string(w) + " x " + std::to_string(h) +
+                       " voxels, more than the limit of " + std::to_string(loadLimits().max_pixels) + " pixels");
+  std::vector<std::uint8_t> cell(static_cast<std::size_t>(pixels), 0);  // 0 unknown, 1 free, 2 occupied
   const unsigned depth = tree.getTreeDepth();
-  const octomap::OcTreeKey lo(kmin[0], kmin[1], kz_lo), hi(kmax[0], kmax[1], kz_hi);
+  const auto key = [](long k) { return static_cast<octomap::key_type>(std::max(0L, k)); };
+  const octomap::OcTreeKey lo(key(kmin[0]), key(kmin[1]), key(kz_lo)), hi(key(kmax[0]), key(kmax[1]), key(kz_hi));
   for (auto it = tree.begin_leafs_bbx(lo, hi), end = tree.end_leafs_bbx(); it != end; ++it)
   {
-    const unsigned size = 1u << (depth - it.getDepth());
+    const long size = 1L << (depth - it.getDepth());
     const octomap::OcTreeKey k = it.getKey();
-    const unsigned bx = k[0] & ~(size - 1), by = k[1] & ~(size - 1), bz = k[2] & ~(size - 1);
+    const long bx = k[0] & ~(size - 1), by = k[1] & ~(size - 1), bz = k[2] & ~(size - 1);
     if (bz + size - 1 < kz_lo || bz > kz_hi)
       continue;
     const std::uint8_t v = tree.isNodeOccupied(*it) ? 2 : 1;
-    for (unsigned ky = std::max(by, static_cast<unsigned>(kmin[1])); ky <= std::min(by + size - 1, static_cast<unsigned>(kmax[1])); ++ky)
-      for (unsigned kx = std::max(bx, static_cast<unsigned>(kmin[0])); kx <= std::min(bx + size - 1, static_cast<unsigned>(kmax[0])); ++kx)
+    for (long ky = std::max(by, kmin[1]); ky <= std::min(by + size - 1, kmax[1]); ++ky)
+      for (long kx = std::max(bx, kmin[0]); kx <= std::min(bx + size - 1, kmax[0]); ++kx)
       {
         std::uint8_t& c = cell[static_cast<std::size_t>(ky - kmin[1]) * w + (kx - kmin[0])];
         c = std::max(c, v);
@@ -226,8 +286,8 @@ void sliceOcTree(const octomap::OcTree& tree, double z_min, double z_max, const 
   image.width = static_cast<int>(w);
   image.height = static_cast<int>(h);
   image.cells.assign(cell.size(), -1);
-  for (unsigned r = 0; r < h; ++r)
-    for (unsigned c = 0; c < w; ++c)
+  for (long r = 0; r < h; ++r)
+    for (long c = 0; c < w; ++c)
     {
       const std::uint8_t v = cell[static_cast<std::size_t>(r) * w + c];
       image.cells[static_cast<std::size_t>(h - 1 - r) * w + c] = v == 2 ? 100 : (v == 1 ? 0 : -1);
@@ -236,7 +296,9 @@ void sliceOcTree(const octomap::OcTree& tree, double z_min, double z_max, const 
   metadata.yaml_path = name;
   metadata.image_path = name;
   metadata.resolution = res;
-  metadata.origin = Eigen::Vector3d(tree.keyToCoord(kmin[0]) - res / 2, tree.keyToCoord(kmin[1]) - res / 2, 0.0);
+  // keyToCoord(kmin) - res / 2, also for a padded corner below key 0.
+  metadata.origin = Eigen::Vector3d((static_cast<double>(kmin[0] - kCentreKey) + 0.5) * res - res / 2,
+                                    (static_cast<double>(kmin[1] - kCentreKey) + 0.5) * res - res / 2, 0.0);
 }
 
 GroundTruth loadOctomapGroundTruth(const std::string& path, double robot_radius, double z_min, double z_max)

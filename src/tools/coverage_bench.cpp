@@ -3,6 +3,7 @@
 #include "bench_sensors.h"
 #include "bench_table.h"
 
+#include <online_coverage/core/limits.h>
 #include <online_coverage/core/map_generator.h>
 #include <online_coverage/core/planners.h>
 #include <online_coverage/core/run.h>
@@ -44,6 +45,8 @@ the paper's Tables 1-3 side by side as Markdown (stdout); one progress line per 
 %s  --no-fallback       disable the completeness fallback (the paper's rule alone)
   --json FILE         write every run as JSON (an array, the schema of the core issue)
   --snapshots DIR     write a PNG of every run into DIR (created if missing), e.g. DIR/map1_eq5_TWPS.png
+  --max-pixels N      largest map image or OctoMap slice to load [pixels] (default 1e8)
+  --max-tiles N       largest tile grid to load or generate [tiles] (default 1e8)
   --quiet             no progress lines
   -h, --help          this text
 )";
@@ -167,6 +170,15 @@ Options parse(int argc, char** argv)
       o.json = value(k);
     else if (a == "--snapshots")
       o.snapshots = value(k);
+    else if (a == "--max-pixels" || a == "--max-tiles")
+    {
+      const double v = parseDouble(a, value(k));
+      if (!(v >= 1.0 && v <= 1e15))
+        fail(a + ": " + std::to_string(v) + " must be between 1 and 1e15");
+      oc::LoadLimits limits = oc::loadLimits();
+      (a == "--max-pixels" ? limits.max_pixels : limits.max_tiles) = static_cast<std::uint64_t>(v);
+      oc::setLoadLimits(limits);
+    }
     else if (a == "--quiet")
       o.quiet = true;
     else
@@ -238,11 +250,11 @@ int main(int argc, char** argv)
   {
     if (opt.start)
     {
-      const oc::Tile t{ static_cast<int>(std::floor((opt.start->x() - job.truth.origin.x()) / job.truth.tile_size)),
-                        static_cast<int>(std::floor((opt.start->y() - job.truth.origin.y()) / job.truth.tile_size)) };
-      if (!job.truth.contains(t))
+      const std::optional<oc::Tile> tile = job.truth.tileAt(*opt.start);
+      if (!tile)
         fail(job.name + ": --start " + std::to_string(opt.start->x()) + "," + std::to_string(opt.start->y()) +
              " lies outside the map");
+      const oc::Tile t = *tile;
       if (!job.truth.isFree(t))
         fail(job.name + ": --start " + std::to_string(opt.start->x()) + "," + std::to_string(opt.start->y()) +
              " is in an obstacle tile (" + std::to_string(t.i) + ", " + std::to_string(t.j) + ")");
@@ -275,7 +287,15 @@ int main(int argc, char** argv)
         sim.coverage.criterion = criterion;
         sim.coverage.fallback = opt.fallback;
         sim.coverage.selection = selection;
-        oc::RunRecord run = oc::simulateCoverage(job.truth, job.name, *sensor, *planner, job.start, sim);
+        oc::RunRecord run;
+        try
+        {
+          run = oc::simulateCoverage(job.truth, job.name, *sensor, *planner, job.start, sim);
+        }
+        catch (const std::exception& e)  // e.g. a start tile the sensor does not see free
+        {
+          fail(job.name + " (" + planner_name + "): " + e.what());
+        }
         run.robot_radius = opt.robot_radius;
         std::ostream quiet_log(nullptr);  // --quiet: no per-run sensor counters either
         if (const std::string e =

@@ -66,9 +66,10 @@ public:
 
   /// Map-frame centre of a tile [m].
   Eigen::Vector2d tileCenter(const Tile& t) const;
-  /// The tile that contains a map-frame point, if it lies in the grid.
+  /// The tile that contains a map-frame point, if it lies in the grid (safe for any double, inf and NaN).
   std::optional<Tile> worldToTile(const Eigen::Vector2d& p) const;
-  /// The tile that contains a map-frame point, without bounds check.
+  /// The tile that contains a map-frame point, without bounds check; coordinates beyond +-2^30 tiles saturate
+  /// there (NaN to -2^30), so the result is always a defined value far outside the grid.
   Tile worldToTileUnchecked(const Eigen::Vector2d& p) const;
 
   /**

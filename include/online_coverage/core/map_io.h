@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -67,20 +68,28 @@ struct GroundTruth
   {
     return origin + Eigen::Vector2d((t.i + 0.5) * tile_size, (t.j + 0.5) * tile_size);
   }
+  /// The tile containing a map-frame point [m], if it lies in the grid (any double, also inf and NaN, is safe).
+  std::optional<Tile> tileAt(const Eigen::Vector2d& p) const;
 };
 
-/// Reads and validates a map_server YAML. @throws MapLoadError naming the file and the key.
+// Every loader below checks the budget of core/limits.h (loadLimits()) before it allocates.
+
+/// Reads and validates a map_server YAML (at most LoadLimits::max_yaml_bytes). @throws MapLoadError naming the
+/// file and the key.
 MapMetadata loadMapMetadata(const std::string& yaml_path);
 
 /// Decodes the image (PGM, PNG; grey, RGB, with or without alpha) into map_server occupancy.
 /// Colour channels are averaged and an alpha channel is not counted in the average, in every mode (ROS 1
-/// map_server counts it in trinary mode; this package and its validator do not). @throws MapLoadError
+/// map_server counts it in trinary mode; this package and its validator do not). Only PNG and binary PGM/PPM
+/// files are accepted; their size (at most LoadLimits::max_pixels) is read from the header before decoding,
+/// and a PGM/PPM shorter than its header says is an error. @throws MapLoadError
 OccupancyImage loadOccupancyImage(const MapMetadata& metadata);
 
 /**
  * Tiles an occupancy image: tile (i, j) covers x in [ox + i*s, ox + (i+1)*s), y in [oy + j*s, oy + (j+1)*s).
  * A tile is free only if every pixel whose centre lies in it is free; tiles reaching past the image are
- * obstacles. @throws MapLoadError when the tile is so small that a tile holds no pixel centre.
+ * obstacles. @throws MapLoadError when the tile is so small that a tile holds no pixel centre, or the grid
+ * would have more than LoadLimits::max_tiles tiles (checked before allocating).
  */
 GroundTruth tileMap(const MapMetadata& metadata, OccupancyImage image, double tile_size);
 

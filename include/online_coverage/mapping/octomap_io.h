@@ -14,9 +14,11 @@ namespace mapping
 {
 /**
  * Reads an octomap::OcTree from a binary (.bt, "# Octomap OcTree binary file") or full (.ot,
- * "# Octomap OcTree file", id OcTree) OctoMap file. The header and the whole node stream are checked
- * before OctoMap parses them (the nesting may not pass the tree depth, the data may not end early, the
- * node count must match the header), so a truncated or foreign file is an error, never a crash.
+ * "# Octomap OcTree file", id OcTree) OctoMap file. The header is parsed by OctoMap's own header reader,
+ * so that the data checked is the data OctoMap reads; then the whole node stream is checked before OctoMap
+ * parses it (the nesting may not pass the tree depth, the data may not end early, the node count must match
+ * the header and stay within LoadLimits::max_octree_nodes, the resolution within [1e-4, 1e3] m), so a
+ * truncated, foreign or hostile file is an error, never a crash.
  * @throws MapLoadError naming the file and what is wrong
  */
 std::unique_ptr<octomap::OcTree> readOcTree(const std::string& path);
@@ -30,7 +32,8 @@ bool isOctomapPath(const std::string& path);
  * free and none occupied, unknown (-1) otherwise. The image spans the tree's bounding box in x and y; its
  * origin is that box's lower-left corner, moved down (padding with unknown pixels) to a multiple of
  * `align` [m] when align > 0 and it is a whole number of voxels. `name` goes into the metadata's
- * yaml_path and image_path. @throws MapLoadError for an empty tree or an empty band
+ * yaml_path and image_path. @throws MapLoadError for an empty tree, an empty band, or a slice of more than
+ * LoadLimits::max_pixels pixels (checked before allocating)
  */
 void sliceOcTree(const octomap::OcTree& tree, double z_min, double z_max, const std::string& name, MapMetadata& metadata,
                  OccupancyImage& image, double align = 0.0);
