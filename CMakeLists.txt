@@ -25,7 +25,7 @@ generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES online_coverage_core online_coverage_mapping online_coverage_render online_coverage_ros
+  LIBRARIES online_coverage_core online_coverage_mapping online_coverage_render online_coverage_ros online_coverage_params
   CATKIN_DEPENDS ${OC_ROS_COMPONENTS} message_runtime
   DEPENDS EIGEN3
 )
@@ -264,6 +264,20 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(test_hostile_inputs online_coverage_mapping)
     target_compile_definitions(test_hostile_inputs PRIVATE ${OC_TEST_DEFS})
     add_dependencies(test_hostile_inputs coverage_bench)
+  endif()
+endif()
+# Typed private parameters (a wrong type is an error naming the parameter; unknown names are warned about).
+add_library(online_coverage_params src/ros/param_reader.cpp)
+target_include_directories(online_coverage_params PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(online_coverage_params PUBLIC ${catkin_LIBRARIES})
+target_link_libraries(online_coverage_ros PUBLIC online_coverage_params)
+install(TARGETS online_coverage_params
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_param_reader test/test_param_reader.cpp)
+  if(TARGET test_param_reader)
+    target_link_libraries(test_param_reader online_coverage_params)
   endif()
 endif()
 # ---- end of hardening ----
