@@ -12,8 +12,10 @@
 
   <param name="/use_sim_time" value="true"/>
   <node pkg="rosbag" type="play" name="player" args="--clock --rate=$(arg rate) $(arg bag)" required="false"/>
-  <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen"/>
-  <node pkg="nodelet" type="nodelet" name="coverage" output="screen"
+  <!-- required: a nodelet that cannot start (its FATAL makes its loader exit) or a dying manager ends the
+       whole launch, so that a headless launch fails fast instead of running on without it. -->
+  <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen" required="true"/>
+  <node pkg="nodelet" type="nodelet" name="coverage" output="screen" required="true"
         args="load online_coverage/CoverageNodelet manager --no-bond">
     <rosparam command="load" file="$(find online_coverage)/config/coverage.yaml"/>
     <param name="drive" value="false"/>

@@ -20,9 +20,11 @@
 
   <param name="/use_sim_time" value="true"/>
 
-  <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen"/>
+  <!-- required: a nodelet that cannot start (its FATAL makes its loader exit) or a dying manager ends the
+       whole launch, so that a headless launch fails fast instead of running on without it. -->
+  <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen" required="true"/>
 
-  <node pkg="nodelet" type="nodelet" name="simulated_robot" output="screen"
+  <node pkg="nodelet" type="nodelet" name="simulated_robot" output="screen" required="true"
         args="load online_coverage/SimulatedRobotNodelet manager --no-bond">
     <rosparam command="load" file="$(find online_coverage)/config/simulated_robot.yaml"/>
     <param name="map" value="$(arg map)"/>
@@ -35,7 +37,7 @@
     <remap if="$(arg use_move_base)" from="goal" to="simulated_robot/unused_goal"/>
   </node>
 
-  <node pkg="nodelet" type="nodelet" name="coverage" output="screen"
+  <node pkg="nodelet" type="nodelet" name="coverage" output="screen" required="true"
         args="load online_coverage/CoverageNodelet manager --no-bond">
     <rosparam command="load" file="$(find online_coverage)/config/coverage.yaml"/>
     <param name="backtracking_planner" value="$(arg planner)"/>
