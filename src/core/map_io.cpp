@@ -10,7 +10,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <limits>
+#include <sstream>
 #include <memory>
 
 namespace online_coverage
@@ -39,6 +41,14 @@ T readScalar(const YAML::Node& root, const std::string& key, const std::string& 
 }
 
 std::string count(std::uint64_t n) { return std::to_string(n); }
+
+/// A double as people write it (0.2, 1e-300, 91650), not std::to_string's fixed six decimals.
+std::string num(double v)
+{
+  std::ostringstream out;
+  out << std::setprecision(6) << v;
+  return out.str();
+}
 
 /// Where the pixel data of a binary PNM (P5/P6) starts, and its bytes per sample: stb_image's own header
 /// walk (stbi__pnm_info), repeated byte for byte, because stb does not report a short read of the data.
@@ -229,7 +239,7 @@ MapMetadata loadMapMetadata(const std::string& yaml_path)
 
   m.resolution = readScalar<double>(root, "resolution", yaml_path);
   if (!(m.resolution > 0.0) || !std::isfinite(m.resolution))
-    throw MapLoadError(yaml_path + ": resolution " + std::to_string(m.resolution) + " must be positive");
+    throw MapLoadError(yaml_path + ": resolution " + num(m.resolution) + " must be positive");
 
   const YAML::Node origin = root["origin"];
   if (!origin)
@@ -397,10 +407,10 @@ GroundTruth tileMap(const MapMetadata& m, OccupancyImage image, double tile_size
   // Checked before anything is allocated; NaN and inf fail the comparison.
   const double max_tiles = static_cast<double>(loadLimits().max_tiles);
   if (!(cols_d * rows_d <= max_tiles))
-    throw MapLoadError(m.yaml_path + ": tile size " + std::to_string(tile_size) + " m gives " + std::to_string(cols_d) +
-                       " x " + std::to_string(rows_d) + " tiles, more than the limit of " + count(loadLimits().max_tiles));
+    throw MapLoadError(m.yaml_path + ": tile size " + num(tile_size) + " m gives " + num(cols_d) + " x " + num(rows_d) +
+                       " tiles, more than the limit of " + count(loadLimits().max_tiles));
   if (!(cols_d >= 1.0 && rows_d >= 1.0))
-    throw MapLoadError(m.yaml_path + ": tile size " + std::to_string(tile_size) + " m is far larger than the map");
+    throw MapLoadError(m.yaml_path + ": tile size " + num(tile_size) + " m is far larger than the map");
 
   GroundTruth gt;
   gt.metadata = m;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <iterator>
 #include <sstream>
@@ -29,6 +30,13 @@ constexpr long kMaxKey = 65535;
 // Voxel sides accepted from a file [m]: beyond these the key arithmetic of OctoMap leaves the double range.
 constexpr double kMinResolution = 1e-4;
 constexpr double kMaxResolution = 1e3;
+
+std::string num(double v)
+{
+  std::ostringstream out;
+  out << std::setprecision(6) << v;
+  return out.str();
+}
 
 /// Silences std::cerr while OctoMap parses (it prints its own complaints there), restoring it on scope exit.
 /// std::cerr is process-wide: nothing else of the package writes to it while a file is read.
@@ -163,8 +171,8 @@ std::unique_ptr<octomap::OcTree> readOcTree(const std::string& path)
   if (id != "OcTree")
     throw MapLoadError(path + ": OctoMap tree type '" + id.substr(0, 40) + "' is not supported (only OcTree)");
   if (!(res >= kMinResolution && res <= kMaxResolution))
-    throw MapLoadError(path + ": OctoMap resolution " + std::to_string(res) + " m is outside [" +
-                       std::to_string(kMinResolution) + ", " + std::to_string(kMaxResolution) + "] m");
+    throw MapLoadError(path + ": OctoMap resolution " + num(res) + " m is outside [" + num(kMinResolution) + ", " +
+                       num(kMaxResolution) + "] m");
   if (size > limits.max_octree_nodes)
     throw MapLoadError(path + ": the OctoMap header says " + std::to_string(size) + " nodes, more than the limit of " +
                        std::to_string(limits.max_octree_nodes));
@@ -213,8 +221,8 @@ void sliceOcTree(const octomap::OcTree& tree, double z_min, double z_max, const 
     throw MapLoadError(name + ": the height band is empty");
   const double res = tree.getResolution();
   if (!(res >= kMinResolution && res <= kMaxResolution))
-    throw MapLoadError(name + ": OctoMap resolution " + std::to_string(res) + " m is outside [" +
-                       std::to_string(kMinResolution) + ", " + std::to_string(kMaxResolution) + "] m");
+    throw MapLoadError(name + ": OctoMap resolution " + num(res) + " m is outside [" + num(kMinResolution) + ", " +
+                       num(kMaxResolution) + "] m");
   // OctoMap's coordToKey, for coordinates within the tree; outside it the key saturates at -1 or 65536
   // (OctoMap's own cast would overflow there).
   const double factor = 1.0 / res;

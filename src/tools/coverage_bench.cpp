@@ -251,9 +251,10 @@ int main(int argc, char** argv)
     if (opt.start)
     {
       const std::optional<oc::Tile> tile = job.truth.tileAt(*opt.start);
+      std::ostringstream given;
+      given << opt.start->x() << "," << opt.start->y();
       if (!tile)
-        fail(job.name + ": --start " + std::to_string(opt.start->x()) + "," + std::to_string(opt.start->y()) +
-             " lies outside the map");
+        fail(job.name + ": --start " + given.str() + " lies outside the map");
       const oc::Tile t = *tile;
       if (!job.truth.isFree(t))
         fail(job.name + ": --start " + std::to_string(opt.start->x()) + "," + std::to_string(opt.start->y()) +
