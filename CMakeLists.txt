@@ -280,4 +280,10 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(test_param_reader online_coverage_params)
   endif()
 endif()
+# scripts/test.sh --sanitize passes its list of gtests: one target builds them all in parallel (several
+# goals on catkin_make's command line are built one after the other).
+if(CATKIN_ENABLE_TESTING AND OC_SANITIZE_TESTS)
+  add_custom_target(oc_sanitize_tests)
+  add_dependencies(oc_sanitize_tests coverage_bench coverage_snapshot ${OC_SANITIZE_TESTS})
+endif()
 # ---- end of hardening ----

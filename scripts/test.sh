@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, runs every test (gtest through catkin), and ends with the line
 # "N passed, N failed". Exits non-zero on any failure.
+#   scripts/test.sh              the whole suite (Release, .build/ws)
+#   scripts/test.sh --sanitize   the core, mapping, render (and parameter) gtests built with GCC's
+#                                AddressSanitizer + UndefinedBehaviorSanitizer (float-cast-overflow included)
+#                                in .build/ws-sanitize; test_mapping_coverage (minutes even unsanitized) is left out
 set -o pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
@@ -9,6 +13,68 @@ finish() {  # passed failed
   [ "$2" -eq 0 ] && [ "$1" -gt 0 ]
   exit $?
 }
+
+# The gtests of the sanitizer stage: everything ROS-free (core, mapping, render) and the parameter reader.
+OC_SANITIZE_TESTS=(test_map_io test_backtracking_points test_boustrophedon test_planners test_coverage test_run_json
+  test_redirect test_plugins test_bench_cli test_mapping_laser test_mapping_projection test_mapping_sensor
+  test_scan_mapper test_render test_hostile_inputs test_param_reader)
+
+sanitize() {
+  oc_install_deps || { echo "dependency installation failed"; finish 0 1; }
+  OC_WS="$OC_ROOT/.build/ws-sanitize"
+  OC_BUILD_TYPE=RelWithDebInfo
+  local flags="-fsanitize=address,undefined -fsanitize=float-cast-overflow -fno-sanitize-recover=undefined,float-cast-overflow -fno-omit-frame-pointer"
+  local log="$OC_WS/sanitize-build.log"
+  mkdir -p "$OC_WS"
+  oc_log "sanitizer build in $OC_WS: ${OC_SANITIZE_TESTS[*]}"
+  if ! oc_build -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+      -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
+      -DOC_SANITIZE_TESTS="$(IFS=';'; echo "${OC_SANITIZE_TESTS[*]}")" oc_sanitize_tests > "$log" 2>&1; then
+    tail -n 60 "$log"
+    echo "sanitizer build failed (full log: $log)"
+    finish 0 1
+  fi
+  local results="$OC_WS/sanitize-results" bin="$OC_WS/devel/lib/online_coverage" t rc passed=0 failed=0 p f
+  rm -rf "$results"
+  mkdir -p "$results"
+  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1"
+  export LSAN_OPTIONS="suppressions=$OC_ROOT/test/sanitizer/lsan.supp:print_suppressions=0"
+  export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+  # Devel-space environment (plugins for test_plugins); it reads unset variables, so before any set -u.
+  source "$OC_WS/devel/setup.bash"
+  for t in "${OC_SANITIZE_TESTS[@]}"; do
+    "$bin/$t" --gtest_output="xml:$results/$t.xml" > "$results/$t.log" 2>&1
+    rc=$?
+    read -r p f < <(python3 - "$results/$t.xml" <<'PY'
+import sys, xml.etree.ElementTree as ET
+try:
+    root = ET.parse(sys.argv[1]).getroot()
+except (OSError, ET.ParseError):
+    print(0, 0); sys.exit()
+p = f = 0
+for case in root.iter("testcase"):
+    if case.find("failure") is not None or case.find("error") is not None:
+        f += 1
+    elif case.find("skipped") is None and case.get("status") != "notrun":
+        p += 1
+print(p, f)
+PY
+)
+    passed=$((passed + p))
+    failed=$((failed + f))
+    # A sanitizer report at exit (a leak) or a crash fails the binary even when its cases passed.
+    if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then
+      failed=$((failed + 1))
+      echo "FAILED $t: exit $rc with no failed case (a sanitizer report? see $results/$t.log)"
+    fi
+    if grep -qE "ERROR: (AddressSanitizer|LeakSanitizer)|runtime error:" "$results/$t.log"; then
+      grep -E "ERROR: (AddressSanitizer|LeakSanitizer)|runtime error:" "$results/$t.log" | head -n 5 | sed "s|^|$t: |"
+    fi
+    echo "$t: $p passed, $f failed, exit $rc" | sed 's/ passed, / ok, /'
+  done
+  finish "$passed" "$failed"
+}
+[ "${1:-}" = "--sanitize" ] && sanitize
 
 oc_install_deps || { echo "dependency installation failed"; finish 0 1; }
 log="$OC_WS/test-build.log"
