@@ -25,7 +25,7 @@ generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES online_coverage_core online_coverage_mapping online_coverage_render online_coverage_ros
+  LIBRARIES online_coverage_core online_coverage_mapping online_coverage_render online_coverage_ros online_coverage_params
   CATKIN_DEPENDS ${OC_ROS_COMPONENTS} message_runtime
   DEPENDS EIGEN3
 )
@@ -46,9 +46,11 @@ add_library(online_coverage_core
   src/core/executor.cpp
   src/core/run_state.cpp
   src/core/sensor.cpp
+  src/core/limits.cpp
 )
 target_include_directories(online_coverage_core PUBLIC include ${EIGEN3_INCLUDE_DIR} ${STB_INCLUDE_DIR})
-target_link_libraries(online_coverage_core PUBLIC ${STB_LIBRARY} yaml-cpp PRIVATE nlohmann_json::nlohmann_json)
+find_package(ZLIB REQUIRED)  # bounds a PNG's inflated size before stb_image decodes it
+target_link_libraries(online_coverage_core PUBLIC ${STB_LIBRARY} yaml-cpp PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)
 
 # ---- The pluginlib exports of the planners (loaded by pluginlib, linked by nobody) ----
 add_library(online_coverage_planner_plugins src/plugins/planner_plugins.cpp)
@@ -287,3 +289,33 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/bag_replay.test DEPENDENCIES online_coverage_nodelets ${PROJECT_NAME}_generate_messages_py)
 endif()
 # ---- end of real laser data ----
+# ---- Hardening (issue 12): hostile-input fixtures, the loaders' budget ----
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_hostile_inputs test/test_hostile_inputs.cpp)
+  if(TARGET test_hostile_inputs)
+    target_link_libraries(test_hostile_inputs online_coverage_mapping)
+    target_compile_definitions(test_hostile_inputs PRIVATE ${OC_TEST_DEFS})
+    add_dependencies(test_hostile_inputs coverage_bench)
+  endif()
+endif()
+# Typed private parameters (a wrong type is an error naming the parameter; unknown names are warned about).
+add_library(online_coverage_params src/ros/param_reader.cpp)
+target_include_directories(online_coverage_params PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(online_coverage_params PUBLIC ${catkin_LIBRARIES})
+target_link_libraries(online_coverage_ros PUBLIC online_coverage_params)
+install(TARGETS online_coverage_params
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_param_reader test/test_param_reader.cpp)
+  if(TARGET test_param_reader)
+    target_link_libraries(test_param_reader online_coverage_params)
+  endif()
+endif()
+# scripts/test.sh --sanitize passes its list of gtests: one target builds them all in parallel (several
+# goals on catkin_make's command line are built one after the other).
+if(CATKIN_ENABLE_TESTING AND OC_SANITIZE_TESTS)
+  add_custom_target(oc_sanitize_tests)
+  add_dependencies(oc_sanitize_tests coverage_bench coverage_snapshot ${OC_SANITIZE_TESTS})
+endif()
+# ---- end of hardening ----

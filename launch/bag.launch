@@ -21,8 +21,10 @@
         args="--clock --rate=$(arg rate) --wait-for-subscribers $(arg bag) --topics $(arg topics)"/>
   <node unless="$(arg wait)" pkg="rosbag" type="play" name="player" required="false"
         args="--clock --rate=$(arg rate) $(arg bag) --topics $(arg topics)"/>
-  <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen"/>
-  <node pkg="nodelet" type="nodelet" name="coverage" output="screen"
+  <!-- required: a nodelet that cannot start (its FATAL makes its loader exit) or a dying manager ends the
+       whole launch, so that a headless launch fails fast instead of running on without it. -->
+  <node pkg="nodelet" type="nodelet" name="manager" args="manager" output="screen" required="true"/>
+  <node pkg="nodelet" type="nodelet" name="coverage" output="screen" required="true"
         args="load online_coverage/CoverageNodelet manager --no-bond">
     <rosparam command="load" file="$(find online_coverage)/config/coverage.yaml"/>
     <param name="drive" value="false"/>

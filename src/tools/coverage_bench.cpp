@@ -3,6 +3,7 @@
 #include "bench_sensors.h"
 #include "bench_table.h"
 
+#include <online_coverage/core/limits.h>
 #include <online_coverage/core/map_generator.h>
 #include <online_coverage/core/planners.h>
 #include <online_coverage/core/run.h>
@@ -49,6 +50,8 @@ the paper's Tables 1-3 side by side as Markdown (stdout); one progress line per 
   --save-state DIR    write the run state of every finished run into DIR/<run>/ (state.json; what the nodelet's
                       ~save writes, without the OctoMap), load it back, and print its size and the write and
                       load times on stderr
+  --max-pixels N      largest map image or OctoMap slice to load [pixels] (default 1e8)
+  --max-tiles N       largest tile grid to load or generate [tiles] (default 1e8)
   --quiet             no progress lines
   -h, --help          this text
 )";
@@ -175,6 +178,15 @@ Options parse(int argc, char** argv)
       o.snapshots = value(k);
     else if (a == "--save-state")
       o.save_state = value(k);
+    else if (a == "--max-pixels" || a == "--max-tiles")
+    {
+      const double v = parseDouble(a, value(k));
+      if (!(v >= 1.0 && v <= 1e15))
+        fail(a + ": " + std::to_string(v) + " must be between 1 and 1e15");
+      oc::LoadLimits limits = oc::loadLimits();
+      (a == "--max-pixels" ? limits.max_pixels : limits.max_tiles) = static_cast<std::uint64_t>(v);
+      oc::setLoadLimits(limits);
+    }
     else if (a == "--quiet")
       o.quiet = true;
     else
@@ -288,11 +300,12 @@ int main(int argc, char** argv)
   {
     if (opt.start)
     {
-      const oc::Tile t{ static_cast<int>(std::floor((opt.start->x() - job.truth.origin.x()) / job.truth.tile_size)),
-                        static_cast<int>(std::floor((opt.start->y() - job.truth.origin.y()) / job.truth.tile_size)) };
-      if (!job.truth.contains(t))
-        fail(job.name + ": --start " + std::to_string(opt.start->x()) + "," + std::to_string(opt.start->y()) +
-             " lies outside the map");
+      const std::optional<oc::Tile> tile = job.truth.tileAt(*opt.start);
+      std::ostringstream given;
+      given << opt.start->x() << "," << opt.start->y();
+      if (!tile)
+        fail(job.name + ": --start " + given.str() + " lies outside the map");
+      const oc::Tile t = *tile;
       if (!job.truth.isFree(t))
         fail(job.name + ": --start " + std::to_string(opt.start->x()) + "," + std::to_string(opt.start->y()) +
              " is in an obstacle tile (" + std::to_string(t.i) + ", " + std::to_string(t.j) + ")");
@@ -336,7 +349,15 @@ int main(int argc, char** argv)
             saveAndReloadState(opt.save_state + "/" + stem.substr(0, stem.size() - 4), engine, model, job.name,
                                sensor->name(), opt.robot_radius, job.start, opt.quiet);
           };
-        oc::RunRecord run = oc::simulateCoverage(job.truth, job.name, *sensor, *planner, job.start, sim);
+        oc::RunRecord run;
+        try
+        {
+          run = oc::simulateCoverage(job.truth, job.name, *sensor, *planner, job.start, sim);
+        }
+        catch (const std::exception& e)  // e.g. a start tile the sensor does not see free
+        {
+          fail(job.name + " (" + planner_name + "): " + e.what());
+        }
         run.robot_radius = opt.robot_radius;
         std::ostream quiet_log(nullptr);  // --quiet: no per-run sensor counters either
         if (const std::string e =
