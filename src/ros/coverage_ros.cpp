@@ -1,5 +1,7 @@
 #include <online_coverage/ros/coverage_ros.h>
 
+#include <online_coverage/ros/param_reader.h>
+
 #include <online_coverage/core/grid_search.h>
 #include <online_coverage/core/run.h>
 #include <online_coverage/core/run_state.h>
@@ -53,45 +55,47 @@ Eigen::Isometry3d toEigen(const geometry_msgs::TransformStamped& tf)
 CoverageRosParams CoverageRosParams::load(const ros::NodeHandle& pnh)
 {
   CoverageRosParams p;
-  pnh.param("backtracking_planner", p.backtracking_planner, p.backtracking_planner);
-  pnh.param("robot_radius", p.robot_radius, p.robot_radius);
-  pnh.param("criterion", p.criterion, p.criterion);
-  pnh.param("selection", p.selection, p.selection);
-  pnh.param("fallback", p.fallback, p.fallback);
-  pnh.param("grid_origin", p.grid_origin, p.grid_origin);
-  pnh.param("grid_size", p.grid_size, p.grid_size);
-  pnh.param("map_frame", p.map_frame, p.map_frame);
-  pnh.param("base_frame", p.base_frame, p.base_frame);
-  pnh.param("scan_topic", p.scan_topic, p.scan_topic);
-  pnh.param("cloud_topic", p.cloud_topic, p.cloud_topic);
-  pnh.param("prior_topic", p.prior_topic, p.prior_topic);
-  pnh.param("octomap_resolution", p.octomap_resolution, p.octomap_resolution);
-  pnh.param("z_min", p.z_min, p.z_min);
-  pnh.param("z_max", p.z_max, p.z_max);
-  pnh.param("free_fraction", p.free_fraction, p.free_fraction);
-  pnh.param("max_range", p.max_range, p.max_range);
-  pnh.param("drive", p.drive, p.drive);
-  pnh.param("use_move_base", p.use_move_base, p.use_move_base);
-  pnh.param("move_base_action", p.move_base_action, p.move_base_action);
-  pnh.param("goal_tolerance", p.goal_tolerance, p.goal_tolerance);
-  pnh.param("progress_timeout", p.progress_timeout, p.progress_timeout);
-  pnh.param("continuous_lanes", p.continuous_lanes, p.continuous_lanes);
-  pnh.param("max_reoffers", p.max_reoffers, p.max_reoffers);
-  pnh.param("control_rate", p.control_rate, p.control_rate);
-  pnh.param("visualization_rate", p.visualization_rate, p.visualization_rate);
-  pnh.param("plan_rate", p.plan_rate, p.plan_rate);
-  pnh.param("tf_timeout", p.tf_timeout, p.tf_timeout);
-  pnh.param("output_dir", p.output_dir, p.output_dir);
-  pnh.param("snapshot_period", p.snapshot_period, p.snapshot_period);
-  pnh.param("snapshot_width", p.snapshot_width, p.snapshot_width);
-  pnh.param("autosave_period", p.autosave_period, p.autosave_period);
-  pnh.param("resume_from", p.resume_from, p.resume_from);
-  pnh.param("map_name", p.map_name, p.map_name);
-  pnh.param("max_octree_mb", p.max_octree_mb, p.max_octree_mb);
-  pnh.param("scan_queue_size", p.scan_queue_size, p.scan_queue_size);
-  pnh.param("tf_cache", p.tf_cache, p.tf_cache);
-  pnh.param("clear_obstacles", p.clear_obstacles, p.clear_obstacles);
-  pnh.param("reopen_probability", p.reopen_probability, p.reopen_probability);
+  params::readParam(pnh, "backtracking_planner", p.backtracking_planner);
+  params::readParam(pnh, "robot_radius", p.robot_radius);
+  params::readParam(pnh, "criterion", p.criterion);
+  params::readParam(pnh, "selection", p.selection);
+  params::readParam(pnh, "fallback", p.fallback);
+  params::readParam(pnh, "grid_origin", p.grid_origin, 2);
+  params::readParam(pnh, "grid_size", p.grid_size, 2);
+  params::readParam(pnh, "map_frame", p.map_frame);
+  params::readParam(pnh, "base_frame", p.base_frame);
+  params::readParam(pnh, "scan_topic", p.scan_topic);
+  params::readParam(pnh, "cloud_topic", p.cloud_topic);
+  params::readParam(pnh, "prior_topic", p.prior_topic);
+  params::readParam(pnh, "octomap_resolution", p.octomap_resolution);
+  params::readParam(pnh, "z_min", p.z_min);
+  params::readParam(pnh, "z_max", p.z_max);
+  params::readParam(pnh, "free_fraction", p.free_fraction);
+  params::readParam(pnh, "max_range", p.max_range);
+  params::readParam(pnh, "drive", p.drive);
+  params::readParam(pnh, "use_move_base", p.use_move_base);
+  params::readParam(pnh, "move_base_action", p.move_base_action);
+  params::readParam(pnh, "goal_tolerance", p.goal_tolerance);
+  params::readParam(pnh, "progress_timeout", p.progress_timeout);
+  params::readParam(pnh, "continuous_lanes", p.continuous_lanes);
+  params::readParam(pnh, "max_reoffers", p.max_reoffers);
+  params::readParam(pnh, "control_rate", p.control_rate);
+  params::readParam(pnh, "visualization_rate", p.visualization_rate);
+  params::readParam(pnh, "plan_rate", p.plan_rate);
+  params::readParam(pnh, "tf_timeout", p.tf_timeout);
+  params::readParam(pnh, "output_dir", p.output_dir);
+  params::readParam(pnh, "snapshot_period", p.snapshot_period);
+  params::readParam(pnh, "snapshot_width", p.snapshot_width);
+  params::readParam(pnh, "autosave_period", p.autosave_period);
+  params::readParam(pnh, "resume_from", p.resume_from);
+  params::readParam(pnh, "map_name", p.map_name);
+  params::readParam(pnh, "max_octree_mb", p.max_octree_mb);
+  params::readParam(pnh, "scan_queue_size", p.scan_queue_size);
+  params::readParam(pnh, "tf_cache", p.tf_cache);
+  params::readParam(pnh, "clear_obstacles", p.clear_obstacles);
+  params::readParam(pnh, "reopen_probability", p.reopen_probability);
+  // A misspelt private parameter would silently keep its default: name it.
+  params::warnUnknownParams(pnh, { "backtracking_planner", "robot_radius", "criterion", "selection", "fallback", "grid_origin", "grid_size", "map_frame", "base_frame", "scan_topic", "cloud_topic", "prior_topic", "octomap_resolution", "z_min", "z_max", "free_fraction", "max_range", "drive", "use_move_base", "move_base_action", "goal_tolerance", "progress_timeout", "continuous_lanes", "max_reoffers", "control_rate", "visualization_rate", "plan_rate", "tf_timeout", "output_dir", "snapshot_period", "snapshot_width", "autosave_period", "resume_from", "map_name", "max_octree_mb", "scan_queue_size", "tf_cache", "clear_obstacles", "reopen_probability" });
   return p;
 }
 

@@ -1,5 +1,7 @@
 #include <online_coverage/ros/simulated_robot.h>
 
+#include <online_coverage/ros/param_reader.h>
+
 #include <online_coverage/core/grid_search.h>
 #include <online_coverage/core/planners.h>
 #include <online_coverage/core/sensor.h>
@@ -42,33 +44,35 @@ geometry_msgs::TransformStamped transform(const std::string& parent, const std::
 SimulatedRobotParams SimulatedRobotParams::load(const ros::NodeHandle& pnh)
 {
   SimulatedRobotParams p;
-  pnh.param("map", p.map, p.map);
-  pnh.param("robot_radius", p.robot_radius, p.robot_radius);
-  pnh.param("start", p.start, p.start);
-  pnh.param("start_yaw", p.start_yaw, p.start_yaw);
-  pnh.param("map_frame", p.map_frame, p.map_frame);
-  pnh.param("odom_frame", p.odom_frame, p.odom_frame);
-  pnh.param("base_frame", p.base_frame, p.base_frame);
-  pnh.param("laser_frame", p.laser_frame, p.laser_frame);
-  pnh.param("beams", p.beams, p.beams);
-  pnh.param("fov", p.fov, p.fov);
-  pnh.param("range_min", p.range_min, p.range_min);
-  pnh.param("range_max", p.range_max, p.range_max);
-  pnh.param("angular_noise", p.angular_noise, p.angular_noise);
-  pnh.param("range_noise", p.range_noise, p.range_noise);
-  pnh.param("seed", p.seed, p.seed);
-  pnh.param("mount_height", p.mount_height, p.mount_height);
-  pnh.param("scan_rate", p.scan_rate, p.scan_rate);
-  pnh.param("max_speed", p.max_speed, p.max_speed);
-  pnh.param("max_turn_rate", p.max_turn_rate, p.max_turn_rate);
-  pnh.param("max_accel", p.max_accel, p.max_accel);
-  pnh.param("xy_goal_tolerance", p.xy_goal_tolerance, p.xy_goal_tolerance);
-  pnh.param("abort_every", p.abort_every, p.abort_every);
-  pnh.param("abort_delay", p.abort_delay, p.abort_delay);
-  pnh.param("speed", p.speed, p.speed);
-  pnh.param("publish_clock", p.publish_clock, p.publish_clock);
-  pnh.param("step", p.step, p.step);
-  pnh.param("update_rate", p.update_rate, p.update_rate);
+  params::readParam(pnh, "map", p.map);
+  params::readParam(pnh, "robot_radius", p.robot_radius);
+  params::readParam(pnh, "start", p.start);
+  params::readParam(pnh, "start_yaw", p.start_yaw);
+  params::readParam(pnh, "map_frame", p.map_frame);
+  params::readParam(pnh, "odom_frame", p.odom_frame);
+  params::readParam(pnh, "base_frame", p.base_frame);
+  params::readParam(pnh, "laser_frame", p.laser_frame);
+  params::readParam(pnh, "beams", p.beams);
+  params::readParam(pnh, "fov", p.fov);
+  params::readParam(pnh, "range_min", p.range_min);
+  params::readParam(pnh, "range_max", p.range_max);
+  params::readParam(pnh, "angular_noise", p.angular_noise);
+  params::readParam(pnh, "range_noise", p.range_noise);
+  params::readParam(pnh, "seed", p.seed);
+  params::readParam(pnh, "mount_height", p.mount_height);
+  params::readParam(pnh, "scan_rate", p.scan_rate);
+  params::readParam(pnh, "max_speed", p.max_speed);
+  params::readParam(pnh, "max_turn_rate", p.max_turn_rate);
+  params::readParam(pnh, "max_accel", p.max_accel);
+  params::readParam(pnh, "xy_goal_tolerance", p.xy_goal_tolerance);
+  params::readParam(pnh, "abort_every", p.abort_every);
+  params::readParam(pnh, "abort_delay", p.abort_delay);
+  params::readParam(pnh, "speed", p.speed);
+  params::readParam(pnh, "publish_clock", p.publish_clock);
+  params::readParam(pnh, "step", p.step);
+  params::readParam(pnh, "update_rate", p.update_rate);
+  // A misspelt private parameter would silently keep its default: name it.
+  params::warnUnknownParams(pnh, { "map", "robot_radius", "start", "start_yaw", "map_frame", "odom_frame", "base_frame", "laser_frame", "beams", "fov", "range_min", "range_max", "angular_noise", "range_noise", "seed", "mount_height", "scan_rate", "max_speed", "max_turn_rate", "max_accel", "xy_goal_tolerance", "abort_every", "abort_delay", "speed", "publish_clock", "step", "update_rate" });
   return p;
 }
 

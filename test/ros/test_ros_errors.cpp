@@ -133,6 +133,20 @@ TEST(RosErrors, ResumeFromABadStateIsNamedAndTheFileIsKept)
   fs::remove_all(dir);
 }
 
+TEST(RosErrors, WronglyTypedParameterIsAnErrorAndAMisspeltOneIsNamed)
+{
+  Output o = run(std::string("timeout 60 ") + COVERAGE_NODE + " __name:=typed _robot_radius:=abc");
+  EXPECT_EQ(o.status, 1) << o.text;
+  EXPECT_NE(o.text.find("robot_radius"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("abc"), std::string::npos) << o.text;
+  o = run(std::string("timeout 60 ") + COVERAGE_NODE + " __name:=scalar_grid _grid_size:=0");
+  EXPECT_EQ(o.status, 1) << o.text;
+  EXPECT_NE(o.text.find("grid_size"), std::string::npos) << o.text;
+  // A misspelt name runs with the defaults, but says so (the node runs on: stopped by the timeout).
+  o = run(std::string("timeout 8 ") + COVERAGE_NODE + " __name:=misspelt _robt_radius:=0.2");
+  EXPECT_NE(o.text.find("robt_radius"), std::string::npos) << o.text;
+}
+
 TEST(RosErrors, PluginDescriptionIsFound)
 {
   const Output o = run("rospack plugins --attrib=plugin online_coverage");
