@@ -237,7 +237,7 @@ if(CATKIN_ENABLE_TESTING)
     test_name:=coverage_run_paused DEPENDENCIES test_coverage_run online_coverage_nodelets coverage_watch)
   add_rostest(test/rostest/bag.test DEPENDENCIES test_bag_mode online_coverage_nodelets)
   target_compile_definitions(test_ros_errors PRIVATE COVERAGE_NODE="$<TARGET_FILE:coverage_node>"
-    SIMULATED_ROBOT_NODE="$<TARGET_FILE:simulated_robot_node>")
+    SIMULATED_ROBOT_NODE="$<TARGET_FILE:simulated_robot_node>" MAPS_DIR="${PROJECT_SOURCE_DIR}/maps")
   add_rostest(test/rostest/errors.test DEPENDENCIES test_ros_errors coverage_node simulated_robot_node)
 endif()
 

@@ -58,6 +58,31 @@ TEST(RosErrors, BadParametersAreNamed)
   EXPECT_NE(o.text.find("/nonexistent/world.yaml"), std::string::npos) << o.text;
 }
 
+TEST(RosErrors, BadExecutionParametersAreNamed)
+{
+  // A progress timeout <= 0, a goal tolerance < 0 or larger than a tile (0.2 m here), a negative abort_every.
+  for (const char* arg : { "_progress_timeout:=0.0", "_progress_timeout:=-5.0" })
+  {
+    const Output o = run(std::string("timeout 60 ") + COVERAGE_NODE + " __name:=bad_timeout " + arg);
+    EXPECT_EQ(o.status, 1) << arg << ": " << o.text;
+    EXPECT_NE(o.text.find("progress_timeout"), std::string::npos) << o.text;
+  }
+  for (const char* arg : { "_goal_tolerance:=-0.01", "_goal_tolerance:=0.3" })
+  {
+    const Output o = run(std::string("timeout 60 ") + COVERAGE_NODE + " __name:=bad_tolerance " + arg);
+    EXPECT_EQ(o.status, 1) << arg << ": " << o.text;
+    EXPECT_NE(o.text.find("goal_tolerance"), std::string::npos) << o.text;
+  }
+  Output o = run(std::string("timeout 60 ") + SIMULATED_ROBOT_NODE +
+                 " __name:=bad_abort _map:=" MAPS_DIR "/test/u_trap.yaml _abort_every:=-1");
+  EXPECT_EQ(o.status, 1) << o.text;
+  EXPECT_NE(o.text.find("abort_every"), std::string::npos) << o.text;
+  o = run(std::string("timeout 60 ") + SIMULATED_ROBOT_NODE +
+          " __name:=bad_xy _map:=" MAPS_DIR "/test/u_trap.yaml _xy_goal_tolerance:=-0.1");
+  EXPECT_EQ(o.status, 1) << o.text;
+  EXPECT_NE(o.text.find("xy_goal_tolerance"), std::string::npos) << o.text;
+}
+
 TEST(RosErrors, PluginDescriptionIsFound)
 {
   const Output o = run("rospack plugins --attrib=plugin online_coverage");
