@@ -247,7 +247,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/resume.test DEPENDENCIES online_coverage_nodelets online_coverage_planner_plugins
     online_coverage_generate_messages_py)
   target_compile_definitions(test_ros_errors PRIVATE COVERAGE_NODE="$<TARGET_FILE:coverage_node>"
-    SIMULATED_ROBOT_NODE="$<TARGET_FILE:simulated_robot_node>")
+    SIMULATED_ROBOT_NODE="$<TARGET_FILE:simulated_robot_node>" MAPS_DIR="${PROJECT_SOURCE_DIR}/maps")
   add_rostest(test/rostest/errors.test DEPENDENCIES test_ros_errors coverage_node simulated_robot_node)
 endif()
 
