@@ -215,9 +215,16 @@ TEST_F(CoverageRunTest, CompletesWithTheNamedPlannerAndReportsItsTopics)
   // Tiles: one cell per tile of the robot's size, in the map frame, covered cells present.
   EXPECT_EQ(tiles_->header.frame_id, "map");
   EXPECT_NEAR(tiles_->info.resolution, 2.0 * robot_radius_, 1e-6);
+  // ~tiles follows at ~visualization_rate: wait for the one that shows the final state.
   std::size_t covered_cells = 0;
-  for (auto v : tiles_->data)
-    covered_cells += v == 30;
+  waitFor(
+      [&] {
+        covered_cells = 0;
+        for (auto v : tiles_->data)
+          covered_cells += v == 30;
+        return covered_cells == status_->covered_tiles;
+      },
+      10.0);
   EXPECT_EQ(covered_cells, status_->covered_tiles);
   EXPECT_EQ(coverage_path_->header.frame_id, "map");
   EXPECT_GE(coverage_path_->poses.size(), status_->covered_tiles);

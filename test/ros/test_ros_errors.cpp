@@ -145,6 +145,8 @@ TEST(RosErrors, WronglyTypedParameterIsAnErrorAndAMisspeltOneIsNamed)
   // A misspelt name runs with the defaults, but says so (the node runs on: stopped by the timeout).
   o = run(std::string("timeout 8 ") + COVERAGE_NODE + " __name:=misspelt _robt_radius:=0.2");
   EXPECT_NE(o.text.find("robt_radius"), std::string::npos) << o.text;
+}
+
 TEST(RosErrors, BadExecutionParametersAreNamed)
 {
   // A progress timeout <= 0, a goal tolerance < 0 or larger than a tile (0.2 m here), a negative abort_every.
