@@ -39,5 +39,5 @@ map_name: ""               # string: the map's name in saved runs (empty: "ros:"
 max_octree_mb: 512.0       # double [MiB]: memory bound of the OctoMap; once reached, later scans are dropped (map kept)
 scan_queue_size: 10        # int: scans waiting for the mapping thread; when full the oldest is dropped and counted
 tf_cache: 30.0             # double [s]: tf buffer length; a scan older than the newest transform by more is rejected
-clear_obstacles: true      # bool: obstacle tiles whose voxels are all seen free again become free (covered stays covered)
+clear_obstacles: false     # bool: obstacle tiles whose voxels are all seen free again become free (covered stays covered); off by default: a wall thinner than a voxel re-opens too and lets the robot into it; on for bags with people walking past
 reopen_probability: 0.2    # double (0, 0.5): ... once every voxel of the tile is at most this occupancy probability

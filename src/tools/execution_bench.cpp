@@ -6,7 +6,9 @@
 // the simulated seconds to complete against the ideal of the same run,
 //   ideal = length x tile / max_speed + turns x (pi/2) / max_turn_rate,
 // once with continuous lanes (one goal per lane) and once with one goal per tile (stop and go), so the two
-// are measured with the same physics. Deterministic: the same arguments give the same numbers.
+// are measured with the same physics, and once as the nodelet drove before the execution layer: one goal
+// per tile, reached to the centre (the robot stops), the next only after a scan taken there ("stop and go").
+// Deterministic: the same arguments give the same numbers.
 //
 //   execution_bench [--max-speed 0.5] [--max-turn-rate 2] [--max-accel 1] [--radius 0.1] MAP.yaml...
 #include <online_coverage/core/coverage.h>
@@ -22,6 +24,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -84,8 +87,21 @@ struct Result
   std::size_t turns = 0, goals = 0, unreachable = 0, collisions = 0;
 };
 
-Result run(const oc::GroundTruth& truth, double radius, const Motion& motion, bool continuous)
+enum class Mode
 {
+  kStopAndGo,  //!< before: a goal per tile, stop at its centre, wait for a scan there
+  kPerTile,    //!< the executor with one goal per tile
+  kPerLane,    //!< the executor with continuous lanes (the default)
+};
+
+const char* modeName(Mode m)
+{
+  return m == Mode::kStopAndGo ? "stop+go" : m == Mode::kPerTile ? "per tile" : "per lane";
+}
+
+Result run(const oc::GroundTruth& truth, double radius, const Motion& motion, Mode mode)
+{
+  const bool continuous = mode == Mode::kPerLane;
   oc::CoverageModel model = oc::makeModel(truth);
   oc::mapping::LaserSensor sensor(truth);
   auto planner = oc::makePlanner("TWPS");
@@ -101,6 +117,8 @@ Result run(const oc::GroundTruth& truth, double radius, const Motion& motion, bo
   const double control = 0.05, sub = 0.01, scan_period = 0.1;
   double now = 0.0, next_scan = 0.0;
   std::uint64_t sent = 0;
+  std::optional<Eigen::Vector2d> held;  // stop and go: the next goal, held until the robot stopped and scanned
+  bool scanned_since_arrival = false;
   Result r;
   bool in_collision = false;
   const auto blocked = [&](const Eigen::Vector2d& p) {
@@ -129,12 +147,22 @@ Result run(const oc::GroundTruth& truth, double radius, const Motion& motion, bo
       sensor.sense({ robot.pose.x(), robot.pose.y(), robot.pose.z() }, model);
       exec.scanInserted();
       next_scan += scan_period;
+      scanned_since_arrival = !robot.goal;
+    }
+    if (held && !robot.goal && scanned_since_arrival)
+    {
+      robot.goal = held;
+      held.reset();
+      scanned_since_arrival = false;
     }
     exec.update({ robot.pose.x(), robot.pose.y(), robot.pose.z() }, now);
     if (exec.goal() && exec.goal()->id != sent)
     {
       sent = exec.goal()->id;
-      robot.goal = exec.goal()->position;
+      if (mode == Mode::kStopAndGo && robot.goal)
+        held = exec.goal()->position;  // the robot first stops at its current goal and scans there
+      else
+        robot.goal = exec.goal()->position;
       ++r.goals;
     }
   }
@@ -218,11 +246,10 @@ int main(int argc, char** argv)
     }
     std::string name = path.substr(path.find_last_of('/') + 1);
     name = name.substr(0, name.find('.'));
-    for (const bool continuous : { false, true })
+    for (const Mode mode : { Mode::kStopAndGo, Mode::kPerTile, Mode::kPerLane })
     {
-      const Result r = run(truth, radius, motion, continuous);
-      std::printf("%-10s %-10s %9.1f %9.1f %6.3f %6.2f%% %6zu %6zu %5zu %5zu%s\n", name.c_str(),
-                  continuous ? "per lane" : "per tile", r.seconds, r.ideal, r.ideal > 0 ? r.seconds / r.ideal : 0.0,
+      const Result r = run(truth, radius, motion, mode);
+      std::printf("%-10s %-10s %9.1f %9.1f %6.3f %6.2f%% %6zu %6zu %5zu %5zu%s\n", name.c_str(), modeName(mode), r.seconds, r.ideal, r.ideal > 0 ? r.seconds / r.ideal : 0.0,
                   100.0 * r.rate, r.unreachable, r.goals, r.turns, r.collisions, r.complete ? "" : "  NOT COMPLETE");
       std::fflush(stdout);
       status |= r.complete ? 0 : 1;

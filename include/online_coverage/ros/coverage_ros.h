@@ -89,7 +89,7 @@ struct CoverageRosParams
   double tf_cache = 30.0;
   /// Obstacle tiles whose voxels are all seen free again (at most ~reopen_probability) become free: people
   /// walking past do not leave obstacles behind. Covered tiles stay covered.
-  bool clear_obstacles = true;
+  bool clear_obstacles = false;
   double reopen_probability = 0.2;  //!< in (0, 0.5): the hysteresis below OctoMap's occupancy threshold
 
   /// Reads every parameter (missing ones keep the defaults above).
