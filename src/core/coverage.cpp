@@ -213,32 +213,37 @@ void OnlineCoverage::reopenCompletion()
   complete_ = false;
 }
 
-CoverageStep OnlineCoverage::abandonBacktrack(const Tile& current, const std::vector<Tile>& traveled)
+Backtrack OnlineCoverage::popLastBacktrack(const char* caller)
 {
   if (!followingBacktrack())
-    throw std::logic_error("coverage: abandonBacktrack() is only valid while following a backtrack");
-  const Backtrack previous = backtracks_.back();
+    throw std::logic_error(std::string("coverage: ") + caller + "() is only valid while following a backtrack");
+  Backtrack previous = backtracks_.back();
   backtracks_.pop_back();
   regions_.pop_back();
   if (previous.fallback)
     --fallback_points_;
   robot_ = previous.from;
+  return previous;
+}
+
+CoverageStep OnlineCoverage::dropTargetAndReselect(const Tile& target, const Tile& current,
+                                                   const std::vector<Tile>& traveled)
+{
   ++unreachable_points_;
-  list_.discard(previous.to);
+  list_.discard(target);
   detection_work_ += list_.update();
   return backtrackFrom(current, traveled);
 }
 
+CoverageStep OnlineCoverage::abandonBacktrack(const Tile& current, const std::vector<Tile>& traveled)
+{
+  const Backtrack previous = popLastBacktrack("abandonBacktrack");
+  return dropTargetAndReselect(previous.to, current, traveled);
+}
+
 CoverageStep OnlineCoverage::redirect(const Tile& current, const std::vector<Tile>& traveled)
 {
-  if (!followingBacktrack())
-    throw std::logic_error("coverage: redirect() is only valid while following a backtrack");
-  const Backtrack previous = backtracks_.back();
-  backtracks_.pop_back();
-  regions_.pop_back();
-  if (previous.fallback)
-    --fallback_points_;
-  robot_ = previous.from;
+  const Backtrack previous = popLastBacktrack("redirect");
   // Same target first: plan it directly; otherwise the usual selection, seen from the robot's tile.
   PlanResult plan = planner_.plan(model_, current, previous.to);
   if (plan.solved())
@@ -265,10 +270,7 @@ CoverageStep OnlineCoverage::redirect(const Tile& current, const std::vector<Til
     out.backtrack = &backtracks_.back();
     return out;
   }
-  ++unreachable_points_;
-  list_.discard(previous.to);
-  detection_work_ += list_.update();
-  return backtrackFrom(current, traveled);
+  return dropTargetAndReselect(previous.to, current, traveled);
 }
 
 std::vector<Tile> OnlineCoverage::fullPath() const

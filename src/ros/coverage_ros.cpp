@@ -20,6 +20,7 @@
 #include <ctime>
 #include <iterator>
 #include <filesystem>
+#include <functional>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
@@ -781,74 +782,46 @@ void CoverageRos::onControl(const ros::TimerEvent&)
     publishStatus();
 }
 
-bool CoverageRos::onPause(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
+bool CoverageRos::executionService(const char* name, const std::function<bool(std::string&)>& action,
+                                   std_srvs::Trigger::Response& res)
 {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!params_.drive)
   {
     res.success = false;
-    res.message = "passive mode (~drive false): there is nothing to pause";
+    res.message = std::string("passive mode (~drive false): there is nothing to ") + name;
     return true;
   }
   std::string why;
-  res.success = executor_->pause(why);
+  res.success = action(why);
   res.message = why;
   if (res.success)
   {
     const auto pose = robotPose();
     syncGoal(pose.value_or(Eigen::Vector3d(last_robot_.x(), last_robot_.y(), 0.0)));
     state_ = toString(executor_->state());
+    if (executor_->state() == ExecutionState::kStopped)
+      logSummary();
     publishStatus();
   }
-  ROS_INFO_STREAM_NAMED(kLogger, "~pause: " << why);
+  ROS_INFO_STREAM_NAMED(kLogger, "~" << name << ": " << why);
   return true;
+}
+
+bool CoverageRos::onPause(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
+{
+  return executionService("pause", [this](std::string& why) { return executor_->pause(why); }, res);
 }
 
 bool CoverageRos::onResume(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
 {
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (!params_.drive)
-  {
-    res.success = false;
-    res.message = "passive mode (~drive false): there is nothing to resume";
-    return true;
-  }
-  std::string why;
-  res.success = executor_->resume(ros::Time::now().toSec(), why);
-  res.message = why;
-  if (res.success)
-  {
-    const auto pose = robotPose();
-    syncGoal(pose.value_or(Eigen::Vector3d(last_robot_.x(), last_robot_.y(), 0.0)));
-    state_ = toString(executor_->state());
-    publishStatus();
-  }
-  ROS_INFO_STREAM_NAMED(kLogger, "~resume: " << why);
-  return true;
+  return executionService(
+      "resume", [this](std::string& why) { return executor_->resume(ros::Time::now().toSec(), why); }, res);
 }
 
 bool CoverageRos::onStop(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
 {
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (!params_.drive)
-  {
-    res.success = false;
-    res.message = "passive mode (~drive false): there is nothing to stop";
-    return true;
-  }
-  std::string why;
-  res.success = executor_->stop(why);
-  res.message = why;
-  if (res.success)
-  {
-    const auto pose = robotPose();
-    syncGoal(pose.value_or(Eigen::Vector3d(last_robot_.x(), last_robot_.y(), 0.0)));
-    state_ = toString(executor_->state());
-    logSummary();
-    publishStatus();
-  }
-  ROS_INFO_STREAM_NAMED(kLogger, "~stop: " << why);
-  return true;
+  return executionService("stop", [this](std::string& why) { return executor_->stop(why); }, res);
 }
 
 void CoverageRos::updatePassivePlan()

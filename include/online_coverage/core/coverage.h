@@ -193,6 +193,10 @@ private:
   /// Picks and plans the next backtrack from the robot's tile; appends it and the new region.
   CoverageStep backtrackFrom(const Tile& origin, const std::vector<Tile>& prefix);
   std::optional<Tile> nearestByPath(bool& from_fallback);
+  /// Takes back the last backtrack and its region (redirect, abandonBacktrack). @throws std::logic_error
+  Backtrack popLastBacktrack(const char* caller);
+  /// Drops target from the backtracking list and picks and plans the next one from current.
+  CoverageStep dropTargetAndReselect(const Tile& target, const Tile& current, const std::vector<Tile>& traveled);
 
   CoverageModel& model_;
   BacktrackingPlanner& planner_;

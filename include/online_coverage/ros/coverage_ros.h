@@ -32,6 +32,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -157,6 +158,9 @@ private:
   void deliverOutcomes();
   /// Sends the executor's goal when it is new, and cancels when it was withdrawn.
   void syncGoal(const Eigen::Vector3d& pose);
+  /// ~pause, ~resume, ~stop: the executor's action under mutex_, then the goal synced and the status sent.
+  bool executionService(const char* name, const std::function<bool(std::string&)>& action,
+                        std_srvs::Trigger::Response& res);
   bool onPause(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool onResume(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool onStop(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
