@@ -47,8 +47,11 @@ add_library(online_coverage_core
   src/core/run_state.cpp
   src/core/sensor.cpp
   src/core/limits.cpp
+  src/core/coverage_area.cpp
 )
-target_include_directories(online_coverage_core PUBLIC include ${EIGEN3_INCLUDE_DIR} ${STB_INCLUDE_DIR})
+find_package(Boost REQUIRED)  # Boost.Geometry (header-only) for the coverage polygon
+target_include_directories(online_coverage_core PUBLIC include ${EIGEN3_INCLUDE_DIR} ${STB_INCLUDE_DIR}
+                           PRIVATE ${Boost_INCLUDE_DIRS})
 find_package(ZLIB REQUIRED)  # bounds a PNG's inflated size before stb_image decodes it
 target_link_libraries(online_coverage_core PUBLIC ${STB_LIBRARY} yaml-cpp PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)
 
@@ -149,7 +152,8 @@ install(TARGETS online_coverage_mapping
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
-  foreach(t test_mapping_laser test_mapping_projection test_mapping_sensor test_mapping_coverage test_scan_mapper)
+  foreach(t test_mapping_laser test_mapping_projection test_mapping_sensor test_mapping_coverage test_scan_mapper
+            test_coverage_area)
     catkin_add_gtest(${t} test/${t}.cpp)
     if(TARGET ${t})
       target_link_libraries(${t} online_coverage_mapping)

@@ -39,6 +39,7 @@
   <depend>zlib</depend>
   <build_depend>message_generation</build_depend>
   <build_depend>eigen</build_depend>
+  <build_depend>boost</build_depend>
   <build_depend>libstb-dev</build_depend>
   <build_depend>nlohmann-json3-dev</build_depend>
   <build_depend>libosmesa6-dev</build_depend>

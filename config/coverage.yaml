@@ -13,7 +13,8 @@ base_frame: base_link      # string: the robot
 scan_topic: scan           # string: sensor_msgs/LaserScan input ('' for none)
 cloud_topic: ''            # string: sensor_msgs/PointCloud2 input ('' for none)
 prior_topic: ''            # string: nav_msgs/OccupancyGrid prior knowledge ('' for none)
-octomap_resolution: 0.05   # double [m]: voxel side of the online OcTree
+octomap_resolution: 0.0    # double [m]: voxel side of the online OcTree; 0: the largest voxel <= 0.05 m that divides the tile and puts grid_origin on a voxel edge (0.05 for 0.2 m tiles)
+obstacle_rule: centre      # string: centre (an occupied voxel column marks the tile holding its centre) or overlap (every tile it overlaps)
 z_min: 0.0                 # double [m]: bottom of the robot's height band
 z_max: 0.5                 # double [m]: top of the robot's height band
 free_fraction: 1.0         # double (0, 1]: share of a tile's cells that must be seen free

@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
+#include <tuple>
 
 namespace oc = online_coverage;
 namespace ocm = online_coverage::mapping;
@@ -118,17 +120,89 @@ TEST_F(ProjectionLayout, PrunedLeavesCountAsTheirVoxels)
   EXPECT_EQ(full[2], TileClass::kUnknown);
 }
 
-TEST(Projection, UnalignedVoxelsMarkEveryTileTheyOverlap)
+TEST(Projection, UnalignedVoxelsMarkEveryTileTheyOverlapUnderTheOverlapRule)
 {
   // 0.08 m voxels on 0.2 m tiles: the voxel [0.16, 0.24) straddles tiles 0 and 1.
   octomap::OcTree tree(0.08);
   occupy(tree, 0.2, 0.04, 0.2);
-  ocm::TileProjection p(3, 1, Eigen::Vector2d(0, 0), kTile, 0.08);
+  ocm::ProjectionConfig c;
+  c.obstacle_rule = ocm::ObstacleRule::kOverlap;
+  ocm::TileProjection p(3, 1, Eigen::Vector2d(0, 0), kTile, 0.08, c);
   EXPECT_EQ(p.classify(tree, 0, 0), TileClass::kObstacle);
   EXPECT_EQ(p.classify(tree, 1, 0), TileClass::kObstacle);
   EXPECT_EQ(p.classify(tree, 2, 0), TileClass::kUnknown);
   const auto full = p.fullProjection(tree);
   EXPECT_EQ(full, (std::vector<TileClass>{ TileClass::kObstacle, TileClass::kObstacle, TileClass::kUnknown }));
+}
+
+TEST(Projection, UnalignedVoxelsMarkOnlyTheTileOfTheirCentreUnderTheCentreRule)
+{
+  // The voxel [0.16, 0.24) has its centre 0.2 in tile 1 ([0.2, 0.4)); tile 0 is left unknown, not an obstacle.
+  octomap::OcTree tree(0.08);
+  occupy(tree, 0.2, 0.04, 0.2);
+  ocm::TileProjection p(3, 1, Eigen::Vector2d(0, 0), kTile, 0.08);  // the default rule
+  EXPECT_EQ(p.classify(tree, 0, 0), TileClass::kUnknown);
+  EXPECT_EQ(p.classify(tree, 1, 0), TileClass::kObstacle);
+  EXPECT_EQ(p.classify(tree, 2, 0), TileClass::kUnknown);
+  EXPECT_EQ(p.fullProjection(tree),
+            (std::vector<TileClass>{ TileClass::kUnknown, TileClass::kObstacle, TileClass::kUnknown }));
+  // A wall face on a tile edge, as the ground truth sees it: 0.34 m tiles, 0.05 m voxels, the wall's first
+  // voxel [0.30, 0.35) holds the edge 0.34 but has its centre in tile 0: tile 0 is the obstacle, tile 1 not.
+  octomap::OcTree wall(0.05);
+  occupy(wall, 0.325, 0.1, 0.2);
+  ocm::TileProjection q(2, 1, Eigen::Vector2d(0, 0), 0.34, 0.05);
+  EXPECT_EQ(q.classify(wall, 0, 0), TileClass::kObstacle);
+  EXPECT_EQ(q.classify(wall, 1, 0), TileClass::kUnknown);
+  ocm::ProjectionConfig c;
+  c.obstacle_rule = ocm::ObstacleRule::kOverlap;
+  ocm::TileProjection r(2, 1, Eigen::Vector2d(0, 0), 0.34, 0.05, c);
+  EXPECT_EQ(r.classify(wall, 1, 0), TileClass::kObstacle) << "the overlap rule loses the free tile beside the wall";
+}
+
+TEST(Projection, ObstacleRuleNames)
+{
+  EXPECT_EQ(ocm::parseObstacleRule("centre"), ocm::ObstacleRule::kCentre);
+  EXPECT_EQ(ocm::parseObstacleRule("center"), ocm::ObstacleRule::kCentre);
+  EXPECT_EQ(ocm::parseObstacleRule("overlap"), ocm::ObstacleRule::kOverlap);
+  EXPECT_STREQ(ocm::toString(ocm::ObstacleRule::kOverlap), "overlap");
+  try
+  {
+    ocm::parseObstacleRule("middle");
+    FAIL() << "no throw";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("'middle'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Projection, AlignedVoxelSize)
+{
+  // Tiles that are a whole number of 0.05 m voxels from an origin on a voxel edge keep 0.05 m.
+  auto v = ocm::alignedVoxelSize(0.2, Eigen::Vector2d(-1.0, -1.0));
+  EXPECT_DOUBLE_EQ(v.resolution, 0.05);
+  EXPECT_EQ(v.per_tile, 4);
+  EXPECT_TRUE(v.origin_aligned);
+  v = ocm::alignedVoxelSize(0.3, Eigen::Vector2d(-10.0, -10.0));
+  EXPECT_NEAR(v.resolution, 0.05, 1e-12);
+  EXPECT_EQ(v.per_tile, 6);
+  // 0.34 m (a TurtleBot's tiles): 7 voxels of 0.0486 m from an origin at 0.
+  v = ocm::alignedVoxelSize(0.34, Eigen::Vector2d(0.0, 0.0));
+  EXPECT_EQ(v.per_tile, 7);
+  EXPECT_NEAR(v.resolution, 0.34 / 7, 1e-12);
+  EXPECT_TRUE(v.origin_aligned);
+  // From -10 m only 17 voxels per tile (0.02 m) put the origin on a voxel edge.
+  v = ocm::alignedVoxelSize(0.34, Eigen::Vector2d(-10.0, -10.0));
+  EXPECT_EQ(v.per_tile, 17);
+  EXPECT_NEAR(v.resolution, 0.02, 1e-12);
+  EXPECT_TRUE(v.origin_aligned);
+  // No aligned choice within 4x: the tile side alone decides, and says so.
+  v = ocm::alignedVoxelSize(0.34, Eigen::Vector2d(0.001234, 0.0));
+  EXPECT_EQ(v.per_tile, 7);
+  EXPECT_FALSE(v.origin_aligned);
+  EXPECT_THROW(ocm::alignedVoxelSize(0.0, Eigen::Vector2d(0, 0)), std::invalid_argument);
+  EXPECT_THROW(ocm::alignedVoxelSize(0.2, Eigen::Vector2d(std::nan(""), 0)), std::invalid_argument);
+  EXPECT_THROW(ocm::alignedVoxelSize(0.2, Eigen::Vector2d(0, 0), -1.0), std::invalid_argument);
 }
 
 TEST(Projection, InvalidConfigThrows)
@@ -145,7 +219,7 @@ TEST(Projection, InvalidConfigThrows)
 
 /// Random noisy scans from random free tiles: after every scan the incremental projection equals a full
 /// re-projection of the tree, for aligned and for unaligned voxels.
-class IncrementalEqualsFull : public ::testing::TestWithParam<double>
+class IncrementalEqualsFull : public ::testing::TestWithParam<std::tuple<double, ocm::ObstacleRule>>
 {
 };
 
@@ -158,7 +232,8 @@ TEST_P(IncrementalEqualsFull, AfterARandomSequenceOfScans)
   cfg.laser.range_noise = 0.02;
   cfg.laser.angular_noise = 0.01;
   cfg.laser.seed = 3;
-  cfg.map.resolution = GetParam();
+  cfg.map.resolution = std::get<0>(GetParam());
+  cfg.projection.obstacle_rule = std::get<1>(GetParam());
   ocm::LaserSensor sensor(gt, cfg);
   oc::CoverageModel model = oc::makeModel(gt);
   std::vector<oc::Tile> free;
@@ -183,7 +258,9 @@ TEST_P(IncrementalEqualsFull, AfterARandomSequenceOfScans)
   EXPECT_GT(sensor.projection().tilesEvaluated(), 0u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Voxels, IncrementalEqualsFull, ::testing::Values(0.05, 0.07));
+INSTANTIATE_TEST_SUITE_P(Voxels, IncrementalEqualsFull,
+                         ::testing::Combine(::testing::Values(0.05, 0.07),
+                                            ::testing::Values(ocm::ObstacleRule::kCentre, ocm::ObstacleRule::kOverlap)));
 
 int main(int argc, char** argv)
 {

@@ -76,6 +76,22 @@ TEST(ParamReader, AScalarWhereAListIsExpectedIsAnError)
             "parameter /coverage/p: expected a list of strings, found the integer 2 at index 0");
 }
 
+TEST(ParamReader, ListsOfListsSuchAsAPolygon)
+{
+  using Polygon = std::vector<std::vector<double>>;
+  const XmlRpcValue square = list({ list({ XmlRpcValue(0), XmlRpcValue(0) }), list({ XmlRpcValue(2.5), XmlRpcValue(0) }),
+                                    list({ XmlRpcValue(2.5), XmlRpcValue(1) }) });
+  EXPECT_EQ(ocp::convert<Polygon>(square, "x", 2), (Polygon{ { 0, 0 }, { 2.5, 0 }, { 2.5, 1 } }));
+  EXPECT_EQ(ocp::convert<Polygon>(list({}), "x", 2).size(), 0u);
+  // A flat list, a vertex of 3 numbers, a string vertex: one error naming the vertex.
+  EXPECT_EQ(errorOf<Polygon>(list({ XmlRpcValue(0), XmlRpcValue(0) }), 2),
+            "parameter /coverage/p[0]: expected a list of 2 numbers, found the integer 0");
+  EXPECT_EQ(errorOf<Polygon>(list({ list({ XmlRpcValue(0), XmlRpcValue(0), XmlRpcValue(1) }) }), 2),
+            "parameter /coverage/p[0]: expected a list of 2 numbers, found a list of 3 values");
+  EXPECT_EQ(errorOf<Polygon>(XmlRpcValue(std::string("[[0, 0]]")), 2),
+            "parameter /coverage/p: expected a list of lists of 2 numbers, found the string '[[0, 0]]'");
+}
+
 TEST(ParamReader, NamespacesAndLongStringsAreDescribed)
 {
   XmlRpcValue ns;

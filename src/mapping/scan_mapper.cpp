@@ -90,7 +90,15 @@ SenseResult ScanMapper::apply(const InsertStats& ins, double insert_seconds, Cov
   {
     const Tile t = model.tileAt(c.index);
     bool changed = false;
-    if (c.after == TileClass::kObstacle)
+    if (config_.area && c.after != TileClass::kUnknown && !config_.area->contains(model.tileCenter(t)))
+    {
+      if (model.state(t) != TileState::kObstacle && model.state(t) != TileState::kCovered)
+      {
+        changed = model.observe(t, Observation::kObstacle);
+        stats_.outside_area += changed ? 1 : 0;
+      }
+    }
+    else if (c.after == TileClass::kObstacle)
     {
       if (model.state(t) == TileState::kCovered)
         ++stats_.suppressed_obstacles;

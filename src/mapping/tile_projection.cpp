@@ -92,6 +92,42 @@ const char* toString(TileClass c)
   }
 }
 
+VoxelChoice alignedVoxelSize(double tile_size, const Eigen::Vector2d& origin, double max_voxel)
+{
+  if (!(tile_size > 0.0) || !std::isfinite(tile_size) || !(max_voxel > 0.0) || !std::isfinite(max_voxel) ||
+      !origin.allFinite())
+    throw std::invalid_argument("voxel size: tile " + std::to_string(tile_size) + " m, largest voxel " +
+                                std::to_string(max_voxel) + " m and the grid origin must be finite and positive");
+  const double ratio = tile_size / max_voxel;
+  if (ratio > 1e6)
+    throw std::invalid_argument("voxel size: tile " + std::to_string(tile_size) + " m is more than 10^6 voxels of " +
+                                std::to_string(max_voxel) + " m");
+  // n voxels per tile, n >= tile / max_voxel (a tolerance keeps 0.2 / 0.05 at 4, not 5).
+  const int n0 = std::max(1, static_cast<int>(std::ceil(ratio - 1e-9)));
+  const auto onBoundary = [](double v, double res) {
+    const double k = v / res;
+    return std::abs(k - std::round(k)) < 1e-6 && std::abs(k) < 32768.0;  // and inside OctoMap's key range
+  };
+  for (int n = n0; n <= 4 * n0; ++n)
+  {
+    const double res = tile_size / n;
+    if (onBoundary(origin.x(), res) && onBoundary(origin.y(), res))
+      return { res, n, true };
+  }
+  return { tile_size / n0, n0, false };
+}
+
+const char* toString(ObstacleRule r) { return r == ObstacleRule::kOverlap ? "overlap" : "centre"; }
+
+ObstacleRule parseObstacleRule(const std::string& name)
+{
+  if (name == "centre" || name == "center")
+    return ObstacleRule::kCentre;
+  if (name == "overlap")
+    return ObstacleRule::kOverlap;
+  throw std::invalid_argument("projection: obstacle rule '" + name + "' is not 'centre' or 'overlap'");
+}
+
 void ProjectionConfig::validate() const
 {
   if (!std::isfinite(z_min) || !std::isfinite(z_max) || z_max < z_min)
@@ -99,6 +135,9 @@ void ProjectionConfig::validate() const
                                 "] m is empty or not finite");
   if (!(free_fraction > 0.0 && free_fraction <= 1.0))
     throw std::invalid_argument("projection: free fraction " + std::to_string(free_fraction) + " must be in (0, 1]");
+  if (obstacle_rule != ObstacleRule::kCentre && obstacle_rule != ObstacleRule::kOverlap)
+    throw std::invalid_argument("projection: obstacle rule " + std::to_string(static_cast<int>(obstacle_rule)) +
+                                " is not a rule");
 }
 
 TileProjection::TileProjection(int cols, int rows, const Eigen::Vector2d& origin, double tile_size, double resolution,
@@ -159,6 +198,10 @@ TileClass TileProjection::classify(const octomap::OcTree& tree, int i, int j) co
   for (unsigned kx = ox_lo_[i]; kx <= ox_hi_[i]; ++kx)
     for (unsigned ky = oy_lo_[j]; ky <= oy_hi_[j]; ++ky)
     {
+      const bool centred = kx_lo_[i] != kNone && ky_lo_[j] != kNone && kx >= kx_lo_[i] && kx <= kx_hi_[i] &&
+                           ky >= ky_lo_[j] && ky <= ky_hi_[j];
+      if (!centred && config_.obstacle_rule == ObstacleRule::kCentre)
+        continue;
       bool known_free = false;
       for (unsigned kz = kz_lo_; kz <= kz_hi_; ++kz)
       {
@@ -169,8 +212,6 @@ TileClass TileProjection::classify(const octomap::OcTree& tree, int i, int j) co
           return TileClass::kObstacle;
         known_free = true;
       }
-      const bool centred = kx_lo_[i] != kNone && ky_lo_[j] != kNone && kx >= kx_lo_[i] && kx <= kx_hi_[i] &&
-                           ky >= ky_lo_[j] && ky <= ky_hi_[j];
       cells += centred ? 1 : 0;
       free_cells += (centred && known_free) ? 1 : 0;
     }
@@ -302,15 +343,18 @@ std::vector<TileClass> TileProjection::fullProjection(const octomap::OcTree& tre
       if (ox_lo_[i] == kNone)
         continue;
       int occupied = 0, free_cells = 0, cells = 0;
-      for (unsigned ky = oy_lo_[j]; ky <= oy_hi_[j]; ++ky)
-        for (unsigned kx = ox_lo_[i]; kx <= ox_hi_[i]; ++kx)
-          occupied += cell[(ky - y0) * w + (kx - x0)] == 2;
+      if (config_.obstacle_rule == ObstacleRule::kOverlap)
+        for (unsigned ky = oy_lo_[j]; ky <= oy_hi_[j]; ++ky)
+          for (unsigned kx = ox_lo_[i]; kx <= ox_hi_[i]; ++kx)
+            occupied += cell[(ky - y0) * w + (kx - x0)] == 2;
       if (kx_lo_[i] != kNone && ky_lo_[j] != kNone)
         for (unsigned ky = ky_lo_[j]; ky <= ky_hi_[j]; ++ky)
           for (unsigned kx = kx_lo_[i]; kx <= kx_hi_[i]; ++kx)
           {
             ++cells;
-            free_cells += cell[(ky - y0) * w + (kx - x0)] == 1;
+            const std::uint8_t c = cell[(ky - y0) * w + (kx - x0)];
+            free_cells += c == 1;
+            occupied += c == 2;
           }
       out[static_cast<std::size_t>(j) * cols_ + i] = decide(occupied, free_cells, cells);
     }

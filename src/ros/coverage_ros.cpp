@@ -12,6 +12,8 @@
 #include <geometry_msgs/PoseStamped.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
 #include <tf2/utils.h>
+#include <yaml-cpp/yaml.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
 #include <Eigen/Geometry>
 
@@ -24,6 +26,7 @@
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace online_coverage
 {
@@ -53,6 +56,32 @@ Eigen::Isometry3d toEigen(const geometry_msgs::TransformStamped& tf)
 
 }  // namespace
 
+namespace
+{
+/// "[[x, y], ...]" (YAML) as vertices; @throws std::invalid_argument naming the parameter
+std::vector<std::vector<double>> parsePolygonString(const std::string& text, const std::string& name)
+{
+  std::vector<std::vector<double>> out;
+  try
+  {
+    const YAML::Node node = YAML::Load(text);
+    if (!node.IsSequence())
+      throw std::invalid_argument("not a list");
+    for (std::size_t k = 0; k < node.size(); ++k)
+    {
+      if (!node[k].IsSequence() || node[k].size() != 2)
+        throw std::invalid_argument("vertex " + std::to_string(k) + " is not [x, y]");
+      out.push_back({ node[k][0].as<double>(), node[k][1].as<double>() });
+    }
+  }
+  catch (const std::exception& e)  // YAML::Exception and the above
+  {
+    throw std::invalid_argument("parameter " + name + " = '" + text + "': expected a list of [x, y] lists (" + e.what() + ")");
+  }
+  return out;
+}
+}  // namespace
+
 CoverageRosParams CoverageRosParams::load(const ros::NodeHandle& pnh)
 {
   CoverageRosParams p;
@@ -69,6 +98,7 @@ CoverageRosParams CoverageRosParams::load(const ros::NodeHandle& pnh)
   params::readParam(pnh, "cloud_topic", p.cloud_topic);
   params::readParam(pnh, "prior_topic", p.prior_topic);
   params::readParam(pnh, "octomap_resolution", p.octomap_resolution);
+  params::readParam(pnh, "obstacle_rule", p.obstacle_rule);
   params::readParam(pnh, "z_min", p.z_min);
   params::readParam(pnh, "z_max", p.z_max);
   params::readParam(pnh, "free_fraction", p.free_fraction);
@@ -95,8 +125,15 @@ CoverageRosParams CoverageRosParams::load(const ros::NodeHandle& pnh)
   params::readParam(pnh, "tf_cache", p.tf_cache);
   params::readParam(pnh, "clear_obstacles", p.clear_obstacles);
   params::readParam(pnh, "reopen_probability", p.reopen_probability);
+  // As move_base's footprint: a list of [x, y] lists, or the same as a string (a `_coverage_polygon:=...` on the
+  // command line arrives as one).
+  XmlRpc::XmlRpcValue polygon;
+  if (pnh.getParam("coverage_polygon", polygon) && polygon.getType() == XmlRpc::XmlRpcValue::TypeString)
+    p.coverage_polygon = parsePolygonString(static_cast<std::string&>(polygon), pnh.resolveName("coverage_polygon"));
+  else
+    params::readParam(pnh, "coverage_polygon", p.coverage_polygon, 2);
   // A misspelt private parameter would silently keep its default: name it.
-  params::warnUnknownParams(pnh, { "backtracking_planner", "robot_radius", "criterion", "selection", "fallback", "grid_origin", "grid_size", "map_frame", "base_frame", "scan_topic", "cloud_topic", "prior_topic", "octomap_resolution", "z_min", "z_max", "free_fraction", "max_range", "drive", "use_move_base", "move_base_action", "goal_tolerance", "progress_timeout", "continuous_lanes", "max_reoffers", "control_rate", "visualization_rate", "plan_rate", "tf_timeout", "output_dir", "snapshot_period", "snapshot_width", "autosave_period", "resume_from", "map_name", "max_octree_mb", "scan_queue_size", "tf_cache", "clear_obstacles", "reopen_probability" });
+  params::warnUnknownParams(pnh, { "backtracking_planner", "robot_radius", "criterion", "selection", "fallback", "grid_origin", "grid_size", "map_frame", "base_frame", "scan_topic", "cloud_topic", "prior_topic", "octomap_resolution", "obstacle_rule", "z_min", "z_max", "free_fraction", "max_range", "drive", "use_move_base", "move_base_action", "goal_tolerance", "progress_timeout", "continuous_lanes", "max_reoffers", "control_rate", "visualization_rate", "plan_rate", "tf_timeout", "output_dir", "snapshot_period", "snapshot_width", "autosave_period", "resume_from", "map_name", "max_octree_mb", "scan_queue_size", "tf_cache", "clear_obstacles", "reopen_probability", "coverage_polygon" });
   return p;
 }
 
@@ -110,7 +147,10 @@ void CoverageRosParams::validate() const
       bad(name, std::to_string(v), "must be a positive number");
   };
   positive("robot_radius", robot_radius);
-  positive("octomap_resolution", octomap_resolution);
+  if (!(octomap_resolution >= 0.0) || !std::isfinite(octomap_resolution))
+    bad("octomap_resolution", std::to_string(octomap_resolution), "must be a voxel side > 0 in metres, or 0 for the automatic choice");
+  if (obstacle_rule != "centre" && obstacle_rule != "center" && obstacle_rule != "overlap")
+    bad("obstacle_rule", "'" + obstacle_rule + "'", "must be centre or overlap");
   positive("max_range", max_range);
   if (!(goal_tolerance > 0.0) || !(goal_tolerance <= 2.0 * robot_radius + 1e-12))
     bad("goal_tolerance", std::to_string(goal_tolerance),
@@ -156,6 +196,17 @@ void CoverageRosParams::validate() const
     bad("reopen_probability", std::to_string(reopen_probability), "must lie in (0, 0.5), below the occupancy threshold");
   if (scan_queue_size < 1 || scan_queue_size > 10000)
     bad("scan_queue_size", std::to_string(scan_queue_size), "must lie in [1, 10000] messages");
+  coverageArea();
+}
+
+std::optional<CoverageArea> CoverageRosParams::coverageArea() const
+{
+  if (coverage_polygon.empty())
+    return std::nullopt;
+  std::vector<Eigen::Vector2d> vertices;
+  for (const auto& v : coverage_polygon)
+    vertices.emplace_back(v.at(0), v.at(1));
+  return CoverageArea(vertices, "parameter ~coverage_polygon");
 }
 
 CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
@@ -169,6 +220,7 @@ CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
 {
   scan_nh_.setCallbackQueue(&scan_queue_);
   params_.validate();
+  area_ = params_.coverageArea();
   criterion_ = *parseCriterion(params_.criterion);
   selection_ = *parseSelection(params_.selection);
   try
@@ -240,6 +292,7 @@ CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   }
   if (!params_.prior_topic.empty())
     prior_sub_ = nh_.subscribe(params_.prior_topic, 1, &CoverageRos::onPrior, this);
+  area_sub_ = pnh_.subscribe("coverage_area", 1, &CoverageRos::onArea, this);
 
   control_timer_ = nh_.createTimer(ros::Duration(1.0 / params_.control_rate), &CoverageRos::onControl, this);
   visualization_timer_ =
@@ -279,6 +332,17 @@ void CoverageRos::resetState()
   model_ = std::make_unique<CoverageModel>(cols, rows, origin, tile);
   mapping::ScanMapperConfig mapper;
   mapper.map.resolution = params_.octomap_resolution;
+  if (!(mapper.map.resolution > 0.0))
+  {
+    const mapping::VoxelChoice v = mapping::alignedVoxelSize(tile, origin);
+    mapper.map.resolution = v.resolution;
+    if (!v.origin_aligned)
+      ROS_WARN_STREAM_NAMED(kLogger, "~grid_origin (" << origin.x() << ", " << origin.y() << ") is not on an edge of the "
+                                         << v.resolution << " m voxels that tile the " << tile
+                                         << " m tiles: tiles beside walls may be lost; put it on a multiple of the tile");
+  }
+  mapper.projection.obstacle_rule = mapping::parseObstacleRule(params_.obstacle_rule);
+  mapper.area = area_;
   mapper.projection.z_min = params_.z_min;
   mapper.projection.z_max = params_.z_max;
   mapper.projection.free_fraction = params_.free_fraction;
@@ -586,7 +650,56 @@ void CoverageRos::onPrior(const nav_msgs::OccupancyGrid::ConstPtr& msg)
     else if (cells[k] > 0 && free_cells[k] == cells[k])
       applied += model_->observe(t, Observation::kFree);
   }
+  if (area_)
+    applied += area_->apply(*model_);
   ROS_INFO_STREAM_NAMED(kLogger, "prior occupancy grid applied to " << applied << " tiles");
+}
+
+void CoverageRos::onArea(const geometry_msgs::PolygonStamped::ConstPtr& msg)
+{
+  const std::string frame = msg->header.frame_id.empty() ? params_.map_frame : msg->header.frame_id;
+  std::vector<Eigen::Vector2d> vertices;
+  try
+  {
+    const geometry_msgs::TransformStamped tf = tf_buffer_.lookupTransform(params_.map_frame, frame, ros::Time(0));
+    for (const geometry_msgs::Point32& p : msg->polygon.points)
+    {
+      geometry_msgs::Point in, out;
+      in.x = p.x;
+      in.y = p.y;
+      in.z = p.z;
+      tf2::doTransform(in, out, tf);
+      vertices.emplace_back(out.x, out.y);
+    }
+  }
+  catch (const tf2::TransformException& e)
+  {
+    ROS_WARN_STREAM_NAMED(kLogger, "~coverage_area ignored (the area so far is kept): no transform "
+                                       << params_.map_frame << " <- " << frame << ": " << e.what());
+    return;
+  }
+  std::optional<CoverageArea> area;
+  try
+  {
+    area.emplace(vertices, "topic ~coverage_area");
+  }
+  catch (const std::invalid_argument& e)
+  {
+    ROS_WARN_STREAM_NAMED(kLogger, e.what() << "; ignored, the area so far is kept");
+    return;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (engine_ && engine_->started() && !area->contains(last_robot_))
+    ROS_WARN_STREAM_NAMED(kLogger, "topic ~coverage_area: the robot at (" << last_robot_.x() << ", " << last_robot_.y()
+                                                                          << ") is outside the new area; it will not "
+                                                                             "start (or go on) until it is inside");
+  area_ = area;
+  mapper_->setArea(area_);
+  const std::size_t changed = area_->apply(*model_);
+  if (executor_)
+    executor_->scanInserted();
+  ROS_INFO_STREAM_NAMED(kLogger, "coverage area of " << vertices.size() << " vertices, " << area_->area()
+                                                      << " m^2: " << changed << " known tiles outside it excluded");
 }
 
 std::optional<Eigen::Vector3d> CoverageRos::robotPose()
@@ -752,6 +865,15 @@ void CoverageRos::onControl(const ros::TimerEvent&)
   {
     ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "the robot at (" << robot.x() << ", " << robot.y()
                                                                   << ") is outside the tile grid (~grid_origin, ~grid_size)");
+    return;
+  }
+  if (area_ && !engine_->started() && !area_->contains(robot))
+  {
+    if (!std::exchange(area_start_warned_, true))
+      ROS_ERROR_STREAM_NAMED(kLogger, "the robot at (" << robot.x() << ", " << robot.y()
+                                                                   << ") is outside the coverage area (~coverage_polygon "
+                                                                      "or ~coverage_area): the coverage does not start "
+                                                                      "until it is inside");
     return;
   }
   const bool was_started = engine_->started();

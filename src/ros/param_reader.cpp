@@ -143,6 +143,18 @@ std::vector<std::string> convert<std::vector<std::string>>(const XmlRpcValue& v,
   return out;
 }
 
+template <>
+std::vector<std::vector<double>> convert<std::vector<std::vector<double>>>(const XmlRpcValue& v, const std::string& name,
+                                                                           std::size_t size)
+{
+  const std::string expected = size > 0 ? "a list of lists of " + std::to_string(size) + " numbers" : "a list of lists of numbers";
+  checkList(v, name, expected, 0);
+  std::vector<std::vector<double>> out;
+  for (int k = 0; k < v.size(); ++k)
+    out.push_back(convert<std::vector<double>>(v[k], name + "[" + std::to_string(k) + "]", size));
+  return out;
+}
+
 template <typename T>
 void readParam(const ros::NodeHandle& private_nh, const std::string& name, T& value, std::size_t expected_size)
 {
@@ -160,6 +172,8 @@ template void readParam<std::vector<double>>(const ros::NodeHandle&, const std::
                                              std::size_t);
 template void readParam<std::vector<std::string>>(const ros::NodeHandle&, const std::string&,
                                                   std::vector<std::string>&, std::size_t);
+template void readParam<std::vector<std::vector<double>>>(const ros::NodeHandle&, const std::string&,
+                                                          std::vector<std::vector<double>>&, std::size_t);
 
 std::vector<std::string> unknownParams(const std::vector<std::string>& server_names, const std::string& ns,
                                        const std::vector<std::string>& known)

@@ -63,7 +63,7 @@ bool parseSensorFlag(int argc, char** argv, int& k, SensorOptions& options, void
   static const std::set<std::string> kFlags = { "--sensor",        "--beams",       "--fov",          "--range",
                                                 "--min-range",     "--noise",       "--angular-noise", "--seed",
                                                 "--voxel",         "--mount-height", "--height-band", "--free-fraction",
-                                                "--save-octomap", "--clear-obstacles" };
+                                                "--save-octomap", "--clear-obstacles", "--obstacle-rule" };
   if (!kFlags.count(a))
     return false;
   if (k + 1 >= argc)
@@ -97,7 +97,10 @@ bool parseSensorFlag(int argc, char** argv, int& k, SensorOptions& options, void
     c.laser.seed = static_cast<std::uint32_t>(n);
   }
   else if (a == "--voxel")
+  {
     c.map.resolution = number(a, v, fail);
+    options.voxel_given = true;
+  }
   else if (a == "--mount-height")
     c.laser.mount_height = number(a, v, fail);
   else if (a == "--height-band")
@@ -112,6 +115,12 @@ bool parseSensorFlag(int argc, char** argv, int& k, SensorOptions& options, void
     c.projection.free_fraction = number(a, v, fail);
   else if (a == "--save-octomap")
     options.save_octomap = v;
+  else if (a == "--obstacle-rule")
+  {
+    if (v != "centre" && v != "center" && v != "overlap")
+      fail("--obstacle-rule: '" + v + "' is not centre or overlap");
+    c.projection.obstacle_rule = mapping::parseObstacleRule(v);
+  }
   else if (a == "--clear-obstacles")
   {
     if (v != "0" && v != "1")
@@ -150,12 +159,17 @@ const char* sensorUsage()
          "  --noise M           laser range noise, standard deviation [m] (default 0)\n"
          "  --angular-noise DEG laser direction noise, standard deviation [deg] (default 0)\n"
          "  --seed N            laser noise seed (default 1)\n"
-         "  --voxel M           OctoMap voxel size [m] (default 0.05)\n"
+         "  --voxel M           OctoMap voxel size [m] (default: the largest voxel of at most 0.05 m that\n"
+         "                      divides the tile and puts the grid origin on a voxel edge, e.g. 0.05 m for\n"
+         "                      0.2 m tiles, 0.34 / 7 m for 0.34 m tiles)\n"
          "  --mount-height M    height of the scan plane [m] (default 0.15)\n"
          "  --height-band A,B   robot height band [m] for the projection and for slicing .bt/.ot maps\n"
          "                      (default 0,0.5)\n"
          "  --free-fraction F   share of a tile's voxel columns that must be seen free (default 1)\n"
          "  --clear-obstacles B 1: obstacle tiles whose voxels are cleared again become free (default 0)\n"
+         "  --obstacle-rule R   centre (default): an occupied voxel column marks the tile holding its centre;\n"
+         "                      overlap: every tile it overlaps (the rule before; loses free space beside\n"
+         "                      walls when tiles and voxels do not align, e.g. --robot-radius 0.17)\n"
          "  --save-octomap FILE write each run's online OctoMap (.bt); {map} and {planner} are replaced\n"
          "  (--map also accepts a .bt/.ot OctoMap as the world, sliced at the height band)\n";
 }
@@ -173,7 +187,13 @@ GroundTruth loadWorld(const std::string& path, double robot_radius, const Sensor
 std::unique_ptr<Sensor> makeSensor(const SensorOptions& options, const GroundTruth& truth)
 {
   if (options.name == "laser")
-    return std::make_unique<mapping::LaserSensor>(truth, options.laser);
+  {
+    if (options.voxel_given)
+      return std::make_unique<mapping::LaserSensor>(truth, options.laser);
+    mapping::LaserSensorConfig config = options.laser;
+    config.map.resolution = mapping::alignedVoxelSize(truth.tile_size, truth.origin).resolution;
+    return std::make_unique<mapping::LaserSensor>(truth, config);
+  }
   return std::make_unique<NeighbourSensor>(truth);
 }
 
@@ -189,7 +209,7 @@ std::string afterRun(const SensorOptions& options, const Sensor& sensor, const s
       << s.rejected_scans << " rejected scans, " << s.suppressed_obstacles << " obstacle readings on covered tiles, " << s.kept_obstacles
       << " kept obstacles; "
       << static_cast<long long>(s.raycast_seconds > 0 ? laser->laser().raysCast() / s.raycast_seconds : 0)
-      << " rays/s cast, insert " << s.insert_seconds << " s, projection " << s.projection_seconds << " s; OcTree "
+      << " rays/s cast, voxel " << tree.getResolution() << " m, insert " << s.insert_seconds << " s, projection " << s.projection_seconds << " s; OcTree "
       << tree.size() << " nodes, " << tree.memoryUsage() / 1024 << " KiB\n";
   if (options.save_octomap.empty())
     return {};

@@ -20,6 +20,8 @@ struct SensorOptions
   std::string name = "laser";          //!< laser (default) or neighbours
   mapping::LaserSensorConfig laser;    //!< the laser, its OcTree and the projection (used by `laser`)
   std::string save_octomap;            //!< write each run's online OcTree here (.bt); empty: don't
+  bool voxel_given = false;            //!< --voxel was given; otherwise each run's voxel is
+                                       //!< mapping::alignedVoxelSize(tile, grid origin) (at most 0.05 m)
 };
 
 /// If argv[k] is a sensor flag, consumes it (and its value, advancing k) and returns true.

@@ -172,6 +172,30 @@ TEST(RosErrors, BadExecutionParametersAreNamed)
   EXPECT_NE(o.text.find("xy_goal_tolerance"), std::string::npos) << o.text;
 }
 
+TEST(RosErrors, BadCoveragePolygonsAndObstacleRulesAreNamed)
+{
+  // Two vertices, a bow tie, a flat list: one error each, naming ~coverage_polygon.
+  const std::vector<std::pair<std::string, std::string>> cases = {
+    { "'_coverage_polygon:=[[0, 0], [1, 0]]'", "at least 3 vertices, not 2" },
+    { "'_coverage_polygon:=[[0, 0], [1, 1], [1, 0], [0, 1]]'", "is not simple" },
+    { "'_coverage_polygon:=[0, 0, 1, 0, 1, 1]'", "vertex 0 is not [x, y]" },
+    { "'_coverage_polygon:=[[0, 0], [1, x]]'", "expected a list of [x, y] lists" },
+  };
+  for (const auto& c : cases)
+  {
+    const Output o = run(std::string("timeout 60 ") + COVERAGE_NODE + " __name:=bad_polygon " + c.first);
+    EXPECT_EQ(o.status, 1) << c.first << ": " << o.text;
+    EXPECT_NE(o.text.find("coverage_polygon"), std::string::npos) << o.text;
+    EXPECT_NE(o.text.find(c.second), std::string::npos) << o.text;
+  }
+  const Output o = run(std::string("timeout 60 ") + COVERAGE_NODE + " __name:=bad_rule _obstacle_rule:=middle");
+  EXPECT_EQ(o.status, 1) << o.text;
+  EXPECT_NE(o.text.find("obstacle_rule = 'middle'"), std::string::npos) << o.text;
+  const Output r = run(std::string("timeout 60 ") + COVERAGE_NODE + " __name:=bad_res _octomap_resolution:=-0.05");
+  EXPECT_EQ(r.status, 1) << r.text;
+  EXPECT_NE(r.text.find("octomap_resolution"), std::string::npos) << r.text;
+}
+
 TEST(RosErrors, PluginDescriptionIsFound)
 {
   const Output o = run("rospack plugins --attrib=plugin online_coverage");

@@ -2,6 +2,7 @@
 // simulated laser sensor (coverage_bench) and the ROS layer (real LaserScan / PointCloud2 messages).
 #pragma once
 
+#include <online_coverage/core/coverage_area.h>
 #include <online_coverage/core/coverage_model.h>
 #include <online_coverage/core/sensor.h>
 #include <online_coverage/mapping/laser_scanner.h>
@@ -12,6 +13,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
+#include <utility>
 #include <vector>
 
 namespace online_coverage
@@ -33,6 +36,9 @@ struct ScanMapperConfig
   /// band is at most this occupancy probability, in (0, the tree's occupancy threshold). The default 0.2
   /// takes about 6 clearing beams after one hit and 12 after a clamped wall voxel.
   double reopen_probability = 0.2;
+  /// The area to cover (none: everywhere). A tile whose centre lies outside is made an obstacle as soon as the
+  /// projection knows it (free or obstacle), so that it is never planned, covered or crossed.
+  std::optional<CoverageArea> area;
 
   /// @throws std::invalid_argument naming the field at fault
   void validate() const;
@@ -51,6 +57,7 @@ struct ScanMapperStats
   std::size_t suppressed_obstacles = 0;  //!< obstacle projections not applied to covered tiles (see the policy)
   std::size_t kept_obstacles = 0;        //!< free projections not applied to obstacle tiles (off, or not yet clear)
   std::size_t reopened_obstacles = 0;    //!< obstacle tiles of M made free again (clear_obstacles)
+  std::size_t outside_area = 0;          //!< known tiles outside the coverage area, made obstacles
   double insert_seconds = 0.0;           //!< OcTree insertion [s]
   double projection_seconds = 0.0;       //!< incremental projection and model update [s]
 };
@@ -95,6 +102,9 @@ public:
   const TileProjection& projection() const { return projection_; }
   const ScanMapperStats& stats() const { return stats_; }
   const ScanMapperConfig& config() const { return config_; }
+  /// Replaces the coverage area (ScanMapperConfig::area) for the tiles the projection changes from now on;
+  /// CoverageArea::apply() takes care of the tiles known already.
+  void setArea(std::optional<CoverageArea> area) { config_.area = std::move(area); }
 
 private:
   void checkGrid(const CoverageModel& model) const;

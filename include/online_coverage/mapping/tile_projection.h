@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace online_coverage
@@ -23,12 +24,43 @@ enum class TileClass : std::uint8_t
 
 const char* toString(TileClass c);
 
+/// Which occupied cells make a tile an obstacle.
+enum class ObstacleRule : std::uint8_t
+{
+  kCentre,   //!< an occupied cell whose centre lies in the tile (the map_server tiling of the ground truth)
+  kOverlap,  //!< an occupied cell that overlaps the tile at all (conservative; loses free space when the
+             //!< tiles do not align with the voxels)
+};
+
+const char* toString(ObstacleRule r);
+/// "centre" (also "center") or "overlap"; @throws std::invalid_argument naming the value otherwise.
+ObstacleRule parseObstacleRule(const std::string& name);
+
+/// A voxel size for a tile grid, see alignedVoxelSize().
+struct VoxelChoice
+{
+  double resolution = 0.0;  //!< voxel side [m]
+  int per_tile = 0;         //!< voxels per tile side (tile_size = per_tile x resolution)
+  bool origin_aligned = false;  //!< the grid origin lies on a voxel boundary of the OcTree (keys from 0)
+};
+
+/**
+ * The largest voxel no larger than max_voxel that tiles the tile side exactly and, if one exists with at most
+ * 4x as many voxels per tile, puts the grid origin on a voxel boundary of the OcTree (whose voxels start at
+ * 0). Then every tile edge is a voxel edge and no voxel straddles two tiles: a wall whose face lies on a tile
+ * edge marks only the tile behind it. Without it (0.05 m voxels for a 0.34 m tile) every tile beside such a
+ * wall can be lost. When no aligned choice exists, the one for the tile side alone (origin_aligned false).
+ * @throws std::invalid_argument on a non-positive or non-finite tile size or max_voxel, or a non-finite origin
+ */
+VoxelChoice alignedVoxelSize(double tile_size, const Eigen::Vector2d& origin, double max_voxel = 0.05);
+
 /// The rule of the projection.
 struct ProjectionConfig
 {
   double z_min = 0.0;           //!< bottom of the robot's height band [m]
   double z_max = 0.5;           //!< top of the robot's height band [m], >= z_min
   double free_fraction = 1.0;   //!< share of a tile's cells that must be known free, in (0, 1]
+  ObstacleRule obstacle_rule = ObstacleRule::kCentre;  //!< see TileProjection
 
   /// @throws std::invalid_argument naming the field at fault
   void validate() const;
@@ -42,13 +74,17 @@ struct ProjectionConfig
  * a voxel of the band in it is occupied (OcTree::isNodeOccupied, OctoMap's occupancy threshold), known
  * free when none is occupied and at least one is free, unknown otherwise. The cells of a tile are those
  * whose centre (x, y) lies in the tile. A tile is
- *   - an obstacle when an occupied cell overlaps its footprint (its centre need not lie in the tile: with
- *     voxels that do not align with the tiles, an occupied voxel marks every tile it overlaps),
- *   - free when no occupied cell overlaps it and at least ceil(free_fraction x cells) of its cells are
- *     known free,
+ *   - an obstacle when one of its cells is occupied (ObstacleRule::kCentre, the default: every occupied
+ *     cell marks exactly one tile, as map_server's pixels mark the ground-truth tiles), or when an occupied
+ *     cell overlaps its footprint at all (ObstacleRule::kOverlap: with voxels that do not align with the
+ *     tiles, an occupied voxel then marks every tile it overlaps, and a wall costs up to a whole row of
+ *     free tiles beside it),
+ *   - free when it is not an obstacle and at least ceil(free_fraction x cells) of its cells are known free,
  *   - unknown otherwise.
+ * Under kCentre an occupied cell can reach into a free tile by less than half a voxel (2.5 cm at 0.05 m);
+ * the robot's disc is still checked against the obstacle tiles by the planners' paths.
  * When the voxel side divides the tile side and the grids are aligned (the defaults: 0.05 m voxels,
- * 0.2 m tiles, origin on a voxel boundary) overlap and centre are the same thing.
+ * 0.2 m tiles, origin on a voxel boundary) the two rules are the same thing.
  *
  * update() re-classifies only the tiles that hold a changed voxel (OctoMap change detection), by
  * searching the tree over their footprint; fullProjection() classifies every tile from scratch by one

@@ -14,6 +14,7 @@
 
 #include <actionlib/client/simple_action_client.h>
 #include <message_filters/subscriber.h>
+#include <geometry_msgs/PolygonStamped.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <move_base_msgs/MoveBaseAction.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -57,7 +58,10 @@ struct CoverageRosParams
   std::string scan_topic = "scan";    //!< sensor_msgs/LaserScan (empty: none)
   std::string cloud_topic = "";       //!< sensor_msgs/PointCloud2 (empty: none)
   std::string prior_topic = "";       //!< nav_msgs/OccupancyGrid prior (empty: none), e.g. "map"
-  double octomap_resolution = 0.05;   //!< [m]
+  /// [m]; 0: the largest voxel of at most 0.05 m that divides the tile and puts ~grid_origin on a voxel
+  /// edge (mapping::alignedVoxelSize): 0.05 m for 0.2 m tiles, 0.34 / 7 m for 0.34 m tiles
+  double octomap_resolution = 0.0;
+  std::string obstacle_rule = "centre";  //!< centre | overlap (mapping::ObstacleRule)
   double z_min = 0.0;                 //!< robot height band [m]
   double z_max = 0.5;                 //!< [m]
   double free_fraction = 1.0;         //!< share of a tile's cells that must be seen free
@@ -92,6 +96,11 @@ struct CoverageRosParams
   /// walking past do not leave obstacles behind. Covered tiles stay covered.
   bool clear_obstacles = false;
   double reopen_probability = 0.2;  //!< in (0, 0.5): the hysteresis below OctoMap's occupancy threshold
+  /// The area to cover, [[x, y], ...] in ~map_frame (at least 3 vertices; [] = everywhere): tiles whose centre
+  /// lies outside are never planned. The topic ~coverage_area (geometry_msgs/PolygonStamped) replaces it.
+  std::vector<std::vector<double>> coverage_polygon;
+  /// The area of coverage_polygon; @throws std::invalid_argument naming ~coverage_polygon when it is not a polygon
+  std::optional<CoverageArea> coverageArea() const;
 
   /// Reads every parameter (missing ones keep the defaults above).
   static CoverageRosParams load(const ros::NodeHandle& pnh);
@@ -210,6 +219,10 @@ private:
   message_filters::Subscriber<sensor_msgs::PointCloud2> cloud_sub_;
   std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> cloud_filter_;
   ros::Subscriber prior_sub_;
+  ros::Subscriber area_sub_;
+  std::optional<CoverageArea> area_;  //!< ~coverage_polygon, or the last valid ~coverage_area
+  bool area_start_warned_ = false;    //!< the "robot outside the area" error was logged
+  void onArea(const geometry_msgs::PolygonStamped::ConstPtr& msg);
   std::unique_ptr<actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction>> move_base_;
 
   ros::Publisher goal_pub_, tiles_pub_, coverage_path_pub_, backtracking_path_pub_, markers_pub_,

@@ -19,7 +19,8 @@ std::string describe(const XmlRpc::XmlRpcValue& value);
 
 /**
  * A parameter value as T: double (an integer is accepted too; NaN is not), int, bool, std::string,
- * std::vector<double> (a list of numbers), std::vector<std::string>. No other conversion is made: a string
+ * std::vector<double> (a list of numbers), std::vector<std::string>, std::vector<std::vector<double>> (a list of
+ * lists of numbers, e.g. a polygon [[x, y], ...]; expected_size then applies to each inner list). No other conversion is made: a string
  * where a number is expected, a number where a list is expected (`grid_size:=0`), a double where an int is
  * expected are errors. `expected_size` > 0 also requires a list of that length.
  * @throws std::invalid_argument "parameter NAME: expected <type>, found <describe(value)>"
