@@ -191,12 +191,16 @@ TEST(Projection, AlignedVoxelSize)
   EXPECT_EQ(v.per_tile, 7);
   EXPECT_NEAR(v.resolution, 0.34 / 7, 1e-12);
   EXPECT_TRUE(v.origin_aligned);
-  // From -10 m only 17 voxels per tile (0.02 m) put the origin on a voxel edge.
+  // From -10 m only 17 voxels per tile (0.02 m) would divide the tile and meet the origin: too fine; the
+  // 0.05 m voxels meet the origin (turtlebot3_world's map, whose pixels are 0.05 m from -10 m).
   v = ocm::alignedVoxelSize(0.34, Eigen::Vector2d(-10.0, -10.0));
-  EXPECT_EQ(v.per_tile, 17);
-  EXPECT_NEAR(v.resolution, 0.02, 1e-12);
+  EXPECT_DOUBLE_EQ(v.resolution, 0.05);
   EXPECT_TRUE(v.origin_aligned);
-  // No aligned choice within 4x: the tile side alone decides, and says so.
+  // From 0.1 m 0.34 / 7 does not meet the origin, 0.34 / 10 = 0.034 m does.
+  v = ocm::alignedVoxelSize(0.34, Eigen::Vector2d(0.102, 0.0));
+  EXPECT_EQ(v.per_tile, 10);
+  EXPECT_NEAR(v.resolution, 0.034, 1e-12);
+  // No aligned choice: the tile side alone decides, and says so.
   v = ocm::alignedVoxelSize(0.34, Eigen::Vector2d(0.001234, 0.0));
   EXPECT_EQ(v.per_tile, 7);
   EXPECT_FALSE(v.origin_aligned);

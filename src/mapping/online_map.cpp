@@ -192,10 +192,50 @@ bool OnlineMap::clipToExtent(const octomap::point3d& origin, octomap::point3d& s
   return true;
 }
 
+bool OnlineMap::markFree(const octomap::OcTreeKey& k)
+{
+  if (!windowed_)
+    return free_keys_.insert(k).second;
+  std::uint32_t& m = marks_[(static_cast<std::size_t>(k[2] - win_lo_[2]) * win_dy_ + (k[1] - win_lo_[1])) * win_dx_ +
+                            (k[0] - win_lo_[0])];
+  if (m >= 2 * generation_)
+    return false;
+  m = 2 * generation_;
+  return true;
+}
+
+bool OnlineMap::markHit(const octomap::OcTreeKey& k)
+{
+  if (!windowed_)
+    return hit_keys_.insert(k).second;
+  std::uint32_t& m = marks_[(static_cast<std::size_t>(k[2] - win_lo_[2]) * win_dy_ + (k[1] - win_lo_[1])) * win_dx_ +
+                            (k[0] - win_lo_[0])];
+  if (m == 2 * generation_ + 1)
+    return false;
+  m = 2 * generation_ + 1;
+  return true;
+}
+
+bool OnlineMap::isHit(const octomap::OcTreeKey& k) const
+{
+  if (!windowed_)
+    return hit_keys_.count(k) > 0;
+  return marks_[(static_cast<std::size_t>(k[2] - win_lo_[2]) * win_dy_ + (k[1] - win_lo_[1])) * win_dx_ +
+                (k[0] - win_lo_[0])] == 2 * generation_ + 1;
+}
+
 void OnlineMap::castBeams(const octomap::point3d& origin, InsertStats& st)
 {
-  free_keys_.clear();
-  hit_keys_.clear();
+  // The segments to cast (clipped to the extent) and the key box that holds them: a ray's keys lie in the box
+  // of its end points' keys.
+  struct Segment
+  {
+    octomap::point3d start, end;
+    bool hit;
+  };
+  std::vector<Segment> segments;
+  segments.reserve(beams_.size());
+  unsigned lo[3] = { 65535, 65535, 65535 }, hi[3] = { 0, 0, 0 };
   for (Beam& b : beams_)
   {
     octomap::point3d start = origin;
@@ -210,20 +250,78 @@ void OnlineMap::castBeams(const octomap::point3d& origin, InsertStats& st)
       }
       st.clipped += (was_hit != b.hit || !(was_end == b.end) || !(start == origin)) ? 1 : 0;
     }
-    if (tree_->computeRayKeys(start, b.end, ray_))
-      free_keys_.insert(ray_.begin(), ray_.end());
-    octomap::OcTreeKey key;
-    if (b.hit && tree_->coordToKeyChecked(b.end, key))
-      hit_keys_.insert(key);
+    octomap::OcTreeKey ks, ke;
+    if (!tree_->coordToKeyChecked(start, ks) || !tree_->coordToKeyChecked(b.end, ke))
+    {
+      segments.push_back({ start, b.end, b.hit });
+      lo[0] = 0;  // outside the key range: no window (computeRayKeys refuses such rays anyway)
+      hi[0] = 65535;
+      continue;
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      lo[a] = std::min<unsigned>(lo[a], std::min(ks[a], ke[a]));
+      hi[a] = std::max<unsigned>(hi[a], std::max(ks[a], ke[a]));
+    }
+    segments.push_back({ start, b.end, b.hit });
   }
+  constexpr std::size_t kMaxWindow = std::size_t(1) << 24;  // 16 M marks, 64 MiB
+  windowed_ = false;
+  if (!segments.empty() && lo[0] <= hi[0])
+  {
+    for (int a = 0; a < 3; ++a)  // one key of margin against rounding at a ray's ends
+    {
+      lo[a] = lo[a] > 0 ? lo[a] - 1 : 0;
+      hi[a] = hi[a] < 65535 ? hi[a] + 1 : 65535;
+    }
+    const std::size_t dx = hi[0] - lo[0] + 1, dy = hi[1] - lo[1] + 1, dz = hi[2] - lo[2] + 1;
+    if (dx * dy <= kMaxWindow && dx * dy * dz <= kMaxWindow)
+    {
+      windowed_ = true;
+      win_lo_ = octomap::OcTreeKey(lo[0], lo[1], lo[2]);
+      win_dx_ = dx;
+      win_dy_ = dy;
+      if (marks_.size() < dx * dy * dz)
+        marks_.resize(dx * dy * dz, 0);
+      if (++generation_ >= (1u << 31))  // 2 gen + 1 must fit: start again from a cleared window
+      {
+        std::fill(marks_.begin(), marks_.end(), 0);
+        generation_ = 1;
+      }
+    }
+  }
+  free_keys_.clear();
+  hit_keys_.clear();
+  free_list_.clear();
+  hit_list_.clear();
+  for (const Segment& g : segments)
+  {
+    if (tree_->computeRayKeys(g.start, g.end, ray_))
+      for (const octomap::OcTreeKey& k : ray_)
+        if (markFree(k))
+          free_list_.push_back(k);
+    octomap::OcTreeKey key;
+    if (g.hit && tree_->coordToKeyChecked(g.end, key))
+      hit_list_.push_back(key);
+  }
+  // Hits after the clearing marks: a hit mark replaces a free one (then the key is not cleared).
+  std::size_t hits = 0;
+  for (const octomap::OcTreeKey& k : hit_list_)
+    if (markHit(k))
+      hit_list_[hits++] = k;
+  hit_list_.resize(hits);
   // OctoMap's rule: a voxel that holds a hit of this scan is not also cleared by it.
-  for (const octomap::OcTreeKey& k : free_keys_)
-    if (hit_keys_.find(k) == hit_keys_.end())
+  touched_.clear();
+  for (const octomap::OcTreeKey& k : free_list_)
+    if (!isHit(k))
+    {
       tree_->updateNode(k, false, /*lazy_eval=*/false);
-  for (const octomap::OcTreeKey& k : hit_keys_)
+      touched_.push_back(k);
+    }
+  for (const octomap::OcTreeKey& k : hit_list_)
   {
     tree_->updateNode(k, true, /*lazy_eval=*/false);
-    free_keys_.insert(k);  // lastRayKeys(): every voxel this scan touched
+    touched_.push_back(k);  // lastRayKeys(): every voxel this scan touched
   }
   ++scans_;
   rays_ += beams_.size();
@@ -232,14 +330,28 @@ void OnlineMap::castBeams(const octomap::point3d& origin, InsertStats& st)
 
 void OnlineMap::refreshMemory(bool force)
 {
+  // OcTree::memoryUsage() walks the whole tree (it counts the leaves): on a 30 MiB tree that is a scan's time.
+  // Between exact counts the bytes per node of the last count are used; the count is redone when the tree has
+  // doubled or halved, and at every 1/16 of growth once the estimate is within 3/4 of the bound.
   const std::size_t n = tree_->size();
-  if (force || n > counted_size_ + counted_size_ / 16 || n < counted_size_)
+  const double bound = config_.max_memory_mb * 1024.0 * 1024.0;
+  const bool near_bound = static_cast<double>(memory_bytes_) >= 0.75 * bound;
+  const std::size_t step = near_bound ? counted_size_ / 16 : counted_size_;
+  if (force || counted_size_ == 0 || n > counted_size_ + step || n < counted_size_ / 2)
   {
     memory_bytes_ = tree_->memoryUsage();
     counted_size_ = n;
+    counted_bytes_ = memory_bytes_;
   }
-  if (static_cast<double>(memory_bytes_) >= config_.max_memory_mb * 1024.0 * 1024.0)
+  else if (n != counted_size_)
+    memory_bytes_ = static_cast<std::size_t>(static_cast<double>(counted_bytes_) * static_cast<double>(n) /
+                                             static_cast<double>(counted_size_));
+  if (static_cast<double>(memory_bytes_) >= bound)
+  {
+    if (!force && memory_bytes_ != counted_bytes_)
+      return refreshMemory(true);  // an estimate says full: count exactly before refusing scans
     memory_full_ = true;
+  }
 }
 
 std::vector<octomap::OcTreeKey> OnlineMap::takeChangedKeys()

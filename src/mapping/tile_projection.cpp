@@ -60,22 +60,33 @@ void overlapRanges(double o, double s, int n, double res, std::vector<unsigned>&
   }
 }
 
-/// Inverse of the overlap ranges: the tiles whose range holds k.
-bool tilesHolding(unsigned k, const std::vector<unsigned>& lo, const std::vector<unsigned>& hi, double o, double s,
-                  double res, int& first, int& last)
+/// The first and last tile whose overlap range holds each key from the smallest to the largest key of the ranges.
+void invertRanges(const std::vector<unsigned>& lo, const std::vector<unsigned>& hi, unsigned& base,
+                  std::vector<int>& first, std::vector<int>& last)
 {
   const int n = static_cast<int>(lo.size());
-  const double a = (static_cast<int>(k) - kTreeMaxVal) * res;
-  const int guess = static_cast<int>(std::floor((a - o) / s));
-  first = n;
-  last = -1;
-  for (int t = std::max(0, guess - 1); t <= std::min(n - 1, guess + static_cast<int>(std::ceil(res / s)) + 1); ++t)
-    if (lo[t] != kNone && k >= lo[t] && k <= hi[t])
+  unsigned k0 = kNone, k1 = 0;
+  for (int t = 0; t < n; ++t)
+    if (lo[t] != kNone)
     {
-      first = std::min(first, t);
-      last = std::max(last, t);
+      k0 = std::min(k0, lo[t]);
+      k1 = std::max(k1, hi[t]);
     }
-  return first <= last;
+  first.clear();
+  last.clear();
+  base = 0;
+  if (k0 > k1)
+    return;
+  base = k0;
+  first.assign(k1 - k0 + 1, n);
+  last.assign(k1 - k0 + 1, -1);
+  for (int t = 0; t < n; ++t)
+    if (lo[t] != kNone)
+      for (unsigned k = lo[t]; k <= hi[t]; ++k)
+      {
+        first[k - k0] = std::min(first[k - k0], t);
+        last[k - k0] = std::max(last[k - k0], t);
+      }
 }
 }  // namespace
 
@@ -108,12 +119,18 @@ VoxelChoice alignedVoxelSize(double tile_size, const Eigen::Vector2d& origin, do
     const double k = v / res;
     return std::abs(k - std::round(k)) < 1e-6 && std::abs(k) < 32768.0;  // and inside OctoMap's key range
   };
-  for (int n = n0; n <= 4 * n0; ++n)
+  // Not finer than half of max_voxel: a 1-degree laser leaves unobserved voxels between its beams at a few
+  // metres, and a tile needs all its voxel columns seen free.
+  for (int n = n0; n < 2 * n0; ++n)
   {
     const double res = tile_size / n;
     if (onBoundary(origin.x(), res) && onBoundary(origin.y(), res))
       return { res, n, true };
   }
+  // Else max_voxel itself when the origin lies on its edge: the voxels then meet the grid at its origin, and
+  // the centre rule keeps a wall on a tile edge in one tile (the tiles do not hold whole voxels).
+  if (onBoundary(origin.x(), max_voxel) && onBoundary(origin.y(), max_voxel))
+    return { max_voxel, n0, true };
   return { tile_size / n0, n0, false };
 }
 
@@ -153,6 +170,8 @@ TileProjection::TileProjection(int cols, int rows, const Eigen::Vector2d& origin
   keyRanges(origin.y(), tile_size, rows, resolution, ky_lo_, ky_hi_);
   overlapRanges(origin.x(), tile_size, cols, resolution, ox_lo_, ox_hi_);
   overlapRanges(origin.y(), tile_size, rows, resolution, oy_lo_, oy_hi_);
+  invertRanges(ox_lo_, ox_hi_, x_tiles_.base, x_tiles_.first, x_tiles_.last);
+  invertRanges(oy_lo_, oy_hi_, y_tiles_.base, y_tiles_.first, y_tiles_.last);
   // Band: keys whose voxel centre z lies in [z_min, z_max].
   const unsigned z0 = clampKey(std::floor(config_.z_min / resolution) + kTreeMaxVal - 2);
   const unsigned z1 = clampKey(std::floor(config_.z_max / resolution) + kTreeMaxVal + 2);
@@ -170,14 +189,27 @@ TileProjection::TileProjection(int cols, int rows, const Eigen::Vector2d& origin
   stamp_.assign(classes_.size(), 0);
 }
 
+namespace
+{
+bool lookUp(const std::vector<int>& firsts, const std::vector<int>& lasts, unsigned base, unsigned k, int& first,
+            int& last)
+{
+  if (k < base || k - base >= firsts.size())
+    return false;
+  first = firsts[k - base];
+  last = lasts[k - base];
+  return first <= last;
+}
+}  // namespace
+
 bool TileProjection::overlappedX(unsigned k, int& first, int& last) const
 {
-  return tilesHolding(k, ox_lo_, ox_hi_, origin_.x(), tile_size_, resolution_, first, last);
+  return lookUp(x_tiles_.first, x_tiles_.last, x_tiles_.base, k, first, last);
 }
 
 bool TileProjection::overlappedY(unsigned k, int& first, int& last) const
 {
-  return tilesHolding(k, oy_lo_, oy_hi_, origin_.y(), tile_size_, resolution_, first, last);
+  return lookUp(y_tiles_.first, y_tiles_.last, y_tiles_.base, k, first, last);
 }
 
 TileClass TileProjection::decide(int occupied, int free_cells, int cells) const

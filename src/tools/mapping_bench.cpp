@@ -306,7 +306,7 @@ void BM_HokuyoOnRealLog(benchmark::State& state)
   state.counters["cpu_ms_p50"] = q(0.5);
   state.counters["cpu_ms_p99"] = q(0.99);
   state.counters["cpu_ms_max"] = 1e3 * cpu.back();
-  state.counters["octree_mib"] = mapper.map().memoryBytes() / (1024.0 * 1024.0);
+  state.counters["octree_mib"] = static_cast<double>(mapper.map().tree().memoryUsage()) / (1024.0 * 1024.0);
   state.counters["scans"] = static_cast<double>(cpu.size());
 }
 // Two passes over the Intel log (910 scans); the argument is the clearing range [m].

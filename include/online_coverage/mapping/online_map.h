@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -92,11 +93,12 @@ public:
 
   const octomap::OcTree& tree() const { return *tree_; }
   const OnlineMapConfig& config() const { return config_; }
-  /// The tree's memory [bytes] (OcTree::memoryUsage(), refreshed when the tree has grown by 1/16 since
-  /// the last count and after every insertion that reached the bound).
+  /// The tree's memory [bytes]: OcTree::memoryUsage() when the tree has doubled or halved since the last count
+  /// (every 1/16 of growth within 3/4 of the bound, and before the bound is declared reached), in between
+  /// scaled by the node count.
   std::size_t memoryBytes() const { return memory_bytes_; }
   /// The voxels the last inserted scan or cloud cleared or hit (finest keys; until the next insertion).
-  const octomap::KeySet& lastRayKeys() const { return free_keys_; }
+  const std::vector<octomap::OcTreeKey>& lastRayKeys() const { return touched_; }
   /// Whether max_memory_mb has been reached (then no scan is inserted any more).
   bool memoryFull() const { return memory_full_; }
   std::size_t scansInserted() const { return scans_; }
@@ -132,10 +134,25 @@ private:
   void refreshMemory(bool force);
 
   std::vector<Beam> beams_;     //!< scratch: the valid beams of a scan
-  octomap::KeySet free_keys_, hit_keys_;  //!< scratch
-  octomap::KeyRay ray_;                   //!< scratch
+  /// Marks a key of this scan in marks_ (the window) or the key sets; @return false when it was marked before.
+  bool markFree(const octomap::OcTreeKey& k);
+  bool markHit(const octomap::OcTreeKey& k);
+  bool isHit(const octomap::OcTreeKey& k) const;
+
+  // Scratch of castBeams. A scan's keys are de-duplicated in a flat window over their bounding box when it is
+  // small enough (a planar scan: (2 x range / voxel)^2 cells), marked with the scan's generation (2 gen: cleared,
+  // 2 gen + 1: hit) so that the window is never cleared; else in hash sets, as OctoMap does.
+  std::vector<std::uint32_t> marks_;
+  std::uint32_t generation_ = 0;
+  bool windowed_ = false;
+  octomap::OcTreeKey win_lo_;
+  std::size_t win_dx_ = 0, win_dy_ = 0;
+  octomap::KeySet free_keys_, hit_keys_;
+  std::vector<octomap::OcTreeKey> free_list_, hit_list_, touched_;
+  octomap::KeyRay ray_;
   std::size_t memory_bytes_ = 0;
   std::size_t counted_size_ = 0;  //!< tree size at the last memory count
+  std::size_t counted_bytes_ = 0;  //!< memoryUsage() at the last count
   bool memory_full_ = false;
   std::size_t scans_ = 0;
   std::size_t rays_ = 0;

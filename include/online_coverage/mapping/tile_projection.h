@@ -40,16 +40,18 @@ ObstacleRule parseObstacleRule(const std::string& name);
 struct VoxelChoice
 {
   double resolution = 0.0;  //!< voxel side [m]
-  int per_tile = 0;         //!< voxels per tile side (tile_size = per_tile x resolution)
+  int per_tile = 0;         //!< voxels per tile side (tile_size = per_tile x resolution when they divide it)
   bool origin_aligned = false;  //!< the grid origin lies on a voxel boundary of the OcTree (keys from 0)
 };
 
 /**
- * The largest voxel no larger than max_voxel that tiles the tile side exactly and, if one exists with at most
- * 4x as many voxels per tile, puts the grid origin on a voxel boundary of the OcTree (whose voxels start at
- * 0). Then every tile edge is a voxel edge and no voxel straddles two tiles: a wall whose face lies on a tile
- * edge marks only the tile behind it. Without it (0.05 m voxels for a 0.34 m tile) every tile beside such a
- * wall can be lost. When no aligned choice exists, the one for the tile side alone (origin_aligned false).
+ * A voxel size for the tiles: the largest voxel no larger than max_voxel (and not finer than half of it) that
+ * tiles the tile side exactly and puts the grid origin on a voxel boundary of the OcTree (whose voxels start
+ * at 0). Then every tile edge is a voxel edge and no voxel straddles two tiles: a wall whose face lies on a
+ * tile edge marks only the tile behind it. Without it (0.05 m voxels for a 0.34 m tile from 0) every tile
+ * beside such a wall can be lost. When there is none, max_voxel itself if the origin lies on one of its
+ * edges (origin_aligned true, per_tile the rounded-up count), else the voxel for the tile side alone
+ * (origin_aligned false).
  * @throws std::invalid_argument on a non-positive or non-finite tile size or max_voxel, or a non-finite origin
  */
 VoxelChoice alignedVoxelSize(double tile_size, const Eigen::Vector2d& origin, double max_voxel = 0.05);
@@ -159,6 +161,14 @@ private:
   std::vector<unsigned> ky_lo_, ky_hi_;
   std::vector<unsigned> ox_lo_, ox_hi_;  //!< keys of the cells overlapping each tile column (inclusive)
   std::vector<unsigned> oy_lo_, oy_hi_;
+  /// The inverse, for overlappedX/Y in O(1): the first and last tile column (row) whose overlap range holds key
+  /// base + k (first > last: none).
+  struct KeyToTiles
+  {
+    unsigned base = 0;
+    std::vector<int> first, last;
+  };
+  KeyToTiles x_tiles_, y_tiles_;
   std::vector<TileClass> classes_;
   std::vector<std::uint32_t> stamp_;  //!< de-duplicates dirty tiles within one update
   std::uint32_t generation_ = 0;
