@@ -319,3 +319,11 @@ if(CATKIN_ENABLE_TESTING AND OC_SANITIZE_TESTS)
   add_dependencies(oc_sanitize_tests coverage_bench coverage_snapshot ${OC_SANITIZE_TESTS})
 endif()
 # ---- end of hardening ----
+# ---- rviz messages (issue 11): tile colours, labels, the coverage markers as a handful of lists ----
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_visualization test/test_visualization.cpp TIMEOUT 300)
+  if(TARGET test_visualization)
+    target_link_libraries(test_visualization online_coverage_ros)
+    target_compile_definitions(test_visualization PRIVATE ${OC_TEST_DEFS})
+  endif()
+endif()

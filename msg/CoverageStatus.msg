@@ -52,3 +52,7 @@ uint64 octomap_nodes           # nodes of the OctoMap
 uint64 octomap_bytes           # its memory (octomap::OcTree::memoryUsage, recounted as it grows) [bytes]
 uint32 scan_queue              # messages waiting for the mapping now
 uint32 scan_queue_peak         # the most that ever waited (at most ~scan_queue_size)
+# passive mode (appended)
+bool preview                   # true in passive mode (~drive false, bag.launch): the counts, the coverage rate
+                               # and the lengths are those of a plan preview on what has been sensed; nothing
+                               # is driven or covered

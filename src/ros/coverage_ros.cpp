@@ -195,6 +195,7 @@ CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   coverage_path_pub_ = pnh_.advertise<nav_msgs::Path>("coverage_path", 1, true);
   backtracking_path_pub_ = pnh_.advertise<nav_msgs::Path>("backtracking_path", 1, true);
   markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
+  regions_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("regions", 1, true);
   octomap_markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("octomap_markers", 1, true);
   status_pub_ = pnh_.advertise<online_coverage::CoverageStatus>("status", 10, true);
   plan_pub_ = pnh_.advertise<nav_msgs::Path>("plan", 1, true);
@@ -875,18 +876,28 @@ void CoverageRos::onVisualization(const ros::TimerEvent&)
       else
         coverage_path_pub_.publish(makePath(shown->fullPath(), *model, params_.map_frame, stamp));
     }
+    if (regions_pub_.getNumSubscribers() > 0)
+      regions_pub_.publish(makeRegionGrid(*shown, *model, params_.map_frame, stamp));
     if (backtracking_path_pub_.getNumSubscribers() > 0)
     {
       const std::vector<Tile> last = shown->backtracks().empty() ? std::vector<Tile>{} : shown->backtracks().back().waypoints;
       backtracking_path_pub_.publish(makePath(last, *model, params_.map_frame, stamp));
     }
-    if (markers_pub_.getNumSubscribers() > 0)
+  }
+  if (markers_pub_.getNumSubscribers() > 0)
+  {
+    // The coverage's markers once it started, and always the robot's footprint (it follows base_frame).
+    visualization_msgs::MarkerArray markers = makeClearMarkers(params_.map_frame, stamp);
+    if (shown && model && shown->started())
     {
       std::optional<Tile> critical;
       if (!shown->backtracks().empty())
         critical = shown->backtracks().back().from;
-      markers_pub_.publish(makeCoverageMarkers(*shown, *model, params_.map_frame, stamp, critical));
+      markers = makeCoverageMarkers(*shown, *model, params_.map_frame, stamp, critical);
     }
+    for (auto& m : makeFootprintMarkers(params_.robot_radius, params_.base_frame))
+      markers.markers.push_back(std::move(m));
+    markers_pub_.publish(markers);
   }
   if (octomap_markers_pub_.getNumSubscribers() > 0)
     octomap_markers_pub_.publish(makeOctomapMarkers(mapper_->map().tree(), params_.map_frame, stamp));
@@ -952,6 +963,7 @@ void CoverageRos::publishStatus()
     s.scan_queue = static_cast<uint32_t>(queue_.size());
     s.scan_queue_peak = static_cast<uint32_t>(queue_peak_);
   }
+  s.preview = !params_.drive;
   status_pub_.publish(s);
 }
 

@@ -1,7 +1,10 @@
 #include <online_coverage/ros/visualization.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
+#include <unordered_map>
 
 namespace online_coverage
 {
@@ -24,6 +27,11 @@ std_msgs::ColorRGBA rgba(float r, float g, float b, float a)
   c.b = b;
   c.a = a;
   return c;
+}
+
+std_msgs::ColorRGBA rgba(const Rgba8& c)
+{
+  return rgba(c.r / 255.0f, c.g / 255.0f, c.b / 255.0f, c.a / 255.0f);
 }
 
 visualization_msgs::Marker marker(const std::string& ns, int id, int type, const std::string& frame,
@@ -56,26 +64,7 @@ nav_msgs::OccupancyGrid makeTileGrid(const CoverageModel& model, const std::stri
   g.info.origin.orientation.w = 1.0;
   g.data.resize(model.size());
   for (std::size_t k = 0; k < model.size(); ++k)
-  {
-    switch (model.stateAt(static_cast<int>(k)))
-    {
-      case TileState::kUnknown:
-        g.data[k] = kGridUnknown;
-        break;
-      case TileState::kFree:
-        g.data[k] = kGridFree;
-        break;
-      case TileState::kCovered:
-        g.data[k] = kGridCovered;
-        break;
-      case TileState::kObstacle:
-        g.data[k] = kGridObstacle;
-        break;
-      case TileState::kUnreachable:
-        g.data[k] = kGridUnreachable;
-        break;
-    }
-  }
+    g.data[k] = tileGridValue(model.stateAt(static_cast<int>(k)));
   return g;
 }
 
@@ -152,9 +141,105 @@ std_msgs::ColorRGBA regionColour(int region_index, float alpha)
   return rgba(static_cast<float>(r), static_cast<float>(g), static_cast<float>(b), alpha);
 }
 
-visualization_msgs::MarkerArray makeCoverageMarkers(const OnlineCoverage& engine, const CoverageModel& model,
-                                                    const std::string& frame, const ros::Time& stamp,
-                                                    const std::optional<Tile>& critical_point)
+bool labelsOverlap(const LabelPlacement& a, const LabelPlacement& b)
+{
+  return std::abs(a.centre.x() - b.centre.x()) < 0.5 * (a.width + b.width) &&
+         std::abs(a.centre.y() - b.centre.y()) < 0.5 * (a.height + b.height);
+}
+
+std::vector<LabelPlacement> placeLabels(const std::vector<LabelRequest>& requests, double tile_size)
+{
+  const double h = kLabelHeight * tile_size;
+  double cell = tile_size;
+  for (const LabelRequest& r : requests)
+    cell = std::max(cell, std::max(h, kLabelCharWidth * h * static_cast<double>(r.text.size())));
+  // Placed boxes by hash cell; a box is entered in every cell it touches, so a query looks at its own cells.
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells;
+  auto key = [cell](double x, double y) {
+    const auto cx = static_cast<std::int64_t>(std::floor(x / cell));
+    const auto cy = static_cast<std::int64_t>(std::floor(y / cell));
+    return (static_cast<std::uint64_t>(cx) << 32) ^ static_cast<std::uint32_t>(cy);
+  };
+  std::vector<LabelPlacement> out;
+  out.reserve(requests.size());
+  auto forCells = [&](const LabelPlacement& p, auto&& f) {
+    const double x0 = p.centre.x() - 0.5 * p.width, x1 = p.centre.x() + 0.5 * p.width;
+    const double y0 = p.centre.y() - 0.5 * p.height, y1 = p.centre.y() + 0.5 * p.height;
+    for (double x = std::floor(x0 / cell) * cell; x < x1; x += cell)
+      for (double y = std::floor(y0 / cell) * cell; y < y1; y += cell)
+        if (f(key(x + 0.5 * cell, y + 0.5 * cell)))
+          return true;
+    return false;
+  };
+  auto collides = [&](const LabelPlacement& p) {
+    return forCells(p, [&](std::uint64_t k) {
+      const auto found = cells.find(k);
+      if (found == cells.end())
+        return false;
+      for (std::size_t other : found->second)
+        if (labelsOverlap(p, out[other]))
+          return true;
+      return false;
+    });
+  };
+
+  for (const LabelRequest& r : requests)
+  {
+    const double w = kLabelCharWidth * h * static_cast<double>(std::max<std::size_t>(1, r.text.size()));
+    // Preferred corner (sx, sy): S_i above-left, E_i below-right; then the sides next to it, then the rest.
+    const int sx = r.is_end ? 1 : -1, sy = r.is_end ? -1 : 1;
+    const int order[8][2] = { { sx, sy }, { 0, sy }, { sx, 0 }, { -sx, sy }, { sx, -sy }, { 0, -sy }, { -sx, 0 }, { -sx, -sy } };
+    auto at = [&](int dx, int dy, double gap) {
+      return LabelPlacement{ r.anchor + Eigen::Vector2d(dx * (0.5 * w + gap), dy * (0.5 * h + gap)), w, h };
+    };
+    const double gap = kLabelGap * tile_size;
+    std::optional<LabelPlacement> chosen;
+    for (int ring = 0; ring < 2 && !chosen; ++ring)
+      for (const auto& d : order)
+      {
+        const LabelPlacement p = at(d[0], d[1], gap + ring * h);
+        if (!collides(p))
+        {
+          chosen = p;
+          break;
+        }
+      }
+    out.push_back(chosen ? *chosen : at(sx, sy, gap));
+    const std::size_t index = out.size() - 1;
+    forCells(out.back(), [&](std::uint64_t k) {
+      cells[k].push_back(index);
+      return false;
+    });
+  }
+  return out;
+}
+
+std::int8_t regionShade(int region_index)
+{
+  // The costmap scheme's colours with alpha: 1..98 (blue to red), then -128..-2 (red to yellow): 225 shades
+  // in one sweep. Golden-ratio steps along it, so consecutive regions get far-apart shades.
+  constexpr int kBlueRed = 98, kRedYellow = 127;
+  const double f = std::fmod(0.13 + 0.618033988749895 * (region_index - 1), 1.0);
+  const int k = std::min(kBlueRed + kRedYellow - 1, static_cast<int>(f * (kBlueRed + kRedYellow)));
+  return static_cast<std::int8_t>(k < kBlueRed ? 1 + k : -128 + (k - kBlueRed));
+}
+
+nav_msgs::OccupancyGrid makeRegionGrid(const OnlineCoverage& engine, const CoverageModel& model,
+                                       const std::string& frame, const ros::Time& stamp)
+{
+  nav_msgs::OccupancyGrid g = makeTileGrid(model, frame, stamp);
+  std::fill(g.data.begin(), g.data.end(), kRegionNone);
+  for (const Region& region : engine.regions())
+  {
+    const std::int8_t shade = regionShade(region.index);
+    for (const Tile& t : region.tiles)
+      if (model.contains(t))
+        g.data[static_cast<std::size_t>(model.index(t))] = shade;
+  }
+  return g;
+}
+
+visualization_msgs::MarkerArray makeClearMarkers(const std::string& frame, const ros::Time& stamp)
 {
   visualization_msgs::MarkerArray out;
   visualization_msgs::Marker clear;
@@ -162,64 +247,117 @@ visualization_msgs::MarkerArray makeCoverageMarkers(const OnlineCoverage& engine
   clear.header.stamp = stamp;
   clear.action = visualization_msgs::Marker::DELETEALL;
   out.markers.push_back(clear);
+  return out;
+}
 
+namespace
+{
+/// The polyline's vertices where it turns (and its ends): a straight lane becomes one segment.
+std::vector<Tile> turningPoints(const std::vector<Tile>& tiles)
+{
+  std::vector<Tile> out;
+  for (std::size_t k = 0; k < tiles.size(); ++k)
+  {
+    if (k == 0 || k + 1 == tiles.size())
+    {
+      out.push_back(tiles[k]);
+      continue;
+    }
+    const Tile& a = tiles[k - 1];
+    const Tile& b = tiles[k];
+    const Tile& c = tiles[k + 1];
+    if (b.i - a.i != c.i - b.i || b.j - a.j != c.j - b.j)
+      out.push_back(b);
+  }
+  return out;
+}
+}  // namespace
+
+visualization_msgs::MarkerArray makeCoverageMarkers(const OnlineCoverage& engine, const CoverageModel& model,
+                                                    const std::string& frame, const ros::Time& stamp,
+                                                    const std::optional<Tile>& critical_point)
+{
+  visualization_msgs::MarkerArray out = makeClearMarkers(frame, stamp);
   const double s = model.tileSize();
-  for (const Region& region : engine.regions())
+  const auto& regions = engine.regions();
+  // Lanes: one line list, each region's polyline with its straight runs merged; the newest regions first,
+  // up to kMaxLaneSegments (the whole run shows as ~regions).
+  auto lanes = marker("lanes", 0, visualization_msgs::Marker::LINE_LIST, frame, stamp);
+  lanes.scale.x = 0.12 * s;
+  lanes.color = rgba(0.2f, 0.2f, 0.2f, 1.0f);
+  for (auto region = regions.rbegin(); region != regions.rend(); ++region)
   {
-    auto tiles = marker("regions", region.index, visualization_msgs::Marker::CUBE_LIST, frame, stamp);
-    tiles.scale.x = tiles.scale.y = 0.92 * s;
-    tiles.scale.z = 0.02;
-    tiles.color = regionColour(region.index, 0.55f);
-    auto lane = marker("lanes", region.index, visualization_msgs::Marker::LINE_STRIP, frame, stamp);
-    lane.scale.x = 0.12 * s;
-    lane.color = regionColour(region.index, 1.0f);
-    lane.color.r *= 0.6f, lane.color.g *= 0.6f, lane.color.b *= 0.6f;
-    for (const Tile& t : region.tiles)
+    const std::vector<Tile> v = turningPoints(region->tiles);
+    if (lanes.points.size() / 2 + v.size() > kMaxLaneSegments + 1)
+      break;
+    for (std::size_t k = 1; k < v.size(); ++k)
     {
-      tiles.points.push_back(point(model.tileCenter(t), 0.0));
-      lane.points.push_back(point(model.tileCenter(t), 0.03));
-    }
-    out.markers.push_back(tiles);
-    if (lane.points.size() >= 2)
-      out.markers.push_back(lane);
-
-    auto start = marker("starts", region.index, visualization_msgs::Marker::SPHERE, frame, stamp);
-    start.pose.position = point(model.tileCenter(region.start), 0.1);
-    start.scale.x = start.scale.y = start.scale.z = 0.8 * s;
-    start.color = rgba(0.1f, 0.75f, 0.1f, 1.0f);
-    out.markers.push_back(start);
-    auto end = marker("ends", region.index, visualization_msgs::Marker::SPHERE, frame, stamp);
-    end.pose.position = point(model.tileCenter(region.end), 0.1);
-    end.scale.x = end.scale.y = end.scale.z = 0.8 * s;
-    end.color = rgba(0.85f, 0.1f, 0.1f, 1.0f);
-    out.markers.push_back(end);
-
-    for (int k = 0; k < 2; ++k)
-    {
-      auto label = marker("labels", 2 * region.index + k, visualization_msgs::Marker::TEXT_VIEW_FACING, frame, stamp);
-      label.text = (k == 0 ? "S" : "E") + std::to_string(region.index);
-      label.pose.position = point(model.tileCenter(k == 0 ? region.start : region.end) + Eigen::Vector2d(0, 0.6 * s), 0.3);
-      label.scale.z = 1.2 * s;
-      label.color = rgba(0.05f, 0.05f, 0.05f, 1.0f);
-      out.markers.push_back(label);
+      lanes.points.push_back(point(model.tileCenter(v[k - 1]), 0.03));
+      lanes.points.push_back(point(model.tileCenter(v[k]), 0.03));
     }
   }
+  if (!lanes.points.empty())
+    out.markers.push_back(lanes);
 
-  int id = 0;
-  for (const Backtrack& b : engine.backtracks())
+  // S_i and E_i: two sphere lists and their labels. E_i of the region still growing is not known yet.
+  auto starts = marker("starts", 0, visualization_msgs::Marker::SPHERE_LIST, frame, stamp);
+  auto ends = marker("ends", 0, visualization_msgs::Marker::SPHERE_LIST, frame, stamp);
+  starts.scale.x = starts.scale.y = starts.scale.z = kEndpointDiameter * s;
+  ends.scale = starts.scale;
+  starts.color = rgba(kStartColour);
+  ends.color = rgba(kEndColour);
+  std::vector<LabelRequest> requests;
+  const std::size_t first_labelled = regions.size() > kMaxLabelledRegions ? regions.size() - kMaxLabelledRegions : 0;
+  for (std::size_t k = 0; k < regions.size(); ++k)
   {
-    auto line = marker("backtracks", id++, visualization_msgs::Marker::LINE_STRIP, frame, stamp);
-    line.scale.x = 0.2 * s;
-    line.color = rgba(0.9f, 0.05f, 0.05f, 1.0f);
-    for (const Tile& t : b.waypoints)
-      line.points.push_back(point(model.tileCenter(t), 0.05));
-    if (line.points.size() >= 2)
-      out.markers.push_back(line);
+    const Region& region = regions[k];
+    const bool labelled = k >= first_labelled;
+    starts.points.push_back(point(model.tileCenter(region.start), 0.1));
+    if (labelled)
+      requests.push_back({ model.tileCenter(region.start), "S" + std::to_string(region.index), false });
+    const bool growing = k + 1 == regions.size() && !engine.complete();
+    if (growing)
+      continue;
+    ends.points.push_back(point(model.tileCenter(region.end), 0.1));
+    if (labelled)
+      requests.push_back({ model.tileCenter(region.end), "E" + std::to_string(region.index), true });
   }
+  if (!starts.points.empty())
+    out.markers.push_back(starts);
+  if (!ends.points.empty())
+    out.markers.push_back(ends);
+  const std::vector<LabelPlacement> placed = placeLabels(requests, s);
+  for (std::size_t k = 0; k < requests.size(); ++k)
+  {
+    auto text = marker("labels", static_cast<int>(k), visualization_msgs::Marker::TEXT_VIEW_FACING, frame, stamp);
+    text.text = requests[k].text;
+    text.pose.position = point(placed[k].centre, 0.3);
+    text.scale.z = kLabelHeight * s;
+    text.color = requests[k].is_end ? rgba(0.55f, 0.0f, 0.0f, 1.0f) : rgba(0.0f, 0.35f, 0.0f, 1.0f);
+    out.markers.push_back(text);
+  }
+
+  // Backtracks: one line list of all their segments.
+  auto backtracks = marker("backtracks", 0, visualization_msgs::Marker::LINE_LIST, frame, stamp);
+  backtracks.scale.x = 0.2 * s;
+  backtracks.color = rgba(kBacktrackColour);
+  const auto& all_backtracks = engine.backtracks();
+  for (auto b = all_backtracks.rbegin(); b != all_backtracks.rend(); ++b)
+  {
+    if (backtracks.points.size() / 2 + b->waypoints.size() > kMaxBacktrackSegments + 1)
+      break;
+    for (std::size_t k = 1; k < b->waypoints.size(); ++k)
+    {
+      backtracks.points.push_back(point(model.tileCenter(b->waypoints[k - 1]), 0.05));
+      backtracks.points.push_back(point(model.tileCenter(b->waypoints[k]), 0.05));
+    }
+  }
+  if (!backtracks.points.empty())
+    out.markers.push_back(backtracks);
 
   auto points = marker("backtracking_points", 0, visualization_msgs::Marker::SPHERE_LIST, frame, stamp);
   points.scale.x = points.scale.y = points.scale.z = 0.45 * s;
-  points.color = rgba(1.0f, 0.55f, 0.0f, 1.0f);
+  points.color = rgba(kBacktrackingPointColour);
   for (const Tile& t : engine.backtrackingList().corners().members())
     points.points.push_back(point(model.tileCenter(t), 0.08));
   if (!points.points.empty())
@@ -231,10 +369,28 @@ visualization_msgs::MarkerArray makeCoverageMarkers(const OnlineCoverage& engine
     cp.pose.position = point(model.tileCenter(*critical_point), 0.1);
     cp.scale.x = cp.scale.y = 1.1 * s;
     cp.scale.z = 0.05;
-    cp.color = rgba(0.6f, 0.0f, 0.8f, 0.9f);
+    cp.color = rgba(kCriticalPointColour);
     out.markers.push_back(cp);
   }
   return out;
+}
+
+std::vector<visualization_msgs::Marker> makeFootprintMarkers(double robot_radius, const std::string& base_frame)
+{
+  auto disc = marker("footprint", 0, visualization_msgs::Marker::CYLINDER, base_frame, ros::Time());
+  disc.frame_locked = true;
+  disc.scale.x = disc.scale.y = 2.0 * robot_radius;
+  disc.scale.z = 0.02;
+  disc.pose.position.z = 0.12;
+  disc.color = rgba(kFootprintColour);
+  auto heading = marker("footprint", 1, visualization_msgs::Marker::ARROW, base_frame, ros::Time());
+  heading.frame_locked = true;
+  heading.scale.x = robot_radius;        // length
+  heading.scale.y = 0.25 * robot_radius;  // shaft width
+  heading.scale.z = 0.1 * robot_radius;
+  heading.pose.position.z = 0.14;
+  heading.color = rgba(0.05f, 0.2f, 0.55f, 1.0f);
+  return { disc, heading };
 }
 
 visualization_msgs::MarkerArray makeOctomapMarkers(const octomap::OcTree& tree, const std::string& frame,

@@ -3,6 +3,7 @@
 
 #include <online_coverage/Configure.h>
 #include <online_coverage/core/backtracking_planner.h>
+#include <online_coverage/ros/tile_colours.h>
 
 #include <pluginlib/class_list_macros.hpp>
 #include <pluginlib/class_loader.hpp>
@@ -10,14 +11,23 @@
 
 #include <QComboBox>
 #include <QFormLayout>
+#include <QFrame>
+#include <QGridLayout>
 #include <QGroupBox>
+#include <QGuiApplication>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
 #include <QMetaObject>
+#include <QPainter>
+#include <QPixmap>
 #include <QPushButton>
+#include <QScreen>
+#include <QScrollArea>
+#include <QShowEvent>
 #include <QTimer>
 #include <QVBoxLayout>
+#include <QWindow>
 
 #include <exception>
 #include <utility>
@@ -64,6 +74,56 @@ bool callService(const std::string& name, Srv& srv, QString* error)
   return true;
 }
 
+/// A small square of a colour with a thin dark border, for the legend.
+QLabel* swatch(const Rgba8& c, bool round = false)
+{
+  const int side = 12;
+  QPixmap pixmap(side, side);
+  pixmap.fill(Qt::transparent);
+  QPainter painter(&pixmap);
+  painter.setRenderHint(QPainter::Antialiasing, round);
+  painter.setPen(QColor(60, 60, 60));
+  painter.setBrush(QColor(c.r, c.g, c.b));
+  if (round)
+    painter.drawEllipse(1, 1, side - 2, side - 2);
+  else
+    painter.drawRect(0, 0, side - 1, side - 1);
+  painter.end();
+  auto* l = new QLabel;
+  l->setPixmap(pixmap);
+  l->setFixedSize(side, side);
+  return l;
+}
+
+/// The legend: the five tile states as the Tiles display (colour scheme "map") draws them, and the markers.
+QGroupBox* makeLegend()
+{
+  auto* box = new QGroupBox("Legend");
+  auto* grid = new QGridLayout;
+  grid->setVerticalSpacing(1);
+  grid->setHorizontalSpacing(6);
+  int row = 0;
+  auto add = [&](QLabel* mark, const QString& name, const QString& meaning) {
+    grid->addWidget(mark, row, 0, Qt::AlignVCenter);
+    auto* text = new QLabel(QString("<b>%1</b> %2").arg(name, meaning));
+    text->setWordWrap(true);
+    grid->addWidget(text, row, 1);
+    ++row;
+  };
+  for (TileState s : kAllTileStates)
+    add(swatch(tileColour(s)), toString(s), tileMeaning(s));
+  add(swatch(kStartColour, true), "S<sub>i</sub>", "start of region i (label above-left)");
+  add(swatch(kEndColour, true), "E<sub>i</sub>", "its end, a critical point (label below-right)");
+  add(swatch(kBacktrackColour), "backtrack", "E<sub>i</sub> to S<sub>i+1</sub>");
+  add(swatch(kBacktrackingPointColour, true), "BL", "backtracking points");
+  add(swatch(kCriticalPointColour, true), "critical", "the last backtrack's start");
+  add(swatch(kFootprintColour, true), "robot", "footprint of ~robot_radius, arrow = heading");
+  grid->setColumnStretch(1, 1);
+  box->setLayout(grid);
+  box->setToolTip("tiles: the Tiles display (/coverage/tiles, colour scheme \"map\"); the rest: /coverage/markers");
+  return box;
+}
+
 QStringList declaredPlanners()
 {
   QStringList out;
@@ -83,7 +143,12 @@ QStringList declaredPlanners()
 
 CoveragePanel::CoveragePanel(QWidget* parent) : rviz::Panel(parent)
 {
-  auto* layout = new QVBoxLayout;
+  // Everything sits in a scroll area, so the panel shrinks to whatever height rviz's dock leaves it (1280x720
+  // screens): the topic and the Configure buttons first, then the status, then the legend.
+  auto* content = new QWidget;
+  auto* layout = new QVBoxLayout(content);
+  layout->setContentsMargins(4, 4, 4, 4);
+  layout->setSpacing(4);
 
   auto* topic_row = new QHBoxLayout;
   topic_row->addWidget(new QLabel("Status topic:"));
@@ -92,28 +157,9 @@ CoveragePanel::CoveragePanel(QWidget* parent) : rviz::Panel(parent)
   topic_row->addWidget(topic_edit_);
   layout->addLayout(topic_row);
 
-  auto* status_box = new QGroupBox("Coverage status");
-  auto* form = new QFormLayout;
-  form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
-  form->setVerticalSpacing(2);
-  form->addRow("State:", state_label_ = valueLabel());
-  form->addRow("Coverage:", coverage_label_ = valueLabel());
-  form->addRow("Tiles covered:", tiles_label_ = valueLabel());
-  tiles_label_->setToolTip("covered tiles / known-reachable tiles (sensed traversable, 4-connected to the start)");
-  form->addRow("Regions:", regions_label_ = valueLabel());
-  form->addRow("Backtracks:", backtracks_label_ = valueLabel());
-  form->addRow("Length:", length_label_ = valueLabel());
-  form->addRow("  boustrophedon:", boustrophedon_label_ = valueLabel());
-  form->addRow("  backtracking:", backtracking_label_ = valueLabel());
-  form->addRow("Planner:", planner_label_ = valueLabel());
-  form->addRow("Expanded:", expanded_label_ = valueLabel());
-  form->addRow("Planner time:", time_label_ = valueLabel());
-  form->addRow("Scans:", scans_label_ = valueLabel());
-  status_box->setLayout(form);
-  layout->addWidget(status_box);
-
   auto* config_box = new QGroupBox("Configure");
   auto* config_form = new QFormLayout;
+  config_form->setVerticalSpacing(2);
   planner_combo_ = new QComboBox;
   planner_combo_->setToolTip("backtracking planner plugin (pluginlib)");
   config_form->addRow("Planner:", planner_combo_);
@@ -132,17 +178,51 @@ CoveragePanel::CoveragePanel(QWidget* parent) : rviz::Panel(parent)
   buttons->addWidget(reset_button_);
   buttons->addWidget(snapshot_button_);
   config_form->addRow(buttons);
-  config_box->setLayout(config_form);
-  layout->addWidget(config_box);
-
   message_label_ = new QLabel;
   message_label_->setWordWrap(true);
   message_label_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   message_label_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
-  message_label_->setMinimumHeight(3 * message_label_->fontMetrics().lineSpacing());  // no jumps as messages change
-  layout->addWidget(message_label_);
+  message_label_->setMinimumHeight(2 * message_label_->fontMetrics().lineSpacing());  // no jumps as messages change
+  config_form->addRow(message_label_);
+  config_box->setLayout(config_form);
+  layout->addWidget(config_box);
+
+  auto* status_box = new QGroupBox("Coverage status");
+  auto* form = new QFormLayout;
+  form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+  form->setVerticalSpacing(2);
+  form->addRow("State:", state_label_ = valueLabel());
+  state_label_->setWordWrap(true);
+  coverage_title_ = new QLabel("Coverage:");
+  form->addRow(coverage_title_, coverage_label_ = valueLabel());
+  coverage_label_->setWordWrap(true);
+  tiles_title_ = new QLabel("Tiles covered:");
+  form->addRow(tiles_title_, tiles_label_ = valueLabel());
+  tiles_label_->setToolTip("covered tiles / known-reachable tiles (sensed traversable, 4-connected to the start)");
+  form->addRow("Regions:", regions_label_ = valueLabel());
+  form->addRow("Backtracks:", backtracks_label_ = valueLabel());
+  form->addRow("Length:", length_label_ = valueLabel());
+  form->addRow("  boustrophedon:", boustrophedon_label_ = valueLabel());
+  form->addRow("  backtracking:", backtracking_label_ = valueLabel());
+  form->addRow("Planner:", planner_label_ = valueLabel());
+  form->addRow("Expanded:", expanded_label_ = valueLabel());
+  form->addRow("Planner time:", time_label_ = valueLabel());
+  form->addRow("Scans:", scans_label_ = valueLabel());
+  status_box->setLayout(form);
+  layout->addWidget(status_box);
+
+  layout->addWidget(makeLegend());
   layout->addStretch(1);
-  setLayout(layout);
+
+  auto* scroll = new QScrollArea;
+  scroll->setWidget(content);
+  scroll->setWidgetResizable(true);
+  scroll->setFrameShape(QFrame::NoFrame);
+  scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAsNeeded);
+  auto* outer = new QVBoxLayout;
+  outer->setContentsMargins(0, 0, 0, 0);
+  outer->addWidget(scroll);
+  setLayout(outer);
 
   setPlanners(declaredPlanners(), "online_coverage/TWPS");
 
@@ -289,12 +369,27 @@ void CoveragePanel::refresh()
   QString state = QString("<b><font color='%1'>%2</font></b>").arg(colour, QString::fromStdString(s.state).toHtmlEscaped());
   if (age > kStaleSeconds)
     state += QString(" <font color='#c0392b'>(no status for %1 s)</font>").arg(num(age, 0));
+  // Passive mode (bag.launch): the counts are a plan on what was sensed; nothing was driven or covered.
+  const bool preview = s.preview || s.state == "passive";
+  if (preview)
+  {
+    state += " <i>(plan preview: nothing is driven)</i>";
+    coverage_title_->setText("Preview:");
+    coverage_label_->setText(QString("would cover %1 of %2 known reachable tiles").arg(s.covered_tiles).arg(s.known_reachable_tiles));
+    tiles_title_->setText("Tiles planned:");
+    tiles_label_->setText(QString("%1 / %2 reachable").arg(s.covered_tiles).arg(s.known_reachable_tiles));
+  }
+  else
+  {
+    coverage_title_->setText("Coverage:");
+    coverage_label_->setText(QString("<b>%1 %</b>").arg(num(100.0 * s.coverage_rate, 1)));
+    tiles_title_->setText("Tiles covered:");
+    tiles_label_->setText(QString("%1 / %2 reachable").arg(s.covered_tiles).arg(s.known_reachable_tiles));
+  }
   state_label_->setText(state);
-  coverage_label_->setText(QString("<b>%1 %</b>").arg(num(100.0 * s.coverage_rate, 1)));
-  tiles_label_->setText(QString("%1 / %2 reachable").arg(s.covered_tiles).arg(s.known_reachable_tiles));
   regions_label_->setText(QString::number(s.regions));
   backtracks_label_->setText(QString("%1 (fallback points %2)").arg(s.backtracks).arg(s.fallback_points));
-  length_label_->setText(QString("<b>%1</b> tiles").arg(num(s.coverage_length, 1)));
+  length_label_->setText(QString("<b>%1</b> tiles%2").arg(num(s.coverage_length, 1), preview ? " planned" : ""));
   boustrophedon_label_->setText(QString("%1 tiles").arg(num(s.boustrophedon_length, 1)));
   backtracking_label_->setText(QString("%1 tiles").arg(num(s.backtracking_length, 1)));
   QString planner = QString::fromStdString(s.planner);
@@ -316,6 +411,40 @@ void CoveragePanel::refresh()
     if (c >= 0)
       criterion_combo_->setCurrentIndex(c);
   }
+}
+
+void CoveragePanel::showEvent(QShowEvent* event)
+{
+  rviz::Panel::showEvent(event);
+  if (!layout_reported_)
+  {
+    layout_reported_ = true;
+    QTimer::singleShot(2000, this, &CoveragePanel::reportLayout);  // after rviz has laid out its docks
+  }
+}
+
+void CoveragePanel::reportLayout()
+{
+  QWidget* win = window();
+  // The part of the button that can be painted: clipped by the scroll area, the dock and the window.
+  const QRect visible = apply_button_->visibleRegion().boundingRect();
+  const bool whole = apply_button_->isVisible() && visible == apply_button_->rect();
+  const QRect in_window(apply_button_->mapTo(win, QPoint(0, 0)), apply_button_->size());
+  const bool inside = win->rect().contains(in_window);
+  const QScreen* screen = win->windowHandle() ? win->windowHandle()->screen() : QGuiApplication::primaryScreen();
+  const QRect screen_rect = screen ? screen->geometry() : QRect();
+  const bool fits = screen_rect.contains(win->frameGeometry());
+  const auto text = [](const QRect& r) {
+    return QString("%1x%2+%3+%4").arg(r.width()).arg(r.height()).arg(r.x()).arg(r.y()).toStdString();
+  };
+  const std::string summary = "CoveragePanel: Apply button " + text(in_window) + " in a " + text(win->frameGeometry()) +
+                              " window on a " + text(screen_rect) + " screen: " +
+                              (whole && inside ? "fully visible" : "cut off") + ", window " +
+                              (fits ? "fits the screen" : "larger than the screen");
+  if (whole && inside && fits)
+    ROS_INFO_STREAM(summary);
+  else
+    ROS_WARN_STREAM(summary << " (scroll the Coverage panel, or give rviz's left dock more height)");
 }
 
 void CoveragePanel::setPlanners(const QStringList& planners, const QString& current)

@@ -193,24 +193,47 @@ TEST_F(CoverageRunTest, CompletesWithTheNamedPlannerAndReportsItsTopics)
   EXPECT_GT(status_->scans_inserted, 0u);
   EXPECT_GT(status_->coverage_length, 0.0);
 
-  // Markers: one S/E pair per region, labelled S1, E1, ...
+  // Markers: one S/E sphere pair per region (one sphere list each), labelled S1, E1, ...; the robot's
+  // footprint in its own frame.
   ASSERT_TRUE(waitFor([&] { return markers_ && tiles_ && coverage_path_ && backtracking_path_; }, 10.0));
   std::set<std::string> labels;
-  std::size_t starts = 0, ends = 0;
+  std::size_t starts = 0, ends = 0, footprint = 0;
+  auto count = [&] {
+    labels.clear();
+    starts = ends = footprint = 0;
+    for (const auto& m : markers_->markers)
+    {
+      if (m.ns == "labels")
+        labels.insert(m.text);
+      if (m.ns == "starts")
+        starts += m.points.size();
+      if (m.ns == "ends")
+        ends += m.points.size();
+      footprint += m.ns == "footprint";
+    }
+    return ends == status_->regions;
+  };
+  // ~markers follows at ~visualization_rate: wait for the one that shows the final state (E_i of the last
+  // region appears once the coverage is complete).
+  waitFor(count, 10.0);
   for (const auto& m : markers_->markers)
   {
-    if (m.ns == "labels")
-      labels.insert(m.text);
-    starts += m.ns == "starts";
-    ends += m.ns == "ends";
-    if (m.action == visualization_msgs::Marker::ADD)
+    if (m.ns == "footprint")
+    {
+      EXPECT_EQ(m.header.frame_id, "base_link");
+    }
+    else if (m.action == visualization_msgs::Marker::ADD)
+    {
       EXPECT_EQ(m.header.frame_id, "map");
+    }
   }
   EXPECT_TRUE(labels.count("S1")) << "no S1 label";
   EXPECT_TRUE(labels.count("E1")) << "no E1 label";
   EXPECT_EQ(starts, status_->regions);
   EXPECT_EQ(ends, status_->regions);
   EXPECT_EQ(labels.size(), 2 * status_->regions);
+  EXPECT_EQ(footprint, 2u);
+  EXPECT_LE(markers_->markers.size(), 1 + 6 + 2 + 2 * status_->regions) << "a handful of list markers and the labels";
 
   // Tiles: one cell per tile of the robot's size, in the map frame, covered cells present.
   EXPECT_EQ(tiles_->header.frame_id, "map");

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs rviz with an rviz config under Xvfb against a private roscore, with a fake /coverage/status publisher.
+# Runs rviz with an rviz config under Xvfb (a 1280x720 screen) against a private roscore, with a fake /coverage/status publisher.
 #   run_rviz_xvfb.sh CONFIG OUTDIR [SECONDS]
 # Writes into OUTDIR: rviz.log (rviz's stdout+stderr), alive (when rviz still ran after SECONDS),
 # shot.png (the Xvfb screen just before rviz is stopped), roscore.log, pub.log.
@@ -46,7 +46,7 @@ rostopic pub -r 2 /coverage/status online_coverage/CoverageStatus \
     planner_seconds: 0.0021, scans_inserted: 77, scans_rejected: 1}" >"$OUT/pub.log" 2>&1 &
 PUB=$!
 
-xvfb-run -a -s "-screen 0 1280x800x24" bash -c '
+xvfb-run -a -s "-screen 0 1280x720x24" bash -c '
   rviz -d "$1" >"$2/rviz.log" 2>&1 &
   RV=$!
   sleep "$3"

@@ -1,6 +1,8 @@
-// rviz loads rviz/coverage.rviz with online_coverage/CoveragePanel under Xvfb (private roscore, a fake
-// /coverage/status publisher, no coverage nodelet) and runs cleanly: alive after 12 s, no errors in its
-// log, the panel reports its topic and the first status, and the screen is not blank.
+// rviz loads rviz/coverage.rviz with online_coverage/CoveragePanel under Xvfb on a 1280x720 screen (private
+// roscore, a fake /coverage/status publisher, no coverage nodelet) and runs cleanly: alive after 12 s, no
+// errors in its log, the panel reports its topic and the first status, its Apply button lies fully inside
+// the window and the window fits the screen, and the screen is not blank. The config shows the tiles and
+// the regions as one OccupancyGrid each (rviz Map displays), not as markers.
 #include <gtest/gtest.h>
 
 #include <stb/stb_image.h>
@@ -48,6 +50,31 @@ bool harmless(const std::string& line)
 }
 }  // namespace
 
+// The config draws the tiles and the region tints as one nav_msgs/OccupancyGrid each (a texture in rviz, one
+// message per tick whatever the number of tiles), with a frame rate of at least 20 fps.
+TEST(RvizConfig, TilesAndRegionsAreMapDisplays)
+{
+  const std::string cfg = readFile(RVIZ_CONFIG);
+  ASSERT_FALSE(cfg.empty()) << RVIZ_CONFIG;
+  auto display = [&](const std::string& topic) {
+    // The display block that names this topic: from the "- " before it to the topic line.
+    const auto at = cfg.find("Topic: " + topic + "\n");
+    if (at == std::string::npos)
+      return std::string();
+    const auto begin = cfg.rfind("    - ", at);
+    return cfg.substr(begin, at - begin);
+  };
+  const std::string tiles = display("/coverage/tiles");
+  EXPECT_TRUE(contains(tiles, "Class: rviz/Map")) << tiles;
+  EXPECT_TRUE(contains(tiles, "Color Scheme: map")) << tiles;
+  const std::string regions = display("/coverage/regions");
+  EXPECT_TRUE(contains(regions, "Class: rviz/Map")) << regions;
+  EXPECT_TRUE(contains(regions, "Color Scheme: costmap")) << regions;
+  EXPECT_TRUE(contains(cfg, "Frame Rate: 30")) << "rviz's frame rate is capped below 30 fps";
+  EXPECT_TRUE(contains(cfg, "Width: 1280")) << "the window is not 1280 wide";
+  EXPECT_TRUE(contains(cfg, "Height: 720")) << "the window is not 720 high";
+}
+
 TEST(RvizPanel, LoadsUnderXvfb)
 {
   for (const char* program : { "xvfb-run", "rviz", "roscore", "rostopic", "import" })
@@ -81,6 +108,11 @@ TEST(RvizPanel, LoadsUnderXvfb)
   EXPECT_TRUE(contains(log, "CoveragePanel: first status on /coverage/status: exploring, 42 tiles covered"))
       << "the panel did not receive /coverage/status; fake publisher: " << readFile(out / "pub.log");
 
+  // The panel's own report of its layout, 2 s after it was shown (CoveragePanel::reportLayout).
+  EXPECT_TRUE(contains(log, "CoveragePanel: Apply button")) << "the panel did not report its layout";
+  EXPECT_TRUE(contains(log, "fully visible")) << "the Apply button is cut off at 1280x720";
+  EXPECT_TRUE(contains(log, "window fits the screen")) << "rviz's window is larger than 1280x720";
+
   std::istringstream lines(log);
   std::string line;
   while (std::getline(lines, line))
@@ -102,7 +134,7 @@ TEST(RvizPanel, LoadsUnderXvfb)
   unsigned char* px = stbi_load((out / "shot.png").c_str(), &w, &h, &n, 3);
   ASSERT_NE(px, nullptr) << "no screenshot: " << run_log;
   EXPECT_EQ(w, 1280);
-  EXPECT_EQ(h, 800);
+  EXPECT_EQ(h, 720);
   std::set<unsigned> colours;
   for (int i = 0; i < w * h && colours.size() < 64; i += 97)
     colours.insert((unsigned{ px[3 * i] } << 16) | (unsigned{ px[3 * i + 1] } << 8) | px[3 * i + 2]);

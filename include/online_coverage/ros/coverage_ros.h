@@ -214,6 +214,7 @@ private:
 
   ros::Publisher goal_pub_, tiles_pub_, coverage_path_pub_, backtracking_path_pub_, markers_pub_,
       octomap_markers_pub_, status_pub_, plan_pub_;
+  ros::Publisher regions_pub_;  //!< ~regions: the region tints as one OccupancyGrid (visualization.h)
   ros::ServiceServer reset_srv_, save_srv_, snapshot_srv_, configure_srv_, pause_srv_, resume_srv_, stop_srv_;
   ros::Timer control_timer_, visualization_timer_, snapshot_timer_, autosave_timer_;
   std::mutex save_mutex_;  //!< serialises saves (~save and autosave); taken before mutex_, never while holding it

@@ -28,6 +28,7 @@ class QComboBox;
 class QLabel;
 class QLineEdit;
 class QPushButton;
+class QShowEvent;
 class QTimer;
 
 namespace online_coverage
@@ -54,12 +55,18 @@ public:
   /// The namespace of a status topic: "/coverage/status" -> "/coverage", "status" -> "".
   static std::string topicNamespace(const std::string& topic);
 
+protected:
+  /// Once, a moment after the panel is first shown: logs whether the Apply button lies fully inside the
+  /// visible part of the panel and of rviz's window, and whether that window fits the screen.
+  void showEvent(QShowEvent* event) override;
+
 private Q_SLOTS:
   void onTopicEdited();
   void onApply();
   void onReset();
   void onSnapshot();
   void refresh();  //!< repaints the status labels (GUI thread)
+  void reportLayout();
 
 private:
   void subscribe(const QString& topic);
@@ -88,8 +95,12 @@ private:
   std::atomic<bool> busy_{ false };
 
   QLineEdit* topic_edit_;
+  bool layout_reported_ = false;
+
   QLabel* state_label_;
+  QLabel* coverage_title_;  //!< "Coverage:", or "Preview:" in passive mode
   QLabel* coverage_label_;
+  QLabel* tiles_title_;
   QLabel* tiles_label_;
   QLabel* regions_label_;
   QLabel* backtracks_label_;
