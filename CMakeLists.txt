@@ -326,4 +326,7 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(test_visualization online_coverage_ros)
     target_compile_definitions(test_visualization PRIVATE ${OC_TEST_DEFS})
   endif()
+  # Load generator for measuring rviz's frame rate on a large run (README, rviz); not installed.
+  add_executable(publish_large_run EXCLUDE_FROM_ALL test/rviz/publish_large_run.cpp)
+  target_link_libraries(publish_large_run online_coverage_ros)
 endif()

@@ -310,8 +310,9 @@ TEST(CoverageMarkers, AHandfulOfListsOnMap1)
   ASSERT_EQ(boxes.size(), 2 * regions.size());
   for (const auto& m : a.markers)
   {
-    if (m.ns == "labels")
-      EXPECT_DOUBLE_EQ(m.scale.z, oc::kLabelHeight * model.tileSize());
+    if (m.ns != "labels")
+      continue;
+    EXPECT_DOUBLE_EQ(m.scale.z, oc::kLabelHeight * model.tileSize());
   }
   EXPECT_EQ(overlaps(boxes), 0u);
 }

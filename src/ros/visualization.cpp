@@ -194,7 +194,7 @@ std::vector<LabelPlacement> placeLabels(const std::vector<LabelRequest>& request
     };
     const double gap = kLabelGap * tile_size;
     std::optional<LabelPlacement> chosen;
-    for (int ring = 0; ring < 2 && !chosen; ++ring)
+    for (int ring = 0; ring < kLabelRings && !chosen; ++ring)
       for (const auto& d : order)
       {
         const LabelPlacement p = at(d[0], d[1], gap + ring * h);
@@ -333,7 +333,7 @@ visualization_msgs::MarkerArray makeCoverageMarkers(const OnlineCoverage& engine
     text.text = requests[k].text;
     text.pose.position = point(placed[k].centre, 0.3);
     text.scale.z = kLabelHeight * s;
-    text.color = requests[k].is_end ? rgba(0.55f, 0.0f, 0.0f, 1.0f) : rgba(0.0f, 0.35f, 0.0f, 1.0f);
+    text.color = rgba(0.02f, 0.02f, 0.02f, 1.0f);  // black reads on white tiles and on every tint
     out.markers.push_back(text);
   }
 

@@ -11,7 +11,10 @@ SECONDS_ALIVE="${3:-12}"
 mkdir -p "$OUT"
 rm -f "$OUT/alive" "$OUT/shot.png" "$OUT/rviz.log"
 
-PORT="$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')"
+# OC_RVIZ_PORT / OC_RVIZ_DISPLAY pin the roscore port and the X display number (default: a free port, xvfb-run -a).
+PORT="${OC_RVIZ_PORT:-$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')}"
+XVFB_SERVER="-a"
+[ -n "${OC_RVIZ_DISPLAY:-}" ] && XVFB_SERVER="-n ${OC_RVIZ_DISPLAY}"
 export ROS_MASTER_URI="http://127.0.0.1:$PORT"
 export ROS_HOSTNAME=127.0.0.1
 export ROS_HOME="$OUT/ros_home"
@@ -46,7 +49,7 @@ rostopic pub -r 2 /coverage/status online_coverage/CoverageStatus \
     planner_seconds: 0.0021, scans_inserted: 77, scans_rejected: 1}" >"$OUT/pub.log" 2>&1 &
 PUB=$!
 
-xvfb-run -a -s "-screen 0 1280x720x24" bash -c '
+xvfb-run $XVFB_SERVER -s "-screen 0 1280x720x24" bash -c '
   rviz -d "$1" >"$2/rviz.log" 2>&1 &
   RV=$!
   sleep "$3"

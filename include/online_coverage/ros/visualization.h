@@ -56,9 +56,10 @@ constexpr std::size_t kMaxLaneSegments = 10000;     //!< lane segments (straight
 constexpr std::size_t kMaxBacktrackSegments = 10000;  //!< backtrack segments, newest backtracks first
 
 /// Sizes of the coverage markers, in tiles (they scale with the tile, so labels fit a tile at any radius).
-constexpr double kLabelHeight = 0.6;     //!< text height of S_i / E_i [tiles]
-constexpr double kLabelGap = 0.2;        //!< gap between a label's box and its tile centre [tiles]
+constexpr double kLabelHeight = 1.0;     //!< text height of S_i / E_i [tiles]
+constexpr double kLabelGap = 0.25;       //!< gap between a label's box and its tile centre [tiles]
 constexpr double kLabelCharWidth = 0.8;  //!< width of one character, as a fraction of the text height (estimate)
+constexpr int kLabelRings = 4;           //!< rings of eight places tried around a crowded anchor, one text height apart
 constexpr double kEndpointDiameter = 0.5;  //!< spheres at S_i / E_i [tiles]
 
 /// A text label to place next to a point: S_i (preferably above-left of its tile) or E_i (below-right).
@@ -82,8 +83,9 @@ bool labelsOverlap(const LabelPlacement& a, const LabelPlacement& b);
 
 /**
  * Places labels in request order, each in the first of eight positions around its anchor (starting with
- * the preferred corner, then the sides, then the other corners, and the same again one box further out)
- * whose box overlaps no label placed before; when all collide, the preferred corner. Text height
+ * the preferred corner, then the sides, then the other corners; then the same up to kLabelRings - 1 more
+ * times, each one text height further out) whose box overlaps no label placed before; when all collide,
+ * the preferred corner. Text height
  * kLabelHeight tiles, so the result scales with the tile size. Linear in the number of labels (a hash of
  * the placed boxes by tile).
  */
