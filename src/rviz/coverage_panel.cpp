@@ -25,10 +25,12 @@
 #include <QScreen>
 #include <QScrollArea>
 #include <QShowEvent>
+#include <QTabWidget>
 #include <QTimer>
 #include <QVBoxLayout>
 #include <QWindow>
 
+#include <algorithm>
 #include <exception>
 #include <utility>
 
@@ -39,6 +41,7 @@ namespace
 constexpr double kServiceWaitSeconds = 1.0;  //!< how long a call waits for the service to appear
 constexpr double kStaleSeconds = 5.0;         //!< wall time after which the status is shown as old
 const char* const kTopicKey = "Status Topic";
+const char* const kTabKey = "Tab";  //!< the tab shown: "Status" or "Legend"
 
 QString num(double v, int decimals)
 {
@@ -95,32 +98,40 @@ QLabel* swatch(const Rgba8& c, bool round = false)
   return l;
 }
 
-/// The legend: the five tile states as the Tiles display (colour scheme "map") draws them, and the markers.
-QGroupBox* makeLegend()
+/// The legend, in two columns: the five tile states as the Tiles display (colour scheme "map") draws them,
+/// and the markers; what each means is in its tooltip.
+QWidget* makeLegend()
 {
-  auto* box = new QGroupBox("Legend");
+  auto* box = new QWidget;
   auto* grid = new QGridLayout;
-  grid->setVerticalSpacing(1);
-  grid->setHorizontalSpacing(6);
-  int row = 0;
-  auto add = [&](QLabel* mark, const QString& name, const QString& meaning) {
-    grid->addWidget(mark, row, 0, Qt::AlignVCenter);
-    auto* text = new QLabel(QString("<b>%1</b> %2").arg(name, meaning));
-    text->setWordWrap(true);
-    grid->addWidget(text, row, 1);
-    ++row;
+  grid->setContentsMargins(6, 4, 6, 4);
+  grid->setVerticalSpacing(2);
+  grid->setHorizontalSpacing(5);
+  int row[2] = { 0, 0 };
+  auto add = [&](int column, QLabel* mark, const QString& name, const QString& meaning) {
+    auto* text = new QLabel(name);
+    text->setToolTip(meaning);
+    mark->setToolTip(meaning);
+    grid->addWidget(mark, row[column], 2 * column, Qt::AlignVCenter);
+    grid->addWidget(text, row[column], 2 * column + 1);
+    ++row[column];
   };
   for (TileState s : kAllTileStates)
-    add(swatch(tileColour(s)), toString(s), tileMeaning(s));
-  add(swatch(kStartColour, true), "S<sub>i</sub>", "start of region i (label above-left)");
-  add(swatch(kEndColour, true), "E<sub>i</sub>", "its end, a critical point (label below-right)");
-  add(swatch(kBacktrackColour), "backtrack", "E<sub>i</sub> to S<sub>i+1</sub>");
-  add(swatch(kBacktrackingPointColour, true), "BL", "backtracking points");
-  add(swatch(kCriticalPointColour, true), "critical", "the last backtrack's start");
-  add(swatch(kFootprintColour, true), "robot", "footprint of ~robot_radius, arrow = heading");
+    add(0, swatch(tileColour(s)), toString(s), tileMeaning(s));
+  add(1, swatch(kStartColour, true), "S<sub>i</sub> start", "start of region i; its label sits above-left");
+  add(1, swatch(kEndColour, true), "E<sub>i</sub> end", "end of region i, a critical point; its label sits below-right");
+  add(1, swatch(kBacktrackColour), "backtrack", "the path from E_i to S_(i+1)");
+  add(1, swatch(kBacktrackingPointColour, true), "BL points", "the backtracking points");
+  add(1, swatch(kCriticalPointColour, true), "critical", "where the last backtrack started");
+  add(1, swatch(kFootprintColour, true), "robot", "the footprint: a disc of ~robot_radius, the arrow its heading");
+  auto* note = new QLabel("<small>covered tiles are tinted by their region (Regions display)</small>");
+  note->setWordWrap(true);
+  const int last = std::max(row[0], row[1]);
+  grid->addWidget(note, last, 0, 1, 4);
+  grid->setRowStretch(last + 1, 1);  // the rows stay compact when the Status tab is taller
   grid->setColumnStretch(1, 1);
+  grid->setColumnStretch(3, 1);
   box->setLayout(grid);
-  box->setToolTip("tiles: the Tiles display (/coverage/tiles, colour scheme \"map\"); the rest: /coverage/markers");
   return box;
 }
 
@@ -182,12 +193,12 @@ CoveragePanel::CoveragePanel(QWidget* parent) : rviz::Panel(parent)
   message_label_->setWordWrap(true);
   message_label_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   message_label_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
-  message_label_->setMinimumHeight(2 * message_label_->fontMetrics().lineSpacing());  // no jumps as messages change
+  message_label_->setMinimumHeight(message_label_->fontMetrics().lineSpacing());
   config_form->addRow(message_label_);
   config_box->setLayout(config_form);
   layout->addWidget(config_box);
 
-  auto* status_box = new QGroupBox("Coverage status");
+  auto* status_box = new QWidget;
   auto* form = new QFormLayout;
   form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
   form->setVerticalSpacing(2);
@@ -209,9 +220,12 @@ CoveragePanel::CoveragePanel(QWidget* parent) : rviz::Panel(parent)
   form->addRow("Planner time:", time_label_ = valueLabel());
   form->addRow("Scans:", scans_label_ = valueLabel());
   status_box->setLayout(form);
-  layout->addWidget(status_box);
-
-  layout->addWidget(makeLegend());
+  // The status and the legend share one place below Configure, as tabs (short docks).
+  tabs_ = new QTabWidget;
+  tabs_->addTab(status_box, "Status");
+  tabs_->addTab(makeLegend(), "Legend");
+  tabs_->setTabToolTip(1, "the tile colours of the Tiles display and the markers");
+  layout->addWidget(tabs_);
   layout->addStretch(1);
 
   auto* scroll = new QScrollArea;
@@ -227,6 +241,7 @@ CoveragePanel::CoveragePanel(QWidget* parent) : rviz::Panel(parent)
   setPlanners(declaredPlanners(), "online_coverage/TWPS");
 
   connect(topic_edit_, &QLineEdit::editingFinished, this, &CoveragePanel::onTopicEdited);
+  connect(tabs_, &QTabWidget::currentChanged, this, [this](int) { Q_EMIT configChanged(); });
   connect(apply_button_, &QPushButton::clicked, this, &CoveragePanel::onApply);
   connect(reset_button_, &QPushButton::clicked, this, &CoveragePanel::onReset);
   connect(snapshot_button_, &QPushButton::clicked, this, &CoveragePanel::onSnapshot);
@@ -255,6 +270,13 @@ void CoveragePanel::load(const rviz::Config& config)
 {
   rviz::Panel::load(config);
   QString topic;
+  QString tab;
+  if (config.mapGetString(kTabKey, &tab))
+  {
+    for (int k = 0; k < tabs_->count(); ++k)
+      if (tabs_->tabText(k) == tab)
+        tabs_->setCurrentIndex(k);
+  }
   if (config.mapGetString(kTopicKey, &topic) && !topic.trimmed().isEmpty())
   {
     topic_edit_->setText(topic.trimmed());
@@ -266,6 +288,7 @@ void CoveragePanel::save(rviz::Config config) const
 {
   rviz::Panel::save(config);
   config.mapSetValue(kTopicKey, topic_);
+  config.mapSetValue(kTabKey, tabs_->tabText(tabs_->currentIndex()));
 }
 
 std::string CoveragePanel::topicNamespace(const std::string& topic)

@@ -1,5 +1,7 @@
 // The rviz panel of the coverage nodelet (online_coverage/CoveragePanel): shows the live
-// online_coverage/CoverageStatus and calls the nodelet's ~configure, ~reset and ~snapshot services.
+// online_coverage/CoverageStatus (or, in passive mode, says it is a plan preview), a legend of the tile and
+// marker colours, and calls the nodelet's ~configure, ~reset and ~snapshot services. It scrolls, so that it
+// fits a short dock (1280x720).
 //
 // Threading: status messages may arrive on whichever thread spins the global callback queue; the panel
 // only copies them under a mutex and repaints on the GUI thread. Service calls run on one worker thread
@@ -29,6 +31,7 @@ class QLabel;
 class QLineEdit;
 class QPushButton;
 class QShowEvent;
+class QTabWidget;
 class QTimer;
 
 namespace online_coverage
@@ -117,6 +120,7 @@ private:
   QPushButton* reset_button_;
   QPushButton* snapshot_button_;
   QLabel* message_label_;
+  QTabWidget* tabs_;  //!< "Status" and "Legend"
   QTimer* timer_;
 };
 
