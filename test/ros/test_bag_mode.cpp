@@ -41,6 +41,7 @@ TEST(BagMode, BuildsTilesAndAPlanWithoutGoals)
   ASSERT_TRUE(status) << "no /coverage/status";
   ASSERT_TRUE(tiles) << "no /coverage/tiles";
   EXPECT_EQ(status->state, "passive");
+  EXPECT_TRUE(status->preview) << "a passive run's status must say it is a plan preview";
   EXPECT_GT(status->scans_inserted, 0u);
   EXPECT_GE(status->regions, 1u) << "no plan preview";
   EXPECT_GE(counts(0) + counts(30), min_free) << "too few free tiles mapped from the bag";

@@ -227,6 +227,7 @@ TEST_F(CoverageRunTest, CompletesWithTheNamedPlannerAndReportsItsTopics)
       EXPECT_EQ(m.header.frame_id, "map");
     }
   }
+  EXPECT_FALSE(status_->preview) << "a driving run is no preview";
   EXPECT_TRUE(labels.count("S1")) << "no S1 label";
   EXPECT_TRUE(labels.count("E1")) << "no E1 label";
   EXPECT_EQ(starts, status_->regions);
