@@ -285,6 +285,9 @@ TEST(CoverageMarkers, AHandfulOfListsOnMap1)
     tinted += tint.data[k] != oc::kRegionNone;
   }
   EXPECT_EQ(tinted, model.count(TileState::kCovered));
+  const nav_msgs::OccupancyGrid empty = oc::makeEmptyRegionGrid(model, "map", kStamp);
+  EXPECT_EQ(empty.info.width, tint.info.width);
+  EXPECT_EQ(empty.data, std::vector<std::int8_t>(model.size(), oc::kRegionNone));
 
   // The lanes: segments whose lengths add up to each region's path (collinear steps merged, nothing lost).
   const auto* lanes = find(a, "lanes");

@@ -884,6 +884,10 @@ void CoverageRos::onVisualization(const ros::TimerEvent&)
       backtracking_path_pub_.publish(makePath(last, *model, params_.map_frame, stamp));
     }
   }
+  else if (regions_pub_.getNumSubscribers() > 0)
+  {
+    regions_pub_.publish(makeEmptyRegionGrid(*model_, params_.map_frame, stamp));  // nothing stale after ~reset
+  }
   if (markers_pub_.getNumSubscribers() > 0)
   {
     // The coverage's markers once it started, and always the robot's footprint (it follows base_frame).

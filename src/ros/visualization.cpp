@@ -224,11 +224,18 @@ std::int8_t regionShade(int region_index)
   return static_cast<std::int8_t>(k < kBlueRed ? 1 + k : -128 + (k - kBlueRed));
 }
 
-nav_msgs::OccupancyGrid makeRegionGrid(const OnlineCoverage& engine, const CoverageModel& model,
-                                       const std::string& frame, const ros::Time& stamp)
+nav_msgs::OccupancyGrid makeEmptyRegionGrid(const CoverageModel& model, const std::string& frame,
+                                            const ros::Time& stamp)
 {
   nav_msgs::OccupancyGrid g = makeTileGrid(model, frame, stamp);
   std::fill(g.data.begin(), g.data.end(), kRegionNone);
+  return g;
+}
+
+nav_msgs::OccupancyGrid makeRegionGrid(const OnlineCoverage& engine, const CoverageModel& model,
+                                       const std::string& frame, const ros::Time& stamp)
+{
+  nav_msgs::OccupancyGrid g = makeEmptyRegionGrid(model, frame, stamp);
   for (const Region& region : engine.regions())
   {
     const std::int8_t shade = regionShade(region.index);

@@ -50,6 +50,10 @@ std::int8_t regionShade(int region_index);
 nav_msgs::OccupancyGrid makeRegionGrid(const OnlineCoverage& engine, const CoverageModel& model,
                                        const std::string& frame, const ros::Time& stamp);
 
+/// The regions grid before the coverage started (after ~reset): the model's size, every tile kRegionNone.
+nav_msgs::OccupancyGrid makeEmptyRegionGrid(const CoverageModel& model, const std::string& frame,
+                                            const ros::Time& stamp);
+
 /// Budgets of the coverage markers: rviz gets at most this much however long the run is (newest first).
 constexpr std::size_t kMaxLabelledRegions = 100;   //!< S_i / E_i labels of the newest regions only
 constexpr std::size_t kMaxLaneSegments = 10000;     //!< lane segments (straight runs merged), newest regions first
