@@ -1,5 +1,7 @@
 // The rviz panel of the coverage nodelet (online_coverage/CoveragePanel): shows the live
-// online_coverage/CoverageStatus and calls the nodelet's ~configure, ~reset and ~snapshot services.
+// online_coverage/CoverageStatus (or, in passive mode, says it is a plan preview), a legend of the tile and
+// marker colours, and calls the nodelet's ~configure, ~reset and ~snapshot services. It scrolls, so that it
+// fits a short dock (1280x720).
 //
 // Threading: status messages may arrive on whichever thread spins the global callback queue; the panel
 // only copies them under a mutex and repaints on the GUI thread. Service calls run on one worker thread
@@ -28,6 +30,8 @@ class QComboBox;
 class QLabel;
 class QLineEdit;
 class QPushButton;
+class QShowEvent;
+class QTabWidget;
 class QTimer;
 
 namespace online_coverage
@@ -54,12 +58,18 @@ public:
   /// The namespace of a status topic: "/coverage/status" -> "/coverage", "status" -> "".
   static std::string topicNamespace(const std::string& topic);
 
+protected:
+  /// Once, a moment after the panel is first shown: logs whether the Apply button lies fully inside the
+  /// visible part of the panel and of rviz's window, and whether that window fits the screen.
+  void showEvent(QShowEvent* event) override;
+
 private Q_SLOTS:
   void onTopicEdited();
   void onApply();
   void onReset();
   void onSnapshot();
   void refresh();  //!< repaints the status labels (GUI thread)
+  void reportLayout();
 
 private:
   void subscribe(const QString& topic);
@@ -88,8 +98,12 @@ private:
   std::atomic<bool> busy_{ false };
 
   QLineEdit* topic_edit_;
+  bool layout_reported_ = false;
+
   QLabel* state_label_;
+  QLabel* coverage_title_;  //!< "Coverage:", or "Preview:" in passive mode
   QLabel* coverage_label_;
+  QLabel* tiles_title_;
   QLabel* tiles_label_;
   QLabel* regions_label_;
   QLabel* backtracks_label_;
@@ -106,6 +120,7 @@ private:
   QPushButton* reset_button_;
   QPushButton* snapshot_button_;
   QLabel* message_label_;
+  QTabWidget* tabs_;  //!< "Status" and "Legend"
   QTimer* timer_;
 };
 
