@@ -5,11 +5,15 @@
 #include <online_coverage/core/planners.h>
 #include <online_coverage/core/run.h>
 #include <online_coverage/mapping/laser_sensor.h>
+#include <online_coverage/mapping/tile_projection.h>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <mutex>
+#include <limits>
 #include <sstream>
 #include <thread>
 
@@ -105,6 +109,138 @@ TEST(LaserCoverage, EveryMapEveryPlannerReaches97PercentWithoutCollision)
     EXPECT_TRUE(o.collisions.empty()) << o.name << ": " << o.collisions.size() << " collisions, first: "
                                       << (o.collisions.empty() ? "" : o.collisions.front());
   }
+}
+
+namespace
+{
+/// The least distance [m] from the segment p-q to a non-free pixel of the map (the physical clearance of a
+/// disc swept along it), sampled every quarter pixel; only pixels within `reach` of the segment are looked at.
+double clearance(const oc::GroundTruth& gt, const Eigen::Vector2d& p, const Eigen::Vector2d& q, double reach)
+{
+  const double res = gt.metadata.resolution;
+  const Eigen::Vector2d o = gt.metadata.origin.head<2>();
+  const int h = gt.image.height;
+  const int c0 = std::max(0, static_cast<int>(std::floor((std::min(p.x(), q.x()) - reach - o.x()) / res)));
+  const int c1 = std::min(gt.image.width - 1, static_cast<int>(std::floor((std::max(p.x(), q.x()) + reach - o.x()) / res)));
+  const int y0 = static_cast<int>(std::floor((std::min(p.y(), q.y()) - reach - o.y()) / res));
+  const int y1 = static_cast<int>(std::floor((std::max(p.y(), q.y()) + reach - o.y()) / res));
+  const int samples = 1 + static_cast<int>(std::ceil((q - p).norm() / (res / 4)));
+  double best = std::numeric_limits<double>::infinity();
+  for (int yi = std::max(0, y0); yi <= std::min(h - 1, y1); ++yi)
+    for (int c = c0; c <= c1; ++c)
+    {
+      const int r = h - 1 - yi;
+      if (gt.image.isFree(c, r))
+        continue;
+      const Eigen::Vector2d lo = o + Eigen::Vector2d(c, yi) * res, hi = lo + Eigen::Vector2d(res, res);
+      for (int k = 0; k <= samples; ++k)
+      {
+        const Eigen::Vector2d x = p + (q - p) * (static_cast<double>(k) / samples);
+        const Eigen::Vector2d d = (lo - x).cwiseMax(x - hi).cwiseMax(Eigen::Vector2d::Zero());
+        best = std::min(best, d.norm());
+      }
+    }
+  return best;
+}
+
+struct SweepOutcome
+{
+  std::string name;
+  double rate = 0.0;
+  std::vector<std::string> collisions;
+  std::string error;
+};
+
+SweepOutcome sweepOne(const std::string& map, double radius)
+{
+  SweepOutcome out;
+  out.name = map + " r=" + std::to_string(radius);
+  try
+  {
+    const oc::GroundTruth gt = oc::loadGroundTruth(std::string(MAPS_DIR) + "/" + map + ".yaml", radius);
+    ocm::LaserSensorConfig config;
+    config.map.resolution = ocm::alignedVoxelSize(gt.tile_size, gt.origin).resolution;  // what coverage_bench and
+                                                                                        // the nodelet choose
+    ocm::LaserSensor sensor(gt, config);
+    auto planner = oc::makePlanner("TWPS");
+    const oc::RunRecord run = oc::simulateCoverage(gt, map, sensor, *planner, oc::defaultStart(gt));
+    out.rate = run.metrics.coverage_rate;
+    // The robot's disc at every covered tile's centre and along every backtrack segment keeps clear of every
+    // obstacle pixel (a tile can hold an obstacle pixel in a corner, beyond the disc, that the laser saw only
+    // after the tile was covered: the tiling calls it an obstacle, the robot never touched it).
+    const double tol = 1e-6;
+    for (const oc::Region& r : run.regions)
+      for (const oc::Tile& t : r.tiles)
+      {
+        const Eigen::Vector2d c = gt.tileCenter(t);
+        if (!gt.isFree(t) && clearance(gt, c, c, radius) < radius - tol)
+          out.collisions.push_back("region " + std::to_string(r.index) + " covers tile (" + std::to_string(t.i) +
+                                   ", " + std::to_string(t.j) + "): an obstacle within the disc");
+      }
+    for (std::size_t b = 0; b < run.backtracks.size(); ++b)
+    {
+      const auto& w = run.backtracks[b].waypoints;
+      for (std::size_t k = 0; k + 1 < w.size(); ++k)
+      {
+        const Eigen::Vector2d p = gt.origin + Eigen::Vector2d(w[k].i + 0.5, w[k].j + 0.5) * gt.tile_size;
+        const Eigen::Vector2d q = gt.origin + Eigen::Vector2d(w[k + 1].i + 0.5, w[k + 1].j + 0.5) * gt.tile_size;
+        if (clearance(gt, p, q, radius) < radius - tol)
+          out.collisions.push_back("backtrack " + std::to_string(b) + " segment " + std::to_string(k) +
+                                   ": the disc touches an obstacle pixel");
+      }
+    }
+  }
+  catch (const std::exception& e)
+  {
+    out.error = e.what();
+  }
+  return out;
+}
+}  // namespace
+
+// Any robot radius (issue 10): tiles of 0.3, 0.34, 0.4 and 0.5 m do not all hold whole 0.05 m voxels; with the
+// automatic voxel and the centre rule every map reaches 99 % and the disc never touches an obstacle.
+TEST(LaserCoverage, EveryRadiusReaches99PercentWithoutTouchingAnObstacle)
+{
+  std::vector<std::pair<std::string, double>> jobs;
+  for (const double r : { 0.15, 0.17, 0.2, 0.25 })
+    for (int m = 1; m <= 8; ++m)
+      jobs.emplace_back("map" + std::to_string(m), r);
+  std::vector<SweepOutcome> outcomes(jobs.size());
+  std::atomic<std::size_t> next{ 0 };
+  auto worker = [&] {
+    for (std::size_t k; (k = next++) < jobs.size();)
+      outcomes[k] = sweepOne(jobs[k].first, jobs[k].second);
+  };
+  const unsigned n = std::max(1u, std::min(4u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> threads;
+  for (unsigned t = 0; t < n; ++t)
+    threads.emplace_back(worker);
+  for (auto& t : threads)
+    t.join();
+  for (const SweepOutcome& o : outcomes)
+  {
+    EXPECT_TRUE(o.error.empty()) << o.name << ": " << o.error;
+    EXPECT_GE(o.rate, 0.99) << o.name;
+    EXPECT_TRUE(o.collisions.empty()) << o.name << ": " << o.collisions.size() << " collisions, first: "
+                                      << (o.collisions.empty() ? "" : o.collisions.front());
+  }
+}
+
+TEST(LaserCoverage, TheClearanceCheckSeesAnObstacleInTheDisc)
+{
+  // The check itself: a disc of 0.17 m at a tile centre beside a wall of map1 touches it when moved 0.1 m in.
+  const oc::GroundTruth gt = oc::loadGroundTruth(std::string(MAPS_DIR) + "/map1.yaml", 0.1);
+  const oc::Tile start = oc::defaultStart(gt);
+  const Eigen::Vector2d c = gt.tileCenter(start);
+  EXPECT_GE(clearance(gt, c, c, 0.5), 0.1 - 1e-9) << "a free tile's centre is at least r from obstacles";
+  // Walk right until the disc touches; clearance() must find it before the tiles run out.
+  double x = c.x();
+  while (clearance(gt, { x, c.y() }, { x, c.y() }, 0.3) > 0.05 && x < c.x() + 20.0)
+    x += 0.01;
+  EXPECT_LT(x, c.x() + 20.0);
+  EXPECT_LE(clearance(gt, { x, c.y() }, { x, c.y() }, 0.3), 0.05);
+  EXPECT_LE(clearance(gt, c, { x + 1.0, c.y() }, 0.3), 1e-9) << "a segment into the wall touches it";
 }
 
 int main(int argc, char** argv)
