@@ -110,7 +110,7 @@ if(CATKIN_ENABLE_TESTING)
   set(OC_TEST_DEFS MAPS_DIR="${PROJECT_SOURCE_DIR}/maps" TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/data"
       COVERAGE_BENCH="$<TARGET_FILE:coverage_bench>")
   foreach(t test_map_io test_backtracking_points test_boustrophedon test_planners test_coverage test_run_json
-            test_redirect test_executor test_run_state test_resume)
+            test_redirect test_executor test_run_state test_resume test_grid_growth)
     catkin_add_gtest(${t} test/${t}.cpp)
     if(TARGET ${t})
       target_link_libraries(${t} online_coverage_core)
@@ -242,6 +242,10 @@ if(CATKIN_ENABLE_TESTING)
     test_name:=coverage_run_pushed DEPENDENCIES test_coverage_run online_coverage_nodelets coverage_watch)
   add_rostest(test/rostest/demo.test ARGS scenario:=pause
     test_name:=coverage_run_paused DEPENDENCIES test_coverage_run online_coverage_nodelets coverage_watch)
+  # issue 11: no grid arguments, so the tile grid grows from the robot's tile; every reachable tile of the
+  # TurtleBot3 world must be covered (the default 15 m grid at [-1, -1] used to cut it: 227 of 417 tiles).
+  add_rostest(test/rostest/demo.test ARGS map:=${PROJECT_SOURCE_DIR}/test/data/turtlebot3_world.yaml min_rate:=1.0
+    test_name:=coverage_run_turtlebot3_grow DEPENDENCIES test_coverage_run online_coverage_nodelets coverage_watch)
   add_rostest(test/rostest/bag.test DEPENDENCIES test_bag_mode online_coverage_nodelets)
   # issue 9: SIGKILL of the manager mid-run, relaunch with resume:=true (the test node runs both launches).
   add_rostest(test/rostest/resume.test DEPENDENCIES online_coverage_nodelets online_coverage_planner_plugins

@@ -6,8 +6,9 @@ robot_radius: 0.1          # double [m]: robot radius; tiles are 2 x robot_radiu
 criterion: eq5             # string: eq2 (Viet et al.) or eq5 (the paper) backtracking-point detection
 selection: euclidean       # string: euclidean (Eq. 4) or geodesic (nearest by path)
 fallback: true             # bool: completeness fallback when Eq. 2/5 find no point
-grid_origin: [-25.0, -25.0]  # [x, y] [m]: map-frame corner of tile (0, 0)
-grid_size: [50.0, 50.0]    # [width, height] [m]: extent of the tile grid
+grid_origin: []  # [] or [x, y] [m]: tiles lie on multiples of the tile size from it (default [] = the map frame's origin)
+grid_size: []    # [] or [width, height] [m]: a fixed grid from grid_origin; default [] = the grid grows with the map
+max_grid_tiles: 40000000  # int: tile budget of a growing grid; beyond it the grid stops growing (default 40000000)
 map_frame: map             # string: fixed frame of the OctoMap, the tiles and the goals
 base_frame: base_link      # string: the robot
 scan_topic: scan           # string: sensor_msgs/LaserScan input ('' for none)

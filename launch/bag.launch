@@ -7,8 +7,8 @@
   <arg name="rate" default="1.0" doc="rosbag play rate"/>
   <arg name="rviz" default="false"/>
   <arg name="output_dir" default="$(env HOME)/.ros/online_coverage"/>
-  <arg name="grid_origin" default="[-1.0, -1.0]"/>
-  <arg name="grid_size" default="[15.0, 15.0]"/>
+  <arg name="grid_origin" default="[]" doc="[x, y] [m]: tiles lie on multiples of the tile size from it ([]: from the map frame's origin)"/>
+  <arg name="grid_size" default="[]" doc="[width, height] [m]: a fixed tile grid from grid_origin ([]: the grid grows with the map)"/>
   <arg name="resume" default="false" doc="continue from the state saved in output_dir (~save or the autosave)"/>
   <arg name="autosave_period" default="30.0" doc="[s] write the state into output_dir this often (0: off)"/>
   <arg name="topics" default="/scan /tf /tf_static" doc="the bag's topics to play"/>

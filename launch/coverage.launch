@@ -13,8 +13,8 @@
   <arg name="move_base" default="move_base" doc="move_base's action namespace"/>
   <arg name="goal_tolerance" default="0.15" doc="arrival at a waypoint [m], at most one tile; keep move_base's xy_goal_tolerance at most robot_radius"/>
   <arg name="progress_timeout" default="30.0" doc="seconds without progress before a goal is retried, then given up"/>
-  <arg name="grid_origin" default="[-25.0, -25.0]" doc="tile grid corner [m] in map_frame"/>
-  <arg name="grid_size" default="[50.0, 50.0]" doc="tile grid extent [m]"/>
+  <arg name="grid_origin" default="[]" doc="[x, y] [m] in map_frame: tiles lie on multiples of the tile size from it ([]: from the frame's origin)"/>
+  <arg name="grid_size" default="[]" doc="[width, height] [m]: a fixed tile grid from grid_origin ([]: the grid grows with the map)"/>
   <arg name="max_range" default="8.0" doc="range limit of the laser for mapping [m]"/>
   <arg name="output_dir" default="$(env HOME)/.ros/online_coverage" doc="where ~save and ~snapshot write"/>
   <arg name="manager" default="" doc="an existing nodelet manager to load into (empty: a standalone nodelet)"/>

@@ -9,8 +9,8 @@
   <arg name="rviz" default="false" doc="open rviz with rviz/coverage.rviz"/>
   <arg name="speed" default="10.0" doc="simulated seconds per wall second"/>
   <arg name="output_dir" default="$(env HOME)/.ros/online_coverage" doc="where ~save writes octomap.bt and run.json"/>
-  <arg name="grid_origin" default="[-1.0, -1.0]" doc="tile grid corner [m], a multiple of the tile size from the map origin"/>
-  <arg name="grid_size" default="[15.0, 15.0]" doc="tile grid extent [m]"/>
+  <arg name="grid_origin" default="[]" doc="[x, y] [m]: tiles lie on multiples of the tile size from it ([]: from the map frame's origin)"/>
+  <arg name="grid_size" default="[]" doc="[width, height] [m]: a fixed tile grid from grid_origin ([]: the grid grows with the map)"/>
   <arg name="watch" default="false" doc="run coverage_watch: progress lines, save and exit when complete"/>
   <arg name="timeout" default="600" doc="coverage_watch's limit [s of wall time]"/>
   <arg name="beams" default="360"/>

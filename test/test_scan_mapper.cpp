@@ -2,6 +2,9 @@
 // PointCloud2 path) and with scans, and its policy for applying the projection to M.
 #include <online_coverage/mapping/scan_mapper.h>
 
+#include <online_coverage/core/map_io.h>
+#include <online_coverage/mapping/laser_sensor.h>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -374,4 +377,76 @@ int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
+}
+
+// ---------------------------------------------------------------- a growing grid (issue 11)
+
+TEST(GrowingGrid, TheLaserOnAGrowingGridSeesWhatItSeesOnTheWholeGrid)
+{
+  // The same scans, from poses all over map2, into a model of the map's grid and into one that starts as an
+  // 8 x 8 chunk at the first pose and grows: every tile of the map ends in the same state in both.
+  const oc::GroundTruth truth = oc::loadGroundTruth(std::string(MAPS_DIR) + "/map2.yaml", 0.1);
+  std::vector<Tile> poses;
+  for (int j = 2; j < truth.rows; j += 7)
+    for (int i = 2; i < truth.cols; i += 9)
+      if (truth.isFree({ i, j }))
+        poses.push_back({ i, j });
+  ASSERT_GT(poses.size(), 10u);
+  oc::CoverageModel whole = oc::makeModel(truth);
+  const Eigen::Vector2d first = truth.tileCenter(poses.front());
+  oc::CoverageModel grown(8, 8, first - Eigen::Vector2d(4.5, 4.5) * truth.tile_size, truth.tile_size);
+  oc::GrowthPolicy g;
+  g.enabled = true;
+  g.chunk = 8;
+  grown.setGrowthPolicy(g);
+  ocm::LaserSensorConfig config;
+  ocm::LaserSensor whole_laser(truth, config);
+  ocm::LaserSensor grown_laser(truth, grown, config);
+  for (const Tile& t : poses)
+  {
+    const Eigen::Vector2d c = truth.tileCenter(t);
+    whole_laser.sense({ c.x(), c.y(), 0.3 }, whole);
+    grown_laser.sense({ c.x(), c.y(), 0.3 }, grown);
+  }
+  EXPECT_GT(grown.layoutEpoch(), 3u);
+  EXPECT_EQ(grown_laser.projection().cols(), grown.cols());
+  std::size_t known = 0;
+  for (int j = 0; j < truth.rows; ++j)
+    for (int i = 0; i < truth.cols; ++i)
+    {
+      const TileState w = whole.state({ i, j });
+      const auto t = grown.worldToTile(truth.tileCenter({ i, j }));
+      const TileState s = t ? grown.state(*t) : TileState::kUnknown;
+      ASSERT_EQ(s, w) << "tile (" << i << ", " << j << ")";
+      known += w != TileState::kUnknown;
+    }
+  EXPECT_GT(known, whole.size() / 2);
+  // Nothing known outside the map's grid (the laser does not see through the outer walls), and the grid holds
+  // what was seen, not much more.
+  EXPECT_EQ(grown.size() - grown.count(TileState::kUnknown), known);
+  EXPECT_LE(grown.size(), 4 * whole.size());
+}
+
+TEST(GrowingGrid, AGridThatGrewIsFollowedAnotherIsRejected)
+{
+  oc::CoverageModel model(20, 20, Eigen::Vector2d::Zero(), 0.2);
+  oc::GrowthPolicy g;
+  g.enabled = true;
+  g.chunk = 4;
+  model.setGrowthPolicy(g);
+  ocm::ScanMapper mapper(model, ocm::ScanMapperConfig{});
+  // A wall beyond the grid on the west: the model grows and the projection follows.
+  std::vector<Eigen::Vector3d> pts;
+  for (double y = 1.0; y <= 3.0; y += 0.01)
+    pts.emplace_back(-2.01, y, 0.15);
+  mapper.insertCloud({ 1.0, 2.0, 0.15 }, pts, 8.0, model);
+  EXPECT_LT(model.origin().x(), -2.0);
+  EXPECT_EQ(mapper.projection().cols(), model.cols());
+  const auto wall = model.worldToTile(Eigen::Vector2d(-2.1, 2.0));  // the tile [-2.2, -2.0) holding x = -2.01
+  ASSERT_TRUE(wall);
+  EXPECT_EQ(model.state(*wall), TileState::kObstacle);
+  EXPECT_EQ(model.state(*model.worldToTile(Eigen::Vector2d(-1.0, 2.0))), TileState::kFree);
+  // A model that did not grow but has another grid is still an error.
+  oc::CoverageModel other(model.cols() + 3, model.rows(), model.origin(), 0.2);
+  EXPECT_THROW(mapper.insertCloud({ 1.0, 2.0, 0.15 }, pts, 8.0, other), std::invalid_argument);
 }

@@ -151,12 +151,34 @@ std::vector<Tile> TileSet::members() const
   return out;
 }
 
+void TileSet::gridShifted(const GridShift& shift)
+{
+  const std::vector<Tile> kept = members();
+  TileSet grown(shift.cols, shift.rows, side_);
+  for (const Tile& t : kept)
+  {
+    const Tile n = shift.apply(t);
+    if (n.i >= 0 && n.j >= 0 && n.i < shift.cols && n.j < shift.rows)
+      grown.insert(n.j * shift.cols + n.i);
+  }
+  *this = std::move(grown);
+}
+
 BacktrackingList::BacktrackingList(const CoverageModel& model, Criterion criterion)
   : model_(model)
   , criterion_(criterion)
   , corners_(model.cols(), model.rows())
   , fallback_(model.cols(), model.rows())
 {
+  model_.addListener(this);
+}
+
+BacktrackingList::~BacktrackingList() { model_.removeListener(this); }
+
+void BacktrackingList::gridShifted(const GridShift& shift)
+{
+  corners_.gridShifted(shift);
+  fallback_.gridShifted(shift);
 }
 
 void BacktrackingList::evaluate(const Tile& v)

@@ -21,6 +21,31 @@ std::optional<Selection> parseSelection(const std::string& s)
 OnlineCoverage::OnlineCoverage(CoverageModel& model, BacktrackingPlanner& planner, CoverageOptions options)
   : model_(model), planner_(planner), options_(options), list_(model, options.criterion)
 {
+  model_.addListener(this);
+}
+
+OnlineCoverage::~OnlineCoverage() { model_.removeListener(this); }
+
+void OnlineCoverage::gridShifted(const GridShift& shift)
+{
+  if (shift.di == 0 && shift.dj == 0)
+    return;
+  auto move = [&](Tile& t) { t = shift.apply(t); };
+  for (Region& r : regions_)
+  {
+    move(r.start);
+    move(r.end);
+    for (Tile& t : r.tiles)
+      move(t);
+  }
+  for (Backtrack& b : backtracks_)
+  {
+    move(b.from);
+    move(b.to);
+    for (Tile& t : b.waypoints)
+      move(t);
+  }
+  move(robot_);
 }
 
 void OnlineCoverage::start(const Tile& s)

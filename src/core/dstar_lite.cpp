@@ -21,6 +21,7 @@ void DStarLitePlanner::reset()
 {
   model_ = nullptr;
   model_id_ = 0;
+  model_epoch_ = 0;
   goal_ = -1;
   start_ = -1;
   last_start_ = -1;
@@ -59,6 +60,7 @@ void DStarLitePlanner::startSearch(const CoverageModel& model, const Tile& goal)
 {
   model_ = &model;
   model_id_ = model.instanceId();
+  model_epoch_ = model.layoutEpoch();
   const std::size_t n = model.size();
   g_.reset(n);
   rhs_.reset(n);
@@ -187,8 +189,9 @@ PlanResult DStarLitePlanner::plan(const CoverageModel& m, const Tile& start, con
   }
 
   const int s = m.index(start);
-  last_reused_ = model_ == &m && model_id_ == m.instanceId() && goal_ == m.index(goal) && start_ >= 0 &&
-                 journal_cursor_ <= m.journal().size();
+  // A grown grid (another layout epoch) renumbers every index the search holds: start afresh.
+  last_reused_ = model_ == &m && model_id_ == m.instanceId() && model_epoch_ == m.layoutEpoch() &&
+                 goal_ == m.index(goal) && start_ >= 0 && journal_cursor_ <= m.journal().size();
   if (!last_reused_)
   {
     start_ = s;

@@ -109,6 +109,24 @@ CoverageExecutor::CoverageExecutor(CoverageModel& model, OnlineCoverage& engine,
 {
   options_.validate(model_.tileSize());
   journal_cursor_ = model_.journal().size();
+  model_.addListener(this);
+}
+
+CoverageExecutor::~CoverageExecutor() { model_.removeListener(this); }
+
+void CoverageExecutor::gridShifted(const GridShift& shift)
+{
+  if (try_key_)
+    try_key_ = shift.apply(*try_key_);
+  if (joined_)
+    joined_ = shift.apply(*joined_);
+  for (Tile& t : traveled_)
+    t = shift.apply(t);
+  std::unordered_map<int, int> reoffers;
+  reoffers.reserve(reoffers_.size());
+  for (const auto& [index, count] : reoffers_)
+    reoffers.emplace(shift.applyIndex(index), count);
+  reoffers_.swap(reoffers);
 }
 
 ExecutionState CoverageExecutor::state() const

@@ -45,9 +45,16 @@ LaserSensor::LaserSensor(const GroundTruth& truth, const LaserSensorConfig& conf
 {
 }
 
+LaserSensor::LaserSensor(const GroundTruth& truth, const CoverageModel& grid, const LaserSensorConfig& config)
+  : config_((config.validate(), config)), laser_(truth, config.laser), mapper_(grid, mapperConfig(config))
+{
+}
+
 SenseResult LaserSensor::sense(const Pose2D& pose, CoverageModel& model)
 {
   const bool finite = std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.yaw);
+  if (finite && model.growthPolicy().enabled && laser_.grid().inside(pose.x, pose.y))
+    model.growToInclude(Eigen::Vector2d(pose.x, pose.y), Eigen::Vector2d(pose.x, pose.y));  // a growing grid (issue 11)
   if (!finite || !model.worldToTile(Eigen::Vector2d(pose.x, pose.y)) || !laser_.grid().inside(pose.x, pose.y))
   {
     ++pose_rejections_;

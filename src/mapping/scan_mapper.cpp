@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -37,19 +38,53 @@ ScanMapper::ScanMapper(int cols, int rows, const Eigen::Vector2d& origin, double
 ScanMapper::ScanMapper(const CoverageModel& grid, const ScanMapperConfig& config)
   : ScanMapper(grid.cols(), grid.rows(), grid.origin(), grid.tileSize(), config)
 {
+  followed_model_ = grid.instanceId();
+  followed_epoch_ = grid.layoutEpoch();
 }
 
-void ScanMapper::checkGrid(const CoverageModel& model) const
+void ScanMapper::followGrid(const CoverageModel& model)
 {
-  if (model.cols() != projection_.cols() || model.rows() != projection_.rows())
+  const Eigen::Vector2d offset = (projection_.origin() - model.origin()) / model.tileSize();
+  const double di = std::round(offset.x()), dj = std::round(offset.y());
+  const bool same_tiles = std::abs(model.tileSize() - projection_.tileSize()) <= 1e-9 * model.tileSize() &&
+                          std::abs(offset.x() - di) < 1e-6 && std::abs(offset.y() - dj) < 1e-6 &&
+                          std::abs(di) < 1e9 && std::abs(dj) < 1e9;
+  if (same_tiles && di == 0 && dj == 0 && model.cols() == projection_.cols() && model.rows() == projection_.rows())
+  {
+    followed_model_ = model.instanceId();
+    followed_epoch_ = model.layoutEpoch();
+    return;
+  }
+  // Another grid is only taken for the growth of the model followed so far (its layout epoch moved on).
+  if (!same_tiles || model.instanceId() != followed_model_ || model.layoutEpoch() == followed_epoch_)
     throw std::invalid_argument("mapper: the model's grid " + std::to_string(model.cols()) + " x " +
                                 std::to_string(model.rows()) + " is not the projection's " +
-                                std::to_string(projection_.cols()) + " x " + std::to_string(projection_.rows()));
+                                std::to_string(projection_.cols()) + " x " + std::to_string(projection_.rows()) +
+                                " (nor the same tiles moved by whole tiles)");
+  // The model grew (CoverageModel::growToInclude): move the projection's tiles and the pending re-opens.
+  const int old_cols = projection_.cols(), old_rows = projection_.rows();
+  const int si = static_cast<int>(di), sj = static_cast<int>(dj);
+  projection_.gridShifted(si, sj, model.cols(), model.rows(), model.origin());
+  std::vector<std::uint8_t> pending(model.size(), 0);
+  pending_count_ = 0;
+  for (int j = 0; j < old_rows; ++j)
+    for (int i = 0; i < old_cols; ++i)
+    {
+      const int ni = i + si, nj = j + sj;
+      const std::uint8_t p = pending_[static_cast<std::size_t>(j) * old_cols + i];
+      if (p && ni >= 0 && nj >= 0 && ni < model.cols() && nj < model.rows())
+      {
+        pending[static_cast<std::size_t>(nj) * model.cols() + ni] = p;
+        ++pending_count_;
+      }
+    }
+  pending_.swap(pending);
+  followed_epoch_ = model.layoutEpoch();
 }
 
 SenseResult ScanMapper::insertScan(const LaserScan& scan, CoverageModel& model)
 {
-  checkGrid(model);
+  followGrid(model);
   const auto t0 = Clock::now();
   const InsertStats ins = map_.insertScan(scan);
   return apply(ins, since(t0), model);
@@ -58,7 +93,7 @@ SenseResult ScanMapper::insertScan(const LaserScan& scan, CoverageModel& model)
 SenseResult ScanMapper::insertCloud(const Eigen::Vector3d& origin, const std::vector<Eigen::Vector3d>& points,
                                     double max_range, CoverageModel& model)
 {
-  checkGrid(model);
+  followGrid(model);
   const auto t0 = Clock::now();
   const InsertStats ins = map_.insertPoints(origin, points, max_range);
   return apply(ins, since(t0), model);
@@ -84,7 +119,12 @@ SenseResult ScanMapper::apply(const InsertStats& ins, double insert_seconds, Cov
     return result;
   }
   const auto t0 = Clock::now();
-  const auto changes = projection_.update(map_.tree(), map_.takeChangedKeys());
+  const std::vector<octomap::OcTreeKey> keys = map_.takeChangedKeys();
+  Eigen::Vector2d lo, hi;
+  // A growing model (issue 11) grows to hold every tile this scan changed, before they are projected.
+  if (model.growthPolicy().enabled && projection_.bandBounds(keys, lo, hi) && model.growToInclude(lo, hi))
+    followGrid(model);
+  const auto changes = projection_.update(map_.tree(), keys);
   stats_.tile_changes += changes.size();
   for (const TileProjection::Change& c : changes)
   {

@@ -318,5 +318,56 @@ std::vector<TileClass> TileProjection::fullProjection(const octomap::OcTree& tre
   return out;
 }
 
+// ---- A growing grid (issue 11) ----
+
+void TileProjection::gridShifted(int di, int dj, int cols, int rows, const Eigen::Vector2d& origin)
+{
+  if (cols <= 0 || rows <= 0 || !origin.allFinite())
+    throw std::invalid_argument("projection: grown grid " + std::to_string(cols) + " x " + std::to_string(rows) +
+                                " is invalid");
+  std::vector<TileClass> classes(static_cast<std::size_t>(cols) * rows, TileClass::kUnknown);
+  for (int j = 0; j < rows_; ++j)
+    for (int i = 0; i < cols_; ++i)
+    {
+      const int ni = i + di, nj = j + dj;
+      if (ni >= 0 && nj >= 0 && ni < cols && nj < rows)
+        classes[static_cast<std::size_t>(nj) * cols + ni] = classes_[static_cast<std::size_t>(j) * cols_ + i];
+    }
+  cols_ = cols;
+  rows_ = rows;
+  origin_ = origin;
+  keyRanges(origin.x(), tile_size_, cols, resolution_, kx_lo_, kx_hi_);
+  keyRanges(origin.y(), tile_size_, rows, resolution_, ky_lo_, ky_hi_);
+  overlapRanges(origin.x(), tile_size_, cols, resolution_, ox_lo_, ox_hi_);
+  overlapRanges(origin.y(), tile_size_, rows, resolution_, oy_lo_, oy_hi_);
+  classes_.swap(classes);
+  stamp_.assign(classes_.size(), 0);
+  generation_ = 0;
+  dirty_.clear();
+}
+
+bool TileProjection::bandBounds(const std::vector<octomap::OcTreeKey>& keys, Eigen::Vector2d& lo,
+                                Eigen::Vector2d& hi) const
+{
+  unsigned x0 = kNone, x1 = 0, y0 = kNone, y1 = 0;
+  for (const octomap::OcTreeKey& key : keys)
+  {
+    if (key[2] < kz_lo_ || key[2] > kz_hi_)
+      continue;
+    x0 = std::min<unsigned>(x0, key[0]);
+    x1 = std::max<unsigned>(x1, key[0]);
+    y0 = std::min<unsigned>(y0, key[1]);
+    y1 = std::max<unsigned>(y1, key[1]);
+  }
+  if (x0 == kNone)
+    return false;
+  auto edge = [&](unsigned k) { return (static_cast<int>(k) - kTreeMaxVal) * resolution_; };
+  // Corners pulled in by a hair, so that a cell ending on a tile boundary does not claim the next tile.
+  const double eps = 1e-6 * resolution_;
+  lo = Eigen::Vector2d(edge(x0) + eps, edge(y0) + eps);
+  hi = Eigen::Vector2d(edge(x1) + resolution_ - eps, edge(y1) + resolution_ - eps);
+  return true;
+}
+
 }  // namespace mapping
 }  // namespace online_coverage

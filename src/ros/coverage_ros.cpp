@@ -61,8 +61,9 @@ CoverageRosParams CoverageRosParams::load(const ros::NodeHandle& pnh)
   params::readParam(pnh, "criterion", p.criterion);
   params::readParam(pnh, "selection", p.selection);
   params::readParam(pnh, "fallback", p.fallback);
-  params::readParam(pnh, "grid_origin", p.grid_origin, 2);
-  params::readParam(pnh, "grid_size", p.grid_size, 2);
+  params::readParam(pnh, "grid_origin", p.grid_origin);  // [] or [x, y], checked in validate()
+  params::readParam(pnh, "grid_size", p.grid_size);
+  params::readParam(pnh, "max_grid_tiles", p.max_grid_tiles);
   params::readParam(pnh, "map_frame", p.map_frame);
   params::readParam(pnh, "base_frame", p.base_frame);
   params::readParam(pnh, "scan_topic", p.scan_topic);
@@ -96,7 +97,7 @@ CoverageRosParams CoverageRosParams::load(const ros::NodeHandle& pnh)
   params::readParam(pnh, "clear_obstacles", p.clear_obstacles);
   params::readParam(pnh, "reopen_probability", p.reopen_probability);
   // A misspelt private parameter would silently keep its default: name it.
-  params::warnUnknownParams(pnh, { "backtracking_planner", "robot_radius", "criterion", "selection", "fallback", "grid_origin", "grid_size", "map_frame", "base_frame", "scan_topic", "cloud_topic", "prior_topic", "octomap_resolution", "z_min", "z_max", "free_fraction", "max_range", "drive", "use_move_base", "move_base_action", "goal_tolerance", "progress_timeout", "continuous_lanes", "max_reoffers", "control_rate", "visualization_rate", "plan_rate", "tf_timeout", "output_dir", "snapshot_period", "snapshot_width", "autosave_period", "resume_from", "map_name", "max_octree_mb", "scan_queue_size", "tf_cache", "clear_obstacles", "reopen_probability" });
+  params::warnUnknownParams(pnh, { "backtracking_planner", "robot_radius", "criterion", "selection", "fallback", "grid_origin", "grid_size", "map_frame", "base_frame", "scan_topic", "cloud_topic", "prior_topic", "octomap_resolution", "z_min", "z_max", "free_fraction", "max_range", "drive", "use_move_base", "move_base_action", "goal_tolerance", "progress_timeout", "continuous_lanes", "max_reoffers", "control_rate", "visualization_rate", "plan_rate", "tf_timeout", "output_dir", "snapshot_period", "snapshot_width", "autosave_period", "resume_from", "map_name", "max_octree_mb", "scan_queue_size", "tf_cache", "clear_obstacles", "reopen_probability", "max_grid_tiles" });
   return p;
 }
 
@@ -127,12 +128,18 @@ void CoverageRosParams::validate() const
     bad("criterion", "'" + criterion + "'", "must be eq2 or eq5");
   if (!parseSelection(selection))
     bad("selection", "'" + selection + "'", "must be euclidean or geodesic");
-  if (grid_origin.size() != 2 || !std::isfinite(grid_origin[0]) || !std::isfinite(grid_origin[1]))
-    bad("grid_origin", std::to_string(grid_origin.size()) + " values", "must be [x, y] in metres");
-  if (grid_size.size() != 2 || !(grid_size[0] > 0) || !(grid_size[1] > 0))
-    bad("grid_size", std::to_string(grid_size.size()) + " values", "must be [width, height] > 0 in metres");
-  if (grid_size[0] * grid_size[1] / (4.0 * robot_radius * robot_radius) > 4e7)
+  // Both may be [] (issue 11): no ~grid_size means a grid that grows; no ~grid_origin, tiles on the map frame's origin.
+  if (!grid_origin.empty() &&
+      (grid_origin.size() != 2 || !std::isfinite(grid_origin[0]) || !std::isfinite(grid_origin[1])))
+    bad("grid_origin", std::to_string(grid_origin.size()) + " values", "must be [] or [x, y] in metres");
+  if (!grid_size.empty() && (grid_size.size() != 2 || !(grid_size[0] > 0) || !(grid_size[1] > 0) ||
+                             !std::isfinite(grid_size[0]) || !std::isfinite(grid_size[1])))
+    bad("grid_size", std::to_string(grid_size.size()) + " values",
+        "must be [] (a grid that grows) or [width, height] > 0 in metres");
+  if (grid_size.size() == 2 && grid_size[0] * grid_size[1] / (4.0 * robot_radius * robot_radius) > 4e7)
     bad("grid_size", std::to_string(grid_size[0]) + " x " + std::to_string(grid_size[1]), "gives too many tiles");
+  if (max_grid_tiles < 1)
+    bad("max_grid_tiles", std::to_string(max_grid_tiles), "must be at least 1");
   if (!(z_max >= z_min) || !std::isfinite(z_min) || !std::isfinite(z_max))
     bad("z_max", std::to_string(z_max), "must be finite and >= ~z_min (" + std::to_string(z_min) + ")");
   if (!(free_fraction > 0.0 && free_fraction <= 1.0))
@@ -270,13 +277,49 @@ CoverageRos::~CoverageRos()
   autosave_timer_.stop();
 }
 
+GrowthPolicy CoverageRos::growthPolicy() const
+{
+  GrowthPolicy g;
+  g.enabled = true;
+  g.chunk = kGrowthChunk;
+  g.max_tiles = static_cast<std::uint64_t>(params_.max_grid_tiles);
+  return g;
+}
+
+void CoverageRos::warnGrowthStopped()
+{
+  if (growth_warned_ || !model_->growthStopped())
+    return;
+  growth_warned_ = true;
+  ROS_WARN_STREAM_NAMED(kLogger, model_->growthWarning() << " (~max_grid_tiles = " << params_.max_grid_tiles
+                                                         << "; set ~grid_origin and ~grid_size for a fixed grid)");
+}
+
 void CoverageRos::resetState()
 {
+  // The holders of the model go first: they are its listeners (CoverageModel::addListener).
+  executor_.reset();
+  engine_.reset();
+  preview_.reset();
   const double tile = 2.0 * params_.robot_radius;
-  const int cols = std::max(1, static_cast<int>(std::ceil(params_.grid_size[0] / tile - 1e-9)));
-  const int rows = std::max(1, static_cast<int>(std::ceil(params_.grid_size[1] / tile - 1e-9)));
-  const Eigen::Vector2d origin(params_.grid_origin[0], params_.grid_origin[1]);
-  model_ = std::make_unique<CoverageModel>(cols, rows, origin, tile);
+  const Eigen::Vector2d anchor =
+      params_.grid_origin.empty() ? Eigen::Vector2d::Zero() : Eigen::Vector2d(params_.grid_origin[0], params_.grid_origin[1]);
+  if (params_.growing())
+  {
+    // No ~grid_size (issue 11): one chunk around the anchor, which moves to the first scan and grows with the map.
+    model_ = std::make_unique<CoverageModel>(kGrowthChunk, kGrowthChunk,
+                                             anchor - Eigen::Vector2d::Constant(kGrowthChunk / 2 * tile), tile);
+    model_->setGrowthPolicy(growthPolicy());
+  }
+  else
+  {
+    const int cols = std::max(1, static_cast<int>(std::ceil(params_.grid_size[0] / tile - 1e-9)));
+    const int rows = std::max(1, static_cast<int>(std::ceil(params_.grid_size[1] / tile - 1e-9)));
+    model_ = std::make_unique<CoverageModel>(cols, rows, anchor, tile);
+  }
+  const int cols = model_->cols(), rows = model_->rows();
+  const Eigen::Vector2d origin = model_->origin();
+  growth_warned_ = false;
   mapping::ScanMapperConfig mapper;
   mapper.map.resolution = params_.octomap_resolution;
   mapper.projection.z_min = params_.z_min;
@@ -286,9 +329,11 @@ void CoverageRos::resetState()
   mapper.clear_obstacles = params_.clear_obstacles;
   mapper.reopen_probability = params_.reopen_probability;
   mapper.map.max_memory_mb = params_.max_octree_mb;
-  // The tree holds the grid and one tile around it: nothing beyond can change a tile.
-  mapper.map.extent = Eigen::AlignedBox2d(origin - Eigen::Vector2d::Constant(tile),
-                                          origin + Eigen::Vector2d(cols + 1, rows + 1) * tile);
+  // A fixed grid: the tree holds the grid and one tile around it, nothing beyond can change a tile. A growing
+  // grid: the tree is bounded by ~max_octree_mb only, and the grid by ~max_grid_tiles.
+  if (!params_.growing())
+    mapper.map.extent = Eigen::AlignedBox2d(origin - Eigen::Vector2d::Constant(tile),
+                                            origin + Eigen::Vector2d(cols + 1, rows + 1) * tile);
   memory_warned_ = false;
   mapper_ = std::make_unique<mapping::ScanMapper>(*model_, mapper);
   planner_->reset();
@@ -330,6 +375,7 @@ void CoverageRos::makeExecutor()
 void CoverageRos::afterInsert(const SenseResult& result, const ros::Time& stamp, double wall_seconds,
                               double cpu_seconds)
 {
+  warnGrowthStopped();
   ++scans_inserted_;
   if (executor_)
     executor_->scanInserted();
@@ -564,6 +610,12 @@ void CoverageRos::onPrior(const nav_msgs::OccupancyGrid::ConstPtr& msg)
   // A tile takes the prior's verdict when every prior cell centred in it agrees it is free, or one is occupied.
   const double res = msg->info.resolution;
   const Eigen::Vector2d o(msg->info.origin.position.x, msg->info.origin.position.y);
+  if (params_.growing())
+  {
+    // A growing grid takes the prior's extent in (up to ~max_grid_tiles).
+    model_->growToInclude(o, o + Eigen::Vector2d(msg->info.width, msg->info.height) * res);
+    warnGrowthStopped();
+  }
   std::vector<int> free_cells(model_->size(), 0), cells(model_->size(), 0), occupied(model_->size(), 0);
   for (unsigned r = 0; r < msg->info.height; ++r)
     for (unsigned c = 0; c < msg->info.width; ++c)
@@ -748,10 +800,21 @@ void CoverageRos::onControl(const ros::TimerEvent&)
   last_robot_ = robot;
   if (!params_.drive)
     return updatePassivePlan();
+  if (!model_->worldToTile(robot) && params_.growing())
+  {
+    // A growing grid takes the robot's tile in (before any scan, or after a long jump of the localisation).
+    model_->growToInclude(robot, robot);
+    warnGrowthStopped();
+  }
   if (!model_->worldToTile(robot))
   {
-    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "the robot at (" << robot.x() << ", " << robot.y()
-                                                                  << ") is outside the tile grid (~grid_origin, ~grid_size)");
+    if (params_.growing())
+      ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "the robot at (" << robot.x() << ", " << robot.y()
+                                                                    << ") is outside the tile grid, which cannot grow "
+                                                                       "any more (~max_grid_tiles)");
+    else
+      ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "the robot at (" << robot.x() << ", " << robot.y()
+                                                                    << ") is outside the tile grid (~grid_origin, ~grid_size)");
     return;
   }
   const bool was_started = engine_->started();
@@ -767,7 +830,7 @@ void CoverageRos::onControl(const ros::TimerEvent&)
   }
   if (!was_started && engine_->started())
   {
-    start_ = engine_->regions().front().start;
+    start_point_ = model_->tileCenter(engine_->regions().front().start);
     started_wall_ = ros::WallTime::now();
     started_ros_ = ros::Time::now();
   }
@@ -853,7 +916,7 @@ void CoverageRos::updatePassivePlan()
   for (std::size_t k = 0; k < limit && preview_->step().type != StepType::kComplete; ++k)
   {
   }
-  start_ = *tile;
+  start_point_ = model_->tileCenter(*tile);
   state_ = "passive";
 }
 
@@ -910,7 +973,7 @@ void CoverageRos::publishStatus()
   s.unknown_tiles = static_cast<uint32_t>(model.count(TileState::kUnknown));
   if (shown && shown->started())
   {
-    const auto reach = knownReachable(model, start_);
+    const auto reach = knownReachable(model, startTile(model));
     const CoverageMetrics m = computeMetrics(*shown, model, reach, (ros::WallTime::now() - started_wall_).toSec());
     s.known_reachable_tiles = static_cast<uint32_t>(m.reachable_tiles);
     s.coverage_rate = m.coverage_rate;
@@ -960,7 +1023,7 @@ void CoverageRos::logSummary()
   if (summary_logged_)
     return;
   summary_logged_ = true;
-  const auto reach = knownReachable(*model_, start_);
+  const auto reach = knownReachable(*model_, startTile(*model_));
   const CoverageMetrics m = computeMetrics(*engine_, *model_, reach, (ros::WallTime::now() - started_wall_).toSec());
   ROS_INFO_STREAM_NAMED(kLogger, "coverage complete: " << m.covered_tiles << " tiles covered ("
                                                        << 100.0 * m.coverage_rate << " % of " << m.reachable_tiles
@@ -998,9 +1061,9 @@ std::string CoverageRos::writeSnapshotPng()
   std::error_code ec;
   std::filesystem::create_directories(params_.output_dir, ec);
   const std::string path = (std::filesystem::path(params_.output_dir) / "snapshot.png").string();
-  RunRecord r = makeRunRecord(*shown, *model, params_.map_frame, "ros", params_.robot_radius, start_);
+  RunRecord r = makeRunRecord(*shown, *model, params_.map_frame, "ros", params_.robot_radius, startTile(*model));
   r.planner = params_.backtracking_planner;
-  r.metrics = computeMetrics(*shown, *model, knownReachable(*model, start_), (ros::WallTime::now() - started_wall_).toSec());
+  r.metrics = computeMetrics(*shown, *model, knownReachable(*model, startTile(*model)), (ros::WallTime::now() - started_wall_).toSec());
   render::SnapshotOptions options;
   options.width = params_.snapshot_width;
   options.warn = [](const std::string& w) { ROS_WARN_STREAM_THROTTLE_NAMED(60.0, kLogger, "snapshot: " << w); };
@@ -1159,11 +1222,11 @@ CoverageRos::SaveJob CoverageRos::captureSave(bool full)
   const CoverageModel* model = params_.drive ? model_.get() : preview_model_.get();
   if (shown && model && shown->started())
   {
-    CoverageMetrics m = computeMetrics(*shown, *model, knownReachable(*model, start_),
+    CoverageMetrics m = computeMetrics(*shown, *model, knownReachable(*model, startTile(*model)),
                                        resumed_seconds_ + (ros::WallTime::now() - started_wall_).toSec());
     m.skipped_readings = readings_skipped_;
     RunState state = captureRunState(*shown, *model, mapName(), params_.map_frame, "ros", params_.robot_radius,
-                                     start_, m);
+                                     startTile(*model), m);
     state.planner = params_.backtracking_planner;
     try
     {
@@ -1256,8 +1319,13 @@ void CoverageRos::resumeFromState(const std::string& path)
   try
   {
     loaded = loadRunState(path);
-    checkRunStateFits(loaded.state, { model_->cols(), model_->rows(), model_->origin(), model_->tileSize(), params_.map_frame },
-                      loaded.manifest);
+    // A growing grid takes the saved grid as it is (it grew during the saved run); a fixed one must match it.
+    const RunState& st = loaded.state;
+    if (params_.growing())
+      checkRunStateFits(st, { st.cols, st.rows, st.origin, model_->tileSize(), params_.map_frame }, loaded.manifest);
+    else
+      checkRunStateFits(st, { model_->cols(), model_->rows(), model_->origin(), model_->tileSize(), params_.map_frame },
+                        loaded.manifest);
     if (!loaded.octomap.empty())
       tree = mapping::readOcTree(loaded.octomap);
   }
@@ -1277,6 +1345,12 @@ void CoverageRos::resumeFromState(const std::string& path)
   executor_.reset();
   engine_.reset();
   model_ = std::make_unique<CoverageModel>(std::move(restored));
+  if (params_.growing())
+  {
+    // The saved grid grows on from where it was; the projection starts on that grid.
+    model_->setGrowthPolicy(growthPolicy());
+    mapper_ = std::make_unique<mapping::ScanMapper>(*model_, mapper_->config());
+  }
   if (tree)
   {
     try
@@ -1297,7 +1371,7 @@ void CoverageRos::resumeFromState(const std::string& path)
   options.fallback = params_.fallback;
   engine_ = std::make_unique<OnlineCoverage>(*model_, *planner_, options);
   makeExecutor();
-  start_ = state.start;
+  start_point_ = model_->tileCenter(state.start);
   if (params_.drive)
   {
     engine_->restore(state.progress);

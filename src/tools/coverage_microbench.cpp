@@ -96,6 +96,46 @@ void BM_Coverage(benchmark::State& state, std::size_t workload, std::string plan
   state.counters["length"] = length;
 }
 
+/// Growth of the tile grid (issue 11): a robot walks the diagonal from (0, 0) to (n, n) and, at every tile,
+/// senses the 3 x 3 tiles around it, so the grid grows from one chunk to about n x n tiles in both directions
+/// of both axes (every other step it looks as far towards -x, -y). The time per final tile and the tiles
+/// copied per final tile should stay flat as n grows: growth costs amortised O(1) per tile.
+void BM_GridGrowth(benchmark::State& state)
+{
+  const int n = static_cast<int>(state.range(0));
+  std::size_t copied = 0, size = 0, epochs = 0;
+  for (auto _ : state)
+  {
+    oc::CoverageModel m(32, 32, { 0.0, 0.0 }, 0.2);
+    oc::GrowthPolicy g;
+    g.enabled = true;
+    g.chunk = 32;
+    m.setGrowthPolicy(g);
+    m.setState({ 16, 16 }, oc::TileState::kFree);
+    // The walk in map-frame tile coordinates (kept apart from the grid's shifting indices).
+    const Eigen::Vector2d o0 = m.origin();
+    for (int k = 0; k < n; ++k)
+    {
+      const int sign = (k % 2 == 0) ? 1 : -1;
+      const Eigen::Vector2d p = o0 + Eigen::Vector2d(16.5 + sign * k / 2.0, 16.5 + sign * k / 2.0) * 0.2;
+      m.growToInclude(Eigen::Vector2d(p - Eigen::Vector2d::Constant(0.2)), Eigen::Vector2d(p + Eigen::Vector2d::Constant(0.2)));
+      const oc::Tile c = m.worldToTileUnchecked(p);
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di)
+          m.observe({ c.i + di, c.j + dj }, oc::Observation::kFree);
+    }
+    copied = m.tilesCopied();
+    size = m.size();
+    epochs = m.layoutEpoch();
+    benchmark::DoNotOptimize(copied);
+  }
+  state.counters["tiles"] = static_cast<double>(size);
+  state.counters["copied_per_tile"] = static_cast<double>(copied) / static_cast<double>(size);
+  state.counters["growths"] = static_cast<double>(epochs);
+  state.counters["time_per_tile"] =
+      benchmark::Counter(static_cast<double>(size), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
 }  // namespace
 
 int main(int argc, char** argv)
@@ -121,6 +161,7 @@ int main(int argc, char** argv)
       benchmark::RegisterBenchmark(("BM_Coverage/" + p + "/" + workloads()[w].name).c_str(), BM_Coverage, w, p)
           ->Unit(benchmark::kMillisecond);
     }
+  benchmark::RegisterBenchmark("BM_GridGrowth", BM_GridGrowth)->RangeMultiplier(4)->Range(256, 4096)->Unit(benchmark::kMillisecond);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv))
     return 2;

@@ -56,6 +56,9 @@ public:
   /// All members, in no particular order.
   std::vector<Tile> members() const;
 
+  /// The same members on a grown grid (CoverageModel::grow): O(members + buckets of the new grid).
+  void gridShifted(const GridShift& shift);
+
 private:
   int cols_;
   int rows_;
@@ -73,10 +76,17 @@ private:
  * critical point is proportional to the tiles that changed since the previous one, not to the map size.
  * It also keeps the fallback set: covered tiles that border a free tile.
  */
-class BacktrackingList
+class BacktrackingList final : public GridListener
 {
 public:
+  /// Follows the model's growth (GridListener) while it lives; the model must outlive it.
   BacktrackingList(const CoverageModel& model, Criterion criterion);
+  ~BacktrackingList() override;
+  BacktrackingList(const BacktrackingList&) = delete;
+  BacktrackingList& operator=(const BacktrackingList&) = delete;
+
+  /// Re-indexes both sets for the grown grid; the journal cursor stays valid (the model re-indexes it).
+  void gridShifted(const GridShift& shift) override;
 
   /// Brings both sets up to date with the model. @return tiles evaluated (the work done).
   std::size_t update();

@@ -81,10 +81,20 @@ struct CoverageOptions
  *
  * The model is only read, apart from marking tiles covered; a sensor updates it between steps.
  */
-class OnlineCoverage
+class OnlineCoverage final : public GridListener
 {
 public:
+  /// Follows the model's growth (GridListener) while it lives: the model must outlive the engine.
   OnlineCoverage(CoverageModel& model, BacktrackingPlanner& planner, CoverageOptions options = {});
+  ~OnlineCoverage() override;
+  OnlineCoverage(const OnlineCoverage&) = delete;
+  OnlineCoverage& operator=(const OnlineCoverage&) = delete;
+
+  /**
+   * The model grew (a sensor's scan reached its edge): shifts the regions, backtracks and the robot's tile
+   * by the growth's offset, once. The backtracking list follows on its own. Between steps only.
+   */
+  void gridShifted(const GridShift& shift) override;
 
   /// Begins region 1 at s, which must be free in the model (sense before). @throws std::invalid_argument
   void start(const Tile& s);

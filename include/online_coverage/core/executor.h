@@ -116,12 +116,19 @@ struct ExecutorStats
  *
  * Not thread-safe: one owner calls everything (the ROS layer under its mutex).
  */
-class CoverageExecutor
+class CoverageExecutor final : public GridListener
 {
 public:
   /// The model, engine and planner must outlive the executor. @throws std::invalid_argument for bad options
   CoverageExecutor(CoverageModel& model, OnlineCoverage& engine, BacktrackingPlanner& planner,
                    ExecutorOptions options = {});
+  ~CoverageExecutor() override;
+  CoverageExecutor(const CoverageExecutor&) = delete;
+  CoverageExecutor& operator=(const CoverageExecutor&) = delete;
+
+  /// The model grew: shifts the tiles the execution holds (the try's target, the join, the backtrack's
+  /// vertices, the re-offer counts). Goals and paths are in the map frame and stay as they are.
+  void gridShifted(const GridShift& shift) override;
 
   /// One control cycle with the robot's pose and a monotonic clock [s].
   void update(const Pose2D& pose, double now);

@@ -44,7 +44,8 @@ public:
  * D* Lite (Koenig and Likhachev 2002, the optimised version) on the same graph. It searches from the
  * goal towards the start and keeps its search between queries with the same goal: tiles whose
  * traversability changed since the last query (read from the model's journal) are updated and only the
- * affected part is re-planned. A query with another goal, grid or model starts a fresh search.
+ * affected part is re-planned. A query with another goal, grid or model, or after the grid grew, starts a
+ * fresh search.
  * The path is the raw grid path, as in the paper's "D*" column.
  */
 class DStarLitePlanner final : public BacktrackingPlanner
@@ -80,6 +81,7 @@ private:
 
   const CoverageModel* model_ = nullptr;
   std::uint64_t model_id_ = 0;  //!< CoverageModel::instanceId() of the model searched
+  std::uint64_t model_epoch_ = 0;  //!< CoverageModel::layoutEpoch() of the grid searched
   int goal_ = -1;
   int start_ = -1;
   int last_start_ = -1;

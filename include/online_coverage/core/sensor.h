@@ -41,7 +41,8 @@ protected:
 class NeighbourSensor final : public Sensor
 {
 public:
-  /// The ground truth must outlive the sensor and have the model's grid.
+  /// The ground truth must outlive the sensor and have the model's grid, or (a model with growth enabled)
+  /// a grid on the same tile boundaries: then the model grows to hold the 3 x 3 tiles around the robot.
   explicit NeighbourSensor(const GroundTruth& truth) : truth_(truth) {}
 
   SenseResult sense(const Pose2D& pose, CoverageModel& model) override;

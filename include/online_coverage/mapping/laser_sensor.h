@@ -57,6 +57,9 @@ public:
   /// The ground truth must outlive the sensor; the projection uses its tile grid.
   /// @throws std::invalid_argument on an invalid config
   LaserSensor(const GroundTruth& truth, const LaserSensorConfig& config = {});
+  /// The same on the grid of a model (one that grows, issue 11): the projection starts on that grid and
+  /// follows its growth. @throws std::invalid_argument on an invalid config
+  LaserSensor(const GroundTruth& truth, const CoverageModel& grid, const LaserSensorConfig& config);
 
   SenseResult sense(const Pose2D& pose, CoverageModel& model) override;
   const char* name() const override { return "laser"; }

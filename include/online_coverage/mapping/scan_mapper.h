@@ -97,7 +97,9 @@ public:
   const ScanMapperConfig& config() const { return config_; }
 
 private:
-  void checkGrid(const CoverageModel& model) const;
+  /// Follows the model's grid: the same, or the projection's grid moved by whole tiles (it grew, issue 11).
+  /// @throws std::invalid_argument when the model's grid is neither
+  void followGrid(const CoverageModel& model);
   SenseResult apply(const InsertStats& inserted, double insert_seconds, CoverageModel& model);
   /// clear_obstacles: whether an obstacle tile of M may become free now; observes it if so.
   bool reopen(int index, CoverageModel& model);
@@ -111,6 +113,8 @@ private:
   std::vector<std::uint8_t> pending_;  //!< per tile: an obstacle of M the projection calls free
   std::size_t pending_count_ = 0;
   std::vector<int> touched_;           //!< scratch
+  std::uint64_t followed_model_ = 0;   //!< CoverageModel::instanceId() of the model the projection follows
+  std::uint64_t followed_epoch_ = 0;   //!< its layoutEpoch() when the projection last matched its grid
 };
 
 }  // namespace mapping

@@ -104,6 +104,22 @@ public:
   const ProjectionConfig& config() const { return config_; }
   /// Tiles re-classified by update() in all (its work).
   std::size_t tilesEvaluated() const { return evaluated_; }
+  const Eigen::Vector2d& origin() const { return origin_; }
+  double tileSize() const { return tile_size_; }
+
+  // ---- A growing grid (issue 11) ----
+
+  /**
+   * Follows the coverage model's growth: tile (i, j) becomes (i + di, j + dj) of a cols x rows grid whose
+   * tile (0, 0) has its corner at origin; new tiles are unknown (the caller grows before any of their voxels
+   * is projected). O(new grid) for the classes, O(cols + rows) for the key ranges.
+   * @throws std::invalid_argument on a non-positive size or a non-finite origin
+   */
+  void gridShifted(int di, int dj, int cols, int rows, const Eigen::Vector2d& origin);
+
+  /// The map-frame box [m] of the cells of the keys in the height band (corners of the cells); false when
+  /// none is in the band.
+  bool bandBounds(const std::vector<octomap::OcTreeKey>& keys, Eigen::Vector2d& lo, Eigen::Vector2d& hi) const;
 
 private:
   /// Tiles [first, last] whose footprint a key's cell overlaps, along x or y; false when none.

@@ -50,8 +50,15 @@ struct CoverageRosParams
   std::string criterion = "eq5";      //!< eq2 | eq5
   std::string selection = "euclidean";  //!< euclidean (Eq. 4) | geodesic
   bool fallback = true;               //!< completeness fallback
-  std::vector<double> grid_origin{ -25.0, -25.0 };  //!< map-frame corner of tile (0, 0) [m]
-  std::vector<double> grid_size{ 50.0, 50.0 };      //!< extent of the tile grid [m]
+  /// Map-frame point on a tile corner [m]: tile boundaries lie on multiples of the tile size from it ([]: the
+  /// map frame's origin). With ~grid_size, the corner of tile (0, 0).
+  std::vector<double> grid_origin{};
+  /// Extent of a fixed tile grid [m] from ~grid_origin, a limit it never grows beyond; [] (the default): the
+  /// grid starts at the robot's tile and grows as the map grows, up to ~max_grid_tiles (issue 11).
+  std::vector<double> grid_size{};
+  int max_grid_tiles = 40000000;  //!< tile budget of a growing grid; beyond it the grid stops growing (one warning)
+
+  bool growing() const { return grid_size.empty(); }
   std::string map_frame = "map";
   std::string base_frame = "base_link";
   std::string scan_topic = "scan";    //!< sensor_msgs/LaserScan (empty: none)
@@ -116,6 +123,11 @@ public:
   ~CoverageRos();
 
 private:
+  /// Tiles a growing grid starts with and grows by at least, per side (issue 11).
+  static constexpr int kGrowthChunk = 32;
+  GrowthPolicy growthPolicy() const;
+  /// One warning when the growing grid reached ~max_grid_tiles.
+  void warnGrowthStopped();
   void resetState();
   /// A new executor over model_, engine_ and planner_ (after any of them was made anew).
   void makeExecutor();
@@ -229,7 +241,9 @@ private:
   std::unique_ptr<OnlineCoverage> preview_;       //!< passive mode: the plan on what has been seen
   std::size_t preview_journal_size_ = 0;
   ros::Time last_preview_;
-  Tile start_;
+  /// The centre of the coverage's start tile [m], map frame: a point, so that it survives the grid's growth.
+  Eigen::Vector2d start_point_{ 0.0, 0.0 };
+  Tile startTile(const CoverageModel& model) const { return model.worldToTileUnchecked(start_point_); }
   std::string state_ = "waiting";
   geometry_msgs::PoseStamped last_goal_;  //!< the goal last published
   std::uint64_t sent_goal_id_ = 0;        //!< the executor's id of last_goal_ (0: none)
@@ -248,6 +262,7 @@ private:
   double last_scan_wall_seconds_ = 0.0;
   double max_scan_seconds_ = 0.0;  //!< the largest CPU time of one scan [s]
   bool memory_warned_ = false;
+  bool growth_warned_ = false;  //!< the growing grid hit ~max_grid_tiles (warned once)
 
   // The mapping queue (see the class comment); protected by queue_mutex_, never held with mutex_ waiting.
   std::mutex queue_mutex_;
