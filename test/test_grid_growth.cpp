@@ -482,7 +482,8 @@ namespace
 {
 struct ExecutionResult
 {
-  std::vector<Eigen::Vector2d> robot_path;
+  double travelled = 0.0;
+  std::vector<std::string> goals;  //!< every goal sent: time, kind, position
   std::size_t covered = 0;
   std::size_t unreachable = 0;
   std::size_t growths_exploring = 0, growths_backtracking = 0;
@@ -523,6 +524,7 @@ ExecutionResult execute(const oc::GroundTruth& truth, const Tile& start, bool gr
   Eigen::Vector2d p = start_world, goal = p;
   std::uint64_t goal_id = 0;
   bool active = false;
+  bool injected = false;
   double now = 0.0;
   for (int k = 0; k < 400000 && exec.state() != oc::ExecutionState::kComplete; ++k)
   {
@@ -548,8 +550,18 @@ ExecutionResult execute(const oc::GroundTruth& truth, const Tile& start, bool gr
     }
     now += 0.05;
     exec.update({ p.x(), p.y(), 0.0 }, now);
+    if (grow && !injected && exec.state() == oc::ExecutionState::kBacktracking)
+    {
+      // Growth on every side while the robot follows its first backtrack (the sensor alone may not reach
+      // the grid's edge then).
+      injected = true;
+      model.grow(2, 3, 1, 2);
+      ++r.growths_backtracking;
+    }
     if (exec.goal() && exec.goal()->id != goal_id)
     {
+      r.goals.push_back(std::to_string(now) + " " + oc::toString(exec.goal()->kind) + " " +
+                        std::to_string(exec.goal()->position.x()) + " " + std::to_string(exec.goal()->position.y()));
       goal_id = exec.goal()->id;
       goal = exec.goal()->position;
       active = true;
@@ -558,7 +570,7 @@ ExecutionResult execute(const oc::GroundTruth& truth, const Tile& start, bool gr
       active = false;
   }
   r.complete = exec.state() == oc::ExecutionState::kComplete;
-  r.robot_path = exec.robotPath();
+  r.travelled = exec.stats().travelled;
   r.covered = model.count(TileState::kCovered);
   r.unreachable = model.count(TileState::kUnreachable);
   return r;
@@ -581,10 +593,17 @@ TEST(GrowingExecution, TheExecutorDrivesTheSameRunOnAGrowingGrid)
   // The grid grew while the robot swept lanes and while it followed backtracks.
   EXPECT_GT(grown.growths_exploring, 0u);
   EXPECT_GT(grown.growths_backtracking, 0u);
-  // Same decisions: the same robot path in the map frame.
-  ASSERT_EQ(grown.robot_path.size(), fixed.robot_path.size());
-  for (std::size_t k = 0; k < fixed.robot_path.size(); ++k)
-    ASSERT_TRUE(sameWorld(grown.robot_path[k], fixed.robot_path[k])) << "robot path point " << k;
+  // Same decisions: the same goals at the same times (positions to the micrometre).
+  for (std::size_t k = 0; k < std::min(grown.goals.size(), fixed.goals.size()); ++k)
+    if (grown.goals[k] != fixed.goals[k])
+    {
+      ADD_FAILURE() << "goal " << k << " differs: " << grown.goals[k] << " on the growing grid, " << fixed.goals[k]
+                    << " on the fixed one" << (k > 0 ? "; the one before: " + fixed.goals[k - 1] : "");
+      break;
+    }
+  EXPECT_EQ(grown.goals.size(), fixed.goals.size());
+  // The robot's path: the same length (its samples may differ, as tile centres differ in the last bits).
+  EXPECT_NEAR(grown.travelled, fixed.travelled, 1e-6 * fixed.travelled);
 }
 
 int main(int argc, char** argv)
