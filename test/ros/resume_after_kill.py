@@ -40,8 +40,21 @@ def decode_runs(runs):
     return tiles
 
 
+def world_key(origin_x, origin_y, tile, i, j):
+    """A tile by its place in the map frame (its centre in whole tiles): the grid may grow between the kill, the
+    save and the end (issue 11), which changes the tiles' indices but not their places."""
+    return (round((origin_x + (i + 0.5) * tile) / tile - 0.5), round((origin_y + (j + 0.5) * tile) / tile - 0.5))
+
+
+def state_key(state, i, j):
+    g = state["grid"]
+    return world_key(g["origin"][0], g["origin"][1], g["tile_size"], i, j)
+
+
 def covered_of_state(state):
-    return {k for k, s in enumerate(decode_runs(state["tiles"]["runs"])) if s == 2}
+    cols = state["grid"]["size"][0]
+    return {state_key(state, k % cols, k // cols) for k, s in enumerate(decode_runs(state["tiles"]["runs"]))
+            if s == 2}
 
 
 def region_tiles(region):
@@ -133,7 +146,10 @@ class ResumeAfterKill(unittest.TestCase):
             self.wait_for("a tile map", lambda: self.tiles is not None, 10)
             manager = node_pid("/manager")
             before = self.status
-            covered_at_kill = {k for k, v in enumerate(self.tiles.data) if v == COVERED}
+            info = self.tiles.info
+            covered_at_kill = {world_key(info.origin.position.x, info.origin.position.y, info.resolution,
+                                         k % info.width, k // info.width)
+                               for k, v in enumerate(self.tiles.data) if v == COVERED}
             goal = self.goal
             os.kill(manager, signal.SIGKILL)
         finally:
@@ -142,7 +158,6 @@ class ResumeAfterKill(unittest.TestCase):
             saved = json.load(f)["state"]
         saved_covered = covered_of_state(saved)
         lost = covered_at_kill - saved_covered
-        cols = saved["grid"]["size"][0]
 
         # The restart: resume:=true, the robot where it was heading when killed.
         self.status = None
@@ -162,7 +177,7 @@ class ResumeAfterKill(unittest.TestCase):
         final_covered = covered_of_state(final)
         again = set()
         for region in final["regions"][len(saved["regions"]):]:
-            again.update(j * cols + i for i, j in region_tiles(region) if j * cols + i in lost)
+            again.update(state_key(final, i, j) for i, j in region_tiles(region) if state_key(final, i, j) in lost)
         m = final["metrics"]
         length = before.coverage_length + (m["coverage_length"] - saved["metrics"]["coverage_length"])
         baseline = float(p("baseline_length", 0.0))
