@@ -65,7 +65,8 @@ TEST(RosErrors, BadParametersAreNamed)
   EXPECT_NE(o.text.find("/nonexistent/world.yaml"), std::string::npos) << o.text;
 }
 
-/// A small valid run state on the nodelet's default grid (50 x 50 m from (-25, -25), 0.2 m tiles).
+/// A small valid run state on the fixed grid the test gives the node (50 x 50 m from (-25, -25), 0.2 m tiles;
+/// the nodelet's default grid grows and takes any saved grid, issue 11).
 online_coverage::RunState defaultGridState(int cols = 250)
 {
   online_coverage::RunState s;
@@ -94,6 +95,10 @@ TEST(RosErrors, ResumeFromABadStateIsNamedAndTheFileIsKept)
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("test_ros_errors_resume_" + std::to_string(::getpid()));
   fs::remove_all(dir);
+  // A fixed grid (lists cannot be given as _name:= arguments): the saved grid must match it.
+  ros::NodeHandle nh;
+  nh.setParam("/resume_check/grid_origin", std::vector<double>{ -25.0, -25.0 });
+  nh.setParam("/resume_check/grid_size", std::vector<double>{ 50.0, 50.0 });
   const std::string node = std::string("timeout 60 ") + COVERAGE_NODE + " __name:=resume_check _autosave_period:=0.5 ";
 
   // Another grid: 100 x 250 tiles where the parameters give 250 x 250.
