@@ -35,6 +35,8 @@ void OnlineMapConfig::validate() const
     bad("extent must be a finite box with min < max");
   if (!(max_memory_mb > 0.0))
     bad("memory bound " + std::to_string(max_memory_mb) + " MiB must be positive (infinity: none)");
+  if (!(hit_offset >= 0.0 && hit_offset <= 1.0))
+    bad("hit offset " + std::to_string(hit_offset) + " m must be in [0, 1]");
 }
 
 OnlineMap::OnlineMap(const OnlineMapConfig& config) : config_(config)
@@ -87,7 +89,7 @@ InsertStats OnlineMap::insertScan(const LaserScan& scan)
       continue;
     }
     const bool no_return = r == scan.max_range;
-    const double d = no_return ? beyond : r;
+    const double d = no_return ? beyond : r + config_.hit_offset;
     if (no_return)
       ++st.no_returns;
     else

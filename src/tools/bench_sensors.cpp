@@ -63,7 +63,8 @@ bool parseSensorFlag(int argc, char** argv, int& k, SensorOptions& options, void
   static const std::set<std::string> kFlags = { "--sensor",        "--beams",       "--fov",          "--range",
                                                 "--min-range",     "--noise",       "--angular-noise", "--seed",
                                                 "--voxel",         "--mount-height", "--height-band", "--free-fraction",
-                                                "--save-octomap", "--clear-obstacles", "--obstacle-rule" };
+                                                "--save-octomap", "--clear-obstacles", "--obstacle-rule",
+                                                "--prob-hit",      "--prob-miss",   "--hit-offset" };
   if (!kFlags.count(a))
     return false;
   if (k + 1 >= argc)
@@ -115,6 +116,12 @@ bool parseSensorFlag(int argc, char** argv, int& k, SensorOptions& options, void
     c.projection.free_fraction = number(a, v, fail);
   else if (a == "--save-octomap")
     options.save_octomap = v;
+  else if (a == "--prob-hit")
+    c.map.prob_hit = number(a, v, fail);
+  else if (a == "--prob-miss")
+    c.map.prob_miss = number(a, v, fail);
+  else if (a == "--hit-offset")
+    c.map.hit_offset = number(a, v, fail);
   else if (a == "--obstacle-rule")
   {
     if (v != "centre" && v != "center" && v != "overlap")
@@ -167,6 +174,9 @@ const char* sensorUsage()
          "                      (default 0,0.5)\n"
          "  --free-fraction F   share of a tile's voxel columns that must be seen free (default 1)\n"
          "  --clear-obstacles B 1: obstacle tiles whose voxels are cleared again become free (default 0)\n"
+         "  --prob-hit P        OctoMap's occupancy probability of a hit, in (0.5, 1) (default 0.7)\n"
+         "  --prob-miss P       OctoMap's occupancy probability of a traversed voxel, in (0, 0.5) (default 0.4)\n"
+         "  --hit-offset M      a hit is inserted M beyond its measured range (default 0)\n"
          "  --obstacle-rule R   centre (default): an occupied voxel column marks the tile holding its centre;\n"
          "                      overlap: every tile it overlaps (the rule before; loses free space beside\n"
          "                      walls when tiles and voxels do not align, e.g. --robot-radius 0.17)\n"

@@ -42,6 +42,10 @@ struct OnlineMapConfig
   /// Memory bound of the tree [MiB], > 0 (OcTree::memoryUsage()); once reached, further scans are not
   /// inserted (InsertStats::memory_full), the tree is kept. Infinity: no bound.
   double max_memory_mb = std::numeric_limits<double>::infinity();
+  /// [m], >= 0: a hit's end point is moved this far on along its beam before it is inserted, so that range noise
+  /// of about half of it puts the occupied voxel behind the surface instead of in front of it half of the time
+  /// (a wall face on a tile edge otherwise marks the free tile in front of it). 0: the measured point.
+  double hit_offset = 0.0;
 
   /// @throws std::invalid_argument naming the field at fault
   void validate() const;
