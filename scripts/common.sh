@@ -29,6 +29,10 @@ OC_DEBS=(
   python3-nav-msgs python3-std-srvs
   # the rviz panel (Qt5, librviz) and its Xvfb test
   librviz-dev rviz qtbase5-dev xvfb xauth x11-apps
+  # the README's commands: rosservice call, rostopic echo of every published type, rosrun tf tf_echo, octovis
+  # (test/cli/test_cli_commands.py runs some of them as a user types them)
+  python3-rosservice python3-rosmsg python3-rosparam python3-rosgraph-msgs python3-actionlib-msgs
+  python3-visualization-msgs python3-move-base-msgs tf-tools octovis
 )
 
 # Only for scripts/test.sh --sanitize and scripts/fuzz.sh (libFuzzer and the sanitizer runtimes of clang).
@@ -55,12 +59,62 @@ oc_install_deps() {
   apt-get install -y -q --no-install-recommends "${missing[@]}" >/dev/null || { oc_log "apt-get install failed"; return 1; }
 }
 
-# Builds the package into $OC_WS (a catkin workspace whose src/ links to the repository).
+# Builds the package into $OC_WS with catkin_make, the repository itself as the source space (catkin_make
+# --source), so the workspace holds no link back to the repository: a link there made rosrun's `find -L`
+# report "File system loop detected". Arguments go to catkin_make (targets, -D options).
+# The full output goes to $OC_BUILD_LOG (default $OC_WS/build.log); stderr gets the log's name, a line per
+# stage (configure, generate, compile) and the progress every 10 %, and on failure the errors and the log's tail.
 oc_build() {
   export PATH="/usr/bin:$PATH"   # catkin needs Debian's python3, not another one first on PATH
-  mkdir -p "$OC_WS/src"
-  ln -sfn "$OC_ROOT" "$OC_WS/src/online_coverage"
-  oc_log "building in $OC_WS ($OC_BUILD_TYPE)"
-  (cd "$OC_WS" && catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 \
-      -DCMAKE_BUILD_TYPE="$OC_BUILD_TYPE" -j"${OC_JOBS:-2}" "$@")
+  mkdir -p "$OC_WS"
+  oc_ws_migrate
+  local log="${OC_BUILD_LOG:-$OC_WS/build.log}" rc
+  oc_log "building in $OC_WS ($OC_BUILD_TYPE${*:+; $*}); full log: $log"
+  # PYTHONUNBUFFERED: catkin_make (Python) would otherwise pass make's lines on in 4 KiB blocks.
+  (cd "$OC_WS" && PYTHONUNBUFFERED=1 catkin_make --source "$OC_ROOT" -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+      -DPython3_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE="$OC_BUILD_TYPE" -j"${OC_JOBS:-2}" "$@") 2>&1 \
+    | tee "$log" | oc_build_progress
+  rc=${PIPESTATUS[0]}
+  if [ "$rc" -ne 0 ]; then
+    grep -E 'error:|Error [0-9]+|CMake Error' "$log" | head -n 20 >&2
+    tail -n 30 "$log" >&2
+    oc_log "build failed (exit $rc); full log: $log"
+  fi
+  return "$rc"
+}
+
+# Filters catkin_make's output (stdin) to a few lines on stderr: the stages and make's [NN%] every 10 %.
+# (bash rather than awk: mawk reads a pipe in blocks, so its lines came late.)
+oc_build_progress() {
+  local line pct next=0 start=$SECONDS re='^\[ *([0-9]+)%\]'
+  while IFS= read -r line; do
+    case "$line" in
+      "-- Configuring done"*) oc_log "build: configured ($((SECONDS - start)) s)" ;;
+      "-- Generating done"*) oc_log "build: makefiles generated ($((SECONDS - start)) s)" ;;
+      '#### Running command: "make'*) oc_log "build: compiling ($((SECONDS - start)) s)" ;;
+    esac
+    if [[ "$line" =~ $re ]]; then
+      pct=$((10#${BASH_REMATCH[1]}))
+      if [ "$pct" -ge "$next" ]; then
+        oc_log "build: $pct % ($((SECONDS - start)) s)"
+        next=$(((pct / 10 + 1) * 10))
+      fi
+    fi
+  done
+}
+
+# A workspace made by an earlier oc_build had src/online_coverage -> the repository (the loop above): drop the
+# link, and the build and devel spaces when CMake's cache names another source directory (a full rebuild, once).
+oc_ws_migrate() {
+  if [ -L "$OC_WS/src/online_coverage" ]; then
+    rm -f "$OC_WS/src/online_coverage"
+    rmdir "$OC_WS/src" 2>/dev/null || true
+  fi
+  local cache="$OC_WS/build/CMakeCache.txt" home
+  [ -f "$cache" ] || return 0
+  home="$(sed -n 's/^CMAKE_HOME_DIRECTORY:INTERNAL=//p' "$cache")"
+  if [ -n "$home" ] && [ "$(realpath -m "$home")" != "$(realpath -m "$OC_ROOT")" ]; then
+    oc_log "$OC_WS was configured for the source $home, not $OC_ROOT: rebuilding it from scratch"
+    rm -rf "$OC_WS/build" "$OC_WS/devel"
+  fi
 }

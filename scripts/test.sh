@@ -5,6 +5,8 @@
 #   scripts/test.sh --sanitize   the core, mapping, render (and parameter) gtests built with GCC's
 #                                AddressSanitizer + UndefinedBehaviorSanitizer (float-cast-overflow included)
 #                                in .build/ws-sanitize; test_mapping_coverage (minutes even unsanitized) is left out
+#   scripts/test.sh --colcon     colcon build and colcon test in .build/colcon (a second full build, minutes;
+#                                installs colcon's Debian packages), counted by colcon test-result
 set -o pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
@@ -24,14 +26,13 @@ sanitize() {
   OC_WS="$OC_ROOT/.build/ws-sanitize"
   OC_BUILD_TYPE=RelWithDebInfo
   local flags="-fsanitize=address,undefined -fsanitize=float-cast-overflow -fno-sanitize-recover=undefined,float-cast-overflow -fno-omit-frame-pointer"
-  local log="$OC_WS/sanitize-build.log"
   mkdir -p "$OC_WS"
   oc_log "sanitizer build in $OC_WS: ${OC_SANITIZE_TESTS[*]}"
-  if ! oc_build -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+  if ! OC_BUILD_LOG="$OC_WS/sanitize-build.log" oc_build -DCMAKE_CXX_FLAGS="$flags" \
+      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
       -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
-      -DOC_SANITIZE_TESTS="$(IFS=';'; echo "${OC_SANITIZE_TESTS[*]}")" oc_sanitize_tests > "$log" 2>&1; then
-    tail -n 60 "$log"
-    echo "sanitizer build failed (full log: $log)"
+      -DOC_SANITIZE_TESTS="$(IFS=';'; echo "${OC_SANITIZE_TESTS[*]}")" oc_sanitize_tests; then
+    echo "sanitizer build failed"
     finish 0 1
   fi
   local results="$OC_WS/sanitize-results" bin="$OC_WS/devel/lib/online_coverage" t rc passed=0 failed=0 p f
@@ -76,20 +77,54 @@ PY
 }
 [ "${1:-}" = "--sanitize" ] && sanitize
 
+# colcon build / colcon test of the package in .build/colcon (the repository as colcon's base path, so no link
+# back into it), with colcon's own result count. A second full build: opt-in, not part of CI.
+OC_COLCON_DEBS=(colcon python3-colcon-ros python3-colcon-cmake python3-colcon-bash python3-colcon-test-result
+  python3-colcon-output python3-colcon-parallel-executor python3-colcon-package-selection
+  python3-colcon-recursive-crawl python3-colcon-defaults python3-colcon-library-path python3-colcon-metadata)
+colcon_suite() {
+  oc_install_deps "${OC_DEBS[@]}" "${OC_COLCON_DEBS[@]}" || { echo "dependency installation failed"; finish 0 1; }
+  export PATH="/usr/bin:$PATH"
+  local ws="$OC_ROOT/.build/colcon" log
+  mkdir -p "$ws"
+  log="$ws/colcon-build.log"
+  oc_log "colcon build in $ws; full log: $log"
+  if ! (cd "$ws" && PYTHONUNBUFFERED=1 colcon build --base-paths "$OC_ROOT" --event-handlers console_cohesion+ \
+      --parallel-workers 1 --cmake-args -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 \
+      -DCMAKE_BUILD_TYPE="$OC_BUILD_TYPE" > "$log" 2>&1 < /dev/null); then
+    grep -E 'error:|CMake Error' "$log" | head -n 20
+    tail -n 30 "$log"
+    echo "colcon build failed (full log: $log)"
+    finish 0 1
+  fi
+  log="$ws/colcon-test.log"
+  oc_log "colcon test; full log: $log"
+  rm -rf "$ws/build/online_coverage/test_results"
+  # colcon test exits 0 even when tests fail; colcon test-result counts the JUnit files.
+  (cd "$ws" && colcon test --base-paths "$OC_ROOT" --event-handlers console_cohesion+ --ctest-args -j1 \
+    > "$log" 2>&1 < /dev/null)
+  local summary
+  summary="$(cd "$ws" && colcon test-result --test-result-base build/online_coverage/test_results --verbose 2>&1)"
+  grep -vE '^(Summary|$)' <<< "$summary" | tail -n 40
+  grep -E '^Summary' <<< "$summary"
+  # "Summary: N tests, E errors, F failures, S skipped"
+  [[ "$(grep -E '^Summary' <<< "$summary")" =~ ([0-9]+)\ tests,\ ([0-9]+)\ errors,\ ([0-9]+)\ failures,\ ([0-9]+)\ skipped ]] \
+    || { echo "no colcon test-result summary (full log: $log)"; finish 0 1; }
+  local total="${BASH_REMATCH[1]}" bad=$((BASH_REMATCH[2] + BASH_REMATCH[3])) skipped="${BASH_REMATCH[4]}"
+  finish $((total - bad - skipped)) "$bad"
+}
+[ "${1:-}" = "--colcon" ] && colcon_suite
+
 oc_install_deps || { echo "dependency installation failed"; finish 0 1; }
-log="$OC_WS/test-build.log"
 mkdir -p "$OC_WS"
-if ! oc_build > "$log" 2>&1; then
-  tail -n 60 "$log"
-  echo "build failed (full log: $log)"
-  finish 0 1
-fi
-oc_build tests > "$log" 2>&1 || { tail -n 60 "$log"; echo "test build failed (full log: $log)"; finish 0 1; }
+# oc_build prints its progress and, on failure, the errors and where the full log is.
+OC_BUILD_LOG="$OC_WS/test-build.log" oc_build || { echo "build failed"; finish 0 1; }
+OC_BUILD_LOG="$OC_WS/test-build-tests.log" oc_build tests || { echo "test build failed"; finish 0 1; }
 
 results="$OC_WS/build/test_results"
 rm -rf "$results"
 # run_tests exits 0 even when tests fail; the JUnit files are what to trust.
-(cd "$OC_WS" && catkin_make run_tests -j1) 2>&1 | grep -E '^\[ *(RUN|OK|FAILED|PASSED|SKIPPED) *\]|Failure|error:|Expected|Which is|actual' \
+(cd "$OC_WS" && catkin_make --source "$OC_ROOT" run_tests -j1) 2>&1 | grep -E '^\[ *(RUN|OK|FAILED|PASSED|SKIPPED) *\]|Failure|error:|Expected|Which is|actual' \
   | grep -v '^\[       OK \]' | tail -n 200
 
 read -r passed failed < <(python3 - "$results" <<'PY'
