@@ -319,3 +319,15 @@ if(CATKIN_ENABLE_TESTING AND OC_SANITIZE_TESTS)
   add_dependencies(oc_sanitize_tests coverage_bench coverage_snapshot ${OC_SANITIZE_TESTS})
 endif()
 # ---- end of hardening ----
+# ---- A new user's first hour (issue 11): the README's commands and scripts/demo.sh ----
+if(CATKIN_ENABLE_TESTING)
+  # rostopic echo / rosservice call / rospack find / rosrun as a user types them, against a running demo.
+  add_rostest(test/rostest/cli.test DEPENDENCIES online_coverage_nodelets coverage_bench
+    ${PROJECT_NAME}_generate_messages_py)
+  # demo.sh's argument checking and fail-fast, on this build's workspace (OC_SKIP_BUILD: no rebuild).
+  get_filename_component(OC_TEST_WS "${CATKIN_DEVEL_PREFIX}" DIRECTORY)
+  catkin_run_tests_target("pyunit" test_demo_sh "pyunit-test_demo_sh.xml"
+    COMMAND "OC_WS=${OC_TEST_WS} /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/cli/test_demo_sh.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_demo_sh.xml"
+    DEPENDENCIES online_coverage_nodelets coverage_watch)
+endif()
+# ---- end of a new user's first hour ----

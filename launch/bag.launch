@@ -2,13 +2,14 @@
      It maps from the recorded scans and tf and shows the plan the robot would follow on what it has seen. -->
 <launch>
   <arg name="bag" doc="the bag to play (record it with record.launch)"/>
-  <arg name="planner" default="online_coverage/TWPS"/>
-  <arg name="criterion" default="eq5"/>
+  <arg name="planner" default="online_coverage/TWPS" doc="backtracking planner plugin of the preview"/>
+  <arg name="criterion" default="eq5" doc="eq2 or eq5"/>
   <arg name="rate" default="1.0" doc="rosbag play rate"/>
-  <arg name="rviz" default="false"/>
-  <arg name="output_dir" default="$(env HOME)/.ros/online_coverage"/>
-  <arg name="grid_origin" default="[-1.0, -1.0]"/>
-  <arg name="grid_size" default="[15.0, 15.0]"/>
+  <arg name="rviz" default="false" doc="open rviz with rviz/coverage.rviz"/>
+  <arg name="output_dir" default="$(env HOME)/.ros/online_coverage" doc="where ~save and the autosave write"/>
+  <arg name="grid_origin" default="[-1.0, -1.0]" doc="tile grid corner [m] in the bag's map frame"/>
+  <arg name="grid_size" default="[15.0, 15.0]" doc="tile grid extent [m]"/>
+  <arg name="robot_radius" default="0.1" doc="robot radius [m] of the recorded robot; tiles are 2 x robot_radius"/>
   <arg name="resume" default="false" doc="continue from the state saved in output_dir (~save or the autosave)"/>
   <arg name="autosave_period" default="30.0" doc="[s] write the state into output_dir this often (0: off)"/>
   <arg name="topics" default="/scan /tf /tf_static" doc="the bag's topics to play"/>
@@ -32,6 +33,7 @@
     <param name="criterion" value="$(arg criterion)"/>
     <param name="output_dir" value="$(arg output_dir)"/>
     <param name="max_range" value="$(arg max_range)"/>
+    <param name="robot_radius" value="$(arg robot_radius)"/>
     <rosparam param="grid_origin" subst_value="true">$(arg grid_origin)</rosparam>
     <rosparam param="grid_size" subst_value="true">$(arg grid_size)</rosparam>
     <param name="map_name" value="$(arg bag)"/>

@@ -13,9 +13,9 @@
   <arg name="grid_size" default="[15.0, 15.0]" doc="tile grid extent [m]"/>
   <arg name="watch" default="false" doc="run coverage_watch: progress lines, save and exit when complete"/>
   <arg name="timeout" default="600" doc="coverage_watch's limit [s of wall time]"/>
-  <arg name="beams" default="360"/>
-  <arg name="range_max" default="8.0"/>
-  <arg name="scan_rate" default="10.0"/>
+  <arg name="beams" default="360" doc="beams of the simulated laser per scan"/>
+  <arg name="range_max" default="8.0" doc="range of the simulated laser [m]"/>
+  <arg name="scan_rate" default="10.0" doc="scans per second of simulated time [Hz]"/>
   <arg name="use_move_base" default="false" doc="drive the robot through its move_base action server instead of the goal topic"/>
   <arg name="robot_radius" default="0.1" doc="robot radius [m]; tiles are 2 x robot_radius"/>
   <arg name="max_speed" default="0.5" doc="the simulated robot's top speed [m/s]"/>
@@ -27,7 +27,9 @@
   <arg name="resume" default="false" doc="continue the run saved in output_dir (its state.json, by ~save or the autosave)"/>
   <arg name="autosave_period" default="30.0" doc="[s] write the run state into output_dir this often (0: off)"/>
   <arg name="start" default="[]" doc="the simulated robot's start [x, y] in metres ([]: near the map centre)"/>
-  <arg name="start_yaw" default="0.0" doc="[rad]"/>
+  <arg name="start_yaw" default="0.0" doc="the simulated robot's start heading [rad]"/>
+  <arg name="watch_required" default="true" doc="with watch: the launch ends when coverage_watch exits (complete, or timeout); false: it keeps running"/>
+  <arg name="rviz_required" default="false" doc="with rviz: the launch ends when rviz is closed (scripts/demo.sh --rviz)"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -73,9 +75,10 @@
     <param if="$(arg resume)" name="resume_from" value="$(arg output_dir)"/>
   </node>
 
-  <node if="$(arg watch)" pkg="online_coverage" type="coverage_watch" name="coverage_watch" output="screen" required="true">
+  <node if="$(arg watch)" pkg="online_coverage" type="coverage_watch" name="coverage_watch" output="screen" required="$(arg watch_required)">
     <param name="timeout" value="$(arg timeout)"/>
   </node>
 
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find online_coverage)/rviz/coverage.rviz"/>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" required="$(arg rviz_required)"
+        args="-d $(find online_coverage)/rviz/coverage.rviz"/>
 </launch>
