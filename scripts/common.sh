@@ -4,6 +4,10 @@
 OC_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 OC_WS="${OC_WS:-$OC_ROOT/.build/ws}"   # ignored by git (.gitignore)
 OC_BUILD_TYPE="${OC_BUILD_TYPE:-Release}"
+# Build trees other than $OC_WS (test.sh --sanitize's, test.sh --colcon's) live outside the repository: rosrun
+# looks for an executable everywhere below the package's directory (find -L), and with a second build tree there
+# it finds two coverage_bench and asks which one to run. One folder per checkout.
+OC_SCRATCH="${OC_SCRATCH:-${TMPDIR:-/tmp}/online_coverage-$(printf '%s' "$OC_ROOT" | md5sum | cut -c1-8)}"
 
 # Everything the package needs from Debian 12 to build, run and test (see docs/ros-setup notes in README).
 OC_DEBS=(
@@ -91,6 +95,7 @@ oc_build_progress() {
     case "$line" in
       "-- Configuring done"*) oc_log "build: configured ($((SECONDS - start)) s)" ;;
       "-- Generating done"*) oc_log "build: makefiles generated ($((SECONDS - start)) s)" ;;
+      '#### Running command: "make cmake_check_build_system'*) ;;
       '#### Running command: "make'*) oc_log "build: compiling ($((SECONDS - start)) s)" ;;
     esac
     if [[ "$line" =~ $re ]]; then
@@ -106,6 +111,13 @@ oc_build_progress() {
 # A workspace made by an earlier oc_build had src/online_coverage -> the repository (the loop above): drop the
 # link, and the build and devel spaces when CMake's cache names another source directory (a full rebuild, once).
 oc_ws_migrate() {
+  local old
+  for old in "$OC_ROOT/.build/ws-sanitize" "$OC_ROOT/.build/colcon"; do   # now under $OC_SCRATCH
+    if [ -d "$old" ] && [ "$(realpath -m "$old")" != "$(realpath -m "$OC_WS")" ]; then
+      oc_log "removing the build tree $old (now in $OC_SCRATCH: inside the repository it made rosrun ambiguous)"
+      rm -rf "$old"
+    fi
+  done
   if [ -L "$OC_WS/src/online_coverage" ]; then
     rm -f "$OC_WS/src/online_coverage"
     rmdir "$OC_WS/src" 2>/dev/null || true

@@ -4,8 +4,9 @@
 #   scripts/test.sh              the whole suite (Release, .build/ws)
 #   scripts/test.sh --sanitize   the core, mapping, render (and parameter) gtests built with GCC's
 #                                AddressSanitizer + UndefinedBehaviorSanitizer (float-cast-overflow included)
-#                                in .build/ws-sanitize; test_mapping_coverage (minutes even unsanitized) is left out
-#   scripts/test.sh --colcon     colcon build and colcon test in .build/colcon (a second full build, minutes;
+#                                in $OC_SCRATCH/ws-sanitize (/tmp/online_coverage-<hash>, see common.sh);
+#                                test_mapping_coverage (minutes even unsanitized) is left out
+#   scripts/test.sh --colcon     colcon build and colcon test in $OC_SCRATCH/colcon (a second full build, minutes;
 #                                installs colcon's Debian packages), counted by colcon test-result
 set -o pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
@@ -23,7 +24,7 @@ OC_SANITIZE_TESTS=(test_map_io test_backtracking_points test_boustrophedon test_
 
 sanitize() {
   oc_install_deps || { echo "dependency installation failed"; finish 0 1; }
-  OC_WS="$OC_ROOT/.build/ws-sanitize"
+  OC_WS="$OC_SCRATCH/ws-sanitize"
   OC_BUILD_TYPE=RelWithDebInfo
   local flags="-fsanitize=address,undefined -fsanitize=float-cast-overflow -fno-sanitize-recover=undefined,float-cast-overflow -fno-omit-frame-pointer"
   mkdir -p "$OC_WS"
@@ -77,15 +78,16 @@ PY
 }
 [ "${1:-}" = "--sanitize" ] && sanitize
 
-# colcon build / colcon test of the package in .build/colcon (the repository as colcon's base path, so no link
-# back into it), with colcon's own result count. A second full build: opt-in, not part of CI.
+# colcon build / colcon test of the package in $OC_SCRATCH/colcon (the repository as colcon's base path, so no
+# link back into it), with colcon's own result count. A second full build: opt-in, not part of CI.
 OC_COLCON_DEBS=(colcon python3-colcon-ros python3-colcon-cmake python3-colcon-bash python3-colcon-test-result
   python3-colcon-output python3-colcon-parallel-executor python3-colcon-package-selection
   python3-colcon-recursive-crawl python3-colcon-defaults python3-colcon-library-path python3-colcon-metadata)
 colcon_suite() {
   oc_install_deps "${OC_DEBS[@]}" "${OC_COLCON_DEBS[@]}" || { echo "dependency installation failed"; finish 0 1; }
   export PATH="/usr/bin:$PATH"
-  local ws="$OC_ROOT/.build/colcon" log
+  local ws="$OC_SCRATCH/colcon" log
+  export MAKEFLAGS="-j${OC_JOBS:-2}"   # colcon-cmake would use every core
   mkdir -p "$ws"
   log="$ws/colcon-build.log"
   oc_log "colcon build in $ws; full log: $log"
