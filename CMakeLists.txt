@@ -250,6 +250,9 @@ if(CATKIN_ENABLE_TESTING)
   # TurtleBot3 world must be covered (the default 15 m grid at [-1, -1] used to cut it: 227 of 417 tiles).
   add_rostest(test/rostest/demo.test ARGS map:=${PROJECT_SOURCE_DIR}/test/data/turtlebot3_world.yaml min_rate:=1.0
     test_name:=coverage_run_turtlebot3_grow DEPENDENCIES test_coverage_run online_coverage_nodelets coverage_watch)
+  # issue 10: a coverage polygon on the left two thirds of the map: nothing outside is covered.
+  add_rostest(test/rostest/demo.test ARGS scenario:=area min_rate:=1.0
+    test_name:=coverage_run_area DEPENDENCIES test_coverage_run online_coverage_nodelets coverage_watch)
   add_rostest(test/rostest/bag.test DEPENDENCIES test_bag_mode online_coverage_nodelets)
   # issue 9: SIGKILL of the manager mid-run, relaunch with resume:=true (the test node runs both launches).
   add_rostest(test/rostest/resume.test DEPENDENCIES online_coverage_nodelets online_coverage_planner_plugins

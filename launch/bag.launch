@@ -9,6 +9,7 @@
   <arg name="output_dir" default="$(env HOME)/.ros/online_coverage" doc="where ~save and the autosave write"/>
   <arg name="grid_origin" default="[]" doc="[x, y] [m]: tiles lie on multiples of the tile size from it ([]: from the map frame's origin)"/>
   <arg name="grid_size" default="[]" doc="[width, height] [m]: a fixed tile grid from grid_origin ([]: the grid grows with the map)"/>
+  <arg name="coverage_polygon" default="[]" doc="the area to cover, [[x, y], ...] in the map frame ([]: everywhere); tiles outside are never planned"/>
   <arg name="robot_radius" default="0.1" doc="robot radius [m] of the recorded robot; tiles are 2 x robot_radius"/>
   <arg name="resume" default="false" doc="continue from the state saved in output_dir (~save or the autosave)"/>
   <arg name="autosave_period" default="30.0" doc="[s] write the state into output_dir this often (0: off)"/>
@@ -36,6 +37,7 @@
     <param name="robot_radius" value="$(arg robot_radius)"/>
     <rosparam param="grid_origin" subst_value="true">$(arg grid_origin)</rosparam>
     <rosparam param="grid_size" subst_value="true">$(arg grid_size)</rosparam>
+    <rosparam param="coverage_polygon" subst_value="true">$(arg coverage_polygon)</rosparam>
     <param name="map_name" value="$(arg bag)"/>
     <param name="autosave_period" value="$(arg autosave_period)"/>
     <param if="$(arg resume)" name="resume_from" value="$(arg output_dir)"/>

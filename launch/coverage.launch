@@ -15,6 +15,7 @@
   <arg name="progress_timeout" default="30.0" doc="seconds without progress before a goal is retried, then given up"/>
   <arg name="grid_origin" default="[]" doc="[x, y] [m] in map_frame: tiles lie on multiples of the tile size from it ([]: from the frame's origin)"/>
   <arg name="grid_size" default="[]" doc="[width, height] [m]: a fixed tile grid from grid_origin ([]: the grid grows with the map)"/>
+  <arg name="coverage_polygon" default="[]" doc="the area to cover, [[x, y], ...] in the map frame ([]: everywhere); tiles outside are never planned"/>
   <arg name="max_range" default="8.0" doc="range limit of the laser for mapping [m]"/>
   <arg name="output_dir" default="$(env HOME)/.ros/online_coverage" doc="where ~save and ~snapshot write"/>
   <arg name="manager" default="" doc="an existing nodelet manager to load into (empty: a standalone nodelet)"/>
@@ -37,6 +38,7 @@
     <param name="output_dir" value="$(arg output_dir)"/>
     <rosparam param="grid_origin" subst_value="true">$(arg grid_origin)</rosparam>
     <rosparam param="grid_size" subst_value="true">$(arg grid_size)</rosparam>
+    <rosparam param="coverage_polygon" subst_value="true">$(arg coverage_polygon)</rosparam>
   </node>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find online_coverage)/rviz/coverage.rviz"/>

@@ -11,6 +11,7 @@
   <arg name="output_dir" default="$(env HOME)/.ros/online_coverage" doc="where ~save writes octomap.bt and run.json"/>
   <arg name="grid_origin" default="[]" doc="[x, y] [m]: tiles lie on multiples of the tile size from it ([]: from the map frame's origin)"/>
   <arg name="grid_size" default="[]" doc="[width, height] [m]: a fixed tile grid from grid_origin ([]: the grid grows with the map)"/>
+  <arg name="coverage_polygon" default="[]" doc="the area to cover, [[x, y], ...] in the map frame ([]: everywhere); tiles outside are never planned"/>
   <arg name="watch" default="false" doc="run coverage_watch: progress lines, save and exit when complete"/>
   <arg name="timeout" default="600" doc="coverage_watch's limit [s of wall time]"/>
   <arg name="beams" default="360" doc="beams of the simulated laser per scan"/>
@@ -70,6 +71,7 @@
     <param name="continuous_lanes" value="$(arg continuous_lanes)"/>
     <rosparam param="grid_origin" subst_value="true">$(arg grid_origin)</rosparam>
     <rosparam param="grid_size" subst_value="true">$(arg grid_size)</rosparam>
+    <rosparam param="coverage_polygon" subst_value="true">$(arg coverage_polygon)</rosparam>
     <param name="map_name" value="$(arg map)"/>
     <param name="autosave_period" value="$(arg autosave_period)"/>
     <param if="$(arg resume)" name="resume_from" value="$(arg output_dir)"/>

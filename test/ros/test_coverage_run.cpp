@@ -1,11 +1,13 @@
 // rostest node: follows a simulated coverage (demo.launch) to completion and checks its topics.
 // Parameters: ~map (the simulated world), ~expected_planner, ~robot_radius (0.1), ~min_rate (0.97),
 // ~timeout (wall seconds, 240), ~max_unreachable (tiles reported unreachable allowed at the end; -1: any),
-// ~scenario: "" (none), "push" (someone else publishes goals to /coverage/goal for ~push_seconds of ROS
+// ~scenario: "area" (with ~coverage_polygon: no covered tile outside it), "" (none), "push" (someone else publishes goals to /coverage/goal for ~push_seconds of ROS
 // time, from ~push_at of the ground truth's reachable tiles covered), "pause" (~pause for ~pause_seconds
 // of ROS time at ~push_at, then ~resume, checking the services' answers).
 #include <online_coverage/CoverageStatus.h>
+#include <online_coverage/core/coverage_area.h>
 #include <online_coverage/core/map_io.h>
+#include <online_coverage/ros/tile_colours.h>
 
 #include <gtest/gtest.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -16,6 +18,7 @@
 #include <std_srvs/Trigger.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <optional>
 #include <set>
 
 namespace oc = online_coverage;
@@ -32,6 +35,19 @@ protected:
     pnh.param("min_rate", min_rate_, 0.97);
     pnh.param("timeout", timeout_, 240.0);
     pnh.param("max_unreachable", max_unreachable_, 0);
+    XmlRpc::XmlRpcValue polygon;
+    if (pnh.getParam("coverage_polygon", polygon) && polygon.getType() == XmlRpc::XmlRpcValue::TypeArray &&
+        polygon.size() > 0)
+    {
+      const auto number = [](XmlRpc::XmlRpcValue& x) {
+        return x.getType() == XmlRpc::XmlRpcValue::TypeInt ? static_cast<double>(static_cast<int>(x))
+                                                            : static_cast<double>(x);
+      };
+      std::vector<Eigen::Vector2d> v;
+      for (int k = 0; k < polygon.size(); ++k)
+        v.emplace_back(number(polygon[k][0]), number(polygon[k][1]));
+      area_.emplace(v, "~coverage_polygon");
+    }
     pnh.param<std::string>("scenario", scenario_, "");
     pnh.param("push_at", push_at_, 0.3);
     pnh.param("push_seconds", push_seconds_, 20.0);
@@ -150,6 +166,7 @@ protected:
   nav_msgs::OccupancyGrid::ConstPtr tiles_;
   nav_msgs::Path::ConstPtr coverage_path_, backtracking_path_;
   std::uint32_t collisions_ = 0;
+  std::optional<oc::CoverageArea> area_;  //!< the coverage area given to the nodelet, if any
 };
 
 TEST_F(CoverageRunTest, CompletesWithTheNamedPlannerAndReportsItsTopics)
@@ -158,6 +175,8 @@ TEST_F(CoverageRunTest, CompletesWithTheNamedPlannerAndReportsItsTopics)
     push(groundTruthReachable());
   else if (scenario_ == "pause")
     pauseAndResume(groundTruthReachable());
+  else if (scenario_ == "area")
+    ASSERT_TRUE(area_) << "scenario area needs ~coverage_polygon";
   else
     ASSERT_TRUE(scenario_.empty()) << "unknown ~scenario '" << scenario_ << "'";
   ASSERT_TRUE(waitFor([&] { return status_ && status_->state == "complete"; }, timeout_))
@@ -166,8 +185,14 @@ TEST_F(CoverageRunTest, CompletesWithTheNamedPlannerAndReportsItsTopics)
   EXPECT_EQ(status_->planner, expected_planner_);
 
   // At least min_rate of the ground truth's reachable tiles, from the simulated robot's default start.
-  const oc::GroundTruth truth = oc::loadGroundTruth(map_, robot_radius_);
-  const auto reach = oc::reachableFrom(truth, oc::defaultStart(truth));
+  oc::GroundTruth truth = oc::loadGroundTruth(map_, robot_radius_);
+  const oc::Tile start = oc::defaultStart(truth);
+  if (area_)  // what the robot may reach: the tiles whose centre lies in the area
+    for (int j = 0; j < truth.rows; ++j)
+      for (int i = 0; i < truth.cols; ++i)
+        if (!area_->contains(truth.tileCenter({ i, j })))
+          truth.free[static_cast<std::size_t>(j) * truth.cols + i] = 0;
+  const auto reach = oc::reachableFrom(truth, start);
   std::size_t reachable = 0;
   for (auto r : reach)
     reachable += r;
@@ -188,6 +213,22 @@ TEST_F(CoverageRunTest, CompletesWithTheNamedPlannerAndReportsItsTopics)
                                << " retries, " << status_->progress_timeouts << " timeouts, "
                                << status_->execution_seconds << " s");
   EXPECT_LE(status_->covered_tiles, reachable) << "covered more tiles than the ground truth has";
+  if (area_)
+  {
+    ASSERT_TRUE(waitFor([&] { return static_cast<bool>(tiles_); }, 10.0));
+    std::size_t covered = 0, outside = 0;
+    for (unsigned r = 0; r < tiles_->info.height; ++r)
+      for (unsigned c = 0; c < tiles_->info.width; ++c)
+        if (tiles_->data[static_cast<std::size_t>(r) * tiles_->info.width + c] == oc::kGridCovered)
+        {
+          ++covered;
+          const Eigen::Vector2d centre(tiles_->info.origin.position.x + (c + 0.5) * tiles_->info.resolution,
+                                       tiles_->info.origin.position.y + (r + 0.5) * tiles_->info.resolution);
+          outside += area_->contains(centre) ? 0 : 1;
+        }
+    EXPECT_GT(covered, 0u);
+    EXPECT_EQ(outside, 0u) << outside << " of " << covered << " covered tiles lie outside ~coverage_polygon";
+  }
   EXPECT_GE(status_->regions, 1u);
   EXPECT_EQ(status_->backtracks + 1, status_->regions);
   EXPECT_GT(status_->scans_inserted, 0u);
