@@ -82,6 +82,35 @@ Outcome runOne(const std::string& map, const std::string& planner_name)
   }
   return out;
 }
+/// fn(job) for every job on up to 4 threads, in the jobs' order.
+template <typename Job, typename Fn>
+std::vector<Outcome> runParallel(const std::vector<Job>& jobs, Fn fn)
+{
+  std::vector<Outcome> outcomes(jobs.size());
+  std::atomic<std::size_t> next{ 0 };
+  auto worker = [&] {
+    for (std::size_t k; (k = next++) < jobs.size();)
+      outcomes[k] = fn(jobs[k]);
+  };
+  const unsigned n = std::max(1u, std::min(4u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> threads;
+  for (unsigned t = 0; t < n; ++t)
+    threads.emplace_back(worker);
+  for (auto& t : threads)
+    t.join();
+  return outcomes;
+}
+
+void expectAll(const std::vector<Outcome>& outcomes, double min_rate)
+{
+  for (const Outcome& o : outcomes)
+  {
+    EXPECT_TRUE(o.error.empty()) << o.name << ": " << o.error;
+    EXPECT_GE(o.rate, min_rate) << o.name;
+    EXPECT_TRUE(o.collisions.empty()) << o.name << ": " << o.collisions.size() << " collisions, first: "
+                                      << (o.collisions.empty() ? "" : o.collisions.front());
+  }
+}
 }  // namespace
 
 TEST(LaserCoverage, EveryMapEveryPlannerReaches97PercentWithoutCollision)
@@ -90,25 +119,7 @@ TEST(LaserCoverage, EveryMapEveryPlannerReaches97PercentWithoutCollision)
   for (int m = 1; m <= 8; ++m)
     for (const std::string& p : oc::plannerNames())
       jobs.emplace_back("map" + std::to_string(m), p);
-  std::vector<Outcome> outcomes(jobs.size());
-  std::atomic<std::size_t> next{ 0 };
-  auto worker = [&] {
-    for (std::size_t k; (k = next++) < jobs.size();)
-      outcomes[k] = runOne(jobs[k].first, jobs[k].second);
-  };
-  const unsigned n = std::max(1u, std::min(4u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> threads;
-  for (unsigned t = 0; t < n; ++t)
-    threads.emplace_back(worker);
-  for (auto& t : threads)
-    t.join();
-  for (const Outcome& o : outcomes)
-  {
-    EXPECT_TRUE(o.error.empty()) << o.name << ": " << o.error;
-    EXPECT_GE(o.rate, 0.97) << o.name;
-    EXPECT_TRUE(o.collisions.empty()) << o.name << ": " << o.collisions.size() << " collisions, first: "
-                                      << (o.collisions.empty() ? "" : o.collisions.front());
-  }
+  expectAll(runParallel(jobs, [](const auto& j) { return runOne(j.first, j.second); }), 0.97);
 }
 
 namespace
@@ -143,17 +154,9 @@ double clearance(const oc::GroundTruth& gt, const Eigen::Vector2d& p, const Eige
   return best;
 }
 
-struct SweepOutcome
+Outcome sweepOne(const std::string& map, double radius)
 {
-  std::string name;
-  double rate = 0.0;
-  std::vector<std::string> collisions;
-  std::string error;
-};
-
-SweepOutcome sweepOne(const std::string& map, double radius)
-{
-  SweepOutcome out;
+  Outcome out;
   out.name = map + " r=" + std::to_string(radius);
   try
   {
@@ -206,25 +209,7 @@ TEST(LaserCoverage, EveryRadiusReaches99PercentWithoutTouchingAnObstacle)
   for (const double r : { 0.15, 0.17, 0.2, 0.25 })
     for (int m = 1; m <= 8; ++m)
       jobs.emplace_back("map" + std::to_string(m), r);
-  std::vector<SweepOutcome> outcomes(jobs.size());
-  std::atomic<std::size_t> next{ 0 };
-  auto worker = [&] {
-    for (std::size_t k; (k = next++) < jobs.size();)
-      outcomes[k] = sweepOne(jobs[k].first, jobs[k].second);
-  };
-  const unsigned n = std::max(1u, std::min(4u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> threads;
-  for (unsigned t = 0; t < n; ++t)
-    threads.emplace_back(worker);
-  for (auto& t : threads)
-    t.join();
-  for (const SweepOutcome& o : outcomes)
-  {
-    EXPECT_TRUE(o.error.empty()) << o.name << ": " << o.error;
-    EXPECT_GE(o.rate, 0.99) << o.name;
-    EXPECT_TRUE(o.collisions.empty()) << o.name << ": " << o.collisions.size() << " collisions, first: "
-                                      << (o.collisions.empty() ? "" : o.collisions.front());
-  }
+  expectAll(runParallel(jobs, [](const auto& j) { return sweepOne(j.first, j.second); }), 0.99);
 }
 
 TEST(LaserCoverage, TheClearanceCheckSeesAnObstacleInTheDisc)

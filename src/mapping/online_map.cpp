@@ -194,12 +194,16 @@ bool OnlineMap::clipToExtent(const octomap::point3d& origin, octomap::point3d& s
   return true;
 }
 
+std::size_t OnlineMap::markIndex(const octomap::OcTreeKey& k) const
+{
+  return (static_cast<std::size_t>(k[2] - win_lo_[2]) * win_dy_ + (k[1] - win_lo_[1])) * win_dx_ + (k[0] - win_lo_[0]);
+}
+
 bool OnlineMap::markFree(const octomap::OcTreeKey& k)
 {
   if (!windowed_)
     return free_keys_.insert(k).second;
-  std::uint32_t& m = marks_[(static_cast<std::size_t>(k[2] - win_lo_[2]) * win_dy_ + (k[1] - win_lo_[1])) * win_dx_ +
-                            (k[0] - win_lo_[0])];
+  std::uint32_t& m = marks_[markIndex(k)];
   if (m >= 2 * generation_)
     return false;
   m = 2 * generation_;
@@ -210,8 +214,7 @@ bool OnlineMap::markHit(const octomap::OcTreeKey& k)
 {
   if (!windowed_)
     return hit_keys_.insert(k).second;
-  std::uint32_t& m = marks_[(static_cast<std::size_t>(k[2] - win_lo_[2]) * win_dy_ + (k[1] - win_lo_[1])) * win_dx_ +
-                            (k[0] - win_lo_[0])];
+  std::uint32_t& m = marks_[markIndex(k)];
   if (m == 2 * generation_ + 1)
     return false;
   m = 2 * generation_ + 1;
@@ -222,8 +225,7 @@ bool OnlineMap::isHit(const octomap::OcTreeKey& k) const
 {
   if (!windowed_)
     return hit_keys_.count(k) > 0;
-  return marks_[(static_cast<std::size_t>(k[2] - win_lo_[2]) * win_dy_ + (k[1] - win_lo_[1])) * win_dx_ +
-                (k[0] - win_lo_[0])] == 2 * generation_ + 1;
+  return marks_[markIndex(k)] == 2 * generation_ + 1;
 }
 
 void OnlineMap::castBeams(const octomap::point3d& origin, InsertStats& st)

@@ -157,6 +157,16 @@ void ProjectionConfig::validate() const
                                 " is not a rule");
 }
 
+void TileProjection::layOut()
+{
+  keyRanges(origin_.x(), tile_size_, cols_, resolution_, kx_lo_, kx_hi_);
+  keyRanges(origin_.y(), tile_size_, rows_, resolution_, ky_lo_, ky_hi_);
+  overlapRanges(origin_.x(), tile_size_, cols_, resolution_, ox_lo_, ox_hi_);
+  overlapRanges(origin_.y(), tile_size_, rows_, resolution_, oy_lo_, oy_hi_);
+  invertRanges(ox_lo_, ox_hi_, x_tiles_.base, x_tiles_.first, x_tiles_.last);
+  invertRanges(oy_lo_, oy_hi_, y_tiles_.base, y_tiles_.first, y_tiles_.last);
+}
+
 TileProjection::TileProjection(int cols, int rows, const Eigen::Vector2d& origin, double tile_size, double resolution,
                                const ProjectionConfig& config)
   : cols_(cols), rows_(rows), origin_(origin), tile_size_(tile_size), resolution_(resolution), config_(config)
@@ -166,12 +176,7 @@ TileProjection::TileProjection(int cols, int rows, const Eigen::Vector2d& origin
                                 ", tile " + std::to_string(tile_size) + " m, voxel " + std::to_string(resolution) +
                                 " m is invalid");
   config_.validate();
-  keyRanges(origin.x(), tile_size, cols, resolution, kx_lo_, kx_hi_);
-  keyRanges(origin.y(), tile_size, rows, resolution, ky_lo_, ky_hi_);
-  overlapRanges(origin.x(), tile_size, cols, resolution, ox_lo_, ox_hi_);
-  overlapRanges(origin.y(), tile_size, rows, resolution, oy_lo_, oy_hi_);
-  invertRanges(ox_lo_, ox_hi_, x_tiles_.base, x_tiles_.first, x_tiles_.last);
-  invertRanges(oy_lo_, oy_hi_, y_tiles_.base, y_tiles_.first, y_tiles_.last);
+  layOut();
   // Band: keys whose voxel centre z lies in [z_min, z_max].
   const unsigned z0 = clampKey(std::floor(config_.z_min / resolution) + kTreeMaxVal - 2);
   const unsigned z1 = clampKey(std::floor(config_.z_max / resolution) + kTreeMaxVal + 2);
@@ -412,12 +417,7 @@ void TileProjection::gridShifted(int di, int dj, int cols, int rows, const Eigen
   cols_ = cols;
   rows_ = rows;
   origin_ = origin;
-  keyRanges(origin.x(), tile_size_, cols, resolution_, kx_lo_, kx_hi_);
-  keyRanges(origin.y(), tile_size_, rows, resolution_, ky_lo_, ky_hi_);
-  overlapRanges(origin.x(), tile_size_, cols, resolution_, ox_lo_, ox_hi_);
-  overlapRanges(origin.y(), tile_size_, rows, resolution_, oy_lo_, oy_hi_);
-  invertRanges(ox_lo_, ox_hi_, x_tiles_.base, x_tiles_.first, x_tiles_.last);
-  invertRanges(oy_lo_, oy_hi_, y_tiles_.base, y_tiles_.first, y_tiles_.last);
+  layOut();
   classes_.swap(classes);
   stamp_.assign(classes_.size(), 0);
   generation_ = 0;

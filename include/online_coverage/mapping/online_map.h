@@ -142,6 +142,7 @@ private:
   bool markFree(const octomap::OcTreeKey& k);
   bool markHit(const octomap::OcTreeKey& k);
   bool isHit(const octomap::OcTreeKey& k) const;
+  std::size_t markIndex(const octomap::OcTreeKey& k) const;  //!< k's place in marks_ (windowed_ only)
 
   // Scratch of castBeams. A scan's keys are de-duplicated in a flat window over their bounding box when it is
   // small enough (a planar scan: (2 x range / voxel)^2 cells), marked with the scan's generation (2 gen: cleared,

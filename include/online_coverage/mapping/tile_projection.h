@@ -185,6 +185,8 @@ private:
     std::vector<int> first, last;
   };
   KeyToTiles x_tiles_, y_tiles_;
+  /// The key ranges and their inverses of the grid (cols_, rows_, origin_): on construction and growth.
+  void layOut();
   std::vector<TileClass> classes_;
   std::vector<std::uint32_t> stamp_;  //!< de-duplicates dirty tiles within one update
   std::uint32_t generation_ = 0;
