@@ -73,8 +73,12 @@ class CliCommands(unittest.TestCase):
         markers = msg["markers"]
         self.assertGreater(len(markers), 0, "an empty MarkerArray")
         for m in markers:
-            self.assertEqual(m["header"]["frame_id"], "map")
-            self.assertIn("ns", m)
+            # the robot's footprint follows base_link; everything else is drawn in the map frame
+            expected = "base_link" if m["ns"] == "footprint" else "map"
+            if m["action"] == 0:  # ADD (the clear-all marker carries no frame of its own)
+                self.assertEqual(m["header"]["frame_id"], expected, m["ns"])
+        self.assertTrue(any(m["header"]["frame_id"] == "map" and m["action"] == 0 for m in markers),
+                        "no marker in the map frame")
 
     def test_echo_goal(self):
         msg = first_message(self.run_ok("rostopic echo -n 1 /coverage/goal"))

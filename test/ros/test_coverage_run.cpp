@@ -8,6 +8,7 @@
 #include <online_coverage/core/coverage_area.h>
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/ros/tile_colours.h>
+#include <online_coverage/ros/visualization.h>
 
 #include <gtest/gtest.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -18,6 +19,7 @@
 #include <std_srvs/Trigger.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <algorithm>
 #include <optional>
 #include <set>
 
@@ -269,13 +271,18 @@ TEST_F(CoverageRunTest, CompletesWithTheNamedPlannerAndReportsItsTopics)
     }
   }
   EXPECT_FALSE(status_->preview) << "a driving run is no preview";
-  EXPECT_TRUE(labels.count("S1")) << "no S1 label";
-  EXPECT_TRUE(labels.count("E1")) << "no E1 label";
+  // Labels for the newest kMaxLabelledRegions regions only (a budget for huge runs).
+  const std::size_t labelled = std::min<std::size_t>(status_->regions, oc::kMaxLabelledRegions);
+  const std::string first = std::to_string(status_->regions - labelled + 1), last = std::to_string(status_->regions);
+  EXPECT_TRUE(labels.count("S" + first)) << "no S" << first << " label";
+  EXPECT_TRUE(labels.count("E" + first)) << "no E" << first << " label";
+  EXPECT_TRUE(labels.count("S" + last)) << "no S" << last << " label";
+  EXPECT_TRUE(labels.count("E" + last)) << "no E" << last << " label";
   EXPECT_EQ(starts, status_->regions);
   EXPECT_EQ(ends, status_->regions);
-  EXPECT_EQ(labels.size(), 2 * status_->regions);
+  EXPECT_EQ(labels.size(), 2 * labelled);
   EXPECT_EQ(footprint, 2u);
-  EXPECT_LE(markers_->markers.size(), 1 + 6 + 2 + 2 * status_->regions) << "a handful of list markers and the labels";
+  EXPECT_LE(markers_->markers.size(), 1 + 6 + 2 + 2 * labelled) << "a handful of list markers and the labels";
 
   // Tiles: one cell per tile of the robot's size, in the map frame, covered cells present.
   EXPECT_EQ(tiles_->header.frame_id, "map");
