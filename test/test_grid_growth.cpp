@@ -278,6 +278,16 @@ struct RunResult
   std::size_t final_size = 0;
 };
 
+/// The model of a run: the whole ground-truth grid, or (grow) one 8 x 8 chunk around the start that grows.
+CoverageModel startModel(const oc::GroundTruth& truth, const Tile& start, bool grow)
+{
+  if (!grow)
+    return oc::makeModel(truth);
+  CoverageModel model(8, 8, truth.tileCenter(start) - Eigen::Vector2d(4.5, 4.5) * truth.tile_size, truth.tile_size);
+  model.setGrowthPolicy(growing(8));
+  return model;
+}
+
 /**
  * Runs the coverage with the neighbour sensor. With `grow`, the model starts as one 8 x 8 chunk around the
  * start and grows; besides the sensor's growth, it is grown by hand in the middle of the first long lane and
@@ -286,11 +296,7 @@ struct RunResult
 RunResult run(const oc::GroundTruth& truth, const Tile& start_tile, const std::string& planner_name, bool grow)
 {
   const Eigen::Vector2d start_world = truth.tileCenter(start_tile);
-  CoverageModel model = grow ? CoverageModel(8, 8, start_world - Eigen::Vector2d(4.5, 4.5) * truth.tile_size,
-                                             truth.tile_size)
-                             : oc::makeModel(truth);
-  if (grow)
-    model.setGrowthPolicy(growing(8));
+  CoverageModel model = startModel(truth, start_tile, grow);
   Recorder rec(model);
   auto planner = oc::makePlanner(planner_name);
   oc::NeighbourSensor sensor(truth);
@@ -416,8 +422,7 @@ TEST(GrowingCoverage, SaveAndResumeOnAGrownGridAndTheRunJsonDescribesTheFinalGri
   const Eigen::Vector2d start_world = truth.tileCenter(start);
   std::string saved;
   {
-    CoverageModel model(8, 8, start_world - Eigen::Vector2d(4.5, 4.5) * truth.tile_size, truth.tile_size);
-    model.setGrowthPolicy(growing(8));
+    CoverageModel model = startModel(truth, start, true);
     auto planner = oc::makePlanner("TWPS");
     oc::OnlineCoverage engine(model, *planner);
     senseAt(model, *model.worldToTile(start_world));
@@ -495,11 +500,7 @@ struct ExecutionResult
 ExecutionResult execute(const oc::GroundTruth& truth, const Tile& start, bool grow)
 {
   const Eigen::Vector2d start_world = truth.tileCenter(start);
-  CoverageModel model = grow ? CoverageModel(8, 8, start_world - Eigen::Vector2d(4.5, 4.5) * truth.tile_size,
-                                             truth.tile_size)
-                             : oc::makeModel(truth);
-  if (grow)
-    model.setGrowthPolicy(growing(8));
+  CoverageModel model = startModel(truth, start, grow);
   Recorder rec(model);
   auto planner = oc::makePlanner("TWPS");
   oc::OnlineCoverage engine(model, *planner);

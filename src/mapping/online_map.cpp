@@ -230,34 +230,29 @@ bool OnlineMap::isHit(const octomap::OcTreeKey& k) const
 
 void OnlineMap::castBeams(const octomap::point3d& origin, InsertStats& st)
 {
-  // The segments to cast (clipped to the extent) and the key box that holds them: a ray's keys lie in the box
-  // of its end points' keys.
-  struct Segment
-  {
-    octomap::point3d start, end;
-    bool hit;
-  };
-  std::vector<Segment> segments;
-  segments.reserve(beams_.size());
+  // The beams to cast, clipped to the extent (a beam wholly outside is dropped), and the key box that holds
+  // them: a ray's keys lie in the box of its end points' keys.
   unsigned lo[3] = { 65535, 65535, 65535 }, hi[3] = { 0, 0, 0 };
+  const std::size_t beams = beams_.size();  // counted as inserted rays, clipped away or not (as before)
+  std::size_t kept = 0;
   for (Beam& b : beams_)
   {
-    octomap::point3d start = origin;
+    b.start = origin;
     if (config_.extent)
     {
       const bool was_hit = b.hit;
       const octomap::point3d was_end = b.end;
-      if (!clipToExtent(origin, start, b.end, b.hit))
+      if (!clipToExtent(origin, b.start, b.end, b.hit))
       {
         ++st.clipped;
         continue;
       }
-      st.clipped += (was_hit != b.hit || !(was_end == b.end) || !(start == origin)) ? 1 : 0;
+      st.clipped += (was_hit != b.hit || !(was_end == b.end) || !(b.start == origin)) ? 1 : 0;
     }
+    beams_[kept++] = b;
     octomap::OcTreeKey ks, ke;
-    if (!tree_->coordToKeyChecked(start, ks) || !tree_->coordToKeyChecked(b.end, ke))
+    if (!tree_->coordToKeyChecked(b.start, ks) || !tree_->coordToKeyChecked(b.end, ke))
     {
-      segments.push_back({ start, b.end, b.hit });
       lo[0] = 0;  // outside the key range: no window (computeRayKeys refuses such rays anyway)
       hi[0] = 65535;
       continue;
@@ -267,11 +262,11 @@ void OnlineMap::castBeams(const octomap::point3d& origin, InsertStats& st)
       lo[a] = std::min<unsigned>(lo[a], std::min(ks[a], ke[a]));
       hi[a] = std::max<unsigned>(hi[a], std::max(ks[a], ke[a]));
     }
-    segments.push_back({ start, b.end, b.hit });
   }
+  beams_.resize(kept);
   constexpr std::size_t kMaxWindow = std::size_t(1) << 24;  // 16 M marks, 64 MiB
   windowed_ = false;
-  if (!segments.empty() && lo[0] <= hi[0])
+  if (!beams_.empty() && lo[0] <= hi[0])
   {
     for (int a = 0; a < 3; ++a)  // one key of margin against rounding at a ray's ends
     {
@@ -298,14 +293,14 @@ void OnlineMap::castBeams(const octomap::point3d& origin, InsertStats& st)
   hit_keys_.clear();
   free_list_.clear();
   hit_list_.clear();
-  for (const Segment& g : segments)
+  for (const Beam& b : beams_)
   {
-    if (tree_->computeRayKeys(g.start, g.end, ray_))
+    if (tree_->computeRayKeys(b.start, b.end, ray_))
       for (const octomap::OcTreeKey& k : ray_)
         if (markFree(k))
           free_list_.push_back(k);
     octomap::OcTreeKey key;
-    if (g.hit && tree_->coordToKeyChecked(g.end, key))
+    if (b.hit && tree_->coordToKeyChecked(b.end, key))
       hit_list_.push_back(key);
   }
   // Hits after the clearing marks: a hit mark replaces a free one (then the key is not cleared).
@@ -328,7 +323,7 @@ void OnlineMap::castBeams(const octomap::point3d& origin, InsertStats& st)
     touched_.push_back(k);  // lastRayKeys(): every voxel this scan touched
   }
   ++scans_;
-  rays_ += beams_.size();
+  rays_ += beams;
   refreshMemory(false);
 }
 

@@ -150,8 +150,14 @@ void CoverageRosParams::validate() const
   positive("robot_radius", robot_radius);
   if (!(octomap_resolution >= 0.0) || !std::isfinite(octomap_resolution))
     bad("octomap_resolution", std::to_string(octomap_resolution), "must be a voxel side > 0 in metres, or 0 for the automatic choice");
-  if (obstacle_rule != "centre" && obstacle_rule != "center" && obstacle_rule != "overlap")
+  try
+  {
+    mapping::parseObstacleRule(obstacle_rule);
+  }
+  catch (const std::invalid_argument&)
+  {
     bad("obstacle_rule", "'" + obstacle_rule + "'", "must be centre or overlap");
+  }
   positive("max_range", max_range);
   if (!(goal_tolerance > 0.0) || !(goal_tolerance <= 2.0 * robot_radius + 1e-12))
     bad("goal_tolerance", std::to_string(goal_tolerance),

@@ -124,9 +124,14 @@ bool parseSensorFlag(int argc, char** argv, int& k, SensorOptions& options, void
     c.map.hit_offset = number(a, v, fail);
   else if (a == "--obstacle-rule")
   {
-    if (v != "centre" && v != "center" && v != "overlap")
+    try
+    {
+      c.projection.obstacle_rule = mapping::parseObstacleRule(v);
+    }
+    catch (const std::invalid_argument&)
+    {
       fail("--obstacle-rule: '" + v + "' is not centre or overlap");
-    c.projection.obstacle_rule = mapping::parseObstacleRule(v);
+    }
   }
   else if (a == "--clear-obstacles")
   {

@@ -129,6 +129,7 @@ private:
   {
     octomap::point3d end;
     bool hit;
+    octomap::point3d start{};  //!< where casting starts: the origin, or where the beam enters the extent
   };
   /// Casts the beams from origin into the tree (free space first, hits win) and counts the memory.
   void castBeams(const octomap::point3d& origin, InsertStats& st);
