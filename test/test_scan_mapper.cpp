@@ -194,6 +194,75 @@ TEST(RangeLimit, WithoutALimitTheTreeIsOctoMapsInsertPointCloud)
   EXPECT_EQ(leaves(map.tree()), leaves(ref));
 }
 
+TEST(RangeLimit, SkippedClampedUpdatesLeaveOctoMapsTree)
+{
+  // 40 scans from a robot that moves and turns in a room where an obstacle stands for scans 10-24: free space and
+  // walls reach their clamping bounds (the ClampIndex then skips their updates), the obstacle hits voxels that
+  // were clamped free, and they are free again at the end. The tree must be insertPointCloud's, voxel for voxel, all the way.
+  ocm::OnlineMap map;
+  octomap::OcTree ref(0.05);
+  for (int s = 0; s < 40; ++s)
+  {
+    const double x = 0.5 + 0.07 * (s % 10), y = 1.0 + 0.05 * (s / 10), yaw = 0.3 * s;
+    ocm::LaserScan scan = uniformScan(x, y, yaw, 8.0, 8.0, kPi);
+    for (std::size_t k = 0; k < scan.size(); ++k)
+    {
+      // A square room [-1, 4] x [-1, 4] and, in scans 10-24, a post at (2.5, 1.5) of radius 0.3.
+      const double a = yaw + scan.angles[k], c = std::cos(a), d = std::sin(a);
+      double r = 8.0;
+      r = std::min(r, c > 0 ? (4.0 - x) / c : c < 0 ? (-1.0 - x) / c : r);
+      r = std::min(r, d > 0 ? (4.0 - y) / d : d < 0 ? (-1.0 - y) / d : r);
+      if (s >= 10 && s < 25)
+      {
+        const double px = 2.5 - x, py = 1.5 - y, along = px * c + py * d, across2 = px * px + py * py - along * along;
+        if (along > 0 && across2 < 0.09)
+          r = std::min(r, along - std::sqrt(0.09 - across2));
+      }
+      scan.ranges[k] = k % 11 == 0 ? 8.0 : r;  // some no-returns
+    }
+    map.insertScan(scan);
+    octomap::Pointcloud cloud;
+    for (std::size_t k = 0; k < scan.size(); ++k)
+    {
+      const double d = scan.ranges[k] == scan.max_range ? 1.5 * scan.max_range : scan.ranges[k];
+      const double a = scan.pose.yaw + scan.angles[k];
+      cloud.push_back(static_cast<float>(scan.pose.x + d * std::cos(a)), static_cast<float>(scan.pose.y + d * std::sin(a)),
+                      0.15f);
+    }
+    ref.insertPointCloud(cloud, octomap::point3d(static_cast<float>(scan.pose.x), static_cast<float>(scan.pose.y), 0.15f),
+                         scan.max_range, false, false);
+    ASSERT_EQ(leaves(map.tree()), leaves(ref)) << "after scan " << s;
+  }
+  EXPECT_EQ(map.tree().size(), ref.size());
+  EXPECT_GT(map.skippedUpdates(), 0u) << "no update was skipped: the test does not exercise the ClampIndex";
+  // The post's voxels were occupied and are free again.
+  const octomap::OcTreeNode* post = map.tree().search(2.21, 1.5, 0.15);
+  ASSERT_NE(post, nullptr);
+  EXPECT_FALSE(map.tree().isNodeOccupied(post));
+}
+
+TEST(ClampIndex, RemembersStatesPerVoxelAcrossPages)
+{
+  ocm::ClampIndex index;
+  const octomap::OcTreeKey a(32768, 32768, 32770), b(32768 + 63, 32768, 32770), c(32768 + 64, 32768, 32770),
+      d(32768, 32768, 32771);
+  EXPECT_EQ(index.get(a), ocm::ClampIndex::kUnknown);
+  index.set(a, ocm::ClampIndex::kAtMin);
+  index.set(c, ocm::ClampIndex::kAtMax);
+  EXPECT_EQ(index.pages(), 2u);  // c is in the next page in x
+  EXPECT_EQ(index.get(a), ocm::ClampIndex::kAtMin);
+  EXPECT_EQ(index.get(b), ocm::ClampIndex::kUnknown);  // same page, another voxel
+  EXPECT_EQ(index.get(c), ocm::ClampIndex::kAtMax);
+  EXPECT_EQ(index.get(d), ocm::ClampIndex::kUnknown);  // another z level
+  index.set(d, ocm::ClampIndex::kUnknown);
+  EXPECT_EQ(index.pages(), 2u) << "setting kUnknown must not allocate a page";
+  index.set(a, ocm::ClampIndex::kUnknown);
+  EXPECT_EQ(index.get(a), ocm::ClampIndex::kUnknown);
+  index.clear();
+  EXPECT_EQ(index.get(c), ocm::ClampIndex::kUnknown);
+  EXPECT_EQ(index.pages(), 0u);
+}
+
 TEST(RangeLimit, NoReturnAndFarHitsClearOnlyUpToTheLimit)
 {
   ocm::OnlineMapConfig config;

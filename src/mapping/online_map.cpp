@@ -15,6 +15,29 @@ namespace
 bool openUnit(double p) { return p > 0.0 && p < 1.0; }
 }  // namespace
 
+void ClampIndex::set(const octomap::OcTreeKey& k, State s)
+{
+  const std::uint64_t key = pageKey(k);
+  std::uint8_t* page = find(key);
+  if (!page)
+  {
+    if (s == kUnknown)
+      return;  // an absent page already says kUnknown
+    auto fresh = std::make_unique<std::uint8_t[]>(kSide * kSide);  // value-initialised: kUnknown
+    page = fresh.get();
+    pages_.emplace(key, std::move(fresh));
+    last_key_ = key;
+    last_page_ = page;
+  }
+  page[offset(k)] = s;
+}
+
+void ClampIndex::clear()
+{
+  pages_.clear();
+  last_page_ = nullptr;
+}
+
 void OnlineMapConfig::validate() const
 {
   auto bad = [](const std::string& what) { throw std::invalid_argument("octomap: " + what); };
@@ -309,18 +332,32 @@ void OnlineMap::castBeams(const octomap::point3d& origin, InsertStats& st)
     if (markHit(k))
       hit_list_[hits++] = k;
   hit_list_.resize(hits);
-  // OctoMap's rule: a voxel that holds a hit of this scan is not also cleared by it.
+  // OctoMap's rule: a voxel that holds a hit of this scan is not also cleared by it. An update towards the
+  // bound a voxel is at changes nothing (updateNode's own early abort): the ClampIndex skips it unsearched.
   touched_.clear();
+  const float min_log = tree_->getClampingThresMinLog(), max_log = tree_->getClampingThresMaxLog();
   for (const octomap::OcTreeKey& k : free_list_)
     if (!isHit(k))
     {
-      tree_->updateNode(k, false, /*lazy_eval=*/false);
       touched_.push_back(k);
+      if (clamped_.get(k) == ClampIndex::kAtMin)
+      {
+        ++skipped_updates_;
+        continue;
+      }
+      const octomap::OcTreeNode* n = tree_->updateNode(k, false, /*lazy_eval=*/false);
+      clamped_.set(k, n && n->getLogOdds() <= min_log ? ClampIndex::kAtMin : ClampIndex::kUnknown);
     }
   for (const octomap::OcTreeKey& k : hit_list_)
   {
-    tree_->updateNode(k, true, /*lazy_eval=*/false);
     touched_.push_back(k);  // lastRayKeys(): every voxel this scan touched
+    if (clamped_.get(k) == ClampIndex::kAtMax)
+    {
+      ++skipped_updates_;
+      continue;
+    }
+    const octomap::OcTreeNode* n = tree_->updateNode(k, true, /*lazy_eval=*/false);
+    clamped_.set(k, n && n->getLogOdds() >= max_log ? ClampIndex::kAtMax : ClampIndex::kUnknown);
   }
   ++scans_;
   rays_ += beams;
@@ -387,6 +424,7 @@ void OnlineMap::restoreTree(std::unique_ptr<octomap::OcTree> tree)
   tree->enableChangeDetection(true);
   tree->resetChangeDetection();
   tree_ = std::move(tree);
+  clamped_.clear();  // it described the old tree
 }
 
 }  // namespace mapping

@@ -15,6 +15,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace online_coverage
@@ -64,6 +65,61 @@ struct InsertStats
 };
 
 /**
+ * Which voxels (finest keys) are known to sit at a clamping bound of the tree. OctoMap's updateNode() aborts
+ * early when an update points towards the bound a voxel is already at (nothing would change), but it finds
+ * that out with a search from the root; this index answers the same question with one array read, so a
+ * beam through space that is already clamped free costs no tree descent. The index is only a cache: a voxel
+ * it does not know (state kUnknown) is updated through the tree as before.
+ * Voxels are held in pages of 64 x 64 keys of one z level, allocated when a voxel of the page is set.
+ */
+class ClampIndex
+{
+public:
+  enum State : std::uint8_t
+  {
+    kUnknown = 0,  //!< not at a bound, or not known to be
+    kAtMin = 1,    //!< log-odds <= clamping_thres_min: a miss changes nothing
+    kAtMax = 2,    //!< log-odds >= clamping_thres_max: a hit changes nothing
+  };
+  State get(const octomap::OcTreeKey& k) const
+  {
+    const std::uint8_t* page = find(pageKey(k));
+    return page ? static_cast<State>(page[offset(k)]) : kUnknown;
+  }
+  void set(const octomap::OcTreeKey& k, State s);
+  void clear();
+  std::size_t pages() const { return pages_.size(); }
+  std::size_t bytes() const { return pages_.size() * (kSide * kSide + 48); }
+
+private:
+  static constexpr unsigned kBits = 6;
+  static constexpr unsigned kSide = 1u << kBits;
+  static std::uint64_t pageKey(const octomap::OcTreeKey& k)
+  {
+    return (static_cast<std::uint64_t>(k[2]) << 32) | (static_cast<std::uint64_t>(k[1] >> kBits) << 16) |
+           static_cast<std::uint64_t>(k[0] >> kBits);
+  }
+  static std::size_t offset(const octomap::OcTreeKey& k)
+  {
+    return ((k[1] & (kSide - 1)) << kBits) | (k[0] & (kSide - 1));
+  }
+  std::uint8_t* find(std::uint64_t key) const  // a page found is writable (set() uses it)
+  {
+    if (key == last_key_ && last_page_)
+      return last_page_;
+    const auto it = pages_.find(key);
+    if (it == pages_.end())
+      return nullptr;
+    last_key_ = key;
+    last_page_ = it->second.get();
+    return last_page_;
+  }
+  std::unordered_map<std::uint64_t, std::unique_ptr<std::uint8_t[]>> pages_;
+  mutable std::uint64_t last_key_ = 0;
+  mutable std::uint8_t* last_page_ = nullptr;
+};
+
+/**
  * Owns the OcTree built online. insertScan() validates a scan, then inserts its valid beams with
  * OctoMap's ray casting (OcTree::computeRayKeys, OcTree::updateNode, as OcTree::insertPointCloud does):
  * free space along every beam, the end voxel occupied for a hit; a no-return beam (range exactly the
@@ -73,6 +129,9 @@ struct InsertStats
  * never also cleared (OctoMap's rule).
  * Change detection is on: the keys of voxels that were created or flipped between free and occupied
  * since the last takeChangedKeys() are available to the tile projection.
+ * A ClampIndex remembers the voxels at a clamping bound, so that the updates OctoMap would abort early
+ * (a miss on a voxel at clamping_thres_min, a hit at clamping_thres_max) are skipped without a tree search;
+ * the tree is the same as with every update made.
  *
  * Invalid readings are skipped and counted, never inserted; a rejected scan leaves the tree untouched.
  */
@@ -107,6 +166,10 @@ public:
   bool memoryFull() const { return memory_full_; }
   std::size_t scansInserted() const { return scans_; }
   std::size_t raysInserted() const { return rays_; }
+  /// Voxel updates skipped because the ClampIndex knew the voxel was at the bound the update points to.
+  std::size_t skippedUpdates() const { return skipped_updates_; }
+  /// The ClampIndex's memory [bytes] (not part of memoryBytes(), which is the tree's).
+  std::size_t clampIndexBytes() const { return clamped_.bytes(); }
 
   /**
    * Writes the tree as a binary OctoMap (.bt, maximum likelihood free/occupied), readable by octovis and
@@ -155,6 +218,8 @@ private:
   std::size_t win_dx_ = 0, win_dy_ = 0;
   octomap::KeySet free_keys_, hit_keys_;
   std::vector<octomap::OcTreeKey> free_list_, hit_list_, touched_;
+  ClampIndex clamped_;  //!< the voxels at a clamping bound (see ClampIndex); cleared with the tree
+  std::size_t skipped_updates_ = 0;
   octomap::KeyRay ray_;
   std::size_t memory_bytes_ = 0;
   std::size_t counted_size_ = 0;  //!< tree size at the last memory count
