@@ -519,3 +519,85 @@ TEST(GrowingGrid, AGridThatGrewIsFollowedAnotherIsRejected)
   oc::CoverageModel other(model.cols() + 3, model.rows(), model.origin(), 0.2);
   EXPECT_THROW(mapper.insertCloud({ 1.0, 2.0, 0.15 }, pts, 8.0, other), std::invalid_argument);
 }
+
+namespace
+{
+/// A ring of walls 1.2 m around (x, y) seen by a full scan: the 3 x 3 tiles around the sensor become known.
+ocm::LaserScan ringScan(double x, double y, double yaw = 0.0) { return uniformScan(x, y, yaw, 1.2, 8.0, kPi); }
+}  // namespace
+
+TEST(MotionFilter, OffByDefaultEveryScanIsInserted)
+{
+  oc::CoverageModel model(30, 30, Eigen::Vector2d::Zero(), 0.2);
+  ocm::ScanMapper mapper(model, ocm::ScanMapperConfig{});
+  for (int k = 0; k < 3; ++k)
+    mapper.insertScan(ringScan(3.0, 3.0), model);
+  EXPECT_EQ(mapper.stats().filtered_scans, 0u);
+  EXPECT_EQ(mapper.map().scansInserted(), 3u);
+}
+
+TEST(MotionFilter, AScanIsLeftOutUntilTheRobotHasMovedFarEnough)
+{
+  oc::CoverageModel model(30, 30, Eigen::Vector2d::Zero(), 0.2);
+  ocm::ScanMapperConfig config;
+  config.linear_update = 0.5;
+  ocm::ScanMapper mapper(model, config);
+  mapper.insertScan(ringScan(3.0, 3.0), model);
+  ASSERT_EQ(mapper.map().scansInserted(), 1u);
+  for (int di = -1; di <= 1; ++di)
+    for (int dj = -1; dj <= 1; ++dj)
+      ASSERT_NE(model.state({ 15 + di, 15 + dj }), TileState::kUnknown);
+  const std::size_t nodes = mapper.map().tree().size();
+  // 0.3 m on, turned by 90 degrees: a turn is no trigger when angular_update is 0.
+  const oc::SenseResult r = mapper.insertScan(ringScan(3.3, 3.0, kPi / 2), model);
+  EXPECT_EQ(r.changed_tiles, 0u);
+  EXPECT_EQ(mapper.stats().filtered_scans, 1u);
+  EXPECT_EQ(mapper.stats().scans, 2u);
+  EXPECT_EQ(mapper.map().scansInserted(), 1u);
+  EXPECT_EQ(mapper.map().tree().size(), nodes);
+  // 0.5 m from the last inserted scan (not from the one left out): inserted.
+  mapper.insertScan(ringScan(3.5, 3.0), model);
+  EXPECT_EQ(mapper.map().scansInserted(), 2u);
+  EXPECT_TRUE(mapper.filterScan({ 3.7, 3.0, 0.0 }, model));
+  EXPECT_FALSE(mapper.filterScan({ 4.0, 3.0, 0.0 }, model));
+}
+
+TEST(MotionFilter, TurningTriggersWhenAngularUpdateIsSet)
+{
+  oc::CoverageModel model(30, 30, Eigen::Vector2d::Zero(), 0.2);
+  ocm::ScanMapperConfig config;
+  config.linear_update = 1.0;
+  config.angular_update = 0.5;
+  ocm::ScanMapper mapper(model, config);
+  mapper.insertScan(ringScan(3.0, 3.0, 3.0), model);
+  EXPECT_TRUE(mapper.filterScan({ 3.0, 3.0, 3.4 }, model));
+  EXPECT_FALSE(mapper.filterScan({ 3.0, 3.0, 3.6 }, model));
+  EXPECT_FALSE(mapper.filterScan({ 3.0, 3.0, 3.0 - 2.0 * kPi + 0.6 }, model)) << "the turn is taken modulo 2 pi";
+  EXPECT_TRUE(mapper.filterScan({ 3.0, 3.0, 3.0 + 2.0 * kPi }, model));
+}
+
+TEST(MotionFilter, AnUnknownTileAroundTheRobotAlwaysTakesTheScan)
+{
+  oc::CoverageModel model(30, 30, Eigen::Vector2d::Zero(), 0.2);
+  ocm::ScanMapperConfig config;
+  config.linear_update = 5.0;
+  ocm::ScanMapper mapper(model, config);
+  // A narrow scan (+-0.2 rad towards +x): the tiles behind the robot stay unknown.
+  mapper.insertScan(uniformScan(3.0, 3.0, 0.0, 1.2, 8.0, 0.2), model);
+  ASSERT_EQ(model.state({ 14, 15 }), TileState::kUnknown);
+  EXPECT_FALSE(mapper.filterScan({ 3.05, 3.0, 0.0 }, model));
+  mapper.insertScan(ringScan(3.05, 3.0), model);
+  EXPECT_EQ(mapper.map().scansInserted(), 2u);
+  EXPECT_TRUE(mapper.filterScan({ 3.1, 3.0, 0.0 }, model)) << "all 3 x 3 tiles known now";
+}
+
+TEST(MotionFilter, NegativeOrNonFiniteThresholdsAreRejected)
+{
+  oc::CoverageModel model(10, 10, Eigen::Vector2d::Zero(), 0.2);
+  ocm::ScanMapperConfig config;
+  config.linear_update = -0.1;
+  EXPECT_THROW(ocm::ScanMapper(model, config), std::invalid_argument);
+  config.linear_update = 0.0;
+  config.angular_update = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(ocm::ScanMapper(model, config), std::invalid_argument);
+}

@@ -20,6 +20,11 @@ void LaserSensorConfig::validate() const
   laser.validate();
   map.validate();
   projection.validate();
+  if (!(linear_update >= 0.0) || !std::isfinite(linear_update) || !(angular_update >= 0.0) ||
+      !std::isfinite(angular_update))
+    throw std::invalid_argument("laser: the motion filter's linear_update " + std::to_string(linear_update) +
+                                " m and angular_update " + std::to_string(angular_update) +
+                                " rad must be finite and >= 0 (0: no filter)");
   if (laser.mount_height < projection.z_min || laser.mount_height > projection.z_max)
     throw std::invalid_argument("laser: mount height " + std::to_string(laser.mount_height) +
                                 " m lies outside the height band [" + std::to_string(projection.z_min) + ", " +
@@ -34,6 +39,8 @@ ScanMapperConfig mapperConfig(const LaserSensorConfig& c)
   m.map = c.map;
   m.projection = c.projection;
   m.clear_obstacles = c.clear_obstacles;
+  m.linear_update = c.linear_update;
+  m.angular_update = c.angular_update;
   return m;
 }
 }  // namespace
@@ -62,6 +69,8 @@ SenseResult LaserSensor::sense(const Pose2D& pose, CoverageModel& model)
     r.skipped_readings = 1;
     return r;
   }
+  if (mapper_.filterScan(pose, model))  // the motion filter: no rays cast for a scan that is left out
+    return {};
   const auto t0 = Clock::now();
   const LaserScan scan = laser_.scan(pose);
   raycast_seconds_ += since(t0);
@@ -84,6 +93,7 @@ LaserSensorStats LaserSensor::stats() const
   s.tile_changes = m.tile_changes;
   s.suppressed_obstacles = m.suppressed_obstacles;
   s.kept_obstacles = m.kept_obstacles;
+  s.filtered_scans = m.filtered_scans;
   s.raycast_seconds = raycast_seconds_;
   s.insert_seconds = m.insert_seconds;
   s.projection_seconds = m.projection_seconds;

@@ -24,6 +24,12 @@ void ScanMapperConfig::validate() const
     throw std::invalid_argument("mapper: re-open probability " + std::to_string(reopen_probability) +
                                 " must lie in (0, the occupancy threshold " + std::to_string(map.occupancy_thres) +
                                 ")");
+  if (!(linear_update >= 0.0) || !std::isfinite(linear_update))
+    throw std::invalid_argument("mapper: linear_update " + std::to_string(linear_update) +
+                                " m must be finite and >= 0 (0: no motion filter)");
+  if (!(angular_update >= 0.0) || !std::isfinite(angular_update))
+    throw std::invalid_argument("mapper: angular_update " + std::to_string(angular_update) +
+                                " rad must be finite and >= 0 (0: no motion filter)");
 }
 
 ScanMapper::ScanMapper(int cols, int rows, const Eigen::Vector2d& origin, double tile_size,
@@ -82,11 +88,42 @@ void ScanMapper::followGrid(const CoverageModel& model)
   followed_epoch_ = model.layoutEpoch();
 }
 
+bool ScanMapper::filterScan(const Pose2D& pose, const CoverageModel& model)
+{
+  if ((config_.linear_update <= 0.0 && config_.angular_update <= 0.0) || !last_inserted_)
+    return false;
+  const double travelled = std::hypot(pose.x - last_inserted_->x, pose.y - last_inserted_->y);
+  const double turned = std::abs(std::remainder(pose.yaw - last_inserted_->yaw, 2.0 * M_PI));
+  // A threshold of 0 is not a trigger. A non-finite pose fails the comparisons and goes on to insertion, which
+  // rejects it.
+  const bool moved = config_.linear_update > 0.0 && !(travelled < config_.linear_update);
+  const bool turned_enough = config_.angular_update > 0.0 && !(turned < config_.angular_update);
+  if (moved || turned_enough)
+    return false;
+  const std::optional<Tile> at = model.worldToTile(Eigen::Vector2d(pose.x, pose.y));
+  if (!at)
+    return false;
+  for (int dj = -1; dj <= 1; ++dj)
+    for (int di = -1; di <= 1; ++di)
+    {
+      const Tile n{ at->i + di, at->j + dj };
+      if (model.contains(n) && model.state(n) == TileState::kUnknown)
+        return false;
+    }
+  ++stats_.scans;
+  ++stats_.filtered_scans;
+  return true;
+}
+
 SenseResult ScanMapper::insertScan(const LaserScan& scan, CoverageModel& model)
 {
   followGrid(model);
+  if (filterScan(scan.pose, model))
+    return {};
   const auto t0 = Clock::now();
   const InsertStats ins = map_.insertScan(scan);
+  if (!ins.scan_rejected && !ins.memory_full)
+    last_inserted_ = scan.pose;
   return apply(ins, since(t0), model);
 }
 

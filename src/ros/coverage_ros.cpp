@@ -126,6 +126,8 @@ CoverageRosParams CoverageRosParams::load(const ros::NodeHandle& pnh)
   params::readParam(pnh, "tf_cache", p.tf_cache);
   params::readParam(pnh, "clear_obstacles", p.clear_obstacles);
   params::readParam(pnh, "reopen_probability", p.reopen_probability);
+  params::readParam(pnh, "linear_update", p.linear_update);
+  params::readParam(pnh, "angular_update", p.angular_update);
   // As move_base's footprint: a list of [x, y] lists, or the same as a string (a `_coverage_polygon:=...` on the
   // command line arrives as one).
   XmlRpc::XmlRpcValue polygon;
@@ -134,7 +136,7 @@ CoverageRosParams CoverageRosParams::load(const ros::NodeHandle& pnh)
   else
     params::readParam(pnh, "coverage_polygon", p.coverage_polygon, 2);
   // A misspelt private parameter would silently keep its default: name it.
-  params::warnUnknownParams(pnh, { "backtracking_planner", "robot_radius", "criterion", "selection", "fallback", "grid_origin", "grid_size", "map_frame", "base_frame", "scan_topic", "cloud_topic", "prior_topic", "octomap_resolution", "obstacle_rule", "z_min", "z_max", "free_fraction", "max_range", "drive", "use_move_base", "move_base_action", "goal_tolerance", "progress_timeout", "continuous_lanes", "max_reoffers", "control_rate", "visualization_rate", "plan_rate", "tf_timeout", "output_dir", "snapshot_period", "snapshot_width", "autosave_period", "resume_from", "map_name", "max_octree_mb", "scan_queue_size", "tf_cache", "clear_obstacles", "reopen_probability", "coverage_polygon", "max_grid_tiles" });
+  params::warnUnknownParams(pnh, { "backtracking_planner", "robot_radius", "criterion", "selection", "fallback", "grid_origin", "grid_size", "map_frame", "base_frame", "scan_topic", "cloud_topic", "prior_topic", "octomap_resolution", "obstacle_rule", "z_min", "z_max", "free_fraction", "max_range", "drive", "use_move_base", "move_base_action", "goal_tolerance", "progress_timeout", "continuous_lanes", "max_reoffers", "control_rate", "visualization_rate", "plan_rate", "tf_timeout", "output_dir", "snapshot_period", "snapshot_width", "autosave_period", "resume_from", "map_name", "max_octree_mb", "scan_queue_size", "tf_cache", "clear_obstacles", "reopen_probability", "linear_update", "angular_update", "coverage_polygon", "max_grid_tiles" });
   return p;
 }
 
@@ -207,6 +209,10 @@ void CoverageRosParams::validate() const
     bad("tf_cache", std::to_string(tf_cache), "must be at least 1 s");
   if (!(reopen_probability > 0.0 && reopen_probability < 0.5))
     bad("reopen_probability", std::to_string(reopen_probability), "must lie in (0, 0.5), below the occupancy threshold");
+  if (!(linear_update >= 0.0) || !std::isfinite(linear_update))
+    bad("linear_update", std::to_string(linear_update), "must be finite and >= 0 m (0: every scan)");
+  if (!(angular_update >= 0.0) || !std::isfinite(angular_update))
+    bad("angular_update", std::to_string(angular_update), "must be finite and >= 0 rad (0: every scan)");
   if (scan_queue_size < 1 || scan_queue_size > 10000)
     bad("scan_queue_size", std::to_string(scan_queue_size), "must lie in [1, 10000] messages");
   coverageArea();
@@ -399,6 +405,8 @@ void CoverageRos::resetState()
   mapper.map.max_range = params_.max_range;
   mapper.clear_obstacles = params_.clear_obstacles;
   mapper.reopen_probability = params_.reopen_probability;
+  mapper.linear_update = params_.linear_update;
+  mapper.angular_update = params_.angular_update;
   mapper.map.max_memory_mb = params_.max_octree_mb;
   // A fixed grid: the tree holds the grid and one tile around it, nothing beyond can change a tile. A growing
   // grid: the tree is bounded by ~max_octree_mb only, and the grid by ~max_grid_tiles.

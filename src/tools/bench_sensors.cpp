@@ -64,7 +64,8 @@ bool parseSensorFlag(int argc, char** argv, int& k, SensorOptions& options, void
                                                 "--min-range",     "--noise",       "--angular-noise", "--seed",
                                                 "--voxel",         "--mount-height", "--height-band", "--free-fraction",
                                                 "--save-octomap", "--clear-obstacles", "--obstacle-rule",
-                                                "--prob-hit",      "--prob-miss",   "--hit-offset" };
+                                                "--prob-hit",      "--prob-miss",   "--hit-offset",
+                                                "--linear-update", "--angular-update" };
   if (!kFlags.count(a))
     return false;
   if (k + 1 >= argc)
@@ -122,6 +123,10 @@ bool parseSensorFlag(int argc, char** argv, int& k, SensorOptions& options, void
     c.map.prob_miss = number(a, v, fail);
   else if (a == "--hit-offset")
     c.map.hit_offset = number(a, v, fail);
+  else if (a == "--linear-update")
+    c.linear_update = number(a, v, fail);
+  else if (a == "--angular-update")
+    c.angular_update = number(a, v, fail) * M_PI / 180.0;
   else if (a == "--obstacle-rule")
   {
     try
@@ -182,6 +187,10 @@ const char* sensorUsage()
          "  --prob-hit P        OctoMap's occupancy probability of a hit, in (0.5, 1) (default 0.7)\n"
          "  --prob-miss P       OctoMap's occupancy probability of a traversed voxel, in (0, 0.5) (default 0.4)\n"
          "  --hit-offset M      a hit is inserted M beyond its measured range (default 0)\n"
+         "  --linear-update M   motion filter (gmapping's linearUpdate): a scan is taken only after the robot\n"
+         "                      moved M since the last one, or when a tile around it is unknown (default 0:\n"
+         "                      every step)\n"
+         "  --angular-update DEG  the same for turning (default 0: turning alone takes no scan)\n"
          "  --obstacle-rule R   centre (default): an occupied voxel column marks the tile holding its centre;\n"
          "                      overlap: every tile it overlaps (the rule before; loses free space beside\n"
          "                      walls when tiles and voxels do not align, e.g. --robot-radius 0.17)\n"
@@ -222,7 +231,7 @@ std::string afterRun(const SensorOptions& options, const Sensor& sensor, const s
   const octomap::OcTree& tree = laser->map().tree();
   log << "  laser: " << s.scans << " scans, " << s.rays << " rays, " << s.skipped_readings << " skipped readings, "
       << s.rejected_scans << " rejected scans, " << s.suppressed_obstacles << " obstacle readings on covered tiles, " << s.kept_obstacles
-      << " kept obstacles; "
+      << " kept obstacles, " << s.filtered_scans << " scans left out by the motion filter; "
       << static_cast<long long>(s.raycast_seconds > 0 ? laser->laser().raysCast() / s.raycast_seconds : 0)
       << " rays/s cast, voxel " << tree.getResolution() << " m, insert " << s.insert_seconds << " s, projection " << s.projection_seconds << " s; OcTree "
       << tree.size() << " nodes, " << tree.memoryUsage() / 1024 << " KiB\n";

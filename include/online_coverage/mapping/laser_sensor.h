@@ -25,6 +25,10 @@ struct LaserSensorConfig
   /// between occupied and free; clearing would let the robot into that tile. Turn it on for noisy ranges
   /// (false obstacles near walls then heal) at that risk.
   bool clear_obstacles = false;
+  /// The mapper's motion filter (ScanMapperConfig::linear_update, angular_update): no scan is simulated
+  /// while the robot has moved less than this since the last one inserted and its 3 x 3 tiles are known.
+  double linear_update = 0.0;
+  double angular_update = 0.0;
 
   /// @throws std::invalid_argument naming the field at fault (also when the scan plane is outside the band)
   void validate() const;
@@ -40,6 +44,7 @@ struct LaserSensorStats
   std::size_t tile_changes = 0;          //!< projected tile classes that changed
   std::size_t suppressed_obstacles = 0;  //!< obstacle projections not applied to covered tiles (see the policy)
   std::size_t kept_obstacles = 0;        //!< free projections not applied to obstacle tiles (clear_obstacles off)
+  std::size_t filtered_scans = 0;        //!< scans the motion filter left out (not simulated, not inserted)
   double raycast_seconds = 0.0;          //!< simulating the scans [s]
   double insert_seconds = 0.0;           //!< OcTree insertion [s]
   double projection_seconds = 0.0;       //!< incremental projection and model update [s]

@@ -39,6 +39,14 @@ struct ScanMapperConfig
   /// The area to cover (none: everywhere). A tile whose centre lies outside is made an obstacle as soon as the
   /// projection knows it (free or obstacle), so that it is never planned, covered or crossed.
   std::optional<CoverageArea> area;
+  /// The motion filter of planar scans, as gmapping's linearUpdate / angularUpdate: a scan is inserted only
+  /// when the sensor has travelled at least linear_update [m] or turned at least angular_update [rad] since
+  /// the last scan inserted (a threshold of 0 is no trigger: linear_update alone suits a 360-degree laser), or
+  /// when a tile of the 3 x 3 tiles around the robot is still unknown (the coverage decides its next step from
+  /// them). Both 0 (the default): every scan is inserted. A scan filtered out is
+  /// counted (ScanMapperStats::filtered_scans) and changes nothing. Point clouds are never filtered.
+  double linear_update = 0.0;
+  double angular_update = 0.0;
 
   /// @throws std::invalid_argument naming the field at fault
   void validate() const;
@@ -58,6 +66,7 @@ struct ScanMapperStats
   std::size_t kept_obstacles = 0;        //!< free projections not applied to obstacle tiles (off, or not yet clear)
   std::size_t reopened_obstacles = 0;    //!< obstacle tiles of M made free again (clear_obstacles)
   std::size_t outside_area = 0;          //!< known tiles outside the coverage area, made obstacles
+  std::size_t filtered_scans = 0;        //!< planar scans left out by the motion filter (linear/angular_update)
   double insert_seconds = 0.0;           //!< OcTree insertion [s]
   double projection_seconds = 0.0;       //!< incremental projection and model update [s]
 };
@@ -86,9 +95,13 @@ public:
   /// The same, with the grid of a model.
   ScanMapper(const CoverageModel& grid, const ScanMapperConfig& config);
 
-  /// A planar scan (see LaserScan for the range conventions).
+  /// A planar scan (see LaserScan for the range conventions), unless the motion filter leaves it out.
   /// @throws std::invalid_argument when the model's grid is not the projection's
   SenseResult insertScan(const LaserScan& scan, CoverageModel& model);
+
+  /// Whether the motion filter (ScanMapperConfig::linear_update) leaves out a scan taken at `pose`; when it
+  /// does, the scan is counted as filtered. A simulated sensor asks before it casts the scan's rays.
+  bool filterScan(const Pose2D& pose, const CoverageModel& model);
 
   /**
    * A point cloud in the map frame from a sensor at `origin`: free space along every ray, the end point
@@ -123,6 +136,7 @@ private:
   std::vector<std::uint8_t> pending_;  //!< per tile: an obstacle of M the projection calls free
   std::size_t pending_count_ = 0;
   std::vector<int> touched_;           //!< scratch
+  std::optional<Pose2D> last_inserted_;  //!< the pose of the last planar scan inserted (motion filter)
   std::uint64_t followed_model_ = 0;   //!< CoverageModel::instanceId() of the model the projection follows
   std::uint64_t followed_epoch_ = 0;   //!< its layoutEpoch() when the projection last matched its grid
 };

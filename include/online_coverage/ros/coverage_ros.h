@@ -103,6 +103,11 @@ struct CoverageRosParams
   /// walking past do not leave obstacles behind. Covered tiles stay covered.
   bool clear_obstacles = false;
   double reopen_probability = 0.2;  //!< in (0, 0.5): the hysteresis below OctoMap's occupancy threshold
+  /// The motion filter (as gmapping's linearUpdate / angularUpdate, mapping::ScanMapperConfig): a LaserScan is
+  /// inserted only after the robot moved linear_update [m] or turned angular_update [rad] since the last one,
+  /// or while a tile around it is unknown. 0 and 0: every scan (octomap_server's behaviour).
+  double linear_update = 0.0;
+  double angular_update = 0.0;
   /// The area to cover, [[x, y], ...] in ~map_frame (at least 3 vertices; [] = everywhere): tiles whose centre
   /// lies outside are never planned. The topic ~coverage_area (geometry_msgs/PolygonStamped) replaces it.
   std::vector<std::vector<double>> coverage_polygon;
