@@ -524,6 +524,15 @@ namespace
 {
 /// A ring of walls 1.2 m around (x, y) seen by a full scan: the 3 x 3 tiles around the sensor become known.
 ocm::LaserScan ringScan(double x, double y, double yaw = 0.0) { return uniformScan(x, y, yaw, 1.2, 8.0, kPi); }
+
+/// Marks the free tiles of columns i0..i1, rows j0..j1 covered (where the robot has been).
+void coverBox(oc::CoverageModel& model, int i0, int i1, int j0, int j1)
+{
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i)
+      if (model.state({ i, j }) == TileState::kFree)
+        ASSERT_TRUE(model.markCovered({ i, j }));
+}
 }  // namespace
 
 TEST(MotionFilter, OffByDefaultEveryScanIsInserted)
@@ -546,7 +555,9 @@ TEST(MotionFilter, AScanIsLeftOutUntilTheRobotHasMovedFarEnough)
   ASSERT_EQ(mapper.map().scansInserted(), 1u);
   for (int di = -1; di <= 1; ++di)
     for (int dj = -1; dj <= 1; ++dj)
-      ASSERT_NE(model.state({ 15 + di, 15 + dj }), TileState::kUnknown);
+      ASSERT_EQ(model.state({ 15 + di, 15 + dj }), TileState::kFree);
+  EXPECT_FALSE(mapper.filterScan({ 3.1, 3.0, 0.0 }, model)) << "free tiles not covered yet around the robot";
+  coverBox(model, 13, 21, 14, 16);  // the robot has been there: from now on scans may be left out
   const std::size_t nodes = mapper.map().tree().size();
   // 0.3 m on, turned by 90 degrees: a turn is no trigger when angular_update is 0.
   const oc::SenseResult r = mapper.insertScan(ringScan(3.3, 3.0, kPi / 2), model);
@@ -570,13 +581,14 @@ TEST(MotionFilter, TurningTriggersWhenAngularUpdateIsSet)
   config.angular_update = 0.5;
   ocm::ScanMapper mapper(model, config);
   mapper.insertScan(ringScan(3.0, 3.0, 3.0), model);
+  coverBox(model, 14, 16, 14, 16);
   EXPECT_TRUE(mapper.filterScan({ 3.0, 3.0, 3.4 }, model));
   EXPECT_FALSE(mapper.filterScan({ 3.0, 3.0, 3.6 }, model));
   EXPECT_FALSE(mapper.filterScan({ 3.0, 3.0, 3.0 - 2.0 * kPi + 0.6 }, model)) << "the turn is taken modulo 2 pi";
   EXPECT_TRUE(mapper.filterScan({ 3.0, 3.0, 3.0 + 2.0 * kPi }, model));
 }
 
-TEST(MotionFilter, AnUnknownTileAroundTheRobotAlwaysTakesTheScan)
+TEST(MotionFilter, AnUnknownOrUncoveredTileAroundTheRobotAlwaysTakesTheScan)
 {
   oc::CoverageModel model(30, 30, Eigen::Vector2d::Zero(), 0.2);
   ocm::ScanMapperConfig config;
@@ -585,10 +597,14 @@ TEST(MotionFilter, AnUnknownTileAroundTheRobotAlwaysTakesTheScan)
   // A narrow scan (+-0.2 rad towards +x): the tiles behind the robot stay unknown.
   mapper.insertScan(uniformScan(3.0, 3.0, 0.0, 1.2, 8.0, 0.2), model);
   ASSERT_EQ(model.state({ 14, 15 }), TileState::kUnknown);
-  EXPECT_FALSE(mapper.filterScan({ 3.05, 3.0, 0.0 }, model));
+  coverBox(model, 14, 16, 14, 16);
+  EXPECT_FALSE(mapper.filterScan({ 3.05, 3.0, 0.0 }, model)) << "an unknown tile behind the robot";
   mapper.insertScan(ringScan(3.05, 3.0), model);
   EXPECT_EQ(mapper.map().scansInserted(), 2u);
-  EXPECT_TRUE(mapper.filterScan({ 3.1, 3.0, 0.0 }, model)) << "all 3 x 3 tiles known now";
+  ASSERT_EQ(model.state({ 14, 15 }), TileState::kFree);
+  EXPECT_FALSE(mapper.filterScan({ 3.1, 3.0, 0.0 }, model)) << "a free tile not covered yet";
+  coverBox(model, 14, 16, 14, 16);
+  EXPECT_TRUE(mapper.filterScan({ 3.1, 3.0, 0.0 }, model)) << "all 3 x 3 tiles covered now";
 }
 
 TEST(MotionFilter, NegativeOrNonFiniteThresholdsAreRejected)

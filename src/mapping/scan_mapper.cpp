@@ -107,7 +107,9 @@ bool ScanMapper::filterScan(const Pose2D& pose, const CoverageModel& model)
     for (int di = -1; di <= 1; ++di)
     {
       const Tile n{ at->i + di, at->j + dj };
-      if (model.contains(n) && model.state(n) == TileState::kUnknown)
+      // Only where the robot has been: a free tile it has not covered yet may still show an obstacle
+      // to a nearer scan (a chair leg seen past from afar), and the robot may step into it next.
+      if (model.contains(n) && model.state(n) != TileState::kCovered && model.state(n) != TileState::kObstacle)
         return false;
     }
   ++stats_.scans;

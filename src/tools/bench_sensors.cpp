@@ -188,7 +188,7 @@ const char* sensorUsage()
          "  --prob-miss P       OctoMap's occupancy probability of a traversed voxel, in (0, 0.5) (default 0.4)\n"
          "  --hit-offset M      a hit is inserted M beyond its measured range (default 0)\n"
          "  --linear-update M   motion filter (gmapping's linearUpdate): a scan is taken only after the robot\n"
-         "                      moved M since the last one, or when a tile around it is unknown (default 0:\n"
+         "                      moved M since the last one, or when a tile around it is not covered (default 0:\n"
          "                      every step)\n"
          "  --angular-update DEG  the same for turning (default 0: turning alone takes no scan)\n"
          "  --obstacle-rule R   centre (default): an occupied voxel column marks the tile holding its centre;\n"

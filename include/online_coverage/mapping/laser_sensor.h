@@ -26,7 +26,7 @@ struct LaserSensorConfig
   /// (false obstacles near walls then heal) at that risk.
   bool clear_obstacles = false;
   /// The mapper's motion filter (ScanMapperConfig::linear_update, angular_update): no scan is simulated
-  /// while the robot has moved less than this since the last one inserted and its 3 x 3 tiles are known.
+  /// while the robot has moved less than this since the last one inserted and its 3 x 3 tiles are covered.
   double linear_update = 0.0;
   double angular_update = 0.0;
 

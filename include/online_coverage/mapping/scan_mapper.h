@@ -42,8 +42,10 @@ struct ScanMapperConfig
   /// The motion filter of planar scans, as gmapping's linearUpdate / angularUpdate: a scan is inserted only
   /// when the sensor has travelled at least linear_update [m] or turned at least angular_update [rad] since
   /// the last scan inserted (a threshold of 0 is no trigger: linear_update alone suits a 360-degree laser), or
-  /// when a tile of the 3 x 3 tiles around the robot is still unknown (the coverage decides its next step from
-  /// them). Both 0 (the default): every scan is inserted. A scan filtered out is
+  /// when a tile of the 3 x 3 tiles around the robot is neither covered nor an obstacle: the filter acts only
+  /// where the robot has been (backtracks through covered space). A free tile not covered yet is where the
+  /// robot may step next, and a nearer scan may still find an obstacle in it (filtering everywhere let the
+  /// robot into three ground-truth obstacle tiles of map3). Both 0 (the default): every scan is inserted. A scan filtered out is
   /// counted (ScanMapperStats::filtered_scans) and changes nothing. Point clouds are never filtered.
   double linear_update = 0.0;
   double angular_update = 0.0;

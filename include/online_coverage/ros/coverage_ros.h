@@ -105,7 +105,7 @@ struct CoverageRosParams
   double reopen_probability = 0.2;  //!< in (0, 0.5): the hysteresis below OctoMap's occupancy threshold
   /// The motion filter (as gmapping's linearUpdate / angularUpdate, mapping::ScanMapperConfig): a LaserScan is
   /// inserted only after the robot moved linear_update [m] or turned angular_update [rad] since the last one,
-  /// or while a tile around it is unknown. 0 and 0: every scan (octomap_server's behaviour).
+  /// or while a tile around it is not covered. 0 and 0: every scan (octomap_server's behaviour).
   double linear_update = 0.0;
   double angular_update = 0.0;
   /// The area to cover, [[x, y], ...] in ~map_frame (at least 3 vertices; [] = everywhere): tiles whose centre
