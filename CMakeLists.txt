@@ -48,6 +48,7 @@ add_library(online_coverage_core
   src/core/sensor.cpp
   src/core/limits.cpp
   src/core/coverage_area.cpp
+  src/core/strategy.cpp
 )
 find_package(Boost REQUIRED)  # Boost.Geometry (header-only) for the coverage polygon
 target_include_directories(online_coverage_core PUBLIC include ${EIGEN3_INCLUDE_DIR} ${STB_INCLUDE_DIR}
@@ -153,7 +154,7 @@ install(TARGETS online_coverage_mapping
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   foreach(t test_mapping_laser test_mapping_projection test_mapping_sensor test_mapping_coverage test_scan_mapper
-            test_coverage_area)
+            test_coverage_area test_strategy)
     catkin_add_gtest(${t} test/${t}.cpp)
     if(TARGET ${t})
       target_link_libraries(${t} online_coverage_mapping)

@@ -4,7 +4,8 @@
 backtracking_planner: online_coverage/TWPS  # string: pluginlib name (online_coverage/AStar, AStarSPT, DStarLite, TWPS, TWPSAStar)
 robot_radius: 0.1          # double [m]: robot radius; tiles are 2 x robot_radius
 criterion: eq5             # string: eq2 (Viet et al.) or eq5 (the paper) backtracking-point detection
-selection: euclidean       # string: euclidean (Eq. 4) or geodesic (nearest by path)
+selection: euclidean       # string: euclidean (Eq. 4) or geodesic (nearest by path); used by strategy paper
+strategy: adaptive         # string: adaptive (the default: shorter, fewer turns) or paper (Algorithm 1 + Eq. 4/5)
 fallback: true             # bool: completeness fallback when Eq. 2/5 find no point
 grid_origin: []  # [] or [x, y] [m]: tiles lie on multiples of the tile size from it (default [] = the map frame's origin)
 grid_size: []    # [] or [width, height] [m]: a fixed grid from grid_origin; default [] = the grid grows with the map

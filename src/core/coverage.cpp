@@ -55,14 +55,42 @@ void OnlineCoverage::start(const Tile& s)
   if (model_.state(s) != TileState::kFree)
     throw std::invalid_argument("coverage: start tile (" + std::to_string(s.i) + ", " + std::to_string(s.j) + ") is " +
                                 toString(model_.state(s)) + ", not free");
-  model_.markCovered(s);
   robot_ = s;
+  beginRegion();
+  model_.markCovered(s);
   regions_.push_back({ 1, s, s, { s } });
+}
+
+void OnlineCoverage::beginRegion()
+{
+  if (options_.strategy == Strategy::kAdaptive)
+    lane_order_ = chooseLaneOrder(model_, robot_, options_.tuning);
+}
+
+std::optional<Tile> OnlineCoverage::nextMove() const
+{
+  if (options_.strategy == Strategy::kAdaptive)
+    return adaptiveMove(model_, robot_, lane_order_, options_.tuning);
+  // Algorithm 1: the first free neighbour in the order north, south, east, west.
+  for (const Tile& d : kBoustrophedonOrder)
+    if (model_.state(robot_ + d) == TileState::kFree)
+      return robot_ + d;
+  return std::nullopt;
 }
 
 std::optional<Tile> OnlineCoverage::nextBacktrackingPoint(bool& from_fallback)
 {
   from_fallback = false;
+  if (options_.strategy == Strategy::kAdaptive)
+  {
+    const std::size_t before = selector_.expanded();
+    const auto choice = selector_.select(model_, list_, robot_, options_.fallback, options_.tuning);
+    selection_expanded_ += selector_.expanded() - before;
+    if (!choice)
+      return std::nullopt;
+    from_fallback = choice->from_fallback;
+    return choice->target;
+  }
   if (options_.selection == Selection::kGeodesic)
     return nearestByPath(from_fallback);
   if (auto v = list_.corners().nearest(robot_))
@@ -136,12 +164,10 @@ CoverageStep OnlineCoverage::step()
     return out;
   }
 
-  // Algorithm 1: the first free neighbour in the order north, south, east, west.
-  for (const Tile& d : kBoustrophedonOrder)
+  if (const std::optional<Tile> next = nextMove())
   {
-    const Tile n = robot_ + d;
-    if (model_.state(n) != TileState::kFree)
-      continue;
+    const Tile n = *next;
+    const Tile d{ n.i - robot_.i, n.j - robot_.j };
     model_.markCovered(n);
     robot_ = n;
     heading_ = std::atan2(d.j, d.i);
@@ -206,6 +232,7 @@ CoverageStep OnlineCoverage::backtrackFrom(const Tile& origin, const std::vector
     }
     backtracks_.push_back(std::move(bt));
     robot_ = *target;
+    beginRegion();
     regions_.push_back({ static_cast<int>(regions_.size()) + 1, robot_, robot_, { robot_ } });
     out.type = StepType::kBacktrack;
     out.to = robot_;
@@ -219,10 +246,7 @@ std::optional<Tile> OnlineCoverage::peekMove() const
 {
   if (!started() || complete_)
     return std::nullopt;
-  for (const Tile& d : kBoustrophedonOrder)
-    if (model_.state(robot_ + d) == TileState::kFree)
-      return robot_ + d;
-  return std::nullopt;
+  return nextMove();
 }
 
 bool OnlineCoverage::followingBacktrack() const
@@ -286,6 +310,7 @@ CoverageStep OnlineCoverage::redirect(const Tile& current, const std::vector<Til
       ++fallback_points_;
     backtracks_.push_back(std::move(bt));
     robot_ = previous.to;
+    beginRegion();
     regions_.push_back({ static_cast<int>(regions_.size()) + 1, robot_, robot_, { robot_ } });
     CoverageStep out;
     out.type = StepType::kBacktrack;
@@ -395,6 +420,7 @@ void OnlineCoverage::restore(const Progress& p)
   selection_expanded_ = p.selection_expanded;
   // Candidates dropped as unreachable before the save come back here; the planner drops them again.
   list_.update();
+  beginRegion();  // the lane order is not saved: chosen again from what is sensed now
 }
 
 CoverageStep OnlineCoverage::resumeFrom(const Tile& current)
@@ -413,6 +439,7 @@ CoverageStep OnlineCoverage::resumeFrom(const Tile& current)
     // The robot stopped on a tile the saved state does not have covered (it moved on after the save): the
     // next region starts right here, after a backtrack of length 0. A backtrack to the saved area could also
     // fail: what the robot sensed after the save is lost, so the two may not be connected in M yet.
+    beginRegion();
     model_.markCovered(current);
     Backtrack bt;
     bt.from = current;

@@ -18,6 +18,11 @@ namespace online_coverage
 {
 using nlohmann::json;
 
+double CoverageMetrics::estimatedSeconds(double tile_size, double speed, double turn_rate) const
+{
+  return coverage_length * tile_size / speed + static_cast<double>(turns) * (M_PI / 2.0) / turn_rate;
+}
+
 CoverageMetrics computeMetrics(const OnlineCoverage& engine, const CoverageModel& model,
                                const std::vector<std::uint8_t>& reach, double total_seconds)
 {
@@ -94,6 +99,7 @@ RunRecord makeRunRecord(const OnlineCoverage& engine, const CoverageModel& model
   r.sensor = sensor;
   r.criterion = engine.options().criterion;
   r.selection = engine.options().selection;
+  r.strategy = engine.options().strategy;
   r.tile_size = model.tileSize();
   r.robot_radius = robot_radius;
   r.grid_origin = model.origin();
@@ -208,6 +214,8 @@ json runJson(const RunRecord& r)
            { "regions", std::move(regions) },
            { "backtracks", std::move(backtracks) },
            { "metrics", std::move(metrics) } };
+  if (r.strategy != Strategy::kPaper)
+    out["strategy"] = toString(r.strategy);
   if (!r.tile_states.empty())
     out["tile_states"] = { { "encoding", "rle" }, { "runs", encodeTileRuns(r.tile_states) } };
   return out;
@@ -361,6 +369,10 @@ RunRecord runFrom(const json& j, const std::string& where)
   if (!sel)
     throw std::runtime_error(where + ": selection must be euclidean or geodesic");
   r.selection = *sel;
+  const auto strategy = parseStrategy(optionalField<std::string>(j, "strategy", "paper", where));
+  if (!strategy)
+    throw std::runtime_error(where + ": strategy must be paper or adaptive");
+  r.strategy = *strategy;
   r.robot_radius = field<double>(j, "robot_radius", where);
   r.tile_size = field<double>(j, "tile_size", where);
   if (!(r.robot_radius > 0.0) || !(r.tile_size > 0.0))

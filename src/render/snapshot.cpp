@@ -457,6 +457,8 @@ std::string snapshotFileName(const RunRecord& run)
   if (run.selection != Selection::kEuclidean)
     name += std::string("_") + toString(run.selection);
   name += "_" + run.planner;
+  if (run.strategy != Strategy::kPaper)
+    name += std::string("_") + toString(run.strategy);
   for (char& c : name)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
       c = '_';

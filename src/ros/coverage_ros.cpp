@@ -89,6 +89,7 @@ CoverageRosParams CoverageRosParams::load(const ros::NodeHandle& pnh)
   params::readParam(pnh, "robot_radius", p.robot_radius);
   params::readParam(pnh, "criterion", p.criterion);
   params::readParam(pnh, "selection", p.selection);
+  params::readParam(pnh, "strategy", p.strategy);
   params::readParam(pnh, "fallback", p.fallback);
   params::readParam(pnh, "grid_origin", p.grid_origin);  // [] or [x, y], checked in validate()
   params::readParam(pnh, "grid_size", p.grid_size);
@@ -134,7 +135,7 @@ CoverageRosParams CoverageRosParams::load(const ros::NodeHandle& pnh)
   else
     params::readParam(pnh, "coverage_polygon", p.coverage_polygon, 2);
   // A misspelt private parameter would silently keep its default: name it.
-  params::warnUnknownParams(pnh, { "backtracking_planner", "robot_radius", "criterion", "selection", "fallback", "grid_origin", "grid_size", "map_frame", "base_frame", "scan_topic", "cloud_topic", "prior_topic", "octomap_resolution", "obstacle_rule", "z_min", "z_max", "free_fraction", "max_range", "drive", "use_move_base", "move_base_action", "goal_tolerance", "progress_timeout", "continuous_lanes", "max_reoffers", "control_rate", "visualization_rate", "plan_rate", "tf_timeout", "output_dir", "snapshot_period", "snapshot_width", "autosave_period", "resume_from", "map_name", "max_octree_mb", "scan_queue_size", "tf_cache", "clear_obstacles", "reopen_probability", "coverage_polygon", "max_grid_tiles" });
+  params::warnUnknownParams(pnh, { "backtracking_planner", "robot_radius", "criterion", "selection", "strategy", "fallback", "grid_origin", "grid_size", "map_frame", "base_frame", "scan_topic", "cloud_topic", "prior_topic", "octomap_resolution", "obstacle_rule", "z_min", "z_max", "free_fraction", "max_range", "drive", "use_move_base", "move_base_action", "goal_tolerance", "progress_timeout", "continuous_lanes", "max_reoffers", "control_rate", "visualization_rate", "plan_rate", "tf_timeout", "output_dir", "snapshot_period", "snapshot_width", "autosave_period", "resume_from", "map_name", "max_octree_mb", "scan_queue_size", "tf_cache", "clear_obstacles", "reopen_probability", "coverage_polygon", "max_grid_tiles" });
   return p;
 }
 
@@ -174,6 +175,8 @@ void CoverageRosParams::validate() const
     bad("criterion", "'" + criterion + "'", "must be eq2 or eq5");
   if (!parseSelection(selection))
     bad("selection", "'" + selection + "'", "must be euclidean or geodesic");
+  if (!parseStrategy(strategy))
+    bad("strategy", "'" + strategy + "'", "must be adaptive or paper");
   // Both may be [] (issue 11): no ~grid_size means a grid that grows; no ~grid_origin, tiles on the map frame's origin.
   if (!grid_origin.empty() &&
       (grid_origin.size() != 2 || !std::isfinite(grid_origin[0]) || !std::isfinite(grid_origin[1])))
@@ -236,6 +239,7 @@ CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   area_ = params_.coverageArea();
   criterion_ = *parseCriterion(params_.criterion);
   selection_ = *parseSelection(params_.selection);
+  strategy_ = *parseStrategy(params_.strategy);
   try
   {
     planner_ = loader_.createSharedInstance(params_.backtracking_planner);
@@ -248,7 +252,7 @@ CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
                              joined(loader_.getDeclaredClasses()) + ". pluginlib said: " + e.what());
   }
   ROS_INFO_STREAM_NAMED(kLogger, "backtracking planner " << params_.backtracking_planner << ", criterion "
-                                                         << params_.criterion << ", selection " << params_.selection
+                                                         << params_.criterion << ", selection " << params_.selection << ", strategy " << params_.strategy
                                                          << ", robot radius " << params_.robot_radius << " m, "
                                                          << (params_.drive ? "driving" : "passive (no goals)"));
   resetState();
@@ -411,6 +415,7 @@ void CoverageRos::resetState()
   CoverageOptions options;
   options.criterion = criterion_;
   options.selection = selection_;
+  options.strategy = strategy_;
   options.fallback = params_.fallback;
   executor_.reset();
   engine_ = std::make_unique<OnlineCoverage>(*model_, *planner_, options);
@@ -1038,6 +1043,7 @@ void CoverageRos::updatePassivePlan()
   CoverageOptions options;
   options.criterion = criterion_;
   options.selection = selection_;
+  options.strategy = strategy_;
   options.fallback = params_.fallback;
   preview_ = std::make_unique<OnlineCoverage>(*preview_model_, *preview_planner_, options);
   preview_->start(*tile);
@@ -1290,6 +1296,7 @@ bool CoverageRos::onConfigure(online_coverage::Configure::Request& req, online_c
   CoverageOptions options;
   options.criterion = criterion_;
   options.selection = selection_;
+  options.strategy = strategy_;
   options.fallback = params_.fallback;
   engine_ = std::make_unique<OnlineCoverage>(*model_, *planner_, options);
   preview_model_.reset();
@@ -1512,6 +1519,7 @@ void CoverageRos::resumeFromState(const std::string& path)
   CoverageOptions options;
   options.criterion = criterion_;
   options.selection = selection_;
+  options.strategy = strategy_;
   options.fallback = params_.fallback;
   engine_ = std::make_unique<OnlineCoverage>(*model_, *planner_, options);
   makeExecutor();

@@ -58,19 +58,83 @@ std::string mapStem(const std::string& path) { return std::filesystem::path(path
 
 void printRunTable(std::ostream& out, const std::vector<RunRecord>& runs)
 {
-  out << "| map | criterion | selection | planner | length [tiles] | / lower bound | planner [s] | total [s] | expanded | "
-         "peak held | regions | backtracks | turns | coverage | fallback |\n"
-         "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  out << "| map | sensor | criterion | selection | strategy | planner | length [tiles] | / lower bound | turns | "
+         "est. time [s] | planner [s] | total [s] | expanded | peak held | regions | backtracks | coverage | "
+         "fallback |\n"
+         "|---|---|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const RunRecord& r : runs)
   {
     const CoverageMetrics& m = r.metrics;
-    out << "| " << mapStem(r.map) << " | " << toString(r.criterion) << " | " << toString(r.selection) << " | "
-        << r.planner << " | "
-        << fmt("%.2f", m.coverage_length) << " | " << fmt("%.4f", m.lowerBoundRatio()) << " | "
+    out << "| " << mapStem(r.map) << " | " << r.sensor << " | " << toString(r.criterion) << " | "
+        << (r.strategy == Strategy::kPaper ? toString(r.selection) : "-") << " | " << toString(r.strategy) << " | "
+        << r.planner << " | " << fmt("%.2f", m.coverage_length) << " | " << fmt("%.4f", m.lowerBoundRatio()) << " | "
+        << m.turns << " | " << fmt("%.1f", m.estimatedSeconds(r.tile_size)) << " | "
         << fmt("%.4f", m.planner_seconds) << " | " << fmt("%.4f", m.total_seconds) << " | " << m.expanded << " | "
-        << m.peak_held << " | " << m.regions << " | " << m.backtracks << " | " << m.turns << " | "
+        << m.peak_held << " | " << m.regions << " | " << m.backtracks << " | "
         << fmt("%.2f %%", 100.0 * m.coverage_rate) << " | " << m.fallback_points << " |\n";
   }
+  out << "\nest. time = length x tile / " << fmt("%.1f", CoverageMetrics::kEstimateSpeed) << " m/s + turns x (pi/2) / "
+      << fmt("%.1f", CoverageMetrics::kEstimateTurnRate)
+      << " rad/s (the simulated robot's default max_speed and max_turn_rate); lower bound = reachable tiles - 1.\n";
+}
+
+void printStrategyComparison(std::ostream& out, const std::vector<RunRecord>& runs)
+{
+  // (map, sensor, criterion, planner) -> paper run (Eq. 4) and adaptive run, in the order of the runs.
+  using Key = std::tuple<std::string, std::string, Criterion, std::string>;
+  std::map<Key, std::pair<const RunRecord*, const RunRecord*>> pairs;
+  std::vector<Key> order;
+  for (const RunRecord& r : runs)
+  {
+    if (r.strategy == Strategy::kPaper && r.selection != Selection::kEuclidean)
+      continue;
+    const Key key{ r.map, r.sensor, r.criterion, r.planner };
+    auto [it, added] = pairs.try_emplace(key, nullptr, nullptr);
+    if (added)
+      order.push_back(key);
+    (r.strategy == Strategy::kPaper ? it->second.first : it->second.second) = &r;
+  }
+  bool header = false;
+  double lb_p = 0, lb_a = 0, turns_p = 0, turns_a = 0, time_p = 0, time_a = 0;
+  double worst_lb = 0;
+  std::size_t n = 0, incomplete = 0;
+  for (const Key& key : order)
+  {
+    const auto [p, a] = pairs[key];
+    if (!p || !a)
+      continue;
+    if (!header)
+    {
+      out << "| map | sensor | criterion | planner | length/LB paper | adaptive | ratio | turns paper | adaptive | "
+             "ratio | est. time paper [s] | adaptive [s] | ratio | coverage adaptive |\n"
+             "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+      header = true;
+    }
+    const CoverageMetrics& mp = p->metrics;
+    const CoverageMetrics& ma = a->metrics;
+    const double tp = mp.estimatedSeconds(p->tile_size), ta = ma.estimatedSeconds(a->tile_size);
+    auto ratio = [](double x, double y) { return y > 0 ? x / y : std::nan(""); };
+    out << "| " << mapStem(p->map) << " | " << p->sensor << " | " << toString(p->criterion) << " | " << p->planner
+        << " | " << fmt("%.4f", mp.lowerBoundRatio()) << " | " << fmt("%.4f", ma.lowerBoundRatio()) << " | "
+        << fmt("%.3f", ratio(ma.coverage_length, mp.coverage_length)) << " | " << mp.turns << " | " << ma.turns
+        << " | " << fmt("%.3f", ratio(static_cast<double>(ma.turns), static_cast<double>(mp.turns))) << " | "
+        << fmt("%.1f", tp) << " | " << fmt("%.1f", ta) << " | " << fmt("%.3f", ratio(ta, tp)) << " | "
+        << fmt("%.2f %%", 100.0 * ma.coverage_rate) << " |\n";
+    lb_p += mp.lowerBoundRatio();
+    lb_a += ma.lowerBoundRatio();
+    worst_lb = std::max(worst_lb, ma.lowerBoundRatio());
+    turns_p += static_cast<double>(mp.turns);
+    turns_a += static_cast<double>(ma.turns);
+    time_p += tp;
+    time_a += ta;
+    incomplete += ma.coverage_rate < 1.0;
+    ++n;
+  }
+  if (header)
+    out << "\nOver these " << n << " pairs: mean length/LB paper " << fmt("%.4f", lb_p / n) << ", adaptive "
+        << fmt("%.4f", lb_a / n) << " (worst " << fmt("%.4f", worst_lb) << "); turns adaptive/paper "
+        << fmt("%.3f", turns_a / turns_p) << "x; est. time adaptive/paper " << fmt("%.3f", time_a / time_p)
+        << "x; adaptive runs below 100 % coverage: " << incomplete << ".\n";
 }
 
 void printPerBacktrackTable(std::ostream& out, const std::vector<RunRecord>& runs)
@@ -97,6 +161,7 @@ void printPaperComparison(std::ostream& out, const std::vector<RunRecord>& runs)
   // (map stem, criterion) -> planner -> run
   std::map<std::pair<std::string, std::string>, std::map<std::string, const RunRecord*>> by_map;
   for (const RunRecord& r : runs)
+    if (r.strategy == Strategy::kPaper)
     by_map[{ mapStem(r.map), std::string(toString(r.criterion)) + (r.selection == Selection::kGeodesic ? "+geodesic" : "") }]
           [r.planner] = &r;
 
@@ -149,7 +214,8 @@ void printImprovements(std::ostream& out, const std::vector<RunRecord>& runs)
   // (map, criterion, selection, planner) -> run
   std::map<std::tuple<std::string, Criterion, Selection, std::string>, const RunRecord*> index;
   for (const RunRecord& r : runs)
-    index[{ r.map, r.criterion, r.selection, r.planner }] = &r;
+    if (r.strategy == Strategy::kPaper)  // the paper's variants only
+      index[{ r.map, r.criterion, r.selection, r.planner }] = &r;
   auto find = [&](const RunRecord& r, Selection sel, const std::string& planner) -> const RunRecord* {
     const auto it = index.find({ r.map, r.criterion, sel, planner });
     return it == index.end() ? nullptr : it->second;
@@ -159,7 +225,7 @@ void printImprovements(std::ostream& out, const std::vector<RunRecord>& runs)
   double len_a = 0, len_b = 0, exp_a = 0, exp_b = 0;
   for (const RunRecord& r : runs)
   {
-    if (r.planner != "TWPS")
+    if (r.planner != "TWPS" || r.strategy != Strategy::kPaper)
       continue;
     const RunRecord* plus = find(r, r.selection, "TWPSAStar");
     if (!plus)
@@ -187,7 +253,7 @@ void printImprovements(std::ostream& out, const std::vector<RunRecord>& runs)
   std::map<std::string, std::pair<double, double>> by_planner;
   for (const RunRecord& r : runs)
   {
-    if (r.selection != Selection::kEuclidean)
+    if (r.selection != Selection::kEuclidean || r.strategy != Strategy::kPaper)
       continue;
     const RunRecord* geo = find(r, Selection::kGeodesic, r.planner);
     if (!geo)

@@ -11,9 +11,14 @@ namespace online_coverage
 {
 namespace bench
 {
-/// One row per run: length, ratio to the lower bound, times, tiles expanded and held, regions,
-/// backtracks, turns, coverage rate and fallback points.
+/// One row per run: length, ratio to the lower bound, turns, estimated time (RunRecord's tile size, the
+/// simulated robot's default speed and turn rate), times, tiles expanded and held, regions, backtracks,
+/// coverage rate and fallback points.
 void printRunTable(std::ostream& out, const std::vector<RunRecord>& runs);
+
+/// Where the runs hold both strategies for a map, criterion, planner and sensor: length / lower bound, turns
+/// and estimated time of `paper` (Eq. 4) and `adaptive`, with their ratios, and totals over all such pairs.
+void printStrategyComparison(std::ostream& out, const std::vector<RunRecord>& runs);
 
 /// Per planner: median and 99th percentile planner time per backtrack, over all runs.
 void printPerBacktrackTable(std::ostream& out, const std::vector<RunRecord>& runs);

@@ -41,6 +41,9 @@ the paper's Tables 1-3 side by side as Markdown (stdout); one progress line per 
                       default) or extended (all five); repeatable
   --criterion C       eq2, eq5 or both (default eq5)
   --selection S       euclidean (the paper's Eq. 4, default), geodesic (nearest by path) or both
+  --strategy S        paper (Algorithm 1 + Eq. 4/5 with --selection: Tables 1-3, the default here),
+                      adaptive (the package's default for users, README "Strategies"; ignores --selection)
+                      or both (then a table compares them run by run)
   --robot-radius M    robot radius [m] (default 0.1); tiles are 2 x radius
   --start X,Y         start point in map-frame metres (default: the tile of the largest free
                       component nearest the map centre)
@@ -63,6 +66,7 @@ struct Options
   std::vector<std::string> planners;
   std::vector<oc::Criterion> criteria{ oc::Criterion::kEq5 };
   std::vector<oc::Selection> selections{ oc::Selection::kEuclidean };
+  std::vector<oc::Strategy> strategies{ oc::Strategy::kPaper };
   double robot_radius = 0.1;
   std::optional<Eigen::Vector2d> start;
   oc::bench::SensorOptions sensor;
@@ -153,6 +157,16 @@ Options parse(int argc, char** argv)
         o.selections = { *parsed };
       else
         fail("--selection: '" + c + "' is not euclidean, geodesic or both");
+    }
+    else if (a == "--strategy")
+    {
+      const std::string c = value(k);
+      if (c == "both")
+        o.strategies = { oc::Strategy::kPaper, oc::Strategy::kAdaptive };
+      else if (auto parsed = oc::parseStrategy(c))
+        o.strategies = { *parsed };
+      else
+        fail("--strategy: '" + c + "' is not paper, adaptive or both");
     }
     else if (a == "--robot-radius")
     {
@@ -325,12 +339,14 @@ int main(int argc, char** argv)
   }
 
   std::vector<oc::RunRecord> runs;
-  const std::size_t total = jobs.size() * opt.criteria.size() * opt.selections.size() * opt.planners.size();
+  const std::size_t total =
+      jobs.size() * opt.criteria.size() * opt.selections.size() * opt.planners.size() * opt.strategies.size();
   std::size_t done = 0;
   for (const Job& job : jobs)
     for (const oc::Criterion criterion : opt.criteria)
       for (const oc::Selection selection : opt.selections)
       for (const std::string& planner_name : opt.planners)
+      for (const oc::Strategy strategy : opt.strategies)
       {
         auto planner = oc::makePlanner(planner_name);
         const std::unique_ptr<oc::Sensor> sensor = oc::bench::makeSensor(opt.sensor, job.truth);
@@ -338,6 +354,7 @@ int main(int argc, char** argv)
         sim.coverage.criterion = criterion;
         sim.coverage.fallback = opt.fallback;
         sim.coverage.selection = selection;
+        sim.coverage.strategy = strategy;
         if (!opt.save_state.empty())
           sim.on_finish = [&](const oc::OnlineCoverage& engine, const oc::CoverageModel& model) {
             oc::RunRecord named;
@@ -345,6 +362,7 @@ int main(int argc, char** argv)
             named.criterion = criterion;
             named.selection = selection;
             named.planner = planner_name;
+            named.strategy = strategy;
             const std::string stem = oc::render::snapshotFileName(named);
             saveAndReloadState(opt.save_state + "/" + stem.substr(0, stem.size() - 4), engine, model, job.name,
                                sensor->name(), opt.robot_radius, job.start, opt.quiet);
@@ -368,10 +386,12 @@ int main(int argc, char** argv)
         if (!opt.quiet)
         {
           const auto& m = run.metrics;
-          std::fprintf(stderr, "[%zu/%zu] %s %s %s %s: %.2f%% of %zu tiles, length %.1f, %zu regions, %.3f s\n",
+          std::fprintf(stderr,
+                       "[%zu/%zu] %s %s %s %s%s%s: %.2f%% of %zu tiles, length %.1f, %zu regions, %zu turns, %.3f s\n",
                        done, total, oc::bench::mapStem(job.name).c_str(), oc::toString(criterion),
-                       oc::toString(selection), planner_name.c_str(),
-                       100.0 * m.coverage_rate, m.reachable_tiles, m.coverage_length, m.regions, m.total_seconds);
+                       oc::toString(selection), planner_name.c_str(), strategy == oc::Strategy::kPaper ? "" : " ",
+                       strategy == oc::Strategy::kPaper ? "" : oc::toString(strategy), 100.0 * m.coverage_rate,
+                       m.reachable_tiles, m.coverage_length, m.regions, m.turns, m.total_seconds);
         }
         if (!opt.snapshots.empty())
         {
@@ -389,6 +409,11 @@ int main(int argc, char** argv)
 
   std::cout << "## Coverage runs (Tables 1-3 side by side)\n\n";
   oc::bench::printRunTable(std::cout, runs);
+  std::ostringstream strategies;
+  oc::bench::printStrategyComparison(strategies, runs);
+  if (!strategies.str().empty())
+    std::cout << "\n## Strategies: adaptive against paper (the same map, criterion and planner)\n\n"
+              << strategies.str();
   std::cout << "\n## Planner time per backtrack\n\n";
   oc::bench::printPerBacktrackTable(std::cout, runs);
   std::cout << "\n## Against the paper (ratios measured in this run)\n\n";

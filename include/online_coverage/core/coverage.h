@@ -5,6 +5,7 @@
 #include <online_coverage/core/backtracking_points.h>
 #include <online_coverage/core/coverage_model.h>
 #include <online_coverage/core/grid_search.h>
+#include <online_coverage/core/strategy.h>
 
 #include <cstddef>
 #include <optional>
@@ -66,6 +67,9 @@ struct CoverageOptions
   Criterion criterion = Criterion::kEq5;     //!< backtracking-point detection (Eq. 2 or Eq. 5)
   bool fallback = true;                      //!< use the completeness fallback when Eq. 2/5 find nothing
   Selection selection = Selection::kEuclidean;  //!< Eq. 4 (the paper) or the nearest by path
+  /// kPaper: Algorithm 1 with `selection` (Tables 1-3). kAdaptive: strategy.h (ignores `selection`).
+  Strategy strategy = Strategy::kPaper;
+  AdaptiveTuning tuning;  //!< used by Strategy::kAdaptive only
 };
 
 /**
@@ -203,6 +207,10 @@ private:
   /// Picks and plans the next backtrack from the robot's tile; appends it and the new region.
   CoverageStep backtrackFrom(const Tile& origin, const std::vector<Tile>& prefix);
   std::optional<Tile> nearestByPath(bool& from_fallback);
+  /// The next boustrophedon move of the configured strategy; std::nullopt at a critical point.
+  std::optional<Tile> nextMove() const;
+  /// A region starts at robot_: the adaptive strategy chooses its lane order.
+  void beginRegion();
   /// Takes back the last backtrack and its region (redirect, abandonBacktrack). @throws std::logic_error
   Backtrack popLastBacktrack(const char* caller);
   /// Drops target from the backtracking list and picks and plans the next one from current.
@@ -224,6 +232,8 @@ private:
   std::size_t selection_expanded_ = 0;
   StampedArray<double> selection_cost_{ std::numeric_limits<double>::infinity() };
   StampedArray<std::uint8_t> selection_closed_{ 0 };
+  LaneOrder lane_order_ = kNorthSouthLanes;  //!< the current region's move order (kAdaptive)
+  StartSelector selector_;                   //!< the next start (kAdaptive)
 };
 
 /// Heading changes along a polyline of tile centres (collinear repeats and zero-length steps ignored).

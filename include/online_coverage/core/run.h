@@ -40,6 +40,11 @@ struct CoverageMetrics
 
   /// coverage_length / (reachable_tiles - 1): 1 is a path that never repeats a tile.
   double lowerBoundRatio() const { return reachable_tiles > 1 ? coverage_length / (reachable_tiles - 1.0) : 0.0; }
+  /// Estimated driving time [s]: length * tile / speed + turns * (pi / 2) / turn_rate (each turn taken as a
+  /// quarter turn), with the simulated robot's defaults (max_speed 0.5 m/s, max_turn_rate 2 rad/s).
+  double estimatedSeconds(double tile_size, double speed = kEstimateSpeed, double turn_rate = kEstimateTurnRate) const;
+  static constexpr double kEstimateSpeed = 0.5;     //!< [m/s], simulated_robot's max_speed default
+  static constexpr double kEstimateTurnRate = 2.0;  //!< [rad/s], simulated_robot's max_turn_rate default
 };
 
 /// Everything the JSON holds about one run.
@@ -50,6 +55,8 @@ struct RunRecord
   std::string sensor = "neighbours";
   Criterion criterion = Criterion::kEq5;
   Selection selection = Selection::kEuclidean;
+  /// JSON "strategy", written only when not kPaper (a paper run's JSON is unchanged), "paper" when absent.
+  Strategy strategy = Strategy::kPaper;
   double robot_radius = 0.1;  //!< [m]
   double tile_size = 0.2;     //!< [m]
   Eigen::Vector2d grid_origin{ 0, 0 };

@@ -50,6 +50,7 @@ struct CoverageRosParams
   double robot_radius = 0.1;          //!< [m]; tiles are 2 x robot_radius
   std::string criterion = "eq5";      //!< eq2 | eq5
   std::string selection = "euclidean";  //!< euclidean (Eq. 4) | geodesic
+  std::string strategy = "adaptive";    //!< adaptive (the default) | paper (Algorithm 1 + Eq. 4/5, Tables 1-3)
   bool fallback = true;               //!< completeness fallback
   /// Map-frame point on a tile corner [m]: tile boundaries lie on multiples of the tile size from it ([]: the
   /// map frame's origin). With ~grid_size, the corner of tile (0, 0).
@@ -215,6 +216,7 @@ private:
   CoverageRosParams params_;
   Criterion criterion_ = Criterion::kEq5;
   Selection selection_ = Selection::kEuclidean;
+  Strategy strategy_ = kDefaultStrategy;
 
   // pluginlib: the loader is declared before the planners it creates, so it is destroyed after them.
   pluginlib::ClassLoader<BacktrackingPlanner> loader_;
