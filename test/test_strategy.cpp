@@ -324,6 +324,34 @@ TEST(Strategy, AdaptiveMoveCoversAClosedSidePocketFirst)
   EXPECT_FALSE(oc::adaptiveMove(done, { 1, 1 }, oc::kNorthSouthLanes, tuning).has_value());
 }
 
+TEST(Strategy, MoveAtIsTheStrategysMoveWithOneMoreTileCovered)
+{
+  // A wide sensed room: the adaptive strategy lanes east-west, the paper's north-south.
+  for (const oc::Strategy strategy : kStrategies)
+  {
+    SCOPED_TRACE(oc::toString(strategy));
+    oc::CoverageModel m = modelFrom({ "###########",  //
+                                      "#.........#",  //
+                                      "#.........#",  //
+                                      "#.........#",  //
+                                      "###########" });
+    auto planner = oc::makePlanner("TWPS");
+    oc::CoverageOptions options;
+    options.strategy = strategy;
+    oc::OnlineCoverage engine(m, *planner, options);
+    engine.start({ 5, 2 });
+    const bool ew = strategy == oc::Strategy::kAdaptive;
+    const Tile first = ew ? Tile{ 6, 2 } : Tile{ 5, 3 };
+    const Tile second = ew ? Tile{ 4, 2 } : Tile{ 5, 1 };
+    EXPECT_EQ(engine.peekMove(), std::optional<Tile>(first));
+    EXPECT_EQ(engine.moveAt({ 5, 2 }, first), std::optional<Tile>(second));
+    // The executor's lane look-ahead from the first tile: east-west lanes go straight on; the paper's lane
+    // meets the north wall and turns east.
+    const Tile third = ew ? Tile{ 7, 2 } : Tile{ 6, 3 };
+    EXPECT_EQ(engine.moveAt(first, { 5, 2 }), std::optional<Tile>(third));
+  }
+}
+
 TEST(Strategy, EveryStrategyCoversTheMapsWithNeighbours)
 {
   for (int k = 1; k <= 8; ++k)

@@ -242,6 +242,19 @@ CoverageStep OnlineCoverage::backtrackFrom(const Tile& origin, const std::vector
   }
 }
 
+std::optional<Tile> OnlineCoverage::moveAt(const Tile& p, const Tile& behind) const
+{
+  if (options_.strategy == Strategy::kAdaptive)
+    return adaptiveMove(model_, p, lane_order_, options_.tuning, behind);
+  for (const Tile& d : kBoustrophedonOrder)
+  {
+    const Tile n = p + d;
+    if (n != behind && model_.state(n) == TileState::kFree)
+      return n;
+  }
+  return std::nullopt;
+}
+
 std::optional<Tile> OnlineCoverage::peekMove() const
 {
   if (!started() || complete_)

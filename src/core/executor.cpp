@@ -339,8 +339,8 @@ void CoverageExecutor::creditSweep(const Eigen::Vector2d& a, const Eigen::Vector
 
 CoverageExecutor::Lane CoverageExecutor::computeLane(const Tile& from, const Tile& next) const
 {
-  // Algorithm 1 replayed on the model as it is now, with the lane's own tiles counted as covered: the
-  // lane goes on while the first free neighbour in the order N, S, E, W is the one straight on.
+  // The strategy's move rule (Algorithm 1 for `paper`) replayed on the model as it is now, with the lane's
+  // own tiles counted as covered: the lane goes on while the next move is the one straight on.
   Lane lane{ next, next, { next.i - from.i, next.j - from.j } };
   if (!options_.continuous_lanes)
     return lane;
@@ -348,15 +348,7 @@ CoverageExecutor::Lane CoverageExecutor::computeLane(const Tile& from, const Til
   Tile behind = from;
   for (std::size_t k = 1; k < options_.max_lane_tiles; ++k)
   {
-    std::optional<Tile> choice;
-    for (const Tile& d : kBoustrophedonOrder)
-    {
-      const Tile n = p + d;
-      if (n == behind || model_.state(n) != TileState::kFree)
-        continue;
-      choice = n;
-      break;
-    }
+    const std::optional<Tile> choice = engine_.moveAt(p, behind);
     if (!choice || *choice != p + lane.direction)
       break;
     behind = p;

@@ -43,7 +43,7 @@ int run(const CoverageModel& model, Tile t, const Tile& d, int limit)
 /// Flood fill over free tiles from `seeds`, never through `exclude`; false when it touches an unsensed tile
 /// or exceeds `limit` tiles. `tiles` receives the visited free tiles (a small list: limit is small).
 bool fillPocket(const CoverageModel& model, const std::vector<Tile>& seeds, const Tile& exclude, std::size_t limit,
-                std::vector<Tile>& tiles)
+                std::vector<Tile>& tiles, const std::optional<Tile>& also_covered = std::nullopt)
 {
   tiles.clear();
   auto visited = [&](const Tile& t) { return std::find(tiles.begin(), tiles.end(), t) != tiles.end(); };
@@ -58,7 +58,7 @@ bool fillPocket(const CoverageModel& model, const std::vector<Tile>& seeds, cons
     for (const Tile& d : kBoustrophedonOrder)
     {
       const Tile n = t + d;
-      if (n == exclude)
+      if (n == exclude || n == also_covered)
         continue;
       const TileState s = model.state(n);
       if (s == TileState::kUnknown)
@@ -104,12 +104,12 @@ std::optional<std::size_t> closedPocket(const CoverageModel& model, const Tile& 
 }
 
 std::optional<Tile> adaptiveMove(const CoverageModel& model, const Tile& robot, const LaneOrder& order,
-                                 const AdaptiveTuning& tuning)
+                                 const AdaptiveTuning& tuning, const std::optional<Tile>& also_covered)
 {
   std::array<Tile, 4> free{};
   std::size_t n = 0;
   for (const Tile& d : order)
-    if (model.state(robot + d) == TileState::kFree)
+    if (model.state(robot + d) == TileState::kFree && robot + d != also_covered)
       free[n++] = robot + d;
   if (n == 0)
     return std::nullopt;
@@ -122,7 +122,7 @@ std::optional<Tile> adaptiveMove(const CoverageModel& model, const Tile& robot, 
   std::vector<Tile> tiles;
   for (std::size_t k = 0; k < n; ++k)
   {
-    if (!fillPocket(model, { free[k] }, robot, tuning.pocket_tiles, tiles))
+    if (!fillPocket(model, { free[k] }, robot, tuning.pocket_tiles, tiles, also_covered))
       continue;
     bool others_outside = false;
     for (std::size_t m = 0; m < n && !others_outside; ++m)

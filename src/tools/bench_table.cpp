@@ -161,9 +161,10 @@ void printPaperComparison(std::ostream& out, const std::vector<RunRecord>& runs)
   // (map stem, criterion) -> planner -> run
   std::map<std::pair<std::string, std::string>, std::map<std::string, const RunRecord*>> by_map;
   for (const RunRecord& r : runs)
-    if (r.strategy == Strategy::kPaper)
-    by_map[{ mapStem(r.map), std::string(toString(r.criterion)) + (r.selection == Selection::kGeodesic ? "+geodesic" : "") }]
-          [r.planner] = &r;
+    if (r.strategy == Strategy::kPaper)  // Tables 1-3 are the paper's strategy
+      by_map[{ mapStem(r.map),
+               std::string(toString(r.criterion)) + (r.selection == Selection::kGeodesic ? "+geodesic" : "") }]
+            [r.planner] = &r;
 
   out << "| map | criterion | length A* | A*SPT | TWPS | paper A* | A*SPT | TWPS | planner time A*SPT/TWPS | "
          "total time A*SPT/TWPS | paper time A*SPT/TWPS | expanded A*SPT/TWPS | peak held A*SPT/TWPS | "

@@ -124,6 +124,12 @@ public:
   std::optional<Tile> peekMove() const;
 
   /**
+   * The move the configured strategy would make from `p` on the model as it is now, with `behind` counted as
+   * covered too: an executor's look ahead along a lane before its tiles are credited. std::nullopt when none.
+   */
+  std::optional<Tile> moveAt(const Tile& p, const Tile& behind) const;
+
+  /**
    * The robot, following the last backtrack, failed to reach its target (the execution gave up on it).
    * Drops the target from the backtracking list and picks the next one as at a critical point, planned
    * from `current`; the last backtrack keeps its start E_k and gets `traveled` followed by the new path.

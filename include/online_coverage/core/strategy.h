@@ -76,10 +76,11 @@ std::optional<std::size_t> closedPocket(const CoverageModel& model, const Tile& 
 /**
  * The adaptive boustrophedon move from `robot`: a free 4-neighbour that is a closed pocket of at most
  * tuning.pocket_tiles tiles (the smallest, ties in lane order) when another free neighbour lies outside it,
- * else the first free neighbour in `order`; std::nullopt at a critical point.
+ * else the first free neighbour in `order`; std::nullopt at a critical point. `also_covered` counts as covered
+ * (an executor's lane lookahead, before the tile is credited).
  */
 std::optional<Tile> adaptiveMove(const CoverageModel& model, const Tile& robot, const LaneOrder& order,
-                                 const AdaptiveTuning& tuning);
+                                 const AdaptiveTuning& tuning, const std::optional<Tile>& also_covered = std::nullopt);
 
 /**
  * The adaptive choice of the next start: a Dijkstra from `from` over sensed traversable tiles; every corner
