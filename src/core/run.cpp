@@ -11,6 +11,7 @@
 #include <fstream>
 #include <limits>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <type_traits>
 
@@ -123,6 +124,17 @@ RunRecord simulateCoverage(const GroundTruth& truth, const std::string& map_name
   // Each step covers a tile or backtracks next to a free one, so a run ends within 2 steps per tile.
   const std::size_t max_steps = 2 * model.size() + 2;
   std::size_t steps = 0;
+  auto last_report = t0;
+  auto report = [&](std::chrono::steady_clock::time_point now, bool done) {
+    RunProgress p;
+    p.steps = steps;
+    p.covered_tiles = model.count(TileState::kCovered);
+    p.backtracks = engine.backtracks().size();
+    p.wall_seconds = std::chrono::duration<double>(now - t0).count();
+    p.done = done;
+    options.on_progress(p);
+    last_report = now;
+  };
   while (true)
   {
     const CoverageStep s = engine.step();
@@ -133,8 +145,16 @@ RunRecord simulateCoverage(const GroundTruth& truth, const std::string& map_name
     skipped += sensor.sense(poseAt(s.to, s.heading), model).skipped_readings;
     if (++steps > max_steps)
       throw std::logic_error(map_name + ": coverage did not finish within " + std::to_string(max_steps) + " steps");
+    if (options.on_progress)
+    {
+      const auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last_report).count() >= options.progress_interval)
+        report(now, false);
+    }
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (options.on_progress)
+    report(std::chrono::steady_clock::now(), true);
   if (options.on_finish)
     options.on_finish(engine, model);
 
@@ -148,33 +168,34 @@ namespace
 {
 json tileJson(const Tile& t) { return json::array({ t.i, t.j }); }
 
+json regionJson(const Region& g)
+{
+  json tiles = json::array();
+  for (const Tile& t : g.tiles)
+    tiles.push_back(tileJson(t));
+  return { { "index", g.index }, { "start", tileJson(g.start) }, { "end", tileJson(g.end) },
+           { "tiles", std::move(tiles) } };
+}
+
+json backtrackJson(const Backtrack& b, const RunRecord& r)
+{
+  json wps = json::array();
+  for (const Tile& t : b.waypoints)
+    wps.push_back(json::array({ r.grid_origin.x() + (t.i + 0.5) * r.tile_size,
+                                r.grid_origin.y() + (t.j + 0.5) * r.tile_size }));
+  return { { "from", tileJson(b.from) },
+           { "to", tileJson(b.to) },
+           { "waypoints", std::move(wps) },
+           { "length", b.length },
+           { "expanded", b.stats.expanded },
+           { "peak_held", b.stats.peak_held },
+           { "seconds", b.stats.seconds },
+           { "fallback", b.fallback } };
+}
+
+/// The run's JSON object without "regions" and "backtracks" (writeRunJson streams those).
 json runJson(const RunRecord& r)
 {
-  json regions = json::array();
-  for (const Region& g : r.regions)
-  {
-    json tiles = json::array();
-    for (const Tile& t : g.tiles)
-      tiles.push_back(tileJson(t));
-    regions.push_back({ { "index", g.index }, { "start", tileJson(g.start) }, { "end", tileJson(g.end) },
-                        { "tiles", std::move(tiles) } });
-  }
-  json backtracks = json::array();
-  for (const Backtrack& b : r.backtracks)
-  {
-    json wps = json::array();
-    for (const Tile& t : b.waypoints)
-      wps.push_back(json::array({ r.grid_origin.x() + (t.i + 0.5) * r.tile_size,
-                                  r.grid_origin.y() + (t.j + 0.5) * r.tile_size }));
-    backtracks.push_back({ { "from", tileJson(b.from) },
-                           { "to", tileJson(b.to) },
-                           { "waypoints", std::move(wps) },
-                           { "length", b.length },
-                           { "expanded", b.stats.expanded },
-                           { "peak_held", b.stats.peak_held },
-                           { "seconds", b.stats.seconds },
-                           { "fallback", b.fallback } });
-  }
   const CoverageMetrics& m = r.metrics;
   json metrics = { { "coverage_length", m.coverage_length },
                    { "boustrophedon_length", m.boustrophedon_length },
@@ -205,8 +226,6 @@ json runJson(const RunRecord& r)
            { "grid_origin", json::array({ r.grid_origin.x(), r.grid_origin.y() }) },
            { "grid_size", json::array({ r.cols, r.rows }) },
            { "start", tileJson(r.start) },
-           { "regions", std::move(regions) },
-           { "backtracks", std::move(backtracks) },
            { "metrics", std::move(metrics) } };
   if (!r.tile_states.empty())
     out["tile_states"] = { { "encoding", "rle" }, { "runs", encodeTileRuns(r.tile_states) } };
@@ -440,12 +459,40 @@ RunRecord runFrom(const json& j, const std::string& where)
 
 }  // namespace
 
+void writeRunJson(std::ostream& out, const RunRecord& r)
+{
+  // The object without its two long lists, then the lists one element a line: the JSON of one region or
+  // backtrack at a time is all that is built (a tree of the whole run costs ~100 bytes per tile).
+  std::string head = runJson(r).dump();
+  head.pop_back();  // the closing brace; the object has fields, so a comma follows
+  out << head << ",\n\"regions\": [";
+  for (std::size_t k = 0; k < r.regions.size(); ++k)
+    out << (k ? ",\n " : "\n ") << regionJson(r.regions[k]);
+  out << "],\n\"backtracks\": [";
+  for (std::size_t k = 0; k < r.backtracks.size(); ++k)
+    out << (k ? ",\n " : "\n ") << backtrackJson(r.backtracks[k], r);
+  out << "]}";
+}
+
+namespace
+{
+void writeRuns(std::ostream& out, const std::vector<RunRecord>& runs)
+{
+  out << "[";
+  for (std::size_t k = 0; k < runs.size(); ++k)
+  {
+    out << (k ? ",\n" : "\n");
+    writeRunJson(out, runs[k]);
+  }
+  out << "\n]";
+}
+}  // namespace
+
 std::string runsToJson(const std::vector<RunRecord>& runs)
 {
-  json out = json::array();
-  for (const RunRecord& r : runs)
-    out.push_back(runJson(r));
-  return out.dump(1);
+  std::ostringstream out;
+  writeRuns(out, runs);
+  return out.str();
 }
 
 void writeRunsJson(const std::string& path, const std::vector<RunRecord>& runs)
@@ -453,7 +500,9 @@ void writeRunsJson(const std::string& path, const std::vector<RunRecord>& runs)
   std::ofstream f(path);
   if (!f)
     throw std::runtime_error(path + ": cannot open for writing");
-  f << runsToJson(runs) << '\n';
+  writeRuns(f, runs);
+  f << '\n';
+  f.flush();
   if (!f)
     throw std::runtime_error(path + ": write failed");
 }

@@ -1,5 +1,7 @@
 #include <online_coverage/mapping/laser_sensor.h>
 
+#include <online_coverage/core/cpu_time.h>
+
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -63,14 +65,21 @@ SenseResult LaserSensor::sense(const Pose2D& pose, CoverageModel& model)
     return r;
   }
   const auto t0 = Clock::now();
+  const double c0 = processCpuSeconds();
   const LaserScan scan = laser_.scan(pose);
+  raycast_cpu_seconds_ += processCpuSeconds() - c0;
   raycast_seconds_ += since(t0);
   return insertScan(scan, model);
 }
 
 SenseResult LaserSensor::insertScan(const LaserScan& scan, CoverageModel& model)
 {
-  return mapper_.insertScan(scan, model);
+  const auto t0 = Clock::now();
+  const double c0 = processCpuSeconds();
+  SenseResult r = mapper_.insertScan(scan, model);
+  mapping_cpu_seconds_ += processCpuSeconds() - c0;
+  mapping_seconds_ += since(t0);
+  return r;
 }
 
 LaserSensorStats LaserSensor::stats() const
@@ -85,6 +94,9 @@ LaserSensorStats LaserSensor::stats() const
   s.suppressed_obstacles = m.suppressed_obstacles;
   s.kept_obstacles = m.kept_obstacles;
   s.raycast_seconds = raycast_seconds_;
+  s.raycast_cpu_seconds = raycast_cpu_seconds_;
+  s.mapping_seconds = mapping_seconds_;
+  s.mapping_cpu_seconds = mapping_cpu_seconds_;
   s.insert_seconds = m.insert_seconds;
   s.projection_seconds = m.projection_seconds;
   return s;

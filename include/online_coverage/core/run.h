@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,16 @@ struct RunRecord
   std::vector<TileState> tile_states;
 };
 
+/// What a run has done so far, for a progress display (SimulationOptions::on_progress).
+struct RunProgress
+{
+  std::size_t steps = 0;          //!< coverage steps taken
+  std::size_t covered_tiles = 0;  //!< tiles of M covered so far
+  std::size_t backtracks = 0;     //!< backtracks so far
+  double wall_seconds = 0.0;      //!< since the run started [s]
+  bool done = false;              //!< the last report: the coverage is complete
+};
+
 struct SimulationOptions
 {
   CoverageOptions coverage;
@@ -71,6 +82,10 @@ struct SimulationOptions
   std::function<void(const OnlineCoverage&, const CoverageStep&)> on_step;
   /// Called once when the coverage is complete, with the engine and its model (e.g. to save the run state).
   std::function<void(const OnlineCoverage&, const CoverageModel&)> on_finish;
+  /// Called when at least progress_interval seconds of wall time have passed since the run started or the
+  /// last report (checked after every step), and once when the coverage is complete; may be empty.
+  std::function<void(const RunProgress&)> on_progress;
+  double progress_interval = 5.0;  //!< [s]
 };
 
 /**
@@ -99,6 +114,11 @@ RunRecord makeRunRecord(const OnlineCoverage& engine, const CoverageModel& model
 
 /// Writes runs as a JSON array (the schema of the core issue). @throws std::runtime_error naming the file
 void writeRunsJson(const std::string& path, const std::vector<RunRecord>& runs);
+/**
+ * Writes one run as a JSON object (an element of writeRunsJson's array) to `out`, region by region and
+ * backtrack by backtrack, so that it never holds more than one region's or backtrack's JSON in memory.
+ */
+void writeRunJson(std::ostream& out, const RunRecord& run);
 /// The JSON text of runs, as writeRunsJson writes it.
 std::string runsToJson(const std::vector<RunRecord>& runs);
 /// Reads runs back (a JSON array or a single object). @throws std::runtime_error naming the file and field

@@ -43,6 +43,11 @@ struct LaserSensorStats
   double raycast_seconds = 0.0;          //!< simulating the scans [s]
   double insert_seconds = 0.0;           //!< OcTree insertion [s]
   double projection_seconds = 0.0;       //!< incremental projection and model update [s]
+  // CPU time beside the wall times above, which move with the machine's load: the process's CPU time (all
+  // its threads) over each call, so that work handed to other threads counts too.
+  double raycast_cpu_seconds = 0.0;      //!< simulating the scans, CPU [s]
+  double mapping_seconds = 0.0;          //!< insertScan() whole: insertion + projection + model update [s]
+  double mapping_cpu_seconds = 0.0;      //!< the same, CPU [s]
 };
 
 /**
@@ -82,6 +87,9 @@ private:
   ScanMapper mapper_;
   std::size_t pose_rejections_ = 0;  //!< scans not taken: pose outside the map
   double raycast_seconds_ = 0.0;
+  double raycast_cpu_seconds_ = 0.0;
+  double mapping_seconds_ = 0.0;
+  double mapping_cpu_seconds_ = 0.0;
 };
 
 }  // namespace mapping
