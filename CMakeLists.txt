@@ -63,6 +63,7 @@ target_link_libraries(online_coverage_planner_plugins online_coverage_core ${cat
 # ---- The benchmark CLI: runs without a ROS master ----
 add_executable(coverage_bench src/tools/coverage_bench.cpp src/tools/bench_table.cpp src/tools/bench_sensors.cpp)
 target_link_libraries(coverage_bench online_coverage_core)
+target_sources(coverage_bench PRIVATE src/tools/bench_json_stream.cpp)  # --json, run by run (issue 16)
 target_compile_definitions(coverage_bench PRIVATE ONLINE_COVERAGE_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps")
 
 # Google Benchmark micro-benchmarks (optional: libbenchmark-dev)

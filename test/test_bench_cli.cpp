@@ -4,14 +4,23 @@
 #include "test_support.h"
 #include <nlohmann/json.hpp>
 
+#include <signal.h>
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
+
+extern char** environ;
 
 namespace fs = std::filesystem;
 
@@ -348,6 +357,190 @@ TEST_F(BenchCli, UnknownCriterion) { expectOneError("--map " + room() + " --crit
 TEST_F(BenchCli, UnknownOption) { expectOneError("--map " + room() + " --bogus", { "--bogus" }); }
 
 TEST_F(BenchCli, MissingOptionValue) { expectOneError("--map " + room() + " --planner", { "--planner" }); }
+
+// ---------------------------------------------------------------- issue 16: progress, streamed JSON, repetitions
+
+/// The JSON array in `path`, or a discarded value when the file is missing or not (yet) complete JSON.
+nlohmann::json parsedOrDiscarded(const std::string& path)
+{
+  return nlohmann::json::parse(readText(path), nullptr, /*allow_exceptions=*/false);
+}
+
+TEST_F(BenchCli, StreamedJsonKeepsTheFirstRunWhenTheBatchIsKilled)
+{
+  const std::string map1 = std::string(MAPS_DIR) + "/map1.yaml";
+  if (!fs::exists(map1))
+    GTEST_SKIP() << map1 << " does not exist";
+  // Two maps: the tiny room (milliseconds), then map1 with the laser (seconds): killed during the second run.
+  const std::string json_path = dir_.file("killed.json");
+  const std::vector<std::string> args = { COVERAGE_BENCH, "--map", dir_.file("room.yaml"), "--map", map1,
+                                          "--planner", "TWPS", "--sensor", "laser", "--quiet",
+                                          "--json", json_path };
+  std::vector<char*> argv;
+  for (const std::string& a : args)
+    argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, dir_.file("killed.out").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 2, dir_.file("killed.err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, COVERAGE_BENCH, &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+
+  // Wait for the first run's object (a hang guard, not a time limit on the bench).
+  bool running_with_one_run = false;
+  int status = 0;
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+  while (std::chrono::steady_clock::now() < give_up)
+  {
+    const nlohmann::json j = parsedOrDiscarded(json_path);
+    if (j.is_array() && j.size() == 1)
+    {
+      running_with_one_run = waitpid(pid, &status, WNOHANG) == 0;
+      break;
+    }
+    if (waitpid(pid, &status, WNOHANG) == pid)
+    {
+      pid = 0;  // ended before its first run appeared
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (pid != 0)
+  {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+  }
+  ASSERT_TRUE(running_with_one_run) << "the first run's JSON did not appear while the batch ran\n"
+                                    << readText(dir_.file("killed.err"));
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+  EXPECT_EQ(readText(dir_.file("killed.out")), "");  // killed before the tables
+
+  // What the killed batch left: a complete array with the finished run, readable as before.
+  const nlohmann::json j = parsedOrDiscarded(json_path);
+  ASSERT_TRUE(j.is_array()) << readText(json_path).substr(0, 200);
+  ASSERT_EQ(j.size(), 1u);
+  EXPECT_EQ(j[0].at("map"), dir_.file("room.yaml"));
+  EXPECT_EQ(j[0].at("planner"), "TWPS");
+  EXPECT_EQ(j[0].at("sensor"), "laser");
+  EXPECT_DOUBLE_EQ(j[0].at("metrics").at("coverage_rate").get<double>(), 1.0);
+  EXPECT_EQ(j[0].at("regions").size(), j[0].at("metrics").at("regions").get<std::size_t>());
+}
+
+TEST_F(BenchCli, StreamedJsonEqualsTheRunsOfTheBatch)
+{
+  // Run by run, the file holds the same runs as a batch's array: every planner and criterion, in order.
+  const std::string json_path = dir_.file("all.json");
+  const Result r = run("--map " + room() + " --map " + room() + " --planner all --criterion both --sensor neighbours "
+                       "--quiet --json " + quote(json_path));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(readText(json_path));
+  ASSERT_TRUE(j.is_array());
+  ASSERT_EQ(j.size(), 16u);  // 2 maps x 2 criteria x 4 planners
+  EXPECT_EQ(j[0].at("criterion"), "eq2");
+  EXPECT_EQ(j[0].at("planner"), "AStar");
+  EXPECT_EQ(j[15].at("criterion"), "eq5");
+  EXPECT_EQ(j[15].at("planner"), "TWPS");
+  for (const auto& run : j)
+  {
+    EXPECT_EQ(run.at("regions").size(), run.at("metrics").at("regions").get<std::size_t>());
+    EXPECT_EQ(run.at("backtracks").size(), run.at("metrics").at("backtracks").get<std::size_t>());
+    std::set<std::pair<int, int>> tiles;
+    for (const auto& g : run.at("regions"))
+      for (const auto& t : g.at("tiles"))
+        tiles.insert({ t.at(0).get<int>(), t.at(1).get<int>() });
+    EXPECT_EQ(tiles.size(), 12u);  // every reachable tile
+  }
+  EXPECT_FALSE(fs::exists(json_path + ".partial"));
+}
+
+TEST_F(BenchCli, JsonIntoAMissingFolderFailsBeforeTheFirstRun)
+{
+  expectOneError("--map " + room() + " --planner TWPS --sensor neighbours --json " +
+                     quote(dir_.file("no_such_dir/runs.json")),
+                 { "--json", "no_such_dir/runs.json" });
+}
+
+/// Progress lines of a run, "<label>: N of M reachable tiles covered (P %), R tiles/s, ..." on stderr.
+std::vector<std::string> progressLines(const std::string& err)
+{
+  std::vector<std::string> out;
+  for (const std::string& line : lines(err))
+    if (line.find("reachable tiles covered") != std::string::npos)
+      out.push_back(line);
+  return out;
+}
+
+TEST_F(BenchCli, ProgressLinesDuringARun)
+{
+  // A 200 x 200-tile building takes tens of milliseconds: a line every millisecond gives several.
+  const Result r = run("--generate rooms:200x200:1 --planner TWPS --sensor neighbours --progress-interval 0.001");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto progress = progressLines(r.err);
+  ASSERT_GE(progress.size(), 2u) << r.err;
+  std::size_t last = 0, reachable = 0;
+  for (const std::string& line : progress)
+  {
+    SCOPED_TRACE(line);
+    EXPECT_EQ(line.rfind("[1/1] generated:rooms:200x200:1 eq5 euclidean TWPS: ", 0), 0u);
+    std::size_t covered = 0, of = 0;
+    ASSERT_EQ(std::sscanf(line.c_str() + line.find(": ") + 2, "%zu of %zu", &covered, &of), 2);
+    EXPECT_GE(covered, last);  // the count only grows
+    EXPECT_LE(covered, of);
+    EXPECT_TRUE(reachable == 0 || reachable == of);
+    last = covered;
+    reachable = of;
+    for (const char* needle : { "tiles/s", "backtracks", "s elapsed", "s CPU" })
+      EXPECT_NE(line.find(needle), std::string::npos) << needle;
+  }
+  // The final line of the run reports the same reachable tiles, and its CPU time.
+  const auto all = lines(r.err);
+  const std::string final_line = all.back();
+  EXPECT_NE(final_line.find("100.00% of " + std::to_string(reachable) + " tiles"), std::string::npos) << r.err;
+  EXPECT_NE(final_line.find("s CPU)"), std::string::npos) << r.err;
+
+  const Result quiet = run("--generate rooms:200x200:1 --planner TWPS --sensor neighbours --progress-interval 0.001 "
+                           "--quiet");
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
+}
+
+TEST_F(BenchCli, RepetitionsGiveOneRunAndTheSpreadOfItsTimes)
+{
+  const std::string json_path = dir_.file("repeat.json");
+  const Result r = run("--map " + room() + " --planner AStarSPT --planner TWPS --sensor neighbours --repeat 3 --json " +
+                       quote(json_path));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The JSON and the run table hold each configuration once; stderr has a line per repetition.
+  EXPECT_EQ(nlohmann::json::parse(readText(json_path)).size(), 2u);
+  EXPECT_EQ(runRowsWithoutTimes(r.out).size(), 2u) << r.out;
+  for (int k = 1; k <= 3; ++k)
+    EXPECT_NE(r.err.find("[2/2] room eq5 euclidean TWPS (repetition " + std::to_string(k) + "/3): 100.00%"),
+              std::string::npos)
+        << r.err;
+  EXPECT_EQ(r.err.find("differs from the first repetition"), std::string::npos) << r.err;
+  // The times table: 3 repetitions a row, as median [min-max].
+  bool timing_row = false;
+  for (const std::string& line : lines(r.out))
+    if (line.rfind("| room | eq5 | euclidean | TWPS | 3 | ", 0) == 0)
+      timing_row = line.find(" [") != std::string::npos && line.find("-") != std::string::npos;
+  EXPECT_TRUE(timing_row) << r.out;
+  EXPECT_NE(r.out.find("median [min-max] over 3 repetitions"), std::string::npos) << r.out;
+
+  const Result once = run("--map " + room() + " --planner AStarSPT --planner TWPS --sensor neighbours --quiet");
+  ASSERT_EQ(once.exit_code, 0) << once.err;
+  EXPECT_NE(once.out.find("Time ratios from one run each: no spread"), std::string::npos) << once.out;
+}
+
+TEST_F(BenchCli, RepeatAndProgressIntervalMustBeValid)
+{
+  expectOneError("--map " + room() + " --repeat 0", { "--repeat", "0" });
+  expectOneError("--map " + room() + " --repeat 2.5", { "--repeat", "2.5" });
+  expectOneError("--map " + room() + " --repeat many", { "--repeat", "many" });
+  expectOneError("--map " + room() + " --progress-interval 0", { "--progress-interval", "0" });
+  expectOneError("--map " + room() + " --progress-interval -1", { "--progress-interval", "-1" });
+}
 
 }  // namespace
 

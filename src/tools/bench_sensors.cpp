@@ -3,6 +3,7 @@
 #include <online_coverage/mapping/octomap_io.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -222,10 +223,18 @@ std::string afterRun(const SensorOptions& options, const Sensor& sensor, const s
   const octomap::OcTree& tree = laser->map().tree();
   log << "  laser: " << s.scans << " scans, " << s.rays << " rays, " << s.skipped_readings << " skipped readings, "
       << s.rejected_scans << " rejected scans, " << s.suppressed_obstacles << " obstacle readings on covered tiles, " << s.kept_obstacles
-      << " kept obstacles; "
-      << static_cast<long long>(s.raycast_seconds > 0 ? laser->laser().raysCast() / s.raycast_seconds : 0)
-      << " rays/s cast, voxel " << tree.getResolution() << " m, insert " << s.insert_seconds << " s, projection " << s.projection_seconds << " s; OcTree "
-      << tree.size() << " nodes, " << tree.memoryUsage() / 1024 << " KiB\n";
+      << " kept obstacles; voxel " << tree.getResolution() << " m; OcTree " << tree.size() << " nodes, "
+      << tree.memoryUsage() / 1024 << " KiB\n";
+  // Wall time moves with the machine's load; CPU time (the process's, all threads) is the cost.
+  char times[512];
+  std::snprintf(times, sizeof times,
+                "  laser times: ray casting %.3f s CPU (%.3f s wall, %.0f rays/s of CPU); mapping %.3f s CPU "
+                "(%.3f s wall: insert %.3f s, projection %.3f s), %.0f rays/s of CPU\n",
+                s.raycast_cpu_seconds, s.raycast_seconds,
+                s.raycast_cpu_seconds > 0 ? laser->laser().raysCast() / s.raycast_cpu_seconds : 0.0,
+                s.mapping_cpu_seconds, s.mapping_seconds, s.insert_seconds, s.projection_seconds,
+                s.mapping_cpu_seconds > 0 ? s.rays / s.mapping_cpu_seconds : 0.0);
+  log << times;
   if (options.save_octomap.empty())
     return {};
   static std::set<std::string> written;

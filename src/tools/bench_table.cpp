@@ -92,13 +92,95 @@ void printPerBacktrackTable(std::ostream& out, const std::vector<RunRecord>& run
         << " |\n";
 }
 
+void RunTimes::add(double planner, double total, double cpu)
+{
+  planner_seconds.push_back(planner);
+  total_seconds.push_back(total);
+  cpu_seconds.push_back(cpu);
+}
+
+namespace
+{
+/// "median [min-max]" of v with format f; just the value for one element.
+std::string spread(const char* f, const std::vector<double>& v)
+{
+  if (v.empty())
+    return "-";
+  if (v.size() == 1)
+    return fmt(f, v[0]);
+  return fmt(f, percentile(v, 0.5)) + " [" + fmt(f, percentile(v, 0.0)) + "-" + fmt(f, percentile(v, 1.0)) + "]";
+}
+
+/// Per-repetition ratios a[k] / b[k], where b[k] is positive.
+std::vector<double> ratios(const std::vector<double>& a, const std::vector<double>& b)
+{
+  std::vector<double> r;
+  for (std::size_t k = 0; k < a.size() && k < b.size(); ++k)
+    if (b[k] > 0 && std::isfinite(a[k] / b[k]))
+      r.push_back(a[k] / b[k]);
+  return r;
+}
+
+std::vector<RunTimes> ownTimes(const std::vector<RunRecord>& runs)
+{
+  std::vector<RunTimes> times(runs.size());
+  for (std::size_t k = 0; k < runs.size(); ++k)
+    times[k].add(runs[k].metrics.planner_seconds, runs[k].metrics.total_seconds, 0.0);
+  return times;
+}
+}  // namespace
+
+void printTimingTable(std::ostream& out, const std::vector<RunRecord>& runs, const std::vector<RunTimes>& times)
+{
+  std::size_t reps = 0;
+  for (const RunTimes& t : times)
+    reps = std::max(reps, t.repetitions());
+  out << "| map | criterion | selection | planner | repetitions | wall [s] | CPU [s] | CPU / wall | planner [ms] |\n"
+         "|---|---|---|---|---:|---:|---:|---:|---:|\n";
+  for (std::size_t k = 0; k < runs.size() && k < times.size(); ++k)
+  {
+    const RunRecord& r = runs[k];
+    const RunTimes& t = times[k];
+    std::vector<double> planner_ms;
+    for (double s : t.planner_seconds)
+      planner_ms.push_back(1e3 * s);
+    out << "| " << mapStem(r.map) << " | " << toString(r.criterion) << " | " << toString(r.selection) << " | "
+        << r.planner << " | " << t.repetitions() << " | " << spread("%.4f", t.total_seconds) << " | "
+        << spread("%.4f", t.cpu_seconds) << " | " << spread("%.2f", ratios(t.cpu_seconds, t.total_seconds)) << " | "
+        << spread("%.3f", planner_ms) << " |\n";
+  }
+  if (reps > 1)
+    out << "\nmedian [min-max] over the repetitions; CPU is the process's CPU time during the run (all threads), "
+           "wall the elapsed time: CPU / wall well below 1 means the run waited for a core.\n";
+  else
+    out << "\nOne repetition per run: no spread (--repeat N measures each run N times). CPU is the process's CPU "
+           "time during the run (all threads); CPU / wall well below 1 means the run waited for a core.\n";
+}
+
 void printPaperComparison(std::ostream& out, const std::vector<RunRecord>& runs)
+{
+  printPaperComparison(out, runs, ownTimes(runs));
+}
+
+void printPaperComparison(std::ostream& out, const std::vector<RunRecord>& runs, const std::vector<RunTimes>& times)
 {
   // (map stem, criterion) -> planner -> run
   std::map<std::pair<std::string, std::string>, std::map<std::string, const RunRecord*>> by_map;
-  for (const RunRecord& r : runs)
+  std::map<const RunRecord*, const RunTimes*> times_of;
+  for (std::size_t k = 0; k < runs.size(); ++k)
+  {
+    const RunRecord& r = runs[k];
     by_map[{ mapStem(r.map), std::string(toString(r.criterion)) + (r.selection == Selection::kGeodesic ? "+geodesic" : "") }]
           [r.planner] = &r;
+    if (k < times.size())
+      times_of[&r] = &times[k];
+  }
+  const RunTimes none;
+  auto timesOf = [&](const RunRecord* r) -> const RunTimes& {
+    const auto it = times_of.find(r);
+    return it == times_of.end() ? none : *it->second;
+  };
+  std::size_t min_reps = 0, max_reps = 0;
 
   out << "| map | criterion | length A* | A*SPT | TWPS | paper A* | A*SPT | TWPS | planner time A*SPT/TWPS | "
          "total time A*SPT/TWPS | paper time A*SPT/TWPS | expanded A*SPT/TWPS | peak held A*SPT/TWPS | "
@@ -116,13 +198,19 @@ void printPaperComparison(std::ostream& out, const std::vector<RunRecord>& runs)
     const CoverageMetrics& ms = s->second->metrics;
     const CoverageMetrics& mt = t->second->metrics;
     auto div = [](double x, double y) { return y > 0 ? x / y : std::nan(""); };
+    const RunTimes& ts = timesOf(s->second);
+    const RunTimes& tt = timesOf(t->second);
+    const std::vector<double> planner_ratio = ratios(ts.planner_seconds, tt.planner_seconds);
+    const std::vector<double> total_ratio = ratios(ts.total_seconds, tt.total_seconds);
+    const std::size_t reps = planner_ratio.size();
+    min_reps = maps == 0 ? reps : std::min(min_reps, reps);
+    max_reps = std::max(max_reps, reps);
     out << "| " << key.first << " | " << key.second << " | "
         << (a != planners.end() ? fmt("%.2f", a->second->metrics.coverage_length) : "-") << " | "
         << fmt("%.2f", ms.coverage_length) << " | " << fmt("%.2f", mt.coverage_length) << " | "
         << (paper ? fmt("%.2f", paper->length_astar) : "-") << " | " << (paper ? fmt("%.2f", paper->length_aspt) : "-")
         << " | " << (paper ? fmt("%.2f", paper->length_twps) : "-") << " | "
-        << fmt("%.2f", div(ms.planner_seconds, mt.planner_seconds)) << " | "
-        << fmt("%.2f", div(ms.total_seconds, mt.total_seconds)) << " | "
+        << spread("%.2f", planner_ratio) << " | " << spread("%.2f", total_ratio) << " | "
         << (paper ? fmt("%.2f", paper->time_aspt / paper->time_twps) : "-") << " | "
         << fmt("%.2f", div(static_cast<double>(ms.expanded), static_cast<double>(mt.expanded))) << " | "
         << fmt("%.2f", div(static_cast<double>(ms.peak_held), static_cast<double>(mt.peak_held))) << " | "
@@ -131,15 +219,21 @@ void printPaperComparison(std::ostream& out, const std::vector<RunRecord>& runs)
     claim1 += mt.coverage_length < ms.coverage_length - 1e-9;
     if (a != planners.end())
       claim1b += ms.coverage_length < a->second->metrics.coverage_length - 1e-9;
-    claim2 += ms.total_seconds >= 10.0 * mt.total_seconds;
+    claim2 += !total_ratio.empty() && percentile(total_ratio, 0.5) >= 10.0;
     claim3 += ms.peak_held > mt.peak_held;
   }
   if (maps == 0)
     return;
+  if (max_reps > 1)
+    out << "\nTime ratios: A*SPT / TWPS per repetition, median [min-max] over " << min_reps
+        << (min_reps == max_reps ? "" : "-" + std::to_string(max_reps)) << " repetitions of each run.\n";
+  else
+    out << "\nTime ratios from one run each: no spread, and on small maps a single slow backtrack decides them "
+           "(--repeat N gives the median and range over N repetitions).\n";
   out << "\nThe paper's claims on these " << maps << " map/criterion pairs:\n"
       << "1. TWPS shorter than A*SPT: held on " << claim1 << " of " << maps << "; A*SPT shorter than A*: held on "
       << claim1b << " of " << maps << ".\n"
-      << "2. TWPS an order of magnitude (10x) faster than A*SPT in total time: held on " << claim2 << " of " << maps
+      << "2. TWPS an order of magnitude (10x) faster than A*SPT in total time (median ratio): held on " << claim2 << " of " << maps
       << ".\n"
       << "3. TWPS holds fewer tiles (peak) than A*SPT: held on " << claim3 << " of " << maps << ".\n";
 }
@@ -212,6 +306,82 @@ void printImprovements(std::ostream& out, const std::vector<RunRecord>& runs)
       out << " " << name << " " << fmt("%.4f", sums.second / sums.first) << "x;";
     out << "\n";
   }
+}
+
+void printSelectionComparison(std::ostream& out, const std::vector<RunRecord>& runs,
+                              const std::vector<RunTimes>& times)
+{
+  // (map, criterion, planner) -> the Eq. 4 and the geodesic run (with their times)
+  struct Pair
+  {
+    const RunRecord* eq4 = nullptr;
+    const RunRecord* geo = nullptr;
+    const RunTimes* eq4_times = nullptr;
+    const RunTimes* geo_times = nullptr;
+  };
+  std::vector<std::tuple<std::string, Criterion, std::string>> order;
+  std::map<std::tuple<std::string, Criterion, std::string>, Pair> pairs;
+  for (std::size_t k = 0; k < runs.size() && k < times.size(); ++k)
+  {
+    const RunRecord& r = runs[k];
+    const auto key = std::make_tuple(r.map, r.criterion, r.planner);
+    if (!pairs.count(key))
+      order.push_back(key);
+    Pair& p = pairs[key];
+    (r.selection == Selection::kGeodesic ? p.geo : p.eq4) = &r;
+    (r.selection == Selection::kGeodesic ? p.geo_times : p.eq4_times) = &times[k];
+  }
+  bool header = false;
+  std::size_t compared = 0, longer = 0;
+  double worst_longer = 0.0, best_shorter = 0.0, worst_cpu = 0.0;
+  std::string worst_longer_at, best_shorter_at, worst_cpu_at;
+  std::map<std::string, std::pair<double, double>> lengths;  // planner -> (Eq. 4, geodesic) summed
+  for (const auto& key : order)
+  {
+    const Pair& p = pairs[key];
+    if (!p.eq4 || !p.geo)
+      continue;
+    if (!header)
+    {
+      out << "| map | criterion | planner | length Eq. 4 | geodesic | change | CPU time geodesic / Eq. 4 | "
+             "wall time geodesic / Eq. 4 | selection expanded |\n|---|---|---|---:|---:|---:|---:|---:|---:|\n";
+      header = true;
+    }
+    const double a = p.eq4->metrics.coverage_length, b = p.geo->metrics.coverage_length;
+    const double change = a > 0 ? b / a - 1.0 : 0.0;
+    const std::vector<double> cpu = ratios(p.geo_times->cpu_seconds, p.eq4_times->cpu_seconds);
+    const std::vector<double> wall = ratios(p.geo_times->total_seconds, p.eq4_times->total_seconds);
+    const std::string where = mapStem(p.eq4->map) + " " + p.eq4->planner;
+    out << "| " << mapStem(p.eq4->map) << " | " << toString(std::get<1>(key)) << " | " << p.eq4->planner << " | "
+        << fmt("%.2f", a) << " | " << fmt("%.2f", b) << " | " << fmt("%+.2f %%", 100.0 * change) << " | "
+        << spread("%.2f", cpu) << " | " << spread("%.2f", wall) << " | " << p.geo->metrics.selection_expanded
+        << " |\n";
+    ++compared;
+    if (change > 1e-12)
+    {
+      ++longer;
+      if (change > worst_longer)
+        std::tie(worst_longer, worst_longer_at) = std::make_pair(change, where);
+    }
+    if (change < best_shorter)
+      std::tie(best_shorter, best_shorter_at) = std::make_pair(change, where);
+    if (!cpu.empty() && percentile(cpu, 0.5) > worst_cpu)
+      std::tie(worst_cpu, worst_cpu_at) = std::make_pair(percentile(cpu, 0.5), where);
+    lengths[p.eq4->planner].first += a;
+    lengths[p.eq4->planner].second += b;
+  }
+  if (!header)
+    return;
+  out << "\nThe geodesic path is longer in " << longer << " of " << compared << " map/planner pairs";
+  if (longer)
+    out << " (at most " << fmt("%+.2f %%", 100.0 * worst_longer) << ", " << worst_longer_at << ")";
+  if (best_shorter < 0)
+    out << "; the largest saving is " << fmt("%+.2f %%", 100.0 * best_shorter) << " (" << best_shorter_at << ")";
+  out << ". Its CPU time is at most " << fmt("%.2f", worst_cpu) << "x Eq. 4's (median, " << worst_cpu_at
+      << "). Total length geodesic / Eq. 4 over these maps:";
+  for (const auto& [name, sums] : lengths)
+    out << " " << name << " " << fmt("%.4f", sums.first > 0 ? sums.second / sums.first : 0.0) << "x;";
+  out << "\n";
 }
 
 }  // namespace bench

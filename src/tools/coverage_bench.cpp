@@ -1,8 +1,10 @@
 // coverage_bench: runs the online coverage on maps with the backtracking planners and prints the
 // paper's Tables 1-3 side by side as Markdown. Needs no ROS master.
+#include "bench_json_stream.h"
 #include "bench_sensors.h"
 #include "bench_table.h"
 
+#include <online_coverage/core/cpu_time.h>
 #include <online_coverage/core/limits.h>
 #include <online_coverage/core/map_generator.h>
 #include <online_coverage/core/planners.h>
@@ -33,7 +35,8 @@ namespace
 constexpr const char* kUsage = R"(usage: coverage_bench [options]
 
 Runs online boustrophedon coverage with backtracking on each map, planner and criterion, and prints
-the paper's Tables 1-3 side by side as Markdown (stdout); one progress line per run on stderr.
+the paper's Tables 1-3 side by side as Markdown (stdout). On stderr: a line per finished run, and during a
+run a progress line every --progress-interval seconds (tiles covered, rate, elapsed wall and CPU time).
 
   --map FILE          map_server YAML (repeatable; default: map1 ... map8 of the package)
   --generate SPEC     a generated map instead: rooms:COLSxROWS[:SEED] (repeatable), e.g. rooms:1000x1000:1
@@ -45,14 +48,18 @@ the paper's Tables 1-3 side by side as Markdown (stdout); one progress line per 
   --start X,Y         start point in map-frame metres (default: the tile of the largest free
                       component nearest the map centre)
 %s  --no-fallback       disable the completeness fallback (the paper's rule alone)
-  --json FILE         write every run as JSON (an array, the schema of the core issue)
+  --json FILE         write every run as JSON (an array, the schema of the core issue); each run is added
+                      as soon as it ends, and the file is a complete array after every run
+  --repeat N          run each configuration N times (default 1): the JSON and the tables hold the first
+                      run, the time tables and the ratios against the paper the median [min-max] over all N
+  --progress-interval S  seconds between progress lines during a run (default 4)
   --snapshots DIR     write a PNG of every run into DIR (created if missing), e.g. DIR/map1_eq5_TWPS.png
   --save-state DIR    write the run state of every finished run into DIR/<run>/ (state.json; what the nodelet's
                       ~save writes, without the OctoMap), load it back, and print its size and the write and
                       load times on stderr
   --max-pixels N      largest map image or OctoMap slice to load [pixels] (default 1e8)
   --max-tiles N       largest tile grid to load or generate [tiles] (default 1e8)
-  --quiet             no progress lines
+  --quiet             no progress lines, no per-run lines
   -h, --help          this text
 )";
 
@@ -71,6 +78,8 @@ struct Options
   std::string snapshots;  //!< folder for one PNG per run; empty: none
   std::string save_state;  //!< folder for one run state per run; empty: none
   bool quiet = false;
+  int repeat = 1;                 //!< repetitions of each configuration
+  double progress_interval = 4.0;  //!< [s] between progress lines during a run
 };
 
 [[noreturn]] void fail(const std::string& message)
@@ -189,6 +198,21 @@ Options parse(int argc, char** argv)
     }
     else if (a == "--quiet")
       o.quiet = true;
+    else if (a == "--repeat")
+    {
+      const std::string v = value(k);
+      const double n = parseDouble(a, v);
+      if (!(n >= 1 && n <= 1000) || n != std::floor(n))
+        fail("--repeat: '" + v + "' must be a whole number between 1 and 1000");
+      o.repeat = static_cast<int>(n);
+    }
+    else if (a == "--progress-interval")
+    {
+      const std::string v = value(k);
+      o.progress_interval = parseDouble(a, v);
+      if (!(o.progress_interval > 0.0 && o.progress_interval <= 86400.0))
+        fail("--progress-interval: '" + v + "' s must be positive and at most 86400");
+    }
     else
       fail("unknown option '" + a + "' (see --help)");
   }
@@ -261,6 +285,17 @@ void saveAndReloadState(const std::string& folder, const oc::OnlineCoverage& eng
   }
 }
 
+/// Drops what only the JSON and the snapshot need (the regions' tiles and the backtracks' waypoints), so that
+/// a batch holds its finished runs' metrics, not their paths: the tables read the metrics and backtrack stats.
+void slim(oc::RunRecord& run)
+{
+  for (oc::Region& g : run.regions)
+    std::vector<oc::Tile>().swap(g.tiles);
+  for (oc::Backtrack& b : run.backtracks)
+    std::vector<oc::Tile>().swap(b.waypoints);
+  std::vector<oc::TileState>().swap(run.tile_states);
+}
+
 }  // namespace
 
 int main(int argc, char** argv)
@@ -324,90 +359,157 @@ int main(int argc, char** argv)
     }
   }
 
-  std::vector<oc::RunRecord> runs;
+  // The JSON file exists (an empty array) before the first run: a bad path fails now, not after the batch.
+  std::optional<oc::bench::RunJsonStream> json;
+  if (!opt.json.empty())
+  {
+    try
+    {
+      json.emplace(opt.json);
+    }
+    catch (const std::exception& e)
+    {
+      fail(std::string("--json: ") + e.what());
+    }
+  }
+
+  std::vector<oc::RunRecord> runs;        // without their tiles and waypoints once written (see slim)
+  std::vector<oc::bench::RunTimes> times;  // times[k]: runs[k]'s over the repetitions
   const std::size_t total = jobs.size() * opt.criteria.size() * opt.selections.size() * opt.planners.size();
   std::size_t done = 0;
+  oc::bench::SensorOptions repeated_sensor = opt.sensor;  // a repetition writes no OctoMap
+  repeated_sensor.save_octomap.clear();
   for (const Job& job : jobs)
+  {
+    std::size_t reachable = 0;
+    for (const std::uint8_t r : oc::reachableFrom(job.truth, job.start))
+      reachable += r != 0;
     for (const oc::Criterion criterion : opt.criteria)
       for (const oc::Selection selection : opt.selections)
       for (const std::string& planner_name : opt.planners)
       {
-        auto planner = oc::makePlanner(planner_name);
-        const std::unique_ptr<oc::Sensor> sensor = oc::bench::makeSensor(opt.sensor, job.truth);
-        oc::SimulationOptions sim;
-        sim.coverage.criterion = criterion;
-        sim.coverage.fallback = opt.fallback;
-        sim.coverage.selection = selection;
-        if (!opt.save_state.empty())
-          sim.on_finish = [&](const oc::OnlineCoverage& engine, const oc::CoverageModel& model) {
-            oc::RunRecord named;
-            named.map = job.name;
-            named.criterion = criterion;
-            named.selection = selection;
-            named.planner = planner_name;
-            const std::string stem = oc::render::snapshotFileName(named);
-            saveAndReloadState(opt.save_state + "/" + stem.substr(0, stem.size() - 4), engine, model, job.name,
-                               sensor->name(), opt.robot_radius, job.start, opt.quiet);
-          };
-        oc::RunRecord run;
-        try
-        {
-          run = oc::simulateCoverage(job.truth, job.name, *sensor, *planner, job.start, sim);
-        }
-        catch (const std::exception& e)  // e.g. a start tile the sensor does not see free
-        {
-          fail(job.name + " (" + planner_name + "): " + e.what());
-        }
-        run.robot_radius = opt.robot_radius;
-        std::ostream quiet_log(nullptr);  // --quiet: no per-run sensor counters either
-        if (const std::string e =
-                oc::bench::afterRun(opt.sensor, *sensor, job.name, planner_name, opt.quiet ? quiet_log : std::cerr);
-            !e.empty())
-          fail(e);
         ++done;
-        if (!opt.quiet)
+        oc::RunRecord run;
+        oc::bench::RunTimes run_times;
+        for (int rep = 0; rep < opt.repeat; ++rep)
         {
-          const auto& m = run.metrics;
-          std::fprintf(stderr, "[%zu/%zu] %s %s %s %s: %.2f%% of %zu tiles, length %.1f, %zu regions, %.3f s\n",
-                       done, total, oc::bench::mapStem(job.name).c_str(), oc::toString(criterion),
-                       oc::toString(selection), planner_name.c_str(),
-                       100.0 * m.coverage_rate, m.reachable_tiles, m.coverage_length, m.regions, m.total_seconds);
-        }
-        if (!opt.snapshots.empty())
-        {
+          auto planner = oc::makePlanner(planner_name);
+          const std::unique_ptr<oc::Sensor> sensor = oc::bench::makeSensor(opt.sensor, job.truth);
+          oc::SimulationOptions sim;
+          sim.coverage.criterion = criterion;
+          sim.coverage.fallback = opt.fallback;
+          sim.coverage.selection = selection;
+          char label[512];
+          std::snprintf(label, sizeof label, "[%zu/%zu] %s %s %s %s%s", done, total,
+                        oc::bench::mapStem(job.name).c_str(), oc::toString(criterion), oc::toString(selection),
+                        planner_name.c_str(),
+                        opt.repeat > 1 ? (" (repetition " + std::to_string(rep + 1) + "/" + std::to_string(opt.repeat) +
+                                          ")").c_str()
+                                       : "");
+          const double cpu0 = oc::processCpuSeconds();
+          if (!opt.quiet)
+          {
+            sim.progress_interval = opt.progress_interval;
+            sim.on_progress = [&](const oc::RunProgress& p) {
+              if (p.done)
+                return;  // the line of the finished run follows
+              std::fprintf(stderr,
+                           "%s: %zu of %zu reachable tiles covered (%.1f %%), %.0f tiles/s, %zu backtracks; "
+                           "%.1f s elapsed, %.1f s CPU\n",
+                           label, p.covered_tiles, reachable, reachable ? 100.0 * p.covered_tiles / reachable : 0.0,
+                           p.wall_seconds > 0 ? p.covered_tiles / p.wall_seconds : 0.0, p.backtracks, p.wall_seconds,
+                           oc::processCpuSeconds() - cpu0);
+            };
+          }
+          if (rep == 0 && !opt.save_state.empty())
+            sim.on_finish = [&](const oc::OnlineCoverage& engine, const oc::CoverageModel& model) {
+              oc::RunRecord named;
+              named.map = job.name;
+              named.criterion = criterion;
+              named.selection = selection;
+              named.planner = planner_name;
+              const std::string stem = oc::render::snapshotFileName(named);
+              saveAndReloadState(opt.save_state + "/" + stem.substr(0, stem.size() - 4), engine, model, job.name,
+                                 sensor->name(), opt.robot_radius, job.start, opt.quiet);
+            };
+          oc::RunRecord this_run;
           try
           {
-            oc::render::writeSnapshot(opt.snapshots + "/" + oc::render::snapshotFileName(run), run, job.truth);
+            this_run = oc::simulateCoverage(job.truth, job.name, *sensor, *planner, job.start, sim);
           }
-          catch (const oc::render::SnapshotError& e)
+          catch (const std::exception& e)  // e.g. a start tile the sensor does not see free
           {
-            fail(std::string("--snapshots: ") + e.what());
+            fail(job.name + " (" + planner_name + "): " + e.what());
           }
+          const double cpu = oc::processCpuSeconds() - cpu0;
+          this_run.robot_radius = opt.robot_radius;
+          run_times.add(this_run.metrics.planner_seconds, this_run.metrics.total_seconds, cpu);
+          std::ostream quiet_log(nullptr);  // --quiet: no per-run sensor counters either
+          if (const std::string e = oc::bench::afterRun(rep == 0 ? opt.sensor : repeated_sensor, *sensor, job.name,
+                                                        planner_name, opt.quiet ? quiet_log : std::cerr);
+              !e.empty())
+            fail(e);
+          if (!opt.quiet)
+          {
+            const auto& m = this_run.metrics;
+            std::fprintf(stderr, "%s: %.2f%% of %zu tiles, length %.1f, %zu regions, %.3f s (%.3f s CPU)\n", label,
+                         100.0 * m.coverage_rate, m.reachable_tiles, m.coverage_length, m.regions, m.total_seconds, cpu);
+          }
+          if (rep == 0)
+          {
+            // The run is written as soon as it ends; the repetitions only add times.
+            run = std::move(this_run);
+            if (!opt.snapshots.empty())
+            {
+              try
+              {
+                oc::render::writeSnapshot(opt.snapshots + "/" + oc::render::snapshotFileName(run), run, job.truth);
+              }
+              catch (const oc::render::SnapshotError& e)
+              {
+                fail(std::string("--snapshots: ") + e.what());
+              }
+            }
+            if (json)
+            {
+              try
+              {
+                json->append(run);
+              }
+              catch (const std::exception& e)
+              {
+                fail(std::string("--json: ") + e.what());
+              }
+            }
+            slim(run);
+            continue;
+          }
+          // A repetition is the same run again: only its times may differ.
+          if (this_run.metrics.coverage_length != run.metrics.coverage_length ||
+              this_run.metrics.covered_tiles != run.metrics.covered_tiles)
+            std::fprintf(stderr, "%s: warning: differs from the first repetition (length %.2f against %.2f)\n", label,
+                         this_run.metrics.coverage_length, run.metrics.coverage_length);
         }
         runs.push_back(std::move(run));
+        times.push_back(std::move(run_times));
       }
+  }
 
   std::cout << "## Coverage runs (Tables 1-3 side by side)\n\n";
   oc::bench::printRunTable(std::cout, runs);
   std::cout << "\n## Planner time per backtrack\n\n";
   oc::bench::printPerBacktrackTable(std::cout, runs);
+  std::cout << "\n## Times: wall, CPU and planner\n\n";
+  oc::bench::printTimingTable(std::cout, runs, times);
   std::cout << "\n## Against the paper (ratios measured in this run)\n\n";
-  oc::bench::printPaperComparison(std::cout, runs);
+  oc::bench::printPaperComparison(std::cout, runs, times);
   std::ostringstream improvements;
   oc::bench::printImprovements(improvements, runs);
   if (!improvements.str().empty())
     std::cout << "\n## This package's improvements against the paper's variants\n\n" << improvements.str();
-
-  if (!opt.json.empty())
-  {
-    try
-    {
-      oc::writeRunsJson(opt.json, runs);
-    }
-    catch (const std::exception& e)
-    {
-      fail(e.what());
-    }
-  }
+  std::ostringstream selection;
+  oc::bench::printSelectionComparison(selection, runs, times);
+  if (!selection.str().empty())
+    std::cout << "\n## Geodesic selection against Eq. 4: length and time\n\n" << selection.str();
   return 0;
 }
