@@ -125,7 +125,7 @@ std::vector<RunTimes> ownTimes(const std::vector<RunRecord>& runs)
 {
   std::vector<RunTimes> times(runs.size());
   for (std::size_t k = 0; k < runs.size(); ++k)
-    times[k].add(runs[k].metrics.planner_seconds, runs[k].metrics.total_seconds, 0.0);
+    times[k].add(runs[k].metrics.planner_seconds, runs[k].metrics.total_seconds, 0.0);  // no CPU time: "-"
   return times;
 }
 }  // namespace
@@ -183,9 +183,9 @@ void printPaperComparison(std::ostream& out, const std::vector<RunRecord>& runs,
   std::size_t min_reps = 0, max_reps = 0;
 
   out << "| map | criterion | length A* | A*SPT | TWPS | paper A* | A*SPT | TWPS | planner time A*SPT/TWPS | "
-         "total time A*SPT/TWPS | paper time A*SPT/TWPS | expanded A*SPT/TWPS | peak held A*SPT/TWPS | "
-         "paper cells A*SPT/TWPS |\n"
-         "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+         "total time A*SPT/TWPS | CPU time A*SPT/TWPS | paper time A*SPT/TWPS | expanded A*SPT/TWPS | "
+         "peak held A*SPT/TWPS | paper cells A*SPT/TWPS |\n"
+         "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   int maps = 0, claim1 = 0, claim1b = 0, claim2 = 0, claim3 = 0;
   for (const auto& [key, planners] : by_map)
   {
@@ -211,6 +211,7 @@ void printPaperComparison(std::ostream& out, const std::vector<RunRecord>& runs,
         << (paper ? fmt("%.2f", paper->length_astar) : "-") << " | " << (paper ? fmt("%.2f", paper->length_aspt) : "-")
         << " | " << (paper ? fmt("%.2f", paper->length_twps) : "-") << " | "
         << spread("%.2f", planner_ratio) << " | " << spread("%.2f", total_ratio) << " | "
+        << spread("%.2f", ratios(ts.cpu_seconds, tt.cpu_seconds)) << " | "
         << (paper ? fmt("%.2f", paper->time_aspt / paper->time_twps) : "-") << " | "
         << fmt("%.2f", div(static_cast<double>(ms.expanded), static_cast<double>(mt.expanded))) << " | "
         << fmt("%.2f", div(static_cast<double>(ms.peak_held), static_cast<double>(mt.peak_held))) << " | "
