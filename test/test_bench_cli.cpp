@@ -460,6 +460,9 @@ TEST_F(BenchCli, JsonIntoAMissingFolderFailsBeforeTheFirstRun)
   expectOneError("--map " + room() + " --planner TWPS --sensor neighbours --json " +
                      quote(dir_.file("no_such_dir/runs.json")),
                  { "--json", "no_such_dir/runs.json" });
+  fs::create_directory(dir_.file("a_folder"));
+  expectOneError("--map " + room() + " --planner TWPS --sensor neighbours --json " + quote(dir_.file("a_folder")),
+                 { "--json", "a_folder", "not a regular file" });
 }
 
 /// Progress lines of a run, "<label>: N of M reachable tiles covered (P %), R tiles/s, ..." on stderr.

@@ -36,6 +36,12 @@ void syncFile(const std::string& path)
 
 RunJsonStream::RunJsonStream(std::string path) : path_(std::move(path)), tmp_(path_ + ".partial")
 {
+  // The file is replaced by rename after every run: a device, a pipe or a folder cannot be.
+  std::error_code ec;
+  const fs::file_status st = fs::status(path_, ec);
+  if (fs::exists(st) && !fs::is_regular_file(st))
+    throw std::runtime_error(path_ + ": not a regular file (the runs go to a copy that replaces the file after "
+                                     "every run)");
   commit(nullptr);
 }
 
