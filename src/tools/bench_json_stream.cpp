@@ -1,10 +1,8 @@
 #include "bench_json_stream.h"
 
-#include <fcntl.h>
-#include <unistd.h>
+#include <signal.h>
 
 #include <cerrno>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -21,77 +19,67 @@ const std::string RunJsonStream::kTail = "\n]\n";
 
 namespace
 {
-void syncFile(const std::string& path)
+/// Holds back the signals that end a batch by default (Ctrl-C, kill, timeout, a closed terminal) while it
+/// lives: one that arrives meanwhile takes effect when the file is whole again.
+class DeferTerminationSignals
 {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0)
-    throw std::runtime_error(path + ": cannot open to sync (" + std::strerror(errno) + ")");
-  const int rc = ::fsync(fd);
-  const int err = errno;
-  ::close(fd);
-  if (rc != 0)
-    throw std::runtime_error(path + ": fsync failed (" + std::strerror(err) + ")");
-}
+public:
+  DeferTerminationSignals()
+  {
+    sigset_t set;
+    sigemptyset(&set);
+    for (const int s : { SIGINT, SIGTERM, SIGHUP, SIGQUIT })
+      sigaddset(&set, s);
+    pthread_sigmask(SIG_BLOCK, &set, &old_);
+  }
+  ~DeferTerminationSignals() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
+  DeferTerminationSignals(const DeferTerminationSignals&) = delete;
+  DeferTerminationSignals& operator=(const DeferTerminationSignals&) = delete;
+
+private:
+  sigset_t old_;
+};
 }  // namespace
 
-RunJsonStream::RunJsonStream(std::string path) : path_(std::move(path)), tmp_(path_ + ".partial")
+RunJsonStream::RunJsonStream(std::string path) : path_(std::move(path))
 {
-  // The file is replaced by rename after every run: a device, a pipe or a folder cannot be.
   std::error_code ec;
   const fs::file_status st = fs::status(path_, ec);
   if (fs::exists(st) && !fs::is_regular_file(st))
-    throw std::runtime_error(path_ + ": not a regular file (the runs go to a copy that replaces the file after "
-                                     "every run)");
-  commit(nullptr);
+    throw std::runtime_error(path_ + ": not a regular file (the runs are appended to it one by one)");
+  std::ofstream f(path_, std::ios::binary | std::ios::trunc);
+  f << "[" << kTail;
+  f.flush();
+  if (!f)
+    throw std::runtime_error(path_ + ": cannot write (" + std::strerror(errno) + ")");
+  body_ = 1;
 }
 
-void RunJsonStream::append(const RunRecord& run) { commit(&run); }
-
-void RunJsonStream::commit(const RunRecord* run)
+void RunJsonStream::append(const RunRecord& run)
 {
-  std::error_code ec;
-  if (runs_ == 0 && !run)
+  const DeferTerminationSignals defer;
+  std::fstream f(path_, std::ios::binary | std::ios::in | std::ios::out);
+  if (!f)
+    throw std::runtime_error(path_ + ": cannot open to append a run (" + std::strerror(errno) + ")");
+  f.seekp(static_cast<std::streamoff>(body_));
+  f << (runs_ ? ",\n" : "\n");
+  writeRunJson(f, run);
+  const auto end = f.tellp();
+  f << kTail;
+  f.flush();
+  if (!f || end < 0)
   {
-    std::ofstream f(tmp_, std::ios::binary | std::ios::trunc);
-    f << "[";
-    if (!f)
-      throw std::runtime_error(path_ + ": cannot write (" + std::strerror(errno) + ")");
-    body_ = 1;
+    // Give the file back its last complete array (the runs before this one), then report.
+    const int err = errno;
+    f.close();
+    std::error_code ec;
+    fs::resize_file(path_, body_, ec);
+    std::ofstream(path_, std::ios::binary | std::ios::app) << kTail;
+    throw std::runtime_error(path_ + ": write failed (" + std::strerror(err) + "); the file holds the " +
+                             std::to_string(runs_) + " runs before");
   }
-  else
-  {
-    // The runs so far: a kernel-side copy of the current file, cut before its tail.
-    fs::copy_file(path_, tmp_, fs::copy_options::overwrite_existing, ec);
-    if (ec)
-      throw std::runtime_error(path_ + ": cannot copy to " + tmp_ + " (" + ec.message() + ")");
-    fs::resize_file(tmp_, body_, ec);
-    if (ec)
-      throw std::runtime_error(tmp_ + ": cannot truncate (" + ec.message() + ")");
-  }
-  {
-    std::ofstream f(tmp_, std::ios::binary | std::ios::app);
-    if (!f)
-      throw std::runtime_error(tmp_ + ": cannot open for writing");
-    if (run)
-    {
-      f << (runs_ ? ",\n" : "\n");
-      writeRunJson(f, *run);
-    }
-    f << kTail;
-    f.flush();
-    if (!f)
-      throw std::runtime_error(tmp_ + ": write failed");
-  }
-  const std::uintmax_t size = fs::file_size(tmp_, ec);
-  if (ec)
-    throw std::runtime_error(tmp_ + ": " + ec.message());
-  syncFile(tmp_);
-  fs::rename(tmp_, path_, ec);
-  if (ec)
-    throw std::runtime_error(tmp_ + ": cannot rename to " + path_ + " (" + ec.message() + ")");
-  body_ = size - kTail.size();
-  if (run)
-    ++runs_;
+  body_ = static_cast<std::uintmax_t>(end);
+  ++runs_;
 }
 
 }  // namespace bench

@@ -12,9 +12,12 @@ namespace bench
 {
 /**
  * A JSON array of runs that is a valid, complete file after every append: a batch that is interrupted keeps
- * every run it finished. Each append writes the file anew beside it (the runs so far are copied by the
- * kernel, the new run is streamed region by region) and renames it over the old one, so a reader, or a kill
- * at any moment, sees either the old or the new array, never half a run. Memory: one region's JSON at a time.
+ * every run it finished. Each append overwrites the array's closing bracket with the new run (streamed region
+ * by region: one region's JSON in memory at a time) and a new bracket, so it writes only the new run. While it
+ * writes, SIGINT, SIGTERM, SIGHUP and SIGQUIT wait (Ctrl-C, kill, timeout end the batch between runs, with a
+ * valid file); only SIGKILL or a crash in those milliseconds can leave the last run cut off, after the intact
+ * earlier ones. (Copying the file and renaming the copy over it was atomic even then, but cost O(runs^2):
+ * 1.9 GB written for a 39 MB file of 180 runs.)
  */
 class RunJsonStream
 {
@@ -30,12 +33,8 @@ public:
   std::uintmax_t bytes() const { return body_ + kTail.size(); }
 
 private:
-  /// Writes tmp_ (the old body, then `run` if given, then the tail), syncs it and renames it to path_.
-  void commit(const RunRecord* run);
-
   static const std::string kTail;  //!< what closes the array: "\n]\n"
   std::string path_;
-  std::string tmp_;
   std::uintmax_t body_ = 0;  //!< bytes before the tail: "[" and the runs so far
   std::size_t runs_ = 0;
 };
