@@ -19,6 +19,15 @@ find_package(nlohmann_json 3 REQUIRED)
 find_path(STB_INCLUDE_DIR stb/stb_image.h REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)
 
+# Every rostest runs through catkin's cached environment (env_cached.sh), a snapshot of the devel space's
+# setup taken by find_package(catkin): it puts the devel space's Python directory on PYTHONPATH only if that
+# directory existed then. In a fresh build tree (colcon build, or a first catkin_make) it did not, so the
+# Python test nodes could not import the generated online_coverage.msg. Create it and take the snapshot again,
+# as catkin_python_setup() does for a package with a setup.py (before generate_messages(), which creates it too).
+if(NOT EXISTS "${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_PYTHON_DESTINATION}")
+  file(MAKE_DIRECTORY "${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_PYTHON_DESTINATION}")
+  safe_execute_process(COMMAND ${GENERATE_ENVIRONMENT_CACHE_COMMAND})
+endif()
 add_message_files(FILES CoverageStatus.msg)
 add_service_files(FILES Configure.srv)
 generate_messages(DEPENDENCIES std_msgs)
