@@ -22,15 +22,18 @@
 #include <QPainter>
 #include <QPixmap>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QScreen>
 #include <QScrollArea>
 #include <QShowEvent>
+#include <QSignalBlocker>
 #include <QTabWidget>
 #include <QTimer>
 #include <QVBoxLayout>
 #include <QWindow>
 
 #include <algorithm>
+#include <cstdlib>
 #include <exception>
 #include <utility>
 
@@ -98,14 +101,15 @@ QLabel* swatch(const Rgba8& c, bool round = false)
   return l;
 }
 
-/// The legend, in two columns: the five tile states as the Tiles display (colour scheme "map") draws them,
-/// and the markers; what each means is in its tooltip.
-QWidget* makeLegend()
+/// The legend, in two columns of six rows: the five tile states as the Tiles display (colour scheme "map")
+/// draws them and the region tint, and the markers; what each means is in its tooltip. Every row's name goes
+/// into `rows` (with its widgets), so that reportLayout() can check that each one is visible.
+QWidget* makeLegend(std::vector<std::pair<QString, std::vector<QWidget*>>>* rows)
 {
   auto* box = new QWidget;
   auto* grid = new QGridLayout;
-  grid->setContentsMargins(6, 4, 6, 4);
-  grid->setVerticalSpacing(2);
+  grid->setContentsMargins(6, 3, 6, 3);
+  grid->setVerticalSpacing(1);
   grid->setHorizontalSpacing(5);
   int row[2] = { 0, 0 };
   auto add = [&](int column, QLabel* mark, const QString& name, const QString& meaning) {
@@ -115,20 +119,19 @@ QWidget* makeLegend()
     grid->addWidget(mark, row[column], 2 * column, Qt::AlignVCenter);
     grid->addWidget(text, row[column], 2 * column + 1);
     ++row[column];
+    rows->push_back({ QString(name).remove(QRegularExpression("<[^>]*>")), { mark, text } });
   };
   for (TileState s : kAllTileStates)
     add(0, swatch(tileColour(s)), toString(s), tileMeaning(s));
+  add(0, swatch(Rgba8{ 120, 170, 230, 255 }), "<i>tint: region</i>",
+      "covered tiles are tinted by their region (the Regions display, one shade per region)");
   add(1, swatch(kStartColour, true), "S<sub>i</sub> start", "start of region i; its label sits above-left");
   add(1, swatch(kEndColour, true), "E<sub>i</sub> end", "end of region i, a critical point; its label sits below-right");
   add(1, swatch(kBacktrackColour), "backtrack", "the path from E_i to S_(i+1)");
   add(1, swatch(kBacktrackingPointColour, true), "BL points", "the backtracking points");
   add(1, swatch(kCriticalPointColour, true), "critical", "where the last backtrack started");
   add(1, swatch(kFootprintColour, true), "robot", "the footprint: a disc of ~robot_radius, the arrow its heading");
-  auto* note = new QLabel("<small>covered tiles are tinted by their region (Regions display)</small>");
-  note->setWordWrap(true);
-  const int last = std::max(row[0], row[1]);
-  grid->addWidget(note, last, 0, 1, 4);
-  grid->setRowStretch(last + 1, 1);  // the rows stay compact when the Status tab is taller
+  grid->setRowStretch(std::max(row[0], row[1]), 1);  // the rows stay compact when the Status tab is taller
   grid->setColumnStretch(1, 1);
   grid->setColumnStretch(3, 1);
   box->setLayout(grid);
@@ -154,31 +157,34 @@ QStringList declaredPlanners()
 
 CoveragePanel::CoveragePanel(QWidget* parent) : rviz::Panel(parent)
 {
-  // Everything sits in a scroll area, so the panel shrinks to whatever height rviz's dock leaves it (1280x720
-  // screens): the topic and the Configure buttons first, then the status, then the legend.
+  // Compact, so that it fits the dock rviz leaves it under the Displays panel on a 1280x720 screen: the topic,
+  // the planner and criterion, and the Configure buttons in three rows, then the status and the legend as two
+  // tabs. Everything sits in a scroll area as well, for still shorter docks.
   auto* content = new QWidget;
   auto* layout = new QVBoxLayout(content);
-  layout->setContentsMargins(4, 4, 4, 4);
-  layout->setSpacing(4);
+  layout->setContentsMargins(4, 3, 4, 3);
+  layout->setSpacing(3);
 
-  auto* topic_row = new QHBoxLayout;
-  topic_row->addWidget(new QLabel("Status topic:"));
+  auto* config = new QGridLayout;
+  config->setVerticalSpacing(3);
+  config->setHorizontalSpacing(4);
+  config->addWidget(new QLabel("Topic:"), 0, 0);
   topic_edit_ = new QLineEdit(topic_);
   topic_edit_->setToolTip("online_coverage/CoverageStatus topic; the services are taken from its namespace");
-  topic_row->addWidget(topic_edit_);
-  layout->addLayout(topic_row);
-
-  auto* config_box = new QGroupBox("Configure");
-  auto* config_form = new QFormLayout;
-  config_form->setVerticalSpacing(2);
+  config->addWidget(topic_edit_, 0, 1, 1, 2);
+  config->addWidget(new QLabel("Planner:"), 1, 0);
   planner_combo_ = new QComboBox;
   planner_combo_->setToolTip("backtracking planner plugin (pluginlib)");
-  config_form->addRow("Planner:", planner_combo_);
+  planner_combo_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  planner_combo_->setMinimumContentsLength(8);
+  config->addWidget(planner_combo_, 1, 1);
   criterion_combo_ = new QComboBox;
   criterion_combo_->addItems({ "eq5", "eq2" });
   criterion_combo_->setToolTip("backtracking-point criterion: Eq. 5 (the paper) or Eq. 2 (Viet et al.)");
-  config_form->addRow("Criterion:", criterion_combo_);
+  config->addWidget(criterion_combo_, 1, 2);
+  config->setColumnStretch(1, 1);
   auto* buttons = new QHBoxLayout;
+  buttons->setSpacing(4);
   apply_button_ = new QPushButton("Apply");
   apply_button_->setToolTip("~configure: load the planner and criterion and restart the coverage");
   reset_button_ = new QPushButton("Reset");
@@ -188,20 +194,20 @@ CoveragePanel::CoveragePanel(QWidget* parent) : rviz::Panel(parent)
   buttons->addWidget(apply_button_);
   buttons->addWidget(reset_button_);
   buttons->addWidget(snapshot_button_);
-  config_form->addRow(buttons);
-  message_label_ = new QLabel;
+  config->addLayout(buttons, 2, 0, 1, 3);
+  message_label_ = new QLabel;  // shown only while it has something to say (showMessage)
   message_label_->setWordWrap(true);
   message_label_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   message_label_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
-  message_label_->setMinimumHeight(message_label_->fontMetrics().lineSpacing());
-  config_form->addRow(message_label_);
-  config_box->setLayout(config_form);
-  layout->addWidget(config_box);
+  message_label_->hide();
+  config->addWidget(message_label_, 3, 0, 1, 3);
+  layout->addLayout(config);
 
   auto* status_box = new QWidget;
   auto* form = new QFormLayout;
   form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
-  form->setVerticalSpacing(2);
+  form->setContentsMargins(6, 3, 6, 3);
+  form->setVerticalSpacing(1);
   form->addRow("State:", state_label_ = valueLabel());
   state_label_->setWordWrap(true);
   coverage_title_ = new QLabel("Coverage:");
@@ -213,17 +219,19 @@ CoveragePanel::CoveragePanel(QWidget* parent) : rviz::Panel(parent)
   form->addRow("Regions:", regions_label_ = valueLabel());
   form->addRow("Backtracks:", backtracks_label_ = valueLabel());
   form->addRow("Length:", length_label_ = valueLabel());
-  form->addRow("  boustrophedon:", boustrophedon_label_ = valueLabel());
-  form->addRow("  backtracking:", backtracking_label_ = valueLabel());
+  length_label_->setWordWrap(true);
+  length_label_->setToolTip("the coverage path: the boustrophedon lanes plus the backtracks [tiles]");
   form->addRow("Planner:", planner_label_ = valueLabel());
-  form->addRow("Expanded:", expanded_label_ = valueLabel());
-  form->addRow("Planner time:", time_label_ = valueLabel());
+  form->addRow("Search:", expanded_label_ = valueLabel());
+  expanded_label_->setWordWrap(true);
+  expanded_label_->setToolTip("the backtracking planner's work: tiles expanded, peak held, and its time");
   form->addRow("Scans:", scans_label_ = valueLabel());
   status_box->setLayout(form);
   // The status and the legend share one place below Configure, as tabs (short docks).
   tabs_ = new QTabWidget;
   tabs_->addTab(status_box, "Status");
-  tabs_->addTab(makeLegend(), "Legend");
+  legend_ = makeLegend(&legend_rows_);
+  tabs_->addTab(legend_, "Legend");
   tabs_->setTabToolTip(1, "the tile colours of the Tiles display and the markers");
   layout->addWidget(tabs_);
   layout->addStretch(1);
@@ -252,6 +260,29 @@ CoveragePanel::CoveragePanel(QWidget* parent) : rviz::Panel(parent)
   connect(timer_, &QTimer::timeout, this, &CoveragePanel::refresh);
   timer_->start(500);
   refresh();
+
+  // OC_RVIZ_FPS_LOG=SECONDS: log rviz's own frame-rate readout (its status bar) that often, for measuring
+  // rviz's frame rate under Xvfb (test/rviz/measure_fps.sh).
+  if (const char* every = std::getenv("OC_RVIZ_FPS_LOG"))
+  {
+    const double seconds = std::atof(every);
+    if (seconds > 0.0)
+    {
+      auto* fps_timer = new QTimer(this);
+      connect(fps_timer, &QTimer::timeout, this, &CoveragePanel::logFps);
+      fps_timer->start(static_cast<int>(seconds * 1000.0));
+    }
+  }
+}
+
+void CoveragePanel::logFps()
+{
+  for (const QLabel* label : window()->findChildren<QLabel*>())
+    if (label->text().endsWith(" fps"))
+    {
+      ROS_INFO_STREAM("CoveragePanel: rviz frame rate " << label->text().toStdString());
+      return;
+    }
 }
 
 CoveragePanel::~CoveragePanel()
@@ -369,8 +400,7 @@ void CoveragePanel::refresh()
   {
     state_label_->setText(QString("<i>no status on %1 yet</i>").arg(topic_.toHtmlEscaped()));
     for (QLabel* l : { coverage_label_, tiles_label_, regions_label_, backtracks_label_, length_label_,
-                       boustrophedon_label_, backtracking_label_, planner_label_, expanded_label_, time_label_,
-                       scans_label_ })
+                       planner_label_, expanded_label_, scans_label_ })
       l->setText("-");
     return;
   }
@@ -412,9 +442,9 @@ void CoveragePanel::refresh()
   state_label_->setText(state);
   regions_label_->setText(QString::number(s.regions));
   backtracks_label_->setText(QString("%1 (fallback points %2)").arg(s.backtracks).arg(s.fallback_points));
-  length_label_->setText(QString("<b>%1</b> tiles%2").arg(num(s.coverage_length, 1), preview ? " planned" : ""));
-  boustrophedon_label_->setText(QString("%1 tiles").arg(num(s.boustrophedon_length, 1)));
-  backtracking_label_->setText(QString("%1 tiles").arg(num(s.backtracking_length, 1)));
+  length_label_->setText(QString("<b>%1</b> tiles%2: %3 lanes + %4 backtracking")
+                             .arg(num(s.coverage_length, 1), preview ? " planned" : "", num(s.boustrophedon_length, 1),
+                                  num(s.backtracking_length, 1)));
   QString planner = QString::fromStdString(s.planner);
   planner_label_->setToolTip(planner);
   if (planner.startsWith("online_coverage/"))
@@ -422,10 +452,10 @@ void CoveragePanel::refresh()
   planner_label_->setText(QString("<b>%1</b>, %2, %3")
                               .arg(planner.toHtmlEscaped(), QString::fromStdString(s.criterion),
                                    QString::fromStdString(s.selection)));
-  expanded_label_->setText(QString("%1 (peak held %2)")
+  expanded_label_->setText(QString("%1 expanded (peak held %2), %3 s")
                                .arg(static_cast<qulonglong>(s.planner_expanded))
-                               .arg(static_cast<qulonglong>(s.planner_peak_held)));
-  time_label_->setText(QString("%1 s").arg(num(s.planner_seconds, 4)));
+                               .arg(static_cast<qulonglong>(s.planner_peak_held))
+                               .arg(num(s.planner_seconds, 4)));
   scans_label_->setText(QString("%1 inserted, %2 rejected").arg(s.scans_inserted).arg(s.scans_rejected));
   if (!user_picked_)
   {
@@ -449,25 +479,47 @@ void CoveragePanel::showEvent(QShowEvent* event)
 void CoveragePanel::reportLayout()
 {
   QWidget* win = window();
-  // The part of the button that can be painted: clipped by the scroll area, the dock and the window.
-  const QRect visible = apply_button_->visibleRegion().boundingRect();
-  const bool whole = apply_button_->isVisible() && visible == apply_button_->rect();
-  const QRect in_window(apply_button_->mapTo(win, QPoint(0, 0)), apply_button_->size());
-  const bool inside = win->rect().contains(in_window);
-  const QScreen* screen = win->windowHandle() ? win->windowHandle()->screen() : QGuiApplication::primaryScreen();
-  const QRect screen_rect = screen ? screen->geometry() : QRect();
-  const bool fits = screen_rect.contains(win->frameGeometry());
   const auto text = [](const QRect& r) {
     return QString("%1x%2+%3+%4").arg(r.width()).arg(r.height()).arg(r.x()).arg(r.y()).toStdString();
   };
-  const std::string summary = "CoveragePanel: Apply button " + text(in_window) + " in a " + text(win->frameGeometry()) +
+  // Whether all of w can be painted (not clipped by the scroll area, the dock or the window) and lies inside
+  // rviz's window.
+  const auto whole = [win](const QWidget* w) {
+    const QRect visible = w->visibleRegion().boundingRect();
+    const QRect in_window(w->mapTo(win, QPoint(0, 0)), w->size());
+    return w->isVisible() && visible == w->rect() && win->rect().contains(in_window);
+  };
+  const QRect apply_rect(apply_button_->mapTo(win, QPoint(0, 0)), apply_button_->size());
+  const bool apply_whole = whole(apply_button_);
+  const QScreen* screen = win->windowHandle() ? win->windowHandle()->screen() : QGuiApplication::primaryScreen();
+  const QRect screen_rect = screen ? screen->geometry() : QRect();
+  const bool fits = screen_rect.contains(win->frameGeometry());
+  const std::string summary = "CoveragePanel: Apply button " + text(apply_rect) + " in a " + text(win->frameGeometry()) +
                               " window on a " + text(screen_rect) + " screen: " +
-                              (whole && inside ? "fully visible" : "cut off") + ", window " +
+                              (apply_whole ? "fully visible" : "cut off") + ", window " +
                               (fits ? "fits the screen" : "larger than the screen");
-  if (whole && inside && fits)
+  if (apply_whole && fits)
     ROS_INFO_STREAM(summary);
   else
     ROS_WARN_STREAM(summary << " (scroll the Coverage panel, or give rviz's left dock more height)");
+
+  // The legend's rows, with the Legend tab shown for the measurement (and the tab the user had put back; the
+  // signals blocked, so that rviz does not see a change of the config).
+  const QSignalBlocker block(tabs_);
+  const int shown = tabs_->currentIndex();
+  tabs_->setCurrentWidget(legend_);
+  legend_->layout()->activate();
+  QStringList cut;
+  for (const auto& [name, widgets] : legend_rows_)
+    if (!std::all_of(widgets.begin(), widgets.end(), whole))
+      cut << name;
+  tabs_->setCurrentIndex(shown);
+  const std::size_t rows = legend_rows_.size();
+  if (cut.isEmpty())
+    ROS_INFO_STREAM("CoveragePanel: legend: all " << rows << " rows fully visible");
+  else
+    ROS_WARN_STREAM("CoveragePanel: legend: " << cut.size() << " of " << rows
+                                              << " rows cut off: " << cut.join(", ").toStdString());
 }
 
 void CoveragePanel::setPlanners(const QStringList& planners, const QString& current)
@@ -493,6 +545,7 @@ void CoveragePanel::showMessage(const QString& text, bool error)
 {
   message_label_->setText(error ? QString("<font color='#c0392b'>%1</font>").arg(text.toHtmlEscaped()) :
                                   text.toHtmlEscaped());
+  message_label_->setVisible(!text.isEmpty());
 }
 
 bool CoveragePanel::runInWorker(const QString& what, std::function<PanelCallResult()> job)

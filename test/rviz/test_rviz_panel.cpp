@@ -1,7 +1,8 @@
 // rviz loads rviz/coverage.rviz with online_coverage/CoveragePanel under Xvfb on a 1280x720 screen (private
 // roscore, a fake /coverage/status publisher, no coverage nodelet) and runs cleanly: alive after 12 s, no
-// errors in its log, the panel reports its topic and the first status, its Apply button lies fully inside
-// the window and the window fits the screen, and the screen is not blank. The config shows the tiles and
+// errors in its log, the panel reports its topic and the first status, its Apply button and every row of
+// its legend lie fully inside the window (no scrolling) and the window fits the screen, and the screen is
+// not blank. The config shows the tiles and
 // the regions as one OccupancyGrid each (rviz Map displays), not as markers.
 #include <gtest/gtest.h>
 
@@ -112,6 +113,11 @@ TEST(RvizPanel, LoadsUnderXvfb)
   EXPECT_TRUE(contains(log, "CoveragePanel: Apply button")) << "the panel did not report its layout";
   EXPECT_TRUE(contains(log, "fully visible")) << "the Apply button is cut off at 1280x720";
   EXPECT_TRUE(contains(log, "window fits the screen")) << "rviz's window is larger than 1280x720";
+  // Every row of the legend (its tab shown for the check): the five tile states, the region tint and the six
+  // markers, none cut off by the dock or the window (it used to need scrolling for unreachable and critical).
+  EXPECT_TRUE(contains(log, "CoveragePanel: legend: all 12 rows fully visible"))
+      << "legend rows are cut off at 1280x720, or the panel did not report them";
+  EXPECT_FALSE(contains(log, "rows cut off")) << "legend rows are cut off at 1280x720";
 
   std::istringstream lines(log);
   std::string line;

@@ -24,6 +24,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 class QComboBox;
@@ -59,8 +60,9 @@ public:
   static std::string topicNamespace(const std::string& topic);
 
 protected:
-  /// Once, a moment after the panel is first shown: logs whether the Apply button lies fully inside the
-  /// visible part of the panel and of rviz's window, and whether that window fits the screen.
+  /// Once, a moment after the panel is first shown: logs whether the Apply button and every row of the legend
+  /// (its tab shown for the check) lie fully inside the visible part of the panel and of rviz's window, and
+  /// whether that window fits the screen.
   void showEvent(QShowEvent* event) override;
 
 private Q_SLOTS:
@@ -70,6 +72,7 @@ private Q_SLOTS:
   void onSnapshot();
   void refresh();  //!< repaints the status labels (GUI thread)
   void reportLayout();
+  void logFps();  //!< logs rviz's frame-rate readout (OC_RVIZ_FPS_LOG)
 
 private:
   void subscribe(const QString& topic);
@@ -108,11 +111,8 @@ private:
   QLabel* regions_label_;
   QLabel* backtracks_label_;
   QLabel* length_label_;
-  QLabel* boustrophedon_label_;
-  QLabel* backtracking_label_;
   QLabel* planner_label_;
   QLabel* expanded_label_;
-  QLabel* time_label_;
   QLabel* scans_label_;
   QComboBox* planner_combo_;
   QComboBox* criterion_combo_;
@@ -121,6 +121,8 @@ private:
   QPushButton* snapshot_button_;
   QLabel* message_label_;
   QTabWidget* tabs_;  //!< "Status" and "Legend"
+  QWidget* legend_;
+  std::vector<std::pair<QString, std::vector<QWidget*>>> legend_rows_;  //!< each legend row's name and widgets
   QTimer* timer_;
 };
 
