@@ -403,8 +403,11 @@ TEST(CoverageMarkers, SizeOnA1000By1000Run)
   EXPECT_EQ(countNs(a, "labels"), 2 * oc::kMaxLabelledRegions);
   EXPECT_LE(find(a, "lanes")->points.size() / 2, oc::kMaxLaneSegments);
   EXPECT_LE(find(a, "backtracks")->points.size() / 2, oc::kMaxBacktrackSegments);
+  // S_i / E_i of the newest kMaxEndpointRegions regions only (the last one is complete: it has its E_i).
+  EXPECT_EQ(find(a, "starts")->points.size(), oc::kMaxEndpointRegions);
+  EXPECT_EQ(find(a, "ends")->points.size(), oc::kMaxEndpointRegions);
   // Spheres: 24 bytes per S_i / E_i; the lists: 48 bytes per segment; a label ~100 bytes.
-  EXPECT_LT(marker_bytes, 48 * regions.size() + 48 * (oc::kMaxLaneSegments + oc::kMaxBacktrackSegments) +
+  EXPECT_LT(marker_bytes, 48 * oc::kMaxEndpointRegions + 48 * (oc::kMaxLaneSegments + oc::kMaxBacktrackSegments) +
                               200 * 2 * oc::kMaxLabelledRegions + 10000);
   EXPECT_EQ(grid.data.size(), 1000000u);
   EXPECT_LT(grid_bytes, 1000000u + 1000u);

@@ -315,7 +315,8 @@ visualization_msgs::MarkerArray makeCoverageMarkers(const OnlineCoverage& engine
   ends.color = rgba(kEndColour);
   std::vector<LabelRequest> requests;
   const std::size_t first_labelled = regions.size() > kMaxLabelledRegions ? regions.size() - kMaxLabelledRegions : 0;
-  for (std::size_t k = 0; k < regions.size(); ++k)
+  const std::size_t first_shown = regions.size() > kMaxEndpointRegions ? regions.size() - kMaxEndpointRegions : 0;
+  for (std::size_t k = first_shown; k < regions.size(); ++k)
   {
     const Region& region = regions[k];
     const bool labelled = k >= first_labelled;

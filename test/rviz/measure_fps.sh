@@ -79,7 +79,7 @@ for _ in $(seq 1 60); do
   sleep 0.25
 done
 
-"$PUB_EXE" "$COLS" "$ROWS" "$RATE" >"$OUT/publisher.log" 2>&1 &
+stdbuf -oL "$PUB_EXE" "$COLS" "$ROWS" "$RATE" >"$OUT/publisher.log" 2>&1 &
 PUB=$!
 # The run is computed first (tens of seconds for 1000 x 1000 tiles): start rviz once it publishes.
 for _ in $(seq 1 600); do
