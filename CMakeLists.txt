@@ -48,6 +48,7 @@ add_library(online_coverage_core
   src/core/sensor.cpp
   src/core/limits.cpp
   src/core/coverage_area.cpp
+  src/core/scenario.cpp
 )
 find_package(Boost REQUIRED)  # Boost.Geometry (header-only) for the coverage polygon
 target_include_directories(online_coverage_core PUBLIC include ${EIGEN3_INCLUDE_DIR} ${STB_INCLUDE_DIR}
@@ -113,7 +114,7 @@ if(CATKIN_ENABLE_TESTING)
   set(OC_TEST_DEFS MAPS_DIR="${PROJECT_SOURCE_DIR}/maps" TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/data"
       COVERAGE_BENCH="$<TARGET_FILE:coverage_bench>")
   foreach(t test_map_io test_backtracking_points test_boustrophedon test_planners test_coverage test_run_json
-            test_redirect test_executor test_run_state test_resume test_grid_growth)
+            test_redirect test_executor test_run_state test_resume test_grid_growth test_dynamic_scenario)
     catkin_add_gtest(${t} test/${t}.cpp)
     if(TARGET ${t})
       target_link_libraries(${t} online_coverage_core)
