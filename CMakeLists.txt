@@ -154,7 +154,7 @@ install(TARGETS online_coverage_mapping
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   foreach(t test_mapping_laser test_mapping_projection test_mapping_sensor test_mapping_coverage test_scan_mapper
-            test_coverage_area)
+            test_coverage_area test_dynamic_laser)
     catkin_add_gtest(${t} test/${t}.cpp)
     if(TARGET ${t})
       target_link_libraries(${t} online_coverage_mapping)

@@ -1,5 +1,6 @@
 #include <online_coverage/mapping/laser_scanner.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -149,7 +150,14 @@ SimulatedLaser::SimulatedLaser(RayCastGrid grid, const LaserConfig& config)
     angles_[k] = config_.beamAngle(k);
 }
 
-LaserScan SimulatedLaser::scan(const Pose2D& pose)
+LaserScan SimulatedLaser::scan(const Pose2D& pose) { return cast(pose, nullptr); }
+
+LaserScan SimulatedLaser::scan(const Pose2D& pose, const ObstacleSnapshot& dynamic)
+{
+  return cast(pose, dynamic.empty() ? nullptr : &dynamic);
+}
+
+LaserScan SimulatedLaser::cast(const Pose2D& pose, const ObstacleSnapshot* dynamic)
 {
   LaserScan s;
   s.pose = pose;
@@ -164,6 +172,8 @@ LaserScan SimulatedLaser::scan(const Pose2D& pose)
     if (config_.angular_noise > 0.0)
       a += config_.angular_noise * unit_(rng_);
     double range = grid_.castRay(pose.x, pose.y, a, config_.max_range);
+    if (dynamic)  // the static map's path stays one branch per beam
+      range = std::min(range, dynamic->castRay(pose.x, pose.y, a, std::min(range, config_.max_range)));
     if (std::isfinite(range))
     {
       range += kHitDepth;

@@ -63,9 +63,9 @@ SenseResult LaserSensor::sense(const Pose2D& pose, CoverageModel& model)
     return r;
   }
   const auto t0 = Clock::now();
-  const LaserScan scan = laser_.scan(pose);
+  last_scan_ = dynamic_.empty() ? laser_.scan(pose) : laser_.scan(pose, dynamic_);
   raycast_seconds_ += since(t0);
-  return insertScan(scan, model);
+  return insertScan(last_scan_, model);
 }
 
 SenseResult LaserSensor::insertScan(const LaserScan& scan, CoverageModel& model)

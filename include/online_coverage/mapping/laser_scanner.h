@@ -2,6 +2,7 @@
 #pragma once
 
 #include <online_coverage/core/map_io.h>
+#include <online_coverage/core/scenario.h>
 #include <online_coverage/core/types.h>
 
 #include <Eigen/Core>
@@ -119,12 +120,17 @@ public:
 
   /// One scan from the robot pose (map frame).
   LaserScan scan(const Pose2D& pose);
+  /// One scan that also sees the moving obstacles and furniture of `dynamic` (issue 13): each beam reads the
+  /// nearer of the map's first blocked pixel and the first obstacle surface (plus the same hit depth and noise).
+  LaserScan scan(const Pose2D& pose, const ObstacleSnapshot& dynamic);
 
   const LaserConfig& config() const { return config_; }
   const RayCastGrid& grid() const { return grid_; }
   std::size_t raysCast() const { return rays_; }
 
 private:
+  LaserScan cast(const Pose2D& pose, const ObstacleSnapshot* dynamic);
+
   RayCastGrid grid_;
   LaserConfig config_;
   std::mt19937 rng_;

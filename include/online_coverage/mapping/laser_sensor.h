@@ -64,6 +64,12 @@ public:
   SenseResult sense(const Pose2D& pose, CoverageModel& model) override;
   const char* name() const override { return "laser"; }
 
+  /// The moving obstacles and furniture the next sense() calls see besides the map (issue 13); an empty
+  /// snapshot (the default) is the static map alone.
+  void setDynamicObstacles(ObstacleSnapshot snapshot) { dynamic_ = std::move(snapshot); }
+  /// The last scan sense() took (empty before the first).
+  const LaserScan& lastScan() const { return last_scan_; }
+
   /// Inserts a given scan (a real or hand-made one) and applies the projection to the model.
   /// @throws std::invalid_argument when the model's grid is not the projection's
   SenseResult insertScan(const LaserScan& scan, CoverageModel& model);
@@ -80,6 +86,8 @@ private:
   LaserSensorConfig config_;
   SimulatedLaser laser_;
   ScanMapper mapper_;
+  ObstacleSnapshot dynamic_;
+  LaserScan last_scan_;
   std::size_t pose_rejections_ = 0;  //!< scans not taken: pose outside the map
   double raycast_seconds_ = 0.0;
 };
