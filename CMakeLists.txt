@@ -114,7 +114,8 @@ if(CATKIN_ENABLE_TESTING)
   set(OC_TEST_DEFS MAPS_DIR="${PROJECT_SOURCE_DIR}/maps" TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/data"
       COVERAGE_BENCH="$<TARGET_FILE:coverage_bench>")
   foreach(t test_map_io test_backtracking_points test_boustrophedon test_planners test_coverage test_run_json
-            test_redirect test_executor test_run_state test_resume test_grid_growth test_dynamic_scenario)
+            test_redirect test_executor test_run_state test_resume test_grid_growth test_dynamic_scenario
+            test_dynamic_executor)
     catkin_add_gtest(${t} test/${t}.cpp)
     if(TARGET ${t})
       target_link_libraries(${t} online_coverage_core)

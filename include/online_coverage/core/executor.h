@@ -54,6 +54,14 @@ struct ExecutorOptions
   int attempts = 2;                //!< tries of one target: the first and one retry
   int max_reoffers = 2;            //!< how often one unreachable tile is offered again
   std::size_t max_lane_tiles = 100000;  //!< look-ahead bound along a lane
+  /// [s] how long to wait, stopped, for an obstacle that appeared in the way (a person, moved furniture) to
+  /// leave before replanning around it (issue 13); 0: replan at once
+  double wait_for_clear = 10.0;
+  /// [m] how far ahead along the goal's path the corridor swept by the robot's disc is watched for hits of the
+  /// latest scan (observeScan); must exceed the base's braking distance
+  double lookahead = 0.6;
+  /// [m] the watched corridor is the disc's sweep widened by this on each side (people walk in from the side)
+  double clearance = 0.1;
 
   /// @throws std::invalid_argument naming the option and its value (tile side for the tolerance bound)
   void validate(double tile_size) const;
@@ -95,6 +103,13 @@ struct ExecutorStats
   double base_tolerance = 0.0;         //!< [m] the largest distance a base reported arrival at, beyond the radius
   double started_at = 0.0;             //!< [s] clock of the first update after the start
   double completed_at = 0.0;           //!< [s] clock of completion (0 while running)
+  // A changing world (issue 13).
+  std::size_t obstacle_stops = 0;    //!< stops because a scan showed an obstacle in the corridor ahead
+  std::size_t cleared_waits = 0;     //!< waits that ended with the way clear again (the goal went on)
+  std::size_t lane_waits = 0;        //!< lanes cut by an obstacle that appeared, waited at
+  std::size_t obstacle_replans = 0;  //!< waits that ran out: the lane or backtrack replanned around the obstacle
+  std::size_t borrowed_tiles = 0;    //!< traversable tiles marked obstacle for a replanning (given back once seen clear)
+  std::vector<double> replan_seconds;  //!< [s] computing time of each replanning after a wait (wall clock)
 };
 
 /**
@@ -134,6 +149,20 @@ public:
   void update(const Pose2D& pose, double now);
   /// A scan has been inserted into the model since the last update.
   void scanInserted() { ++scans_; }
+  /**
+   * The latest scan in the map frame (issue 13): the sensor's origin and the end point of every valid beam,
+   * hit[k] != 0 for a return (0: a beam without return, read at its maximum range). The executor watches the
+   * corridor its disc sweeps along the goal's path, lookahead metres ahead: a hit there stops the robot
+   * (the goal is withdrawn, takeCancel()), which then waits up to wait_for_clear seconds and replans.
+   * Without scans the corridor is not watched (the model alone shortens lanes).
+   */
+  void observeScan(const Eigen::Vector2d& origin, std::vector<Eigen::Vector2d> ends, std::vector<std::uint8_t> hit,
+                   double now);
+  /// Tiles seen free during the run that an obstacle blocks now (sensed obstacles, or tiles the execution
+  /// marked blocked to replan); at completion, the tiles that stayed blocked (not covered, not dropped).
+  std::vector<Tile> blockedTiles() const;
+  /// True while the robot stands still waiting for an obstacle to leave.
+  bool waitingForClear() const { return blocked_since_.has_value() || lane_wait_since_.has_value(); }
   /// The outcome of goal `goal_id`; outcomes of older goals are ignored.
   void reportOutcome(std::uint64_t goal_id, MotionOutcome outcome, double now);
 
@@ -180,6 +209,8 @@ private:
   void creditSweep(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double now);
   void updateLane(const Eigen::Vector2d& robot, double now);
   void updateBacktrack(const Eigen::Vector2d& robot, double now);
+  /// The rest of the backtrack is blocked: plan it again from where the robot is (OnlineCoverage::redirect).
+  void redirectBacktrack(const Eigen::Vector2d& robot, double now);
   void beginBacktrack(const CoverageStep& step, const Eigen::Vector2d& robot, double now);
   void finishOrReopen(double now);
   Lane computeLane(const Tile& from, const Tile& next) const;
@@ -198,6 +229,19 @@ private:
   Tile planningOrigin(const Eigen::Vector2d& robot) const;
   bool remainingBacktrackClear() const;
   void event(const std::string& line) const;
+  // Issue 13: the corridor watch, waits and replanning around obstacles that appear.
+  /// @return true when this cycle is spent stopped (waiting, or replanned)
+  bool watchAhead(const Eigen::Vector2d& robot, double now);
+  /// Hits of the latest scan in the corridor the disc sweeps along the goal's path, within lookahead.
+  std::vector<Eigen::Vector2d> corridorHits(const Eigen::Vector2d& robot, const MotionGoal& goal) const;
+  /// Marks the traversable tiles holding `hits` as obstacles (kept in borrowed_). @return how many
+  std::size_t borrow(const std::vector<Eigen::Vector2d>& hits, const Eigen::Vector2d& robot);
+  /// Gives borrowed tiles back once scans passed through them, clear, several times.
+  void releaseBorrowed(bool all);
+  /// A lane cut by an obstacle that appeared: wait at the cut. @return true while waiting
+  bool waitAtCut(const std::optional<Tile>& next, double now);
+  /// Obstacle tiles that were free earlier in the run, still obstacles now.
+  bool anyAppearedBlocked() const;
 
   CoverageModel& model_;
   OnlineCoverage& engine_;
@@ -236,6 +280,31 @@ private:
   std::vector<Eigen::Vector2d> robot_path_;
   std::size_t journal_cursor_ = 0;
   std::unordered_map<int, int> reoffers_;  //!< tile index -> times offered again
+
+  // Issue 13.
+  struct LiveScan
+  {
+    Eigen::Vector2d origin{ 0, 0 };
+    std::vector<Eigen::Vector2d> ends;
+    std::vector<std::uint8_t> hit;
+    double stamp = 0.0;
+  };
+  struct Borrowed
+  {
+    TileState before = TileState::kCovered;
+    int clear_scans = 0;  //!< consecutive scans that passed through the tile without a hit in it
+  };
+  std::optional<LiveScan> live_;
+  std::optional<double> blocked_since_;    //!< stopped for a hit in the corridor since then
+  std::optional<MotionGoal> blocked_goal_;  //!< the goal withdrawn for it
+  std::optional<double> lane_wait_since_;  //!< waiting at a lane cut by an appeared obstacle since then
+  std::optional<Tile> lane_direction_;     //!< direction of the last lane goal
+  std::optional<double> final_wait_since_;  //!< waiting before completion for appeared obstacles to leave
+  bool final_waited_ = false;
+  bool replan_timing_ = false;  //!< time the next lane update: it replans after a wait at a cut
+  std::unordered_map<int, double> appeared_;  //!< tile index -> when it turned from free/covered to obstacle
+  std::unordered_map<int, int> waited_;       //!< tile index -> lane waits spent on it while blocked
+  std::unordered_map<int, Borrowed> borrowed_;
 };
 
 }  // namespace online_coverage

@@ -1,0 +1,403 @@
+// Issue 13: the execution layer in a changing world - a lane blocked ahead stops the robot, an obstacle that
+// leaves lets the lane go on, a tile free again is covered later, tiles that stay blocked are reported.
+#include <online_coverage/core/executor.h>
+
+#include <online_coverage/core/map_io.h>
+#include <online_coverage/core/planners.h>
+#include <online_coverage/core/sensor.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <optional>
+#include <set>
+#include <stdexcept>
+
+namespace oc = online_coverage;
+using oc::ExecutionState;
+using oc::Tile;
+using oc::TileState;
+
+namespace
+{
+/// A world of ground-truth tiles plus tiles blocked now by something that moves in (a person, a chair).
+/// sense(): reveals the tiles within `radius` tiles, with the mapper's policy (a covered tile is never made an
+/// obstacle); scan(): one beam to every tile centre within the radius, a return at the centre of a blocked
+/// tile, a beam without return one tile past a clear one.
+struct World
+{
+  World(const std::vector<std::string>& ascii) : truth(oc::groundTruthFromAscii(ascii)) {}
+
+  bool blockedNow(const Tile& t) const { return !truth.isFree(t) || blocked.count({ t.i, t.j }); }
+
+  void sense(const Eigen::Vector2d& p, oc::CoverageModel& model) const
+  {
+    const auto c = model.worldToTile(p);
+    if (!c)
+      return;
+    for (int dj = -radius; dj <= radius; ++dj)
+      for (int di = -radius; di <= radius; ++di)
+      {
+        const Tile t{ c->i + di, c->j + dj };
+        if (!model.contains(t))
+          continue;
+        if (!mark_blocked && blocked.count({ t.i, t.j }))
+          continue;  // the map does not see it (yet)
+        if (blockedNow(t))
+        {
+          if (model.state(t) != TileState::kCovered)
+            model.observe(t, oc::Observation::kObstacle);
+        }
+        else
+          model.observe(t, oc::Observation::kFree);
+      }
+  }
+
+  void scan(const Eigen::Vector2d& p, const oc::CoverageModel& model, std::vector<Eigen::Vector2d>& ends,
+            std::vector<std::uint8_t>& hits) const
+  {
+    const auto c = model.worldToTile(p);
+    ends.clear();
+    hits.clear();
+    if (!c)
+      return;
+    for (int dj = -radius; dj <= radius; ++dj)
+      for (int di = -radius; di <= radius; ++di)
+      {
+        const Tile t{ c->i + di, c->j + dj };
+        if ((di == 0 && dj == 0) || !truth.isFree(t))
+          continue;
+        const Eigen::Vector2d centre = model.tileCenter(t);
+        if (blocked.count({ t.i, t.j }))
+        {
+          ends.push_back(centre);
+          hits.push_back(1);
+        }
+        else
+        {
+          ends.push_back(centre + (centre - p).normalized() * model.tileSize());
+          hits.push_back(0);
+        }
+      }
+  }
+
+  oc::GroundTruth truth;
+  std::set<std::pair<int, int>> blocked;
+  int radius = 3;
+  /// false: the map lags (an OctoMap that needs more hits): blocked tiles are seen in the scan only.
+  bool mark_blocked = true;
+};
+
+struct Rig
+{
+  Rig(const std::vector<std::string>& ascii, oc::ExecutorOptions options = {})
+    : world(ascii), model(oc::makeModel(world.truth)), planner(oc::makePlanner("TWPS")), engine(model, *planner)
+  {
+    options.wait_for_scan = false;
+    exec = std::make_unique<oc::CoverageExecutor>(model, engine, *planner, options);
+    if (std::getenv("OC_TEST_TRACE"))
+      exec->on_event = [this](const std::string& e) { std::printf("t=%.2f event: %s\n", now, e.c_str()); };
+  }
+
+  void place(const Tile& t)
+  {
+    p = model.tileCenter(t);
+    world.sense(p, model);
+  }
+
+  void tick(double dt = 0.05)
+  {
+    if (goal)
+    {
+      const Eigen::Vector2d d = *goal - p;
+      const double step = std::min(speed * dt, d.norm());
+      if (d.norm() > 1e-12)
+        p += d / d.norm() * step;
+      if ((*goal - p).norm() < 1e-9)
+        goal.reset();
+    }
+    now += dt;
+    world.sense(p, model);
+    exec->scanInserted();
+    std::vector<Eigen::Vector2d> ends;
+    std::vector<std::uint8_t> hits;
+    world.scan(p, model, ends, hits);
+    exec->observeScan(p, ends, hits, now);
+    exec->update({ p.x(), p.y(), 0.0 }, now);
+    if (exec->takeCancel())
+      goal.reset();
+    if (exec->goal() && exec->goal()->id != sent)
+    {
+      sent = exec->goal()->id;
+      goal = exec->goal()->position;
+    }
+    for (const auto& b : world.blocked)
+      min_clearance = std::min(min_clearance, (p - model.tileCenter({ b.first, b.second })).norm());
+  }
+
+  int runToEnd(int limit = 100000)
+  {
+    int k = 0;
+    for (; k < limit && exec->state() != ExecutionState::kComplete; ++k)
+      tick();
+    return k;
+  }
+
+  World world;
+  oc::CoverageModel model;
+  std::unique_ptr<oc::BacktrackingPlanner> planner;
+  oc::OnlineCoverage engine;
+  std::unique_ptr<oc::CoverageExecutor> exec;
+  Eigen::Vector2d p{ 0, 0 };
+  std::optional<Eigen::Vector2d> goal;
+  double speed = 0.5;
+  double now = 0.0;
+  std::uint64_t sent = 0;
+  double min_clearance = 1e9;  //!< least distance of the robot's centre to a blocked tile's centre [m]
+};
+
+// A 1-tile-wide corridor running north, 12 tiles long (rows 1..12 at column 1).
+const std::vector<std::string> kCorridor = {
+  "###", "#.#", "#.#", "#.#", "#.#", "#.#", "#.#", "#.#", "#.#", "#.#", "#.#", "#.#", "#.#", "###",
+};
+
+// An empty 8 x 6 room.
+const std::vector<std::string> kRoom = {
+  "##########", "#........#", "#........#", "#........#", "#........#", "#........#", "#........#", "##########",
+};
+
+std::size_t freeTiles(const oc::GroundTruth& truth)
+{
+  std::size_t n = 0;
+  for (const auto f : truth.free)
+    n += f != 0;
+  return n;
+}
+
+/// Ticks until the robot is on its way north along the corridor, past the middle of tile row `row`.
+void driveTo(Rig& rig, double y)
+{
+  for (int k = 0; k < 2000 && rig.p.y() < y; ++k)
+    rig.tick();
+  ASSERT_GE(rig.p.y(), y);
+}
+
+}  // namespace
+
+TEST(DynamicExecutor, OptionsAreValidated)
+{
+  const oc::GroundTruth truth = oc::groundTruthFromAscii(kRoom);
+  oc::CoverageModel model = oc::makeModel(truth);
+  auto planner = oc::makePlanner("TWPS");
+  oc::OnlineCoverage engine(model, *planner);
+  oc::ExecutorOptions o;
+  o.wait_for_clear = -1.0;
+  EXPECT_THROW(oc::CoverageExecutor(model, engine, *planner, o), std::invalid_argument);
+  o.wait_for_clear = 5.0;
+  o.lookahead = 0.0;
+  EXPECT_THROW(oc::CoverageExecutor(model, engine, *planner, o), std::invalid_argument);
+  o.lookahead = 0.6;
+  EXPECT_NO_THROW(oc::CoverageExecutor(model, engine, *planner, o));
+}
+
+TEST(DynamicExecutor, LaneBlockedAheadStopsTheRobotBeforeContact)
+{
+  oc::ExecutorOptions o;
+  o.wait_for_clear = 5.0;
+  Rig rig(kCorridor, o);
+  rig.place({ 1, 1 });
+  driveTo(rig, rig.model.tileCenter({ 1, 3 }).y());
+  ASSERT_TRUE(rig.exec->goal());
+  ASSERT_EQ(rig.exec->goal()->kind, oc::MotionGoal::Kind::kLane);
+  // A person steps into the lane two tiles ahead; the map marks the tile at once.
+  const Tile robot = *rig.model.worldToTile(rig.p);
+  rig.world.blocked.insert({ 1, robot.j + 2 });
+  rig.tick();
+  // The scan shows it within the look-ahead, on a tile that was free: the robot stops at once.
+  EXPECT_EQ(rig.exec->stats().obstacle_stops, 1u);
+  EXPECT_TRUE(rig.exec->waitingForClear());
+  EXPECT_FALSE(rig.exec->goal());
+  EXPECT_FALSE(rig.goal);
+  const Eigen::Vector2d stopped = rig.p;
+  for (int k = 0; k < 40; ++k)  // 2 s more, still less than the wait
+    rig.tick();
+  EXPECT_EQ(rig.p, stopped);
+  EXPECT_TRUE(rig.exec->waitingForClear());
+  // The disc (radius 0.1) never reached into the blocked tile (its centre 0.1 beyond the tile's edge).
+  EXPECT_GE(rig.min_clearance, 0.2 - 1e-9);
+  EXPECT_EQ(rig.exec->stats().obstacle_replans, 0u);
+}
+
+TEST(DynamicExecutor, AHitInTheCorridorTheMapDoesNotShowYetStopsTheRobotAtOnce)
+{
+  oc::ExecutorOptions o;
+  o.wait_for_clear = 5.0;
+  Rig rig(kCorridor, o);
+  rig.world.mark_blocked = false;  // only the scan shows it (the map lags, or the tile is covered)
+  rig.place({ 1, 1 });
+  driveTo(rig, rig.model.tileCenter({ 1, 3 }).y());
+  const Tile robot = *rig.model.worldToTile(rig.p);
+  rig.world.blocked.insert({ 1, robot.j + 2 });
+  rig.tick();
+  EXPECT_EQ(rig.exec->stats().obstacle_stops, 1u);
+  EXPECT_TRUE(rig.exec->waitingForClear());
+  EXPECT_FALSE(rig.exec->goal());  // withdrawn: the robot stands
+  EXPECT_FALSE(rig.goal);
+  const Eigen::Vector2d stopped = rig.p;
+  for (int k = 0; k < 60; ++k)  // 3 s, less than the wait
+    rig.tick();
+  EXPECT_EQ(rig.p, stopped);
+  EXPECT_GE(rig.min_clearance, 0.2 - 1e-9);
+  // Longer than the wait: the tile is marked blocked and the lane replanned; the rest is covered later, once
+  // scans show the tile clear again.
+  for (int k = 0; k < 100; ++k)
+    rig.tick();
+  EXPECT_EQ(rig.exec->stats().obstacle_replans, 1u);
+  EXPECT_GE(rig.exec->stats().borrowed_tiles, 1u);
+  EXPECT_EQ(rig.model.state({ 1, robot.j + 2 }), TileState::kObstacle);
+  rig.world.blocked.clear();
+  rig.runToEnd();
+  ASSERT_EQ(rig.exec->state(), ExecutionState::kComplete);
+  EXPECT_EQ(rig.model.count(TileState::kCovered), 12u);
+  EXPECT_TRUE(rig.exec->blockedTiles().empty());
+  EXPECT_GE(rig.min_clearance, 0.2 - 1e-9);
+  EXPECT_EQ(rig.exec->stats().replan_seconds.size(), 1u);
+}
+
+TEST(DynamicExecutor, AnObstacleThatLeavesLetsTheLaneContinue)
+{
+  oc::ExecutorOptions o;
+  o.wait_for_clear = 5.0;
+  Rig rig(kCorridor, o);
+  rig.place({ 1, 1 });
+  driveTo(rig, rig.model.tileCenter({ 1, 3 }).y());
+  const Tile robot = *rig.model.worldToTile(rig.p);
+  rig.world.blocked.insert({ 1, robot.j + 2 });
+  for (int k = 0; k < 40; ++k)  // 2 s standing
+    rig.tick();
+  ASSERT_TRUE(rig.exec->waitingForClear());
+  rig.world.blocked.clear();  // the person walks on
+  rig.runToEnd();
+  ASSERT_EQ(rig.exec->state(), ExecutionState::kComplete);
+  EXPECT_GE(rig.exec->stats().cleared_waits, 1u);
+  EXPECT_EQ(rig.exec->stats().obstacle_replans, 0u);
+  // The lane went on: one region, every tile of the corridor covered, nothing blocked.
+  EXPECT_EQ(rig.engine.regions().size(), 1u);
+  EXPECT_EQ(rig.model.count(TileState::kCovered), 12u);
+  EXPECT_TRUE(rig.exec->blockedTiles().empty());
+}
+
+TEST(DynamicExecutor, ATileFreeAgainIsCoveredLaterBeforeCompletion)
+{
+  oc::ExecutorOptions o;
+  o.wait_for_clear = 2.0;
+  Rig rig(kRoom, o);
+  rig.place({ 1, 1 });
+  // A chair pushed into the first lane (column 1, going north) once the tile has been seen free, for 8 s:
+  // longer than the wait, so the lane is replanned and the tile left behind.
+  rig.tick();
+  ASSERT_EQ(rig.model.state({ 1, 4 }), TileState::kFree);
+  rig.world.blocked.insert({ 1, 4 });
+  for (int k = 0; k < 160; ++k)
+    rig.tick();
+  ASSERT_NE(rig.exec->state(), ExecutionState::kComplete);
+  EXPECT_EQ(rig.model.state({ 1, 4 }), TileState::kObstacle);
+  EXPECT_EQ(rig.exec->stats().obstacle_stops + rig.exec->stats().lane_waits, 1u);  // one wait, then replanned
+  EXPECT_EQ(rig.exec->stats().obstacle_replans, 1u);
+  EXPECT_EQ(rig.model.count(TileState::kUnreachable), 0u);
+  EXPECT_EQ(rig.exec->blockedTiles(), (std::vector<Tile>{ Tile{ 1, 4 } }));
+  rig.world.blocked.clear();  // moved away again
+  rig.runToEnd();
+  ASSERT_EQ(rig.exec->state(), ExecutionState::kComplete);
+  EXPECT_EQ(rig.model.state({ 1, 4 }), TileState::kCovered);
+  EXPECT_EQ(rig.model.count(TileState::kCovered), freeTiles(rig.world.truth));
+  EXPECT_TRUE(rig.exec->blockedTiles().empty());
+}
+
+TEST(DynamicExecutor, ALaneCutLongerThanTheWaitIsReplannedAndItsRestCoveredLater)
+{
+  oc::ExecutorOptions o;
+  o.wait_for_clear = 2.0;
+  Rig rig(kCorridor, o);
+  rig.place({ 1, 1 });
+  driveTo(rig, rig.model.tileCenter({ 1, 3 }).y());
+  const Tile robot = *rig.model.worldToTile(rig.p);
+  const Tile cut{ 1, robot.j + 2 };
+  rig.world.blocked.insert({ cut.i, cut.j });
+  for (int k = 0; k < 70; ++k)  // 3.5 s: longer than the wait at the cut; the robot then waits before completing
+    rig.tick();
+  EXPECT_EQ(rig.exec->stats().obstacle_stops + rig.exec->stats().lane_waits, 1u);
+  EXPECT_EQ(rig.exec->stats().obstacle_replans, 1u);
+  ASSERT_NE(rig.exec->state(), ExecutionState::kComplete);
+  rig.world.blocked.clear();
+  rig.runToEnd();
+  ASSERT_EQ(rig.exec->state(), ExecutionState::kComplete);
+  EXPECT_EQ(rig.model.count(TileState::kCovered), 12u);
+  EXPECT_GE(rig.min_clearance, 0.2 - 1e-9);
+}
+
+TEST(DynamicExecutor, TilesThatStayBlockedAreReportedNotDropped)
+{
+  oc::ExecutorOptions o;
+  o.wait_for_clear = 2.0;
+  Rig rig(kRoom, o);
+  rig.place({ 1, 1 });
+  // Seen free first, then a box is put on it for good.
+  for (int k = 0; k < 10; ++k)
+    rig.tick();
+  ASSERT_EQ(rig.model.state({ 4, 3 }), TileState::kFree);
+  rig.world.blocked.insert({ 4, 3 });
+  rig.runToEnd();
+  ASSERT_EQ(rig.exec->state(), ExecutionState::kComplete);
+  const std::vector<Tile> blocked = rig.exec->blockedTiles();
+  ASSERT_EQ(blocked.size(), 1u);
+  EXPECT_EQ(blocked[0], (Tile{ 4, 3 }));
+  EXPECT_EQ(rig.model.count(TileState::kCovered), freeTiles(rig.world.truth) - 1);
+}
+
+TEST(DynamicExecutor, WithoutScansNothingChanges)
+{
+  // No observeScan: the corridor is not watched, no wait, and the static coverage is as before.
+  oc::ExecutorOptions o;
+  const oc::GroundTruth truth = oc::groundTruthFromAscii(kRoom);
+  oc::CoverageModel model = oc::makeModel(truth);
+  auto planner = oc::makePlanner("TWPS");
+  oc::OnlineCoverage engine(model, *planner);
+  o.wait_for_scan = false;
+  oc::CoverageExecutor exec(model, engine, *planner, o);
+  oc::NeighbourSensor sensor(truth);
+  Eigen::Vector2d p = model.tileCenter({ 1, 1 });
+  sensor.sense({ p.x(), p.y(), 0 }, model);
+  double now = 0.0;
+  std::optional<Eigen::Vector2d> goal;
+  std::uint64_t sent = 0;
+  for (int k = 0; k < 100000 && exec.state() != ExecutionState::kComplete; ++k)
+  {
+    if (goal)
+    {
+      const Eigen::Vector2d d = *goal - p;
+      p += d.norm() > 0.025 ? Eigen::Vector2d(d / d.norm() * 0.025) : d;
+    }
+    now += 0.05;
+    sensor.sense({ p.x(), p.y(), 0 }, model);
+    exec.update({ p.x(), p.y(), 0 }, now);
+    if (exec.goal() && exec.goal()->id != sent)
+    {
+      sent = exec.goal()->id;
+      goal = exec.goal()->position;
+    }
+  }
+  ASSERT_EQ(exec.state(), ExecutionState::kComplete);
+  EXPECT_EQ(model.count(TileState::kCovered), freeTiles(truth));
+  EXPECT_EQ(exec.stats().obstacle_stops, 0u);
+  EXPECT_EQ(exec.stats().lane_waits, 0u);
+}
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
