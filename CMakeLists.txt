@@ -62,8 +62,9 @@ target_include_directories(online_coverage_planner_plugins PRIVATE ${catkin_INCL
 target_link_libraries(online_coverage_planner_plugins online_coverage_core ${catkin_LIBRARIES})
 
 # ---- The benchmark CLI: runs without a ROS master ----
-add_executable(coverage_bench src/tools/coverage_bench.cpp src/tools/bench_table.cpp src/tools/bench_sensors.cpp)
-target_link_libraries(coverage_bench online_coverage_core)
+add_executable(coverage_bench src/tools/coverage_bench.cpp src/tools/bench_table.cpp src/tools/bench_sensors.cpp
+  src/tools/bench_dynamic.cpp)
+target_link_libraries(coverage_bench online_coverage_core nlohmann_json::nlohmann_json)
 target_compile_definitions(coverage_bench PRIVATE ONLINE_COVERAGE_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps")
 
 # Google Benchmark micro-benchmarks (optional: libbenchmark-dev)
@@ -127,6 +128,13 @@ if(CATKIN_ENABLE_TESTING)
     target_include_directories(test_plugins PRIVATE ${catkin_INCLUDE_DIRS})
     target_link_libraries(test_plugins online_coverage_core ${catkin_LIBRARIES})
     add_dependencies(test_plugins online_coverage_planner_plugins)
+  endif()
+  catkin_add_gtest(test_dynamic_bench test/test_dynamic_bench.cpp)
+  if(TARGET test_dynamic_bench)
+    target_include_directories(test_dynamic_bench PRIVATE include ${EIGEN3_INCLUDE_DIR})
+    target_link_libraries(test_dynamic_bench nlohmann_json::nlohmann_json)
+    target_compile_definitions(test_dynamic_bench PRIVATE ${OC_TEST_DEFS})
+    add_dependencies(test_dynamic_bench coverage_bench)
   endif()
   catkin_add_gtest(test_bench_cli test/test_bench_cli.cpp)
   if(TARGET test_bench_cli)

@@ -1,5 +1,6 @@
 // coverage_bench: runs the online coverage on maps with the backtracking planners and prints the
 // paper's Tables 1-3 side by side as Markdown. Needs no ROS master.
+#include "bench_dynamic.h"
 #include "bench_sensors.h"
 #include "bench_table.h"
 
@@ -52,6 +53,12 @@ the paper's Tables 1-3 side by side as Markdown (stdout); one progress line per 
                       load times on stderr
   --max-pixels N      largest map image or OctoMap slice to load [pixels] (default 1e8)
   --max-tiles N       largest tile grid to load or generate [tiles] (default 1e8)
+  --dynamic SPEC      a changing world (issue 13): run the scenario file SPEC (maps/scenarios/*.yaml; repeatable)
+                      with each planner through the execution layer in simulated time, once on the static map
+                      and once with the scenario's moving obstacles; prints coverage of the static-free tiles,
+                      blocked tiles, collisions, extra length and time, replanning time; --json writes it
+  --wait-for-clear S  --dynamic: how long the robot waits for an obstacle in its way to leave [s] (default 10)
+  --verbose           --dynamic: the execution's events and every collision on stderr
   --quiet             no progress lines
   -h, --help          this text
 )";
@@ -71,6 +78,10 @@ struct Options
   std::string snapshots;  //!< folder for one PNG per run; empty: none
   std::string save_state;  //!< folder for one run state per run; empty: none
   bool quiet = false;
+  std::vector<std::string> dynamic;  //!< --dynamic scenario files
+  double wait_for_clear = 10.0;
+  bool verbose = false;
+  std::string first_map;  //!< the first --map given (for scenarios that name no map)
 };
 
 [[noreturn]] void fail(const std::string& message)
@@ -189,6 +200,16 @@ Options parse(int argc, char** argv)
     }
     else if (a == "--quiet")
       o.quiet = true;
+    else if (a == "--verbose")
+      o.verbose = true;
+    else if (a == "--dynamic")
+      o.dynamic.push_back(value(k));
+    else if (a == "--wait-for-clear")
+    {
+      o.wait_for_clear = parseDouble(a, value(k));
+      if (!(o.wait_for_clear >= 0.0))
+        fail("--wait-for-clear: " + std::to_string(o.wait_for_clear) + " s must not be negative");
+    }
     else
       fail("unknown option '" + a + "' (see --help)");
   }
@@ -196,6 +217,8 @@ Options parse(int argc, char** argv)
     fail(e);
   if (o.planners.empty())
     o.planners = oc::plannerNames();
+  if (!o.maps.empty())
+    o.first_map = o.maps.front();
   if (o.maps.empty() && o.generated.empty())
   {
     std::string dir = ONLINE_COVERAGE_MAPS_DIR;
@@ -266,6 +289,19 @@ void saveAndReloadState(const std::string& folder, const oc::OnlineCoverage& eng
 int main(int argc, char** argv)
 {
   const Options opt = parse(argc, argv);
+  if (!opt.dynamic.empty())
+  {
+    oc::bench::DynamicOptions d;
+    d.scenarios = opt.dynamic;
+    d.planners = opt.planners;
+    d.robot_radius = opt.robot_radius;
+    d.wait_for_clear = opt.wait_for_clear;
+    d.map = opt.first_map;
+    d.json = opt.json;
+    d.quiet = opt.quiet;
+    d.verbose = opt.verbose;
+    return oc::bench::runDynamic(d, opt.sensor, std::cout);
+  }
   if (!opt.snapshots.empty())
   {
     try

@@ -1,0 +1,341 @@
+#include "bench_dynamic.h"
+
+#include <online_coverage/core/coverage.h>
+#include <online_coverage/core/executor.h>
+#include <online_coverage/core/planners.h>
+#include <online_coverage/core/scenario.h>
+#include <online_coverage/core/sensor.h>
+#include <online_coverage/mapping/laser_sensor.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+
+namespace online_coverage
+{
+namespace bench
+{
+namespace
+{
+[[noreturn]] void die(const std::string& message)
+{
+  std::cerr << "coverage_bench: " << message << "\n";
+  std::exit(2);
+}
+
+double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
+/// The simulated robot's motion model (turn in place, trapezoidal speed, brake before a turn, exact arrival),
+/// as in execution_bench; a withdrawn goal brakes at the acceleration limit.
+struct Robot
+{
+  double max_speed = 0.5, max_turn_rate = 2.0, max_accel = 1.0;
+  Eigen::Vector3d pose{ 0, 0, 0 };
+  double v = 0.0;
+  std::optional<Eigen::Vector2d> goal;
+
+  void step(double dt)
+  {
+    const Eigen::Vector2d forward(std::cos(pose.z()), std::sin(pose.z()));
+    if (!goal)
+    {
+      v = std::max(0.0, v - max_accel * dt);
+      pose.head<2>() += forward * v * dt;
+      return;
+    }
+    const Eigen::Vector2d d = *goal - pose.head<2>();
+    const double dist = d.norm();
+    if (dist < 1e-4)
+    {
+      pose.head<2>() = *goal;
+      v = 0.0;
+      goal.reset();
+      return;
+    }
+    const double err = wrap(std::atan2(d.y(), d.x()) - pose.z());
+    if (std::abs(err) >= 0.05 && v > 0.0)
+    {
+      v = std::max(0.0, v - max_accel * dt);
+      pose.head<2>() += forward * v * dt;
+      return;
+    }
+    pose.z() = wrap(pose.z() + std::clamp(err / dt, -max_turn_rate, max_turn_rate) * dt);
+    if (std::abs(err) < 0.05)
+    {
+      const double target = std::min(max_speed, std::sqrt(2.0 * max_accel * dist));
+      v = target > v ? std::min(target, v + max_accel * dt) : target;
+      pose.head<2>() += d / dist * std::min(v * dt, dist);
+    }
+  }
+};
+
+struct Result
+{
+  bool complete = false;
+  double seconds = 0.0;  //!< simulated, start to completion
+  double length = 0.0;   //!< [m] driven
+  std::size_t free_tiles = 0, covered = 0, blocked = 0, blocked_explained = 0, unseen = 0, unreachable = 0;
+  std::size_t wall_collisions = 0, obstacle_collisions = 0, struck_while_stopped = 0;
+  ExecutorStats stats;
+};
+
+Result runOnce(const GroundTruth& truth, const Scenario& scenario, const std::string& planner_name,
+               const DynamicOptions& options, const SensorOptions& sensor_options)
+{
+  CoverageModel model = makeModel(truth);
+  mapping::LaserSensorConfig config = sensor_options.laser;
+  if (!sensor_options.voxel_given)
+    config.map.resolution = mapping::alignedVoxelSize(truth.tile_size, truth.origin).resolution;
+  config.clear_obstacles = true;  // obstacles that leave must free their tiles again
+  mapping::LaserSensor sensor(truth, config);
+  auto planner = makePlanner(planner_name);
+  OnlineCoverage engine(model, *planner);
+  ExecutorOptions eo;
+  eo.robot_radius = options.robot_radius;
+  eo.goal_tolerance = options.robot_radius;
+  eo.wait_for_clear = options.wait_for_clear;
+  CoverageExecutor exec(model, engine, *planner, eo);
+  double now = 0.0, next_scan = 0.0;
+  if (options.verbose && !scenario.empty())
+    exec.on_event = [&](const std::string& e) { std::fprintf(stderr, "  t=%.2f s: %s\n", now, e.c_str()); };
+  const Tile start = defaultStart(truth);
+  Robot robot;
+  robot.pose.head<2>() = model.tileCenter(start);
+  const double control = 0.05, sub = 0.01, scan_period = 0.1, r = options.robot_radius;
+  std::uint64_t sent = 0;
+  bool in_wall = false, in_obstacle = false;
+  Result res;
+  const auto wall = [&](const Eigen::Vector2d& p) {
+    if (sensor.laser().grid().blocked(p.x(), p.y()))
+      return true;
+    for (int k = 0; k < 16; ++k)
+    {
+      const double a = k * M_PI / 8.0;
+      if (sensor.laser().grid().blocked(p.x() + 0.9 * r * std::cos(a), p.y() + 0.9 * r * std::sin(a)))
+        return true;
+    }
+    return false;
+  };
+  while (now < options.max_seconds && exec.state() != ExecutionState::kComplete)
+  {
+    for (int k = 0; k < static_cast<int>(std::lround(control / sub)); ++k)
+    {
+      robot.step(sub);
+      const double t = now + (k + 1) * sub;
+      const Eigen::Vector2d p = robot.pose.head<2>();
+      const bool hit_wall = wall(p);
+      res.wall_collisions += hit_wall && !in_wall;
+      in_wall = hit_wall;
+      int which = 0;
+      const bool hit = !scenario.empty() && scenario.snapshot(t).overlapsDisc(p, r, 0.005, &which);
+      if (hit && !in_obstacle)
+      {
+        // Who moved into whom: the robot's speed towards the obstacle against the obstacle's towards the robot.
+        double towards_robot = 0.0, robot_towards = 0.0;
+        const Eigen::Vector2d forward(std::cos(robot.pose.z()), std::sin(robot.pose.z()));
+        if (which > 0)
+        {
+          const MovingDisc& d = scenario.discs[which - 1];
+          const Eigen::Vector2d c = d.position(t);
+          const Eigen::Vector2d u = (p - c).normalized();
+          towards_robot = ((c - d.position(t - sub)) / sub).dot(u);
+          robot_towards = -(forward * robot.v).dot(u);
+        }
+        else
+          robot_towards = robot.v;  // furniture stands still (it may appear on the robot: then v is 0)
+        const bool robot_fault = robot_towards > 0.01 && robot_towards >= towards_robot;
+        (robot_fault ? res.obstacle_collisions : res.struck_while_stopped) += 1;
+        if (options.verbose)
+          std::fprintf(stderr, "  t=%.2f s: %s %s, robot at (%.2f, %.2f) %s at %.2f m/s, %s\n", t,
+                       robot_fault ? "ran into" : "was walked into by",
+                       which > 0 ? scenario.discs[which - 1].name.c_str() : scenario.furniture[-which - 1].name.c_str(),
+                       p.x(), p.y(), robot.goal ? "driving" : "braking", robot.v, toString(exec.state()));
+      }
+      in_obstacle = hit;
+    }
+    now += control;
+    if (now + 1e-9 >= next_scan)
+    {
+      next_scan += scan_period;
+      const Pose2D pose{ robot.pose.x(), robot.pose.y(), robot.pose.z() };
+      if (!scenario.empty())
+        sensor.setDynamicObstacles(scenario.snapshot(now));
+      sensor.sense(pose, model);
+      exec.scanInserted();
+      const mapping::LaserScan& scan = sensor.lastScan();
+      std::vector<Eigen::Vector2d> ends;
+      std::vector<std::uint8_t> hits;
+      ends.reserve(scan.size());
+      hits.reserve(scan.size());
+      for (std::size_t k = 0; k < scan.size(); ++k)
+      {
+        const double range = scan.ranges[k];
+        if (!std::isfinite(range) || range < scan.min_range || range > scan.max_range)
+          continue;
+        ends.push_back(scan.pointInMap(k).head<2>());
+        hits.push_back(range < scan.max_range ? 1 : 0);
+      }
+      exec.observeScan(robot.pose.head<2>(), std::move(ends), std::move(hits), now);
+    }
+    exec.update({ robot.pose.x(), robot.pose.y(), robot.pose.z() }, now);
+    if (exec.takeCancel())
+      robot.goal.reset();
+    if (exec.goal() && exec.goal()->id != sent)
+    {
+      sent = exec.goal()->id;
+      robot.goal = exec.goal()->position;
+    }
+    else if (!exec.goal())
+      robot.goal.reset();
+  }
+  res.complete = exec.state() == ExecutionState::kComplete;
+  res.stats = exec.stats();
+  res.seconds = (res.complete ? exec.stats().completed_at : now) - exec.stats().started_at;
+  res.length = exec.stats().travelled;
+  const std::vector<std::uint8_t> reach = reachableFrom(truth, start);
+  const ObstacleSnapshot last = scenario.snapshot(now);
+  const std::vector<Tile> blocked = exec.blockedTiles();
+  res.blocked = blocked.size();
+  for (const Tile& t : blocked)
+    res.blocked_explained += last.overlapsDisc(model.tileCenter(t), 0.75 * model.tileSize(), 0.0) ? 1 : 0;
+  for (std::size_t k = 0; k < reach.size(); ++k)
+  {
+    if (!reach[k])
+      continue;
+    ++res.free_tiles;
+    const TileState s = model.stateAt(static_cast<int>(k));
+    res.covered += s == TileState::kCovered;
+    res.unseen += s == TileState::kUnknown;
+    res.unreachable += s == TileState::kUnreachable;
+  }
+  return res;
+}
+
+double median(std::vector<double> v)
+{
+  if (v.empty())
+    return 0.0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+}  // namespace
+
+int runDynamic(const DynamicOptions& options, const SensorOptions& sensor, std::ostream& out)
+{
+  if (sensor.name != "laser")
+    die("--dynamic needs the laser sensor (the moving obstacles are seen by its beams)");
+  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+  out << "## Dynamic scenarios (issue 13)\n\n"
+      << "| scenario | planner | complete | covered / static-free | blocked (explained) | unseen | unreachable | "
+         "collisions: robot into obstacle / obstacle into robot / wall | stops | cleared | lane waits | replans | extra length [m] | "
+         "extra time [s] | replan median / max [ms] |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  int status = 0;
+  for (const std::string& path : options.scenarios)
+  {
+    std::string map;
+    Scenario scenario;
+    GroundTruth truth;
+    try
+    {
+      map = scenarioMapPath(path);
+      if (map.empty())
+        map = options.map;
+      if (map.empty())
+        die(path + ": the scenario names no map: give one with --map");
+      truth = loadWorld(map, options.robot_radius, sensor);
+      scenario = loadScenario(path, truth);
+    }
+    catch (const ScenarioError& e)
+    {
+      die(e.what());
+    }
+    catch (const MapLoadError& e)
+    {
+      die(path + ": " + e.what());
+    }
+    const Scenario none;
+    for (const std::string& planner : options.planners)
+    {
+      const Result base = runOnce(truth, none, planner, options, sensor);
+      const Result dyn = runOnce(truth, scenario, planner, options, sensor);
+      status |= dyn.complete && base.complete ? 0 : 1;
+      const std::vector<double>& rt = dyn.stats.replan_seconds;
+      const double med = 1e3 * median(rt), max = rt.empty() ? 0.0 : 1e3 * *std::max_element(rt.begin(), rt.end());
+      const std::string name = std::filesystem::path(path).stem().string();
+      char line[1024];
+      std::snprintf(line, sizeof line,
+                    "| %s | %s | %s | %zu / %zu (%.2f %%) | %zu (%zu) | %zu | %zu | %zu / %zu / %zu | %zu | %zu | %zu | "
+                    "%zu | %+.1f | %+.1f | %.3f / %.3f |\n",
+                    name.c_str(), planner.c_str(), dyn.complete ? "yes" : "NO", dyn.covered, dyn.free_tiles,
+                    dyn.free_tiles ? 100.0 * dyn.covered / dyn.free_tiles : 0.0, dyn.blocked, dyn.blocked_explained,
+                    dyn.unseen, dyn.unreachable, dyn.obstacle_collisions, dyn.struck_while_stopped,
+                    dyn.wall_collisions, dyn.stats.obstacle_stops, dyn.stats.cleared_waits, dyn.stats.lane_waits,
+                    dyn.stats.obstacle_replans, dyn.length - base.length, dyn.seconds - base.seconds, med, max);
+      out << line << std::flush;
+      if (!options.quiet)
+        std::fprintf(stderr, "%s %s: static %.1f s %.1f m %zu/%zu covered; dynamic %.1f s %.1f m %zu/%zu covered, "
+                             "%zu blocked, %zu obstacle collisions\n",
+                     name.c_str(), planner.c_str(), base.seconds, base.length, base.covered, base.free_tiles,
+                     dyn.seconds, dyn.length, dyn.covered, dyn.free_tiles, dyn.blocked, dyn.obstacle_collisions);
+      auto record = [](const Result& r) {
+        nlohmann::ordered_json j;
+        j["complete"] = r.complete;
+        j["sim_seconds"] = r.seconds;
+        j["length_m"] = r.length;
+        j["static_free_tiles"] = r.free_tiles;
+        j["covered_tiles"] = r.covered;
+        j["blocked_tiles"] = r.blocked;
+        j["blocked_explained"] = r.blocked_explained;
+        j["unseen_tiles"] = r.unseen;
+        j["unreachable_tiles"] = r.unreachable;
+        j["obstacle_collisions"] = r.obstacle_collisions;
+        j["walked_into_robot"] = r.struck_while_stopped;
+        j["wall_collisions"] = r.wall_collisions;
+        j["obstacle_stops"] = r.stats.obstacle_stops;
+        j["cleared_waits"] = r.stats.cleared_waits;
+        j["lane_waits"] = r.stats.lane_waits;
+        j["obstacle_replans"] = r.stats.obstacle_replans;
+        j["borrowed_tiles"] = r.stats.borrowed_tiles;
+        j["replanning_events"] = r.stats.replan_seconds.size();
+        j["goals_sent"] = r.stats.goals_sent;
+        j["redirects"] = r.stats.redirects;
+        return j;
+      };
+      nlohmann::ordered_json j;
+      j["scenario"] = path;
+      j["map"] = map;
+      j["planner"] = planner;
+      j["robot_radius"] = options.robot_radius;
+      j["wait_for_clear"] = options.wait_for_clear;
+      j["static"] = record(base);
+      j["dynamic"] = record(dyn);
+      j["extra_length_m"] = dyn.length - base.length;
+      j["extra_seconds"] = dyn.seconds - base.seconds;
+      runs.push_back(std::move(j));
+    }
+  }
+  out << "\nCollisions: the robot's disc overlapping a moving obstacle or furniture, counted once per contact: the "
+         "robot drove into it (its speed towards the obstacle the larger), or the obstacle walked into the robot (the "
+         "scenario's people walk blindly and do not avoid it). Replanning times are wall clock and not in the JSON, "
+         "which is deterministic.\n";
+  if (!options.json.empty())
+  {
+    std::ofstream f(options.json);
+    f << runs.dump(2) << "\n";
+    if (!f)
+      die(options.json + ": cannot write the JSON");
+  }
+  return status;
+}
+
+}  // namespace bench
+}  // namespace online_coverage

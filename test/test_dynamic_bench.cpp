@@ -1,0 +1,85 @@
+// Issue 13: coverage_bench --dynamic - the same scenario and seed give the same JSON; bad scenarios fail clearly.
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+namespace
+{
+using online_coverage::testing_support::readText;
+using online_coverage::testing_support::TempDir;
+
+int run(const std::string& args, std::string& err)
+{
+  TempDir dir("oc_dynamic_bench");
+  const std::string err_file = dir.path().string() + "/err";
+  const int status = std::system((std::string(COVERAGE_BENCH) + " " + args + " > /dev/null 2> " + err_file).c_str());
+  err = readText(err_file);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+const std::string kScenario = std::string(TEST_DATA_DIR) + "/../scenarios/room_crossing.yaml";
+}  // namespace
+
+TEST(DynamicBench, TheSameScenarioGivesTheSameJson)
+{
+  TempDir dir("oc_dynamic_bench_json");
+  std::string err;
+  const std::string a = dir.path().string() + "/a.json", b = dir.path().string() + "/b.json";
+  ASSERT_EQ(run("--dynamic " + kScenario + " --planner TWPS --planner DStarLite --quiet --json " + a, err), 0) << err;
+  ASSERT_EQ(run("--dynamic " + kScenario + " --planner TWPS --planner DStarLite --quiet --json " + b, err), 0) << err;
+  const std::string ja = readText(a);
+  EXPECT_EQ(ja, readText(b));
+  const nlohmann::json runs = nlohmann::json::parse(ja);
+  ASSERT_EQ(runs.size(), 2u);
+  for (const auto& r : runs)
+  {
+    SCOPED_TRACE(r["planner"].get<std::string>());
+    const auto& d = r["dynamic"];
+    EXPECT_TRUE(d["complete"].get<bool>());
+    EXPECT_TRUE(r["static"]["complete"].get<bool>());
+    EXPECT_EQ(r["static"]["covered_tiles"], r["static"]["static_free_tiles"]);
+    // Every static-free tile is covered or reported blocked by an obstacle still there; none was hit.
+    EXPECT_EQ(d["covered_tiles"].get<int>() + d["blocked_explained"].get<int>(), d["static_free_tiles"].get<int>());
+    EXPECT_EQ(d["obstacle_collisions"], 0);
+    EXPECT_EQ(d["wall_collisions"], 0);
+    EXPECT_GE(d["obstacle_stops"].get<int>() + d["lane_waits"].get<int>(), 1);  // the person was in the way
+  }
+}
+
+TEST(DynamicBench, BadScenariosGiveOneClearError)
+{
+  TempDir dir("oc_dynamic_bench_bad");
+  const std::string map = std::string(TEST_DATA_DIR) + "/../../maps/test/empty_room.yaml";
+  auto write = [&](const std::string& name, const std::string& text) {
+    const std::string p = dir.path().string() + "/" + name;
+    std::ofstream(p) << "map: " << map << "\n" << text;
+    return p;
+  };
+  std::string err;
+  const std::string missing = write("missing.yaml", "obstacles:\n  - {name: p, type: disc, speed: 1, waypoints: [[1, 1]]}\n");
+  EXPECT_EQ(run("--dynamic " + missing + " --planner TWPS", err), 2);
+  EXPECT_NE(err.find(missing + ": obstacles[0] (p): field 'radius': missing"), std::string::npos) << err;
+  const std::string wall =
+      write("wall.yaml", "obstacles:\n  - {type: disc, radius: 0.1, speed: 1, waypoints: [[0.1, 1.0], [1, 1]]}\n");
+  EXPECT_EQ(run("--dynamic " + wall + " --planner TWPS", err), 2);
+  EXPECT_NE(err.find("obstacles[0]: field 'waypoints[0]'"), std::string::npos) << err;
+  const std::string speed =
+      write("speed.yaml", "obstacles:\n  - {type: disc, radius: 0.1, speed: -0.5, waypoints: [[1, 1]]}\n");
+  EXPECT_EQ(run("--dynamic " + speed + " --planner TWPS", err), 2);
+  EXPECT_NE(err.find("field 'speed'"), std::string::npos) << err;
+  EXPECT_EQ(err.find('\n'), err.size() - 1) << "one line: " << err;
+}
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
