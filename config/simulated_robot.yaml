@@ -27,3 +27,4 @@ speed: 1.0               # double: simulated seconds per wall second (with publi
 publish_clock: false     # bool: publish /clock; run everything with /use_sim_time true
 step: 0.01               # double [s]: integration sub-step of simulated time
 update_rate: 200.0       # double [Hz of wall time]: /clock, tf and at most one scan per update
+obstacles: ""             # string: a scenario file (maps/scenarios/*.yaml): moving discs and furniture the laser sees; "": none

@@ -10,6 +10,7 @@
 #include <nav_msgs/OccupancyGrid.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_msgs/UInt32.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <cmath>
 #include <sstream>
@@ -71,8 +72,9 @@ SimulatedRobotParams SimulatedRobotParams::load(const ros::NodeHandle& pnh)
   params::readParam(pnh, "publish_clock", p.publish_clock);
   params::readParam(pnh, "step", p.step);
   params::readParam(pnh, "update_rate", p.update_rate);
+  params::readParam(pnh, "obstacles", p.obstacles);
   // A misspelt private parameter would silently keep its default: name it.
-  params::warnUnknownParams(pnh, { "map", "robot_radius", "start", "start_yaw", "map_frame", "odom_frame", "base_frame", "laser_frame", "beams", "fov", "range_min", "range_max", "angular_noise", "range_noise", "seed", "mount_height", "scan_rate", "max_speed", "max_turn_rate", "max_accel", "xy_goal_tolerance", "abort_every", "abort_delay", "speed", "publish_clock", "step", "update_rate" });
+  params::warnUnknownParams(pnh, { "map", "robot_radius", "start", "start_yaw", "map_frame", "odom_frame", "base_frame", "laser_frame", "beams", "fov", "range_min", "range_max", "angular_noise", "range_noise", "seed", "mount_height", "scan_rate", "max_speed", "max_turn_rate", "max_accel", "xy_goal_tolerance", "abort_every", "abort_delay", "speed", "publish_clock", "step", "update_rate", "obstacles" });
   return p;
 }
 
@@ -138,6 +140,17 @@ SimulatedRobot::SimulatedRobot(ros::NodeHandle nh, ros::NodeHandle pnh)
   scan_pub_ = nh_.advertise<sensor_msgs::LaserScan>("scan", 20);
   truth_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("ground_truth", 1, true);
   collisions_pub_ = pnh_.advertise<std_msgs::UInt32>("collisions", 1, true);
+  if (!params_.obstacles.empty())
+  {
+    scenario_ = loadScenario(params_.obstacles, truth_);  // ScenarioError names the file, the entry and the field
+    obstacle_collisions_pub_ = pnh_.advertise<std_msgs::UInt32>("obstacle_collisions", 1, true);
+    obstacle_markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("obstacle_markers", 1, true);
+    std_msgs::UInt32 zero;
+    obstacle_collisions_pub_.publish(zero);
+    ROS_INFO_STREAM_NAMED(kLogger, "obstacles from " << params_.obstacles << ": " << scenario_.discs.size()
+                                                     << " moving discs, " << scenario_.furniture.size()
+                                                     << " pieces of furniture");
+  }
   if (params_.publish_clock)
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
   goal_sub_ = nh_.subscribe("goal", 10, &SimulatedRobot::onGoal, this);
@@ -347,6 +360,25 @@ SimulatedRobot::ActionEnd SimulatedRobot::step(double dt)
     collisions_pub_.publish(msg);
   }
   in_collision_ = hit;
+  // Collisions with the scenario's obstacles, counted apart from the walls.
+  scenario_time_ += dt;
+  if (!scenario_.empty())
+  {
+    int which = 0;
+    const bool touch = scenario_.snapshot(scenario_time_).overlapsDisc(pose_.head<2>(), params_.robot_radius, 0.005, &which);
+    if (touch && !in_obstacle_)
+    {
+      ++obstacle_collisions_;
+      const std::string name = which > 0 ? scenario_.discs[which - 1].name : scenario_.furniture[-which - 1].name;
+      ROS_WARN_STREAM_NAMED(kLogger, "collision with obstacle '" << name << "' at (" << pose_.x() << ", " << pose_.y()
+                                                                 << "), robot speed " << v_ << " m/s, "
+                                                                 << obstacle_collisions_ << " so far");
+      std_msgs::UInt32 msg;
+      msg.data = obstacle_collisions_;
+      obstacle_collisions_pub_.publish(msg);
+    }
+    in_obstacle_ = touch;
+  }
   return end;
 }
 
@@ -375,11 +407,16 @@ void SimulatedRobot::publishTf(const ros::Time& now)
 void SimulatedRobot::publishScan(const ros::Time& now)
 {
   Eigen::Vector3d p;
+  double t = 0.0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     p = pose_;
+    t = scenario_time_;
   }
-  const mapping::LaserScan scan = laser_->scan({ p.x(), p.y(), p.z() });
+  const ObstacleSnapshot obstacles = scenario_.snapshot(t);
+  const mapping::LaserScan scan = laser_->scan({ p.x(), p.y(), p.z() }, obstacles);
+  if (!scenario_.empty())
+    publishObstacles(obstacles, now);
   sensor_msgs::LaserScan msg;
   msg.header.frame_id = params_.laser_frame;
   msg.header.stamp = now;
@@ -477,6 +514,59 @@ void SimulatedRobot::onActionPreempt()
   action_->setPreempted();
   action_active_ = false;
   goal_.reset();
+}
+
+}  // namespace online_coverage
+
+namespace online_coverage
+{
+void SimulatedRobot::publishObstacles(const ObstacleSnapshot& obstacles, const ros::Time& now)
+{
+  visualization_msgs::MarkerArray array;
+  visualization_msgs::Marker clear;
+  clear.action = visualization_msgs::Marker::DELETEALL;
+  clear.ns = "obstacles";
+  array.markers.push_back(clear);
+  int id = 0;
+  auto base = [&](int type) {
+    visualization_msgs::Marker m;
+    m.header.frame_id = params_.map_frame;
+    m.header.stamp = now;
+    m.ns = "obstacles";
+    m.id = id++;
+    m.type = type;
+    m.action = visualization_msgs::Marker::ADD;
+    m.pose.orientation.w = 1.0;
+    m.color.a = 0.9f;
+    return m;
+  };
+  for (const ObstacleSnapshot::Disc& d : obstacles.discs)
+  {
+    visualization_msgs::Marker m = base(visualization_msgs::Marker::CYLINDER);
+    m.pose.position.x = d.center.x();
+    m.pose.position.y = d.center.y();
+    m.pose.position.z = 0.5;
+    m.scale.x = m.scale.y = 2.0 * d.radius;
+    m.scale.z = 1.0;
+    m.color.r = 1.0f;
+    m.color.g = 0.4f;
+    array.markers.push_back(m);
+  }
+  for (const ObstacleSnapshot::Box& b : obstacles.boxes)
+  {
+    visualization_msgs::Marker m = base(visualization_msgs::Marker::CUBE);
+    m.pose.position.x = 0.5 * (b.min.x() + b.max.x());
+    m.pose.position.y = 0.5 * (b.min.y() + b.max.y());
+    m.pose.position.z = 0.4;
+    m.scale.x = b.max.x() - b.min.x();
+    m.scale.y = b.max.y() - b.min.y();
+    m.scale.z = 0.8;
+    m.color.r = 0.6f;
+    m.color.g = 0.4f;
+    m.color.b = 0.2f;
+    array.markers.push_back(m);
+  }
+  obstacle_markers_pub_.publish(array);
 }
 
 }  // namespace online_coverage

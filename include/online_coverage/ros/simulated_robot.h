@@ -4,6 +4,7 @@
 #include <online_coverage/core/backtracking_planner.h>
 #include <online_coverage/core/coverage_model.h>
 #include <online_coverage/core/map_io.h>
+#include <online_coverage/core/scenario.h>
 #include <online_coverage/mapping/laser_scanner.h>
 
 #include <actionlib/server/simple_action_server.h>
@@ -54,6 +55,7 @@ struct SimulatedRobotParams
   bool publish_clock = false;          //!< publish /clock (run with /use_sim_time true)
   double step = 0.01;                  //!< integration sub-step [s of simulated time]
   double update_rate = 200.0;          //!< [Hz of wall time]: /clock, tf and at most one scan per update
+  std::string obstacles;               //!< a scenario file (issue 13): moving discs and furniture; "": none
 
   static SimulatedRobotParams load(const ros::NodeHandle& pnh);
   /// @throws std::invalid_argument naming the parameter and its value
@@ -96,6 +98,8 @@ private:
   void onActionGoal();
   void onActionPreempt();
   ros::Time simNow() const;
+  /// The scenario's obstacles as markers (~obstacle_markers): discs as cylinders, furniture as boxes.
+  void publishObstacles(const ObstacleSnapshot& obstacles, const ros::Time& now);
 
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
@@ -104,6 +108,7 @@ private:
   std::unique_ptr<mapping::SimulatedLaser> laser_;
 
   ros::Publisher scan_pub_, clock_pub_, truth_pub_, collisions_pub_;
+  ros::Publisher obstacle_collisions_pub_, obstacle_markers_pub_;  //!< with ~obstacles only
   ros::Subscriber goal_sub_;
   tf2_ros::TransformBroadcaster tf_pub_;
   tf2_ros::StaticTransformBroadcaster static_tf_pub_;
@@ -122,6 +127,11 @@ private:
   std::string abort_reason_;
   std::uint32_t collisions_ = 0;
   bool in_collision_ = false;
+  // ~obstacles (issue 13): the scenario, its clock (simulated seconds since the start), collisions with it.
+  Scenario scenario_;
+  double scenario_time_ = 0.0;
+  std::uint32_t obstacle_collisions_ = 0;
+  bool in_obstacle_ = false;
 
   ros::Time sim_time_;
   double since_scan_ = 1e9;
