@@ -961,6 +961,9 @@ std::vector<Eigen::Vector2d> CoverageExecutor::corridorHits(const Eigen::Vector2
     // Something that moved in: a hit on a tile the model calls free or covered (sensing never makes a covered
     // tile an obstacle), or on one that turned into an obstacle during the run (a person coming closer). Hits on
     // other obstacle tiles (walls, the execution's own blocked marks) are the planners' business.
+    // On a tile that became an obstacle only the disc's own sweep counts, not the clearance: the mapping may see
+    // a wall tile free from afar before a beam hits the wall in it, and paths run a radius from walls.
+    double widen = options_.clearance;
     if (const auto t = model_.worldToTile(p))
     {
       const TileState st = model_.state(*t);
@@ -968,6 +971,8 @@ std::vector<Eigen::Vector2d> CoverageExecutor::corridorHits(const Eigen::Vector2
       if (st == TileState::kUnreachable ||
           (st == TileState::kObstacle && (!appeared_.count(idx) || waited_.count(idx))))
         continue;  // waited for already: the planners go around it now
+      if (st == TileState::kObstacle)
+        widen = -0.03 * options_.robot_radius;
     }
     for (std::size_t s = 0; s < segments.size(); ++s)
     {
@@ -975,7 +980,8 @@ std::vector<Eigen::Vector2d> CoverageExecutor::corridorHits(const Eigen::Vector2
       const Eigen::Vector2d ab = b - a;
       const double along = (p - a).dot(ab) / ab.squaredNorm();
       // Past the end of the path the robot stops: only its disc there counts, not the clearance.
-      const double limit = s + 1 == segments.size() && along > 1.0 ? options_.robot_radius : half;
+      const double limit =
+          s + 1 == segments.size() && along > 1.0 ? std::min(options_.robot_radius, half) : options_.robot_radius + widen;
       if (pointSegmentDistance(p, a, b) < limit)
       {
         found.push_back(p);
@@ -1132,7 +1138,7 @@ bool CoverageExecutor::waitAtCut(const std::optional<Tile>& next, double now)
   const Tile ahead = engine_.robot() + *lane_direction_;
   const bool cut = model_.contains(ahead) && model_.state(ahead) == TileState::kObstacle &&
                    appeared_.count(model_.index(ahead)) && !waited_.count(model_.index(ahead)) &&
-                   (!next || *next != ahead);
+                   !bordersWall(ahead) && (!next || *next != ahead);
   if (!cut)
   {
     if (lane_wait_since_)
@@ -1174,8 +1180,22 @@ bool CoverageExecutor::anyAppearedBlocked() const
   if (!borrowed_.empty())
     return true;
   for (const auto& [idx, when] : appeared_)
-    if (model_.stateAt(idx) == TileState::kObstacle)
+    if (model_.stateAt(idx) == TileState::kObstacle && (waited_.count(idx) || !bordersWall(model_.tileAt(idx))))
+      return true;  // one the robot stopped for, or one away from the walls
+  return false;
+}
+
+bool CoverageExecutor::bordersWall(const Tile& t) const
+{
+  // A tile next to an obstacle that was never seen free is most likely a wall tile that the mapping saw free from
+  // afar before a beam hit the wall in it: not worth waiting for (it is still reported by blockedTiles()).
+  for (const Tile& d : kNeighbourOffsets)
+  {
+    const Tile n = t + d;
+    if (model_.contains(n) && model_.state(n) == TileState::kObstacle && !appeared_.count(model_.index(n)) &&
+        !borrowed_.count(model_.index(n)))
       return true;
+  }
   return false;
 }
 

@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
 
 namespace online_coverage
@@ -81,7 +82,8 @@ struct Result
   bool complete = false;
   double seconds = 0.0;  //!< simulated, start to completion
   double length = 0.0;   //!< [m] driven
-  std::size_t free_tiles = 0, covered = 0, blocked = 0, blocked_explained = 0, unseen = 0, unreachable = 0;
+  std::size_t free_tiles = 0, covered = 0, blocked = 0, blocked_explained = 0, blocked_other = 0, unseen = 0,
+              unreachable = 0;
   std::size_t wall_collisions = 0, obstacle_collisions = 0, struck_while_stopped = 0;
   ExecutorStats stats;
 };
@@ -202,9 +204,15 @@ Result runOnce(const GroundTruth& truth, const Scenario& scenario, const std::st
   const std::vector<std::uint8_t> reach = reachableFrom(truth, start);
   const ObstacleSnapshot last = scenario.snapshot(now);
   const std::vector<Tile> blocked = exec.blockedTiles();
-  res.blocked = blocked.size();
+  // Blocked tiles that are free in the static map (the others are walls the mapping saw free for a while), and
+  // of those the ones an obstacle of the scenario still covers at the end.
   for (const Tile& t : blocked)
-    res.blocked_explained += last.overlapsDisc(model.tileCenter(t), 0.75 * model.tileSize(), 0.0) ? 1 : 0;
+    if (reach[static_cast<std::size_t>(model.index(t))])
+    {
+      ++res.blocked;
+      res.blocked_explained += last.overlapsDisc(model.tileCenter(t), 0.75 * model.tileSize(), 0.0) ? 1 : 0;
+    }
+  res.blocked_other = blocked.size() - res.blocked;
   for (std::size_t k = 0; k < reach.size(); ++k)
   {
     if (!reach[k])
@@ -239,6 +247,7 @@ int runDynamic(const DynamicOptions& options, const SensorOptions& sensor, std::
          "extra time [s] | replan median / max [ms] |\n"
       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   int status = 0;
+  std::map<std::pair<std::string, std::string>, Result> static_runs;  // (map, planner): the same for every scenario
   for (const std::string& path : options.scenarios)
   {
     std::string map;
@@ -265,7 +274,10 @@ int runDynamic(const DynamicOptions& options, const SensorOptions& sensor, std::
     const Scenario none;
     for (const std::string& planner : options.planners)
     {
-      const Result base = runOnce(truth, none, planner, options, sensor);
+      const auto key = std::make_pair(map, planner);
+      if (!static_runs.count(key))
+        static_runs.emplace(key, runOnce(truth, none, planner, options, sensor));
+      const Result& base = static_runs.at(key);
       const Result dyn = runOnce(truth, scenario, planner, options, sensor);
       status |= dyn.complete && base.complete ? 0 : 1;
       const std::vector<double>& rt = dyn.stats.replan_seconds;
@@ -295,6 +307,7 @@ int runDynamic(const DynamicOptions& options, const SensorOptions& sensor, std::
         j["covered_tiles"] = r.covered;
         j["blocked_tiles"] = r.blocked;
         j["blocked_explained"] = r.blocked_explained;
+        j["blocked_not_static_free"] = r.blocked_other;
         j["unseen_tiles"] = r.unseen;
         j["unreachable_tiles"] = r.unreachable;
         j["obstacle_collisions"] = r.obstacle_collisions;

@@ -240,8 +240,10 @@ private:
   void releaseBorrowed(bool all);
   /// A lane cut by an obstacle that appeared: wait at the cut. @return true while waiting
   bool waitAtCut(const std::optional<Tile>& next, double now);
-  /// Obstacle tiles that were free earlier in the run, still obstacles now.
+  /// Obstacle tiles that were free earlier in the run, still obstacles now (not next to a wall).
   bool anyAppearedBlocked() const;
+  /// Whether a tile borders an obstacle tile that was never seen free (a wall).
+  bool bordersWall(const Tile& t) const;
 
   CoverageModel& model_;
   OnlineCoverage& engine_;
