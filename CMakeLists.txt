@@ -58,6 +58,7 @@ add_library(online_coverage_core
   src/core/limits.cpp
   src/core/coverage_area.cpp
   src/core/strategy.cpp
+  src/core/scenario.cpp
 )
 find_package(Boost REQUIRED)  # Boost.Geometry (header-only) for the coverage polygon
 target_include_directories(online_coverage_core PUBLIC include ${EIGEN3_INCLUDE_DIR} ${STB_INCLUDE_DIR}
@@ -71,9 +72,9 @@ target_include_directories(online_coverage_planner_plugins PRIVATE ${catkin_INCL
 target_link_libraries(online_coverage_planner_plugins online_coverage_core ${catkin_LIBRARIES})
 
 # ---- The benchmark CLI: runs without a ROS master ----
-add_executable(coverage_bench src/tools/coverage_bench.cpp src/tools/bench_table.cpp src/tools/bench_sensors.cpp)
-target_link_libraries(coverage_bench online_coverage_core)
-target_sources(coverage_bench PRIVATE src/tools/bench_json_stream.cpp)  # --json, run by run (issue 16)
+add_executable(coverage_bench src/tools/coverage_bench.cpp src/tools/bench_table.cpp src/tools/bench_sensors.cpp
+  src/tools/bench_dynamic.cpp src/tools/bench_json_stream.cpp)
+target_link_libraries(coverage_bench online_coverage_core nlohmann_json::nlohmann_json)
 target_compile_definitions(coverage_bench PRIVATE ONLINE_COVERAGE_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps")
 
 # Google Benchmark micro-benchmarks (optional: libbenchmark-dev)
@@ -124,7 +125,8 @@ if(CATKIN_ENABLE_TESTING)
   set(OC_TEST_DEFS MAPS_DIR="${PROJECT_SOURCE_DIR}/maps" TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/data"
       COVERAGE_BENCH="$<TARGET_FILE:coverage_bench>")
   foreach(t test_map_io test_backtracking_points test_boustrophedon test_planners test_coverage test_run_json
-            test_redirect test_executor test_run_state test_resume test_grid_growth)
+            test_redirect test_executor test_run_state test_resume test_grid_growth test_dynamic_scenario
+            test_dynamic_executor)
     catkin_add_gtest(${t} test/${t}.cpp)
     if(TARGET ${t})
       target_link_libraries(${t} online_coverage_core)
@@ -136,6 +138,13 @@ if(CATKIN_ENABLE_TESTING)
     target_include_directories(test_plugins PRIVATE ${catkin_INCLUDE_DIRS})
     target_link_libraries(test_plugins online_coverage_core ${catkin_LIBRARIES})
     add_dependencies(test_plugins online_coverage_planner_plugins)
+  endif()
+  catkin_add_gtest(test_dynamic_bench test/test_dynamic_bench.cpp)
+  if(TARGET test_dynamic_bench)
+    target_include_directories(test_dynamic_bench PRIVATE include ${EIGEN3_INCLUDE_DIR})
+    target_link_libraries(test_dynamic_bench nlohmann_json::nlohmann_json)
+    target_compile_definitions(test_dynamic_bench PRIVATE ${OC_TEST_DEFS})
+    add_dependencies(test_dynamic_bench coverage_bench)
   endif()
   catkin_add_gtest(test_bench_cli test/test_bench_cli.cpp)
   if(TARGET test_bench_cli)
@@ -164,7 +173,7 @@ install(TARGETS online_coverage_mapping
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   foreach(t test_mapping_laser test_mapping_projection test_mapping_sensor test_mapping_coverage test_scan_mapper
-            test_coverage_area test_strategy)
+            test_coverage_area test_strategy test_dynamic_laser)
     catkin_add_gtest(${t} test/${t}.cpp)
     if(TARGET ${t})
       target_link_libraries(${t} online_coverage_mapping)

@@ -71,14 +71,16 @@ SenseResult LaserSensor::sense(const Pose2D& pose, CoverageModel& model)
     r.skipped_readings = 1;
     return r;
   }
-  if (mapper_.filterScan(pose, model))  // the motion filter: no rays cast for a scan that is left out
+  // The motion filter: no rays cast for a scan that is left out. Never with moving obstacles: the executor
+  // watches every scan for them (lastScan()).
+  if (dynamic_.empty() && mapper_.filterScan(pose, model))
     return {};
   const auto t0 = Clock::now();
   const double c0 = processCpuSeconds();
-  const LaserScan scan = laser_.scan(pose);
+  last_scan_ = dynamic_.empty() ? laser_.scan(pose) : laser_.scan(pose, dynamic_);
   raycast_cpu_seconds_ += processCpuSeconds() - c0;
   raycast_seconds_ += since(t0);
-  return insertScan(scan, model);
+  return insertScan(last_scan_, model);
 }
 
 SenseResult LaserSensor::insertScan(const LaserScan& scan, CoverageModel& model)
