@@ -166,6 +166,24 @@ std::map<std::tuple<unsigned, unsigned, unsigned>, float> leaves(const octomap::
 }
 }  // namespace
 
+namespace
+{
+/// The same scan through octomap::OcTree::insertPointCloud (a no-return beam as a point beyond max_range).
+void insertAsPointCloud(octomap::OcTree& ref, const ocm::LaserScan& scan)
+{
+  octomap::Pointcloud cloud;
+  for (std::size_t k = 0; k < scan.size(); ++k)
+  {
+    const double d = scan.ranges[k] == scan.max_range ? 1.5 * scan.max_range : scan.ranges[k];
+    const double a = scan.pose.yaw + scan.angles[k];
+    cloud.push_back(static_cast<float>(scan.pose.x + d * std::cos(a)), static_cast<float>(scan.pose.y + d * std::sin(a)),
+                    0.15f);
+  }
+  ref.insertPointCloud(cloud, octomap::point3d(static_cast<float>(scan.pose.x), static_cast<float>(scan.pose.y), 0.15f),
+                       scan.max_range, false, false);
+}
+}  // namespace
+
 TEST(RangeLimit, WithoutALimitTheTreeIsOctoMapsInsertPointCloud)
 {
   // The mapper casts the beams itself (to clip them); with no limit and no extent the tree must be the
@@ -179,16 +197,7 @@ TEST(RangeLimit, WithoutALimitTheTreeIsOctoMapsInsertPointCloud)
   {
     scan.pose.x += 0.11;
     map.insertScan(scan);
-    octomap::Pointcloud cloud;
-    for (std::size_t k = 0; k < scan.size(); ++k)
-    {
-      const double d = scan.ranges[k] == scan.max_range ? 1.5 * scan.max_range : scan.ranges[k];
-      const double a = scan.pose.yaw + scan.angles[k];
-      cloud.push_back(static_cast<float>(scan.pose.x + d * std::cos(a)), static_cast<float>(scan.pose.y + d * std::sin(a)),
-                      0.15f);
-    }
-    ref.insertPointCloud(cloud, octomap::point3d(static_cast<float>(scan.pose.x), static_cast<float>(scan.pose.y), 0.15f),
-                         scan.max_range, false, false);
+    insertAsPointCloud(ref, scan);
   }
   EXPECT_EQ(map.tree().size(), ref.size());
   EXPECT_EQ(leaves(map.tree()), leaves(ref));
@@ -221,16 +230,7 @@ TEST(RangeLimit, SkippedClampedUpdatesLeaveOctoMapsTree)
       scan.ranges[k] = k % 11 == 0 ? 8.0 : r;  // some no-returns
     }
     map.insertScan(scan);
-    octomap::Pointcloud cloud;
-    for (std::size_t k = 0; k < scan.size(); ++k)
-    {
-      const double d = scan.ranges[k] == scan.max_range ? 1.5 * scan.max_range : scan.ranges[k];
-      const double a = scan.pose.yaw + scan.angles[k];
-      cloud.push_back(static_cast<float>(scan.pose.x + d * std::cos(a)), static_cast<float>(scan.pose.y + d * std::sin(a)),
-                      0.15f);
-    }
-    ref.insertPointCloud(cloud, octomap::point3d(static_cast<float>(scan.pose.x), static_cast<float>(scan.pose.y), 0.15f),
-                         scan.max_range, false, false);
+    insertAsPointCloud(ref, scan);
     ASSERT_EQ(leaves(map.tree()), leaves(ref)) << "after scan " << s;
   }
   EXPECT_EQ(map.tree().size(), ref.size());

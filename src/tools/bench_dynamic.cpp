@@ -1,4 +1,5 @@
 #include "bench_dynamic.h"
+#include "sim_robot.h"
 
 #include <online_coverage/core/coverage.h>
 #include <online_coverage/core/executor.h>
@@ -31,51 +32,7 @@ namespace
   std::exit(2);
 }
 
-double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
-
-/// The simulated robot's motion model (turn in place, trapezoidal speed, brake before a turn, exact arrival),
-/// as in execution_bench; a withdrawn goal brakes at the acceleration limit.
-struct Robot
-{
-  double max_speed = 0.5, max_turn_rate = 2.0, max_accel = 1.0;
-  Eigen::Vector3d pose{ 0, 0, 0 };
-  double v = 0.0;
-  std::optional<Eigen::Vector2d> goal;
-
-  void step(double dt)
-  {
-    const Eigen::Vector2d forward(std::cos(pose.z()), std::sin(pose.z()));
-    if (!goal)
-    {
-      v = std::max(0.0, v - max_accel * dt);
-      pose.head<2>() += forward * v * dt;
-      return;
-    }
-    const Eigen::Vector2d d = *goal - pose.head<2>();
-    const double dist = d.norm();
-    if (dist < 1e-4)
-    {
-      pose.head<2>() = *goal;
-      v = 0.0;
-      goal.reset();
-      return;
-    }
-    const double err = wrap(std::atan2(d.y(), d.x()) - pose.z());
-    if (std::abs(err) >= 0.05 && v > 0.0)
-    {
-      v = std::max(0.0, v - max_accel * dt);
-      pose.head<2>() += forward * v * dt;
-      return;
-    }
-    pose.z() = wrap(pose.z() + std::clamp(err / dt, -max_turn_rate, max_turn_rate) * dt);
-    if (std::abs(err) < 0.05)
-    {
-      const double target = std::min(max_speed, std::sqrt(2.0 * max_accel * dist));
-      v = target > v ? std::min(target, v + max_accel * dt) : target;
-      pose.head<2>() += d / dist * std::min(v * dt, dist);
-    }
-  }
-};
+using Robot = SimRobot;
 
 struct Result
 {
@@ -109,6 +66,7 @@ Result runOnce(const GroundTruth& truth, const Scenario& scenario, const std::st
     exec.on_event = [&](const std::string& e) { std::fprintf(stderr, "  t=%.2f s: %s\n", now, e.c_str()); };
   const Tile start = defaultStart(truth);
   Robot robot;
+  const SimMotion motion;  // the simulated robot's defaults
   robot.pose.head<2>() = model.tileCenter(start);
   const double control = 0.05, sub = 0.01, scan_period = 0.1, r = options.robot_radius;
   std::uint64_t sent = 0;
@@ -129,7 +87,7 @@ Result runOnce(const GroundTruth& truth, const Scenario& scenario, const std::st
   {
     for (int k = 0; k < static_cast<int>(std::lround(control / sub)); ++k)
     {
-      robot.step(sub);
+      robot.step(sub, motion);
       const double t = now + (k + 1) * sub;
       const Eigen::Vector2d p = robot.pose.head<2>();
       const bool hit_wall = wall(p);

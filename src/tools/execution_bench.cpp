@@ -19,6 +19,8 @@
 #include <online_coverage/core/sensor.h>
 #include <online_coverage/mapping/laser_sensor.h>
 
+#include "sim_robot.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -32,53 +34,8 @@ namespace oc = online_coverage;
 
 namespace
 {
-struct Motion
-{
-  double max_speed = 0.5, max_turn_rate = 2.0, max_accel = 1.0;
-};
-
-double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
-
-/// The simulated robot's motion model (src/ros/simulated_robot.cpp), driven to one goal at a time.
-struct Robot
-{
-  Eigen::Vector3d pose{ 0, 0, 0 };
-  double v = 0.0;
-  std::optional<Eigen::Vector2d> goal;
-
-  void step(double dt, const Motion& m)
-  {
-    if (!goal)
-    {
-      v = std::max(0.0, v - m.max_accel * dt);
-      pose.head<2>() += Eigen::Vector2d(std::cos(pose.z()), std::sin(pose.z())) * v * dt;
-      return;
-    }
-    const Eigen::Vector2d d = *goal - pose.head<2>();
-    const double dist = d.norm();
-    if (dist < 1e-4)
-    {
-      pose.head<2>() = *goal;
-      v = 0.0;
-      goal.reset();
-      return;
-    }
-    const double err = wrap(std::atan2(d.y(), d.x()) - pose.z());
-    if (std::abs(err) >= 0.05 && v > 0.0)
-    {
-      v = std::max(0.0, v - m.max_accel * dt);
-      pose.head<2>() += Eigen::Vector2d(std::cos(pose.z()), std::sin(pose.z())) * v * dt;
-      return;
-    }
-    pose.z() = wrap(pose.z() + std::clamp(err / dt, -m.max_turn_rate, m.max_turn_rate) * dt);
-    if (std::abs(err) < 0.05)
-    {
-      const double target = std::min(m.max_speed, std::sqrt(2.0 * m.max_accel * dist));
-      v = target > v ? std::min(target, v + m.max_accel * dt) : target;
-      pose.head<2>() += d / dist * std::min(v * dt, dist);
-    }
-  }
-};
+using Motion = oc::bench::SimMotion;
+using Robot = oc::bench::SimRobot;
 
 struct Result
 {
