@@ -396,6 +396,81 @@ TEST(DynamicExecutor, WithoutScansNothingChanges)
   EXPECT_EQ(exec.stats().lane_waits, 0u);
 }
 
+// The loop of issue 13's door and corridor bench runs: a backtrack that new sensing blocks each time the robot
+// comes close was replanned forever. Here a person always steps onto the backtrack's path 1-2 tiles ahead of the
+// robot and leaves once the path was replanned (for 60 replans, then for good): the target must be given up after
+// max_redirects replans, its tiles reported as blocked while given up, and the coverage end.
+TEST(DynamicExecutor, ABacktrackBlockedAgainAfterEveryReplanIsGivenUpNotReplannedForever)
+{
+  // A corridor two tiles wide; the coverage starts in its middle, covers the east half, then backtracks west.
+  const std::vector<std::string> kWide = {
+    "##################", "#................#", "#................#", "##################",
+  };
+  oc::ExecutorOptions o;
+  o.wait_for_clear = 0.5;
+  o.max_redirects = 4;
+  Rig rig(kWide, o);
+  rig.place({ 8, 1 });
+  std::size_t seen_redirects = 0;
+  bool adversary = true;
+  bool reported_while_given_up = false;
+  int k = 0;
+  for (; k < 200000 && rig.exec->state() != ExecutionState::kComplete; ++k)
+  {
+    const std::size_t redirects = rig.exec->stats().redirects;
+    if (redirects != seen_redirects)
+    {
+      seen_redirects = redirects;
+      rig.world.blocked.clear();  // the path was replanned: the person steps away
+    }
+    if (redirects >= 60)
+      adversary = false;
+    if (rig.exec->stats().redirect_give_ups == 1 && rig.model.count(TileState::kUnreachable) > 0)
+      reported_while_given_up = reported_while_given_up || !rig.exec->blockedTiles().empty();
+    if (adversary && rig.world.blocked.empty() && rig.exec->state() == ExecutionState::kBacktracking &&
+        rig.exec->goal() && rig.exec->goal()->path.size() >= 2)
+    {
+      // The point 2 tiles ahead along the goal's path, unless it is on the backtrack's last tile.
+      const auto& path = rig.exec->goal()->path;
+      const auto own = rig.model.worldToTile(rig.p);
+      const auto last = rig.model.worldToTile(path.back());
+      double left = 2.0 * rig.model.tileSize();
+      for (std::size_t v = 0; v + 1 < path.size(); ++v)
+      {
+        const double len = (path[v + 1] - path[v]).norm();
+        if (len < left)
+        {
+          left -= len;
+          continue;
+        }
+        const auto t = rig.model.worldToTile(path[v] + (path[v + 1] - path[v]) * (left / len));
+        if (t && own && last && *t != *own && *t != *last)
+          rig.world.blocked.insert({ t->i, t->j });
+        break;
+      }
+    }
+    rig.tick();
+  }
+  ASSERT_EQ(rig.exec->state(), ExecutionState::kComplete) << "after " << k << " ticks";
+  EXPECT_GE(rig.exec->stats().redirect_give_ups, 1u);
+  EXPECT_LT(rig.exec->stats().redirects, 60u);  // before the bound: 60, the person's patience
+  // While given up, its tile was reported blocked; offered again before completion (the person gone), it was
+  // covered: every free tile is covered or reported.
+  EXPECT_TRUE(reported_while_given_up);
+  EXPECT_EQ(rig.model.count(TileState::kCovered) + rig.exec->blockedTiles().size(), freeTiles(rig.world.truth));
+}
+
+TEST(DynamicExecutor, MaxRedirectsIsValidated)
+{
+  const oc::GroundTruth truth = oc::groundTruthFromAscii(kRoom);
+  oc::CoverageModel model = oc::makeModel(truth);
+  auto planner = oc::makePlanner("TWPS");
+  oc::OnlineCoverage engine(model, *planner);
+  oc::ExecutorOptions o;
+  o.max_redirects = -1;
+  EXPECT_THROW(oc::CoverageExecutor(model, engine, *planner, o), std::invalid_argument);
+}
+
 int main(int argc, char** argv)
 {
   ::testing::InitGoogleTest(&argc, argv);

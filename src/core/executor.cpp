@@ -111,6 +111,8 @@ void ExecutorOptions::validate(double tile_size) const
     bad("lookahead", lookahead, "must be a positive number of metres");
   if (!(clearance >= 0.0) || !std::isfinite(clearance))
     bad("clearance", clearance, "must be a finite number of metres >= 0");
+  if (max_redirects < 0)
+    bad("max_redirects", max_redirects, "must be >= 0");
 }
 
 CoverageExecutor::CoverageExecutor(CoverageModel& model, OnlineCoverage& engine, BacktrackingPlanner& planner,
@@ -147,6 +149,8 @@ void CoverageExecutor::gridShifted(const GridShift& shift)
   shiftKeys(appeared_);
   shiftKeys(waited_);
   shiftKeys(borrowed_);
+  shiftKeys(redirected_);
+  shiftKeys(given_up_);
 }
 
 ExecutionState CoverageExecutor::state() const
@@ -684,6 +688,24 @@ void CoverageExecutor::updateBacktrack(const Eigen::Vector2d& robot, double now)
 
 void CoverageExecutor::redirectBacktrack(const Eigen::Vector2d& robot, double now)
 {
+  // A bound on the replans of one target: the mapping may block a path and free it again each time the robot
+  // comes close (a wall tile seen free from afar, a door frame), and every replan then drove the same way again.
+  if (try_key_ && model_.contains(*try_key_) && ++redirected_[model_.index(*try_key_)] > options_.max_redirects)
+  {
+    ++stats_.redirect_give_ups;
+    const Tile target = *try_key_;
+    std::vector<Tile> free_before;
+    for (const Tile& d : kBoustrophedonOrder)
+      if (model_.contains(target + d) && model_.state(target + d) == TileState::kFree)
+        free_before.push_back(target + d);
+    giveUp("the backtrack to tile " + tileText(target) + " was replanned " + std::to_string(options_.max_redirects) +
+               " times without reaching it",
+           now);
+    for (const Tile& t : free_before)
+      if (model_.contains(t) && model_.state(t) == TileState::kUnreachable)
+        given_up_[model_.index(t)] = 1;
+    return;
+  }
   {
     const Tile current = planningOrigin(robot);
     std::vector<Tile> traveled = traveled_;
@@ -1200,6 +1222,9 @@ std::vector<Tile> CoverageExecutor::blockedTiles() const
   for (const auto& [idx, b] : borrowed_)
     if (b.before == TileState::kFree && model_.stateAt(idx) == TileState::kObstacle)
       indices.push_back(idx);
+  for (const auto& [idx, one] : given_up_)
+    if (model_.stateAt(idx) != TileState::kCovered)
+      indices.push_back(idx);  // given up after replanning its backtrack max_redirects times
   std::sort(indices.begin(), indices.end());
   indices.erase(std::unique(indices.begin(), indices.end()), indices.end());
   std::vector<Tile> tiles;

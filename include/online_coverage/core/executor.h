@@ -62,6 +62,11 @@ struct ExecutorOptions
   double lookahead = 0.6;
   /// [m] the watched corridor is the disc's sweep widened by this on each side (people walk in from the side)
   double clearance = 0.1;
+  /// How often the backtrack to one target may be replanned (new sensing blocked it, or an obstacle stayed in
+  /// its way) before the target is given up: its free neighbours are marked unreachable and reported by
+  /// blockedTiles(). Without it a path that the mapping blocks and frees again, each time the robot comes
+  /// close, was replanned forever (issue 13's door and corridor runs).
+  int max_redirects = 8;
 
   /// @throws std::invalid_argument naming the option and its value (tile side for the tolerance bound)
   void validate(double tile_size) const;
@@ -108,6 +113,7 @@ struct ExecutorStats
   std::size_t cleared_waits = 0;     //!< waits that ended with the way clear again (the goal went on)
   std::size_t lane_waits = 0;        //!< lanes cut by an obstacle that appeared, waited at
   std::size_t obstacle_replans = 0;  //!< waits that ran out: the lane or backtrack replanned around the obstacle
+  std::size_t redirect_give_ups = 0;  //!< backtrack targets given up after max_redirects replans
   std::size_t borrowed_tiles = 0;    //!< traversable tiles marked obstacle for a replanning (given back once seen clear)
   std::vector<double> replan_seconds;  //!< [s] computing time of each replanning after a wait (wall clock)
 };
@@ -307,6 +313,8 @@ private:
   std::unordered_map<int, double> appeared_;  //!< tile index -> when it turned from free/covered to obstacle
   std::unordered_map<int, int> waited_;       //!< tile index -> lane waits spent on it while blocked
   std::unordered_map<int, Borrowed> borrowed_;
+  std::unordered_map<int, int> redirected_;  //!< backtrack target tile index -> replans of its backtrack
+  std::unordered_map<int, int> given_up_;    //!< tiles marked unreachable when a target was given up (-> 1)
 };
 
 }  // namespace online_coverage
