@@ -151,6 +151,7 @@ void CoverageExecutor::gridShifted(const GridShift& shift)
   shiftKeys(borrowed_);
   shiftKeys(redirected_);
   shiftKeys(given_up_);
+  shiftKeys(gave_up_);
 }
 
 ExecutionState CoverageExecutor::state() const
@@ -694,10 +695,35 @@ void CoverageExecutor::redirectBacktrack(const Eigen::Vector2d& robot, double no
   {
     ++stats_.redirect_give_ups;
     const Tile target = *try_key_;
+    // The target itself is where the next region starts (a free tile): mark it too, or the selection picks it
+    // again at once (the corridor run gave up on the same target every few seconds).
     std::vector<Tile> free_before;
+    if (model_.markUnreachable(target))
+    {
+      ++stats_.unreachable_marked;
+      given_up_[model_.index(target)] = 1;
+    }
     for (const Tile& d : kBoustrophedonOrder)
       if (model_.contains(target + d) && model_.state(target + d) == TileState::kFree)
         free_before.push_back(target + d);
+    // Given up already (max_reoffers + 1 times) and selected again: nothing is left that the robot can reach; the
+    // coverage ends here, the target reported (blockedTiles) rather than tried forever.
+    if (++gave_up_[model_.index(target)] > options_.max_reoffers + 1)
+    {
+      given_up_[model_.index(target)] = 1;
+      event("the backtrack to tile " + tileText(target) + " was given up " + std::to_string(options_.max_reoffers + 1) +
+            " times and selected again: ending the coverage");
+      goal_.reset();
+      join_.clear();
+      cancel_pending_ = true;
+      phase_ = Phase::kLane;
+      traveled_.clear();
+      waypoints_.clear();
+      releaseBorrowed(true);
+      complete_ = true;
+      stats_.completed_at = now;
+      return;
+    }
     giveUp("the backtrack to tile " + tileText(target) + " was replanned " + std::to_string(options_.max_redirects) +
                " times without reaching it",
            now);
@@ -1223,7 +1249,7 @@ std::vector<Tile> CoverageExecutor::blockedTiles() const
     if (b.before == TileState::kFree && model_.stateAt(idx) == TileState::kObstacle)
       indices.push_back(idx);
   for (const auto& [idx, one] : given_up_)
-    if (model_.stateAt(idx) != TileState::kCovered)
+    if (model_.stateAt(idx) != TileState::kCovered || (complete_ && gave_up_.count(idx)))
       indices.push_back(idx);  // given up after replanning its backtrack max_redirects times
   std::sort(indices.begin(), indices.end());
   indices.erase(std::unique(indices.begin(), indices.end()), indices.end());

@@ -315,6 +315,7 @@ private:
   std::unordered_map<int, Borrowed> borrowed_;
   std::unordered_map<int, int> redirected_;  //!< backtrack target tile index -> replans of its backtrack
   std::unordered_map<int, int> given_up_;    //!< tiles marked unreachable when a target was given up (-> 1)
+  std::unordered_map<int, int> gave_up_;     //!< backtrack target tile index -> times given up by max_redirects
 };
 
 }  // namespace online_coverage
