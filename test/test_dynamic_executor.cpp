@@ -194,6 +194,9 @@ TEST(DynamicExecutor, OptionsAreValidated)
   auto planner = oc::makePlanner("TWPS");
   oc::OnlineCoverage engine(model, *planner);
   oc::ExecutorOptions o;
+  o.max_redirects = -1;
+  EXPECT_THROW(oc::CoverageExecutor(model, engine, *planner, o), std::invalid_argument);
+  o.max_redirects = 8;
   o.wait_for_clear = -1.0;
   EXPECT_THROW(oc::CoverageExecutor(model, engine, *planner, o), std::invalid_argument);
   o.wait_for_clear = 5.0;
@@ -458,17 +461,6 @@ TEST(DynamicExecutor, ABacktrackBlockedAgainAfterEveryReplanIsGivenUpNotReplanne
   // covered: every free tile is covered or reported.
   EXPECT_TRUE(reported_while_given_up);
   EXPECT_EQ(rig.model.count(TileState::kCovered) + rig.exec->blockedTiles().size(), freeTiles(rig.world.truth));
-}
-
-TEST(DynamicExecutor, MaxRedirectsIsValidated)
-{
-  const oc::GroundTruth truth = oc::groundTruthFromAscii(kRoom);
-  oc::CoverageModel model = oc::makeModel(truth);
-  auto planner = oc::makePlanner("TWPS");
-  oc::OnlineCoverage engine(model, *planner);
-  oc::ExecutorOptions o;
-  o.max_redirects = -1;
-  EXPECT_THROW(oc::CoverageExecutor(model, engine, *planner, o), std::invalid_argument);
 }
 
 int main(int argc, char** argv)
