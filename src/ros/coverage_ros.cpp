@@ -2,6 +2,7 @@
 
 #include <online_coverage/ros/param_reader.h>
 
+#include <online_coverage/core/cpu_time.h>
 #include <online_coverage/core/grid_search.h>
 #include <online_coverage/core/run.h>
 #include <online_coverage/core/run_state.h>
@@ -584,17 +585,6 @@ void CoverageRos::mappingLoop()
     }
   }
 }
-
-namespace
-{
-/// CPU time of the calling thread [s].
-double threadCpuSeconds()
-{
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-}  // namespace
 
 void CoverageRos::insertScan(const sensor_msgs::LaserScan& msg, const geometry_msgs::TransformStamped& tf)
 {

@@ -3,6 +3,7 @@
 //   per scan against a full re-projection on a 60 x 60-tile map, a whole online laser coverage of map1,
 //   and the OcTree's memory; a Hokuyo UTM-30LX (1081 beams, 10 m clearing) on a real log's geometry
 //   (OC_REAL_LOG). Run: mapping_bench [--benchmark_format=json ...]
+#include <online_coverage/core/cpu_time.h>
 #include <online_coverage/core/map_generator.h>
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/core/planners.h>
@@ -230,13 +231,6 @@ std::vector<LogScan> readCarmen(const std::string& path)
   return out;
 }
 
-double threadCpu()
-{
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
 void BM_HokuyoOnRealLog(benchmark::State& state)
 {
   const char* path = std::getenv("OC_REAL_LOG");
@@ -295,9 +289,9 @@ void BM_HokuyoOnRealLog(benchmark::State& state)
       scan.angles.push_back(a);
       scan.ranges.push_back(r);
     }
-    const double c0 = threadCpu();
+    const double c0 = oc::threadCpuSeconds();
     mapper.insertScan(scan, model);
-    const double dt = threadCpu() - c0;
+    const double dt = oc::threadCpuSeconds() - c0;
     cpu.push_back(dt);
     state.SetIterationTime(dt);
   }
