@@ -316,6 +316,9 @@ install(PROGRAMS scripts/carmen_to_bag.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTI
 if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target("pyunit" test_carmen_to_bag "pyunit-test_carmen_to_bag.xml"
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/test_carmen_to_bag.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_carmen_to_bag.xml")
+  # scripts/make_maps.py and scripts/oc_maps: shapes, tiling, checks, the README template, --check on a stale copy.
+  catkin_run_tests_target("pyunit" test_make_maps "pyunit-test_make_maps.xml"
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/test_make_maps.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_make_maps.xml")
   # The short real bag replayed twice: the same OctoMap, no scan rejected or dropped, free tiles in range.
   add_rostest(test/rostest/bag_replay.test DEPENDENCIES online_coverage_nodelets ${PROJECT_NAME}_generate_messages_py)
 endif()
