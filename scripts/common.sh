@@ -37,7 +37,12 @@ OC_DEBS=(
   # (test/cli/test_cli_commands.py runs some of them as a user types them)
   python3-rosservice python3-rosmsg python3-rosparam python3-rosgraph-msgs python3-actionlib-msgs
   python3-visualization-msgs python3-move-base-msgs tf-tools octovis
+  # scripts/make_maps.py (the maps and their README; test/test_make_maps.py)
+  python3-numpy python3-pil
 )
+
+# Only for scripts/check.sh (the formatting check; .clang-format is written for clang-format 14, Debian 12's).
+OC_CHECK_DEBS=(clang-format)
 
 # Only for scripts/test.sh --sanitize and scripts/fuzz.sh (libFuzzer and the sanitizer runtimes of clang).
 OC_SANITIZE_DEBS=(clang libclang-rt-14-dev)

@@ -117,7 +117,8 @@ colcon_suite() {
 }
 [ "${1:-}" = "--colcon" ] && colcon_suite
 
-oc_install_deps || { echo "dependency installation failed"; finish 0 1; }
+# OC_CHECK_DEBS: test/test_check_sh.py runs scripts/check.sh (clang-format).
+oc_install_deps "${OC_DEBS[@]}" "${OC_CHECK_DEBS[@]}" || { echo "dependency installation failed"; finish 0 1; }
 mkdir -p "$OC_WS"
 # oc_build prints its progress and, on failure, the errors and where the full log is.
 OC_BUILD_LOG="$OC_WS/test-build.log" oc_build || { echo "build failed"; finish 0 1; }

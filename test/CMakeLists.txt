@@ -72,6 +72,8 @@ oc_add_gtest(test_hostile_inputs LIBS online_coverage_mapping DEPENDS coverage_b
 oc_add_pyunit(test_carmen_to_bag ${PROJECT_SOURCE_DIR}/test/test_carmen_to_bag.py)
 # scripts/make_maps.py and scripts/oc_maps: shapes, tiling, checks, the README template, --check on a stale copy.
 oc_add_pyunit(test_make_maps ${PROJECT_SOURCE_DIR}/test/test_make_maps.py)
+# scripts/check.sh (formatting, generated maps, file sizes) on a copy of the tree, clean and broken.
+oc_add_pyunit(test_check_sh ${PROJECT_SOURCE_DIR}/test/test_check_sh.py)
 get_filename_component(OC_TEST_WS "${CATKIN_DEVEL_PREFIX}" DIRECTORY)
 oc_add_pyunit(test_demo_sh ${PROJECT_SOURCE_DIR}/test/cli/test_demo_sh.py ENV "OC_WS=${OC_TEST_WS}"
   DEPENDS online_coverage_nodelets coverage_watch)
