@@ -1,0 +1,126 @@
+#!/usr/bin/python3
+"""Checks the size limits of the package's C++ sources.
+
+Lists every file under src/ with more than MAX_FILE_LINES lines and exits 1 when one of them is not on the
+allow-list below. With --functions it also lists the functions longer than MAX_FUNCTION_LINES lines (a
+report only: it does not change the exit status).
+
+The function finder reads the package's style (Allman braces, namespaces not indented): a function defined at
+namespace scope opens with a "{" alone in column 0 and closes with the next "}" in column 0. Member functions
+defined inside a class body are not measured. The count runs from the line after the signature's last line
+to the closing brace, both braces included, as clang-tidy's readability-function-size LineThreshold does
+within a line or two.
+
+Usage: scripts/check_sizes.py [--functions] [--root DIR]
+"""
+
+import argparse
+import os
+import re
+import sys
+
+MAX_FILE_LINES = 500
+MAX_FUNCTION_LINES = 120
+
+# Files allowed over MAX_FILE_LINES, each with the reason. Remove an entry once its file is split: the check
+# prints a note for every entry that is no longer needed.
+ALLOWED_LONG_FILES = {
+    # The execution layer (goal following, redirects, dynamic obstacles): being reworked by the issue
+    # "Robot-ready execution"; split it when that lands.
+    "src/core/executor.cpp": "execution layer, under rework",
+    # The ROS layer: the node's services, timers and subscribers; goal following moves out of it with the
+    # execution-layer work, which is when it gets split.
+    "src/ros/coverage_ros.cpp": "ROS layer, under rework",
+    "src/ros/simulated_robot.cpp": "ROS layer, under rework",
+    # The rviz panel: one Qt widget; split with the ROS-layer work.
+    "src/rviz/coverage_panel.cpp": "rviz panel, under rework",
+}
+
+SOURCE_SUFFIXES = (".cpp", ".cc", ".h", ".hpp")
+
+
+def count_lines(path):
+    with open(path, "rb") as f:
+        return sum(1 for _ in f)
+
+
+def source_files(root):
+    src = os.path.join(root, "src")
+    for folder, dirs, files in os.walk(src):
+        dirs.sort()
+        for name in sorted(files):
+            if name.endswith(SOURCE_SUFFIXES):
+                path = os.path.join(folder, name)
+                yield os.path.relpath(path, root).replace(os.sep, "/"), path
+
+
+SIGNATURE_END = re.compile(r"\)\s*(const)?\s*(noexcept)?\s*(override)?\s*(->\s*[\w:<>,\s*&]+)?$")
+
+
+def long_functions(path, limit):
+    """(first line, length, signature) of each namespace-scope function longer than limit lines."""
+    with open(path, encoding="utf-8", errors="replace") as f:
+        lines = f.read().split("\n")
+    found = []
+    k = 0
+    while k < len(lines):
+        if lines[k] == "{" and k > 0 and not lines[k - 1].startswith(("namespace", "struct", "class", "enum")):
+            # The signature: back to the previous blank line, comment or closing brace.
+            s = k - 1
+            while s > 0 and lines[s - 1].strip() and not lines[s - 1].lstrip().startswith(("//", "*", "/*", "}")) \
+                    and not lines[s - 1].endswith(";"):
+                s -= 1
+            signature = " ".join(x.strip() for x in lines[s:k])
+            end = k + 1
+            while end < len(lines) and lines[end] != "}" and not lines[end].startswith("};"):
+                end += 1
+            length = end - k + 1
+            if "(" in signature and length > limit and not signature.startswith(("struct", "class", "enum")):
+                found.append((s + 1, length, signature[:100]))
+            k = end
+        k += 1
+    return found
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--functions", action="store_true",
+                        help="also list the functions over %d lines (report only)" % MAX_FUNCTION_LINES)
+    parser.add_argument("--root", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."),
+                        help="the package root (default: this script's parent folder)")
+    args = parser.parse_args()
+    root = os.path.abspath(args.root)
+    if not os.path.isdir(os.path.join(root, "src")):
+        print("check_sizes: %s has no src/ folder" % root, file=sys.stderr)
+        return 2
+
+    over = []
+    allowed_seen = set()
+    for rel, path in source_files(root):
+        n = count_lines(path)
+        if n > MAX_FILE_LINES:
+            if rel in ALLOWED_LONG_FILES:
+                allowed_seen.add(rel)
+                print("%s: %d lines (allowed: %s)" % (rel, n, ALLOWED_LONG_FILES[rel]))
+            else:
+                over.append(rel)
+                print("%s: %d lines, over the limit of %d" % (rel, n, MAX_FILE_LINES))
+    for rel in sorted(set(ALLOWED_LONG_FILES) - allowed_seen):
+        print("note: %s is on the allow-list but is not over %d lines (any more): drop its entry"
+              % (rel, MAX_FILE_LINES))
+
+    if args.functions:
+        for rel, path in source_files(root):
+            if rel.endswith(".cpp"):
+                for line, length, signature in long_functions(path, MAX_FUNCTION_LINES):
+                    print("%s:%d: function of %d lines: %s" % (rel, line, length, signature))
+
+    if over:
+        print("check_sizes: %d file(s) of src/ over %d lines and not on the allow-list of %s"
+              % (len(over), MAX_FILE_LINES, os.path.relpath(os.path.abspath(__file__), root)), file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
