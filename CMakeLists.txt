@@ -47,6 +47,7 @@ add_library(online_coverage_core
   src/core/grid_search.cpp
   src/core/map_io.cpp
   src/core/map_generator.cpp
+  src/core/backtracking_planner.cpp
   src/core/planners.cpp
   src/core/astar.cpp
   src/core/dstar_lite.cpp

@@ -1,4 +1,4 @@
-#include <online_coverage/core/planners.h>
+#include <online_coverage/core/astar.h>
 
 #include <algorithm>
 #include <queue>
@@ -29,20 +29,8 @@ struct OpenNodeAfter
 
 }  // namespace
 
-PlanResult AStarPlanner::plan(const CoverageModel& m, const Tile& start, const Tile& goal)
+void AStarPlanner::search(const CoverageModel& m, const Tile& start, const Tile& goal, PlanResult& result)
 {
-  const QueryTimer timer;
-  PlanResult result;
-  auto finish = [&]() {
-    result.stats.seconds = timer.seconds();
-    return result;
-  };
-  if (const auto bad = invalidEndpoint(m, start, goal))
-  {
-    result.status = *bad;
-    return finish();
-  }
-
   const std::size_t n = m.size();
   g_.reset(n);
   parent_.reset(n);
@@ -93,7 +81,7 @@ PlanResult AStarPlanner::plan(const CoverageModel& m, const Tile& start, const T
   if (!found)
   {
     result.status = PlanStatus::kNoPath;
-    return finish();
+    return;
   }
   std::vector<Tile> path;
   for (int k = t; k != -1; k = (k == s) ? -1 : parent_.get(k))
@@ -102,7 +90,6 @@ PlanResult AStarPlanner::plan(const CoverageModel& m, const Tile& start, const T
   result.waypoints = smooth_ ? smoothPath(m, path, kRobotRadiusInTiles) : std::move(path);
   result.length = polylineLength(result.waypoints);
   result.status = PlanStatus::kSolved;
-  return finish();
 }
 
 }  // namespace online_coverage

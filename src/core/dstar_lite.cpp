@@ -1,5 +1,6 @@
-#include <online_coverage/core/planners.h>
+#include <online_coverage/core/dstar_lite.h>
 
+#include <algorithm>
 
 namespace online_coverage
 {
@@ -172,22 +173,14 @@ void DStarLitePlanner::computeShortestPath(PlannerStats& stats)
   stats.peak_held = std::max(stats.peak_held, touched_);
 }
 
-PlanResult DStarLitePlanner::plan(const CoverageModel& m, const Tile& start, const Tile& goal)
+void DStarLitePlanner::rejected(PlanStatus status)
 {
-  const QueryTimer timer;
-  PlanResult result;
-  auto finish = [&]() {
-    result.stats.seconds = timer.seconds();
-    return result;
-  };
-  if (const auto bad = invalidEndpoint(m, start, goal))
-  {
-    result.status = *bad;
-    if (*bad == PlanStatus::kInvalidGoal)
-      reset();  // the search kept for that goal is of no use any more
-    return finish();
-  }
+  if (status == PlanStatus::kInvalidGoal)
+    reset();  // the search kept for that goal is of no use any more
+}
 
+void DStarLitePlanner::search(const CoverageModel& m, const Tile& start, const Tile& goal, PlanResult& result)
+{
   const int s = m.index(start);
   // A grown grid (another layout epoch) renumbers every index the search holds: start afresh.
   last_reused_ = model_ == &m && model_id_ == m.instanceId() && model_epoch_ == m.layoutEpoch() &&
@@ -237,7 +230,7 @@ PlanResult DStarLitePlanner::plan(const CoverageModel& m, const Tile& start, con
   if (g(s) == kInf && rhs(s) == kInf)
   {
     result.status = PlanStatus::kNoPath;
-    return finish();
+    return;
   }
   // Follow the cheapest successor from the start to the goal.
   std::vector<Tile> path{ start };
@@ -270,12 +263,11 @@ PlanResult DStarLitePlanner::plan(const CoverageModel& m, const Tile& start, con
   {
     result.status = PlanStatus::kNoPath;
     reset();
-    return finish();
+    return;
   }
   result.waypoints = std::move(path);
   result.length = polylineLength(result.waypoints);
   result.status = PlanStatus::kSolved;
-  return finish();
 }
 
 }  // namespace online_coverage

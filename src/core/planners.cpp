@@ -9,22 +9,6 @@ namespace
 constexpr const char* kPluginPrefix = "online_coverage/";
 }
 
-const char* toString(PlanStatus s)
-{
-  switch (s)
-  {
-    case PlanStatus::kSolved:
-      return "solved";
-    case PlanStatus::kNoPath:
-      return "no path";
-    case PlanStatus::kInvalidStart:
-      return "invalid start";
-    case PlanStatus::kInvalidGoal:
-      return "invalid goal";
-  }
-  return "invalid";
-}
-
 const std::vector<std::string>& plannerNames()
 {
   static const std::vector<std::string> names{ "AStar", "AStarSPT", "DStarLite", "TWPS" };

@@ -1,4 +1,4 @@
-#include <online_coverage/core/planners.h>
+#include <online_coverage/core/twps.h>
 
 #include <algorithm>
 #include <deque>
@@ -94,21 +94,11 @@ bool TWPSPlanner::breadthFirst(const CoverageModel& m, const Tile& start, const 
   return true;
 }
 
-PlanResult TWPSPlanner::plan(const CoverageModel& m, const Tile& start, const Tile& goal)
-{
-  const QueryTimer timer;
-  PlanResult result;
-  outcome_ = Outcome::kNone;
-  auto finish = [&]() {
-    result.stats.seconds = timer.seconds();
-    return result;
-  };
-  if (const auto bad = invalidEndpoint(m, start, goal))
-  {
-    result.status = *bad;
-    return finish();
-  }
+void TWPSPlanner::rejected(PlanStatus /*status*/) { outcome_ = Outcome::kNone; }
 
+void TWPSPlanner::search(const CoverageModel& m, const Tile& start, const Tile& goal, PlanResult& result)
+{
+  outcome_ = Outcome::kNone;
   std::vector<Tile> path;
   std::vector<Tile> forward;
   if (greedyPass(m, start, goal, forward, nullptr, nullptr, result.stats))
@@ -154,7 +144,7 @@ PlanResult TWPSPlanner::plan(const CoverageModel& m, const Tile& start, const Ti
       if (!exact.solved())
       {
         result.status = PlanStatus::kNoPath;
-        return finish();
+        return;
       }
       path = std::move(exact.waypoints);
       outcome_ = Outcome::kBreadthFirst;
@@ -164,13 +154,12 @@ PlanResult TWPSPlanner::plan(const CoverageModel& m, const Tile& start, const Ti
     else
     {
       result.status = PlanStatus::kNoPath;
-      return finish();
+      return;
     }
   }
   result.waypoints = smoothPath(m, path, kRobotRadiusInTiles);
   result.length = polylineLength(result.waypoints);
   result.status = PlanStatus::kSolved;
-  return finish();
 }
 
 }  // namespace online_coverage

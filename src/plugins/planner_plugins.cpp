@@ -1,6 +1,8 @@
-// pluginlib exports of the four backtracking planners (base class online_coverage::BacktrackingPlanner).
+// pluginlib exports of the five backtracking planners (base class online_coverage::BacktrackingPlanner).
 // The classes live in the ROS-free core; this library only registers them, and nothing links to it.
-#include <online_coverage/core/planners.h>
+#include <online_coverage/core/astar.h>
+#include <online_coverage/core/dstar_lite.h>
+#include <online_coverage/core/twps.h>
 
 #include <pluginlib/class_list_macros.hpp>
 

@@ -48,6 +48,9 @@ struct PlanResult
  * unknown ones are not. Moves are 8-connected with costs 1 and sqrt 2, and no diagonal step passes a
  * blocked orthogonal neighbour. Implementations are pluginlib plugins (planner_plugins.xml) and can
  * also be created without ROS by makePlanner() (planners.h).
+ *
+ * plan() is the same for every planner (non-virtual interface): it times the query and rejects an
+ * endpoint that is not traversable; an implementation writes only its search, in search().
  */
 class BacktrackingPlanner
 {
@@ -56,17 +59,30 @@ public:
   BacktrackingPlanner(const BacktrackingPlanner&) = delete;
   BacktrackingPlanner& operator=(const BacktrackingPlanner&) = delete;
 
-  /// The short name: "AStar", "AStarSPT", "DStarLite" or "TWPS".
+  /// The short name: "AStar", "AStarSPT", "DStarLite", "TWPS" or "TWPSAStar".
   virtual std::string name() const = 0;
 
-  /// Plans from start to goal on the model as it is now.
-  virtual PlanResult plan(const CoverageModel& model, const Tile& start, const Tile& goal) = 0;
+  /**
+   * Plans from start to goal on the model as it is now. An endpoint that is not traversable gives
+   * kInvalidStart or kInvalidGoal (the start is checked first) without a search; stats.seconds is the
+   * wall time of the whole query.
+   */
+  PlanResult plan(const CoverageModel& model, const Tile& start, const Tile& goal);
 
   /// Drops whatever the planner keeps between queries (D* Lite's search); the next query starts afresh.
   virtual void reset() {}
 
 protected:
   BacktrackingPlanner() = default;
+
+  /**
+   * The search, for endpoints that are both traversable: sets result's status and, when solved, its
+   * waypoints and length, and its stats.expanded and stats.peak_held (stats.seconds is plan()'s).
+   */
+  virtual void search(const CoverageModel& model, const Tile& start, const Tile& goal, PlanResult& result) = 0;
+
+  /// Called by plan() instead of search() when it rejects an endpoint (status kInvalidStart or kInvalidGoal).
+  virtual void rejected(PlanStatus /*status*/) {}
 };
 
 }  // namespace online_coverage

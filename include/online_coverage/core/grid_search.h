@@ -1,16 +1,13 @@
 // Shared machinery of the grid planners: legal moves, stamped per-tile storage, disc-swept line of sight.
 #pragma once
 
-#include <online_coverage/core/backtracking_planner.h>
 #include <online_coverage/core/coverage_model.h>
 
 #include <Eigen/Core>
 
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <optional>
 #include <vector>
 
 namespace online_coverage
@@ -39,27 +36,6 @@ inline double octileDistance(const Tile& a, const Tile& b)
 }
 
 inline double euclidean(const Tile& a, const Tile& b) { return std::sqrt(static_cast<double>(squaredDistance(a, b))); }
-
-/// kInvalidStart or kInvalidGoal when an endpoint of a query is not traversable (outside the grid,
-/// unknown or an obstacle); nothing when both are fine. The shared check of every planner.
-inline std::optional<PlanStatus> invalidEndpoint(const CoverageModel& m, const Tile& start, const Tile& goal)
-{
-  if (!m.traversable(start))
-    return PlanStatus::kInvalidStart;
-  if (!m.traversable(goal))
-    return PlanStatus::kInvalidGoal;
-  return std::nullopt;
-}
-
-/// Wall time of a query since construction [s].
-class QueryTimer
-{
-public:
-  double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
-
-private:
-  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
-};
 
 /// Length of a polyline through tile centres [tiles].
 double polylineLength(const std::vector<Tile>& path);
