@@ -46,6 +46,9 @@ add_library(online_coverage_core
   src/core/coverage_model.cpp
   src/core/grid_search.cpp
   src/core/map_io.cpp
+  src/core/ground_truth.cpp
+  src/core/ascii_map.cpp
+  src/core/reachability.cpp
   src/core/map_generator.cpp
   src/core/backtracking_planner.cpp
   src/core/planners.cpp

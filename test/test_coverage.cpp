@@ -1,9 +1,11 @@
 // Full coverage runs on the package's maps and on generated buildings, with every planner and criterion.
+#include <online_coverage/core/ascii_map.h>
 #include <online_coverage/core/coverage.h>
 #include <online_coverage/core/grid_search.h>
 #include <online_coverage/core/map_generator.h>
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/core/planners.h>
+#include <online_coverage/core/reachability.h>
 #include <online_coverage/core/run.h>
 #include <online_coverage/core/sensor.h>
 

@@ -1,5 +1,6 @@
 // Issue 13: the execution layer in a changing world - a lane blocked ahead stops the robot, an obstacle that
 // leaves lets the lane go on, a tile free again is covered later, tiles that stay blocked are reported.
+#include <online_coverage/core/ascii_map.h>
 #include <online_coverage/core/executor.h>
 
 #include <online_coverage/core/map_io.h>

@@ -1,4 +1,5 @@
 // Issue 13: the scenario format (moving discs, furniture), its motion as a function of time, and its errors.
+#include <online_coverage/core/ascii_map.h>
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/core/scenario.h>
 

@@ -1,9 +1,11 @@
 // The execution layer without ROS: scripted poses, outcomes and clocks drive CoverageExecutor.
+#include <online_coverage/core/ascii_map.h>
 #include <online_coverage/core/executor.h>
 
 #include <online_coverage/core/map_generator.h>
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/core/planners.h>
+#include <online_coverage/core/reachability.h>
 #include <online_coverage/core/run.h>
 #include <online_coverage/core/sensor.h>
 

@@ -2,6 +2,7 @@
 // make_hostile.py) reproduces one finding of the hardening probe: a crash, a silent misread, a multi-GB
 // allocation or undefined behaviour. Each must now be one MapLoadError (or std::runtime_error for run
 // JSON) naming the file, thrown before anything large is allocated, or a correct load where it is legal.
+#include <online_coverage/core/ascii_map.h>
 #include <online_coverage/core/coverage_model.h>
 #include <online_coverage/core/limits.h>
 #include <online_coverage/core/map_generator.h>

@@ -1,6 +1,8 @@
 // Map loading: map_server semantics, the tiling rule, CoverageModel transforms, defaultStart, bad input.
+#include <online_coverage/core/ascii_map.h>
 #include <online_coverage/core/coverage_model.h>
 #include <online_coverage/core/map_io.h>
+#include <online_coverage/core/reachability.h>
 #include <online_coverage/core/sensor.h>
 
 #include <gtest/gtest.h>

@@ -3,6 +3,7 @@
 // segment disc-clear against a model built from the ground truth).
 #include <online_coverage/core/grid_search.h>
 #include <online_coverage/core/planners.h>
+#include <online_coverage/core/reachability.h>
 #include <online_coverage/core/run.h>
 #include <online_coverage/mapping/laser_sensor.h>
 #include <online_coverage/mapping/tile_projection.h>

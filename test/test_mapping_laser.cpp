@@ -1,4 +1,5 @@
 // The simulated laser: ray casting against hand-made maps, beam layout, noise, frames.
+#include <online_coverage/core/ascii_map.h>
 #include <online_coverage/mapping/laser_scanner.h>
 
 #include <gtest/gtest.h>

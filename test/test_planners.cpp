@@ -1,4 +1,5 @@
 // The backtracking planners: one conformance suite over every planner, plus TWPS and D* Lite specifics.
+#include <online_coverage/core/ascii_map.h>
 #include <online_coverage/core/grid_search.h>
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/core/planners.h>

@@ -1,4 +1,5 @@
 // The planners through pluginlib (no roscore needed): declared, loadable, named and working.
+#include <online_coverage/core/ascii_map.h>
 #include <online_coverage/core/backtracking_planner.h>
 #include <online_coverage/core/grid_search.h>
 #include <online_coverage/core/map_io.h>

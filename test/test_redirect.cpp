@@ -1,9 +1,11 @@
 // The core API the ROS layer relies on: redirect() of a blocked backtrack, knownReachable(), the
 // mask form of computeMetrics(), makeRunRecord(), and the selection option.
+#include <online_coverage/core/ascii_map.h>
 #include <online_coverage/core/coverage.h>
 #include <online_coverage/core/map_generator.h>
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/core/planners.h>
+#include <online_coverage/core/reachability.h>
 #include <online_coverage/core/run.h>
 #include <online_coverage/core/sensor.h>
 

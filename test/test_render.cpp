@@ -2,6 +2,7 @@
 // and the coverage_snapshot CLI's exit codes.
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/core/planners.h>
+#include <online_coverage/core/reachability.h>
 #include <online_coverage/core/run.h>
 #include <online_coverage/core/run_state.h>
 #include <online_coverage/core/sensor.h>

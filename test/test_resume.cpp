@@ -2,8 +2,10 @@
 // 25, 50 and 90 % of map1 and map4, with the robot going on for a while after the last save (work the restart
 // loses), completes 100 %; the tiles covered twice and the extra length against an uninterrupted run are
 // measured and bounded by the lost work.
+#include <online_coverage/core/ascii_map.h>
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/core/planners.h>
+#include <online_coverage/core/reachability.h>
 #include <online_coverage/core/run.h>
 #include <online_coverage/core/run_state.h>
 #include <online_coverage/core/sensor.h>

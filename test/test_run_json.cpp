@@ -1,4 +1,5 @@
 // The JSON form of coverage runs (runsToJson / writeRunsJson / readRunsJson) and countTurns.
+#include <online_coverage/core/ascii_map.h>
 #include <online_coverage/core/coverage.h>
 #include <online_coverage/core/grid_search.h>
 #include <online_coverage/core/map_io.h>

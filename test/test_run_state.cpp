@@ -1,6 +1,7 @@
 // The run state file (issue 9): format, round trip, atomic writes, and one clear error per bad file.
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/core/planners.h>
+#include <online_coverage/core/reachability.h>
 #include <online_coverage/core/run.h>
 #include <online_coverage/core/run_state.h>
 #include <online_coverage/core/sensor.h>

@@ -6,6 +6,7 @@
 #include <online_coverage/core/map_generator.h>
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/core/planners.h>
+#include <online_coverage/core/reachability.h>
 #include <online_coverage/core/run.h>
 #include <online_coverage/core/sensor.h>
 #include <online_coverage/ros/tile_colours.h>

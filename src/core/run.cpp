@@ -1,3 +1,4 @@
+#include <online_coverage/core/reachability.h>
 #include <online_coverage/core/run.h>
 #include <online_coverage/core/run_state.h>
 

@@ -1,3 +1,4 @@
+#include <online_coverage/core/reachability.h>
 #include <online_coverage/ros/simulated_robot.h>
 
 #include <online_coverage/ros/param_reader.h>

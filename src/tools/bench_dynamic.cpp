@@ -4,6 +4,7 @@
 #include <online_coverage/core/coverage.h>
 #include <online_coverage/core/executor.h>
 #include <online_coverage/core/planners.h>
+#include <online_coverage/core/reachability.h>
 #include <online_coverage/core/scenario.h>
 #include <online_coverage/core/sensor.h>
 #include <online_coverage/mapping/laser_sensor.h>

@@ -9,6 +9,7 @@
 #include <online_coverage/core/limits.h>
 #include <online_coverage/core/map_generator.h>
 #include <online_coverage/core/planners.h>
+#include <online_coverage/core/reachability.h>
 #include <online_coverage/core/run.h>
 #include <online_coverage/core/run_state.h>
 #include <online_coverage/core/sensor.h>

@@ -7,6 +7,7 @@
 // the run's final model (the same geometry the planners saw, slightly better known).
 // BM_Coverage/<planner>/<map>: a whole simulated coverage run with the neighbour sensor.
 #include <online_coverage/core/planners.h>
+#include <online_coverage/core/reachability.h>
 #include <online_coverage/core/run.h>
 #include <online_coverage/core/sensor.h>
 

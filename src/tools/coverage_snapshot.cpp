@@ -2,6 +2,7 @@
 // Fig. 6-8, offscreen with OSMesa: no display, no ROS master.
 #include <online_coverage/core/map_generator.h>
 #include <online_coverage/core/planners.h>
+#include <online_coverage/core/reachability.h>
 #include <online_coverage/core/run.h>
 #include <online_coverage/core/run_state.h>
 #include <online_coverage/core/sensor.h>

@@ -7,6 +7,7 @@
 #include <online_coverage/CoverageStatus.h>
 #include <online_coverage/core/coverage_area.h>
 #include <online_coverage/core/map_io.h>
+#include <online_coverage/core/reachability.h>
 #include <online_coverage/ros/tile_colours.h>
 #include <online_coverage/ros/visualization.h>
 

@@ -101,17 +101,4 @@ GroundTruth loadGroundTruth(const std::string& yaml_path, double robot_radius);
 GroundTruth groundTruthFromTiles(int cols, int rows, std::vector<std::uint8_t> free, double tile_size,
                                  const Eigen::Vector2d& origin = Eigen::Vector2d::Zero());
 
-/// Parses an ASCII tile map (tests): one string per row, the first string is the top (north) row;
-/// '#' obstacle, anything else free. Marks such as 'S' and 'G' can be found with findMark().
-GroundTruth groundTruthFromAscii(const std::vector<std::string>& rows, double tile_size = 0.2);
-/// The tile of the first occurrence of a character in an ASCII map, in grid coordinates (row 0 = south).
-Tile findMark(const std::vector<std::string>& rows, char mark);
-
-/// Free tiles 4-connected to start (including it); empty when start is not free.
-std::vector<std::uint8_t> reachableFrom(const GroundTruth& gt, const Tile& start);
-
-/// The default start: the tile of the largest 4-connected free component nearest the grid centre
-/// (Euclidean on tile centres, ties by smallest row then column). @throws MapLoadError with no free tile.
-Tile defaultStart(const GroundTruth& gt);
-
 }  // namespace online_coverage
