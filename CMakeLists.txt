@@ -210,6 +210,9 @@ pkg_check_modules(OC_FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 pkg_check_modules(OC_PNG REQUIRED IMPORTED_TARGET libpng)
 add_library(online_coverage_render
   src/render/snapshot.cpp
+  src/render/snapshot_render.cpp
+  src/render/raster.cpp
+  src/render/labels.cpp
   src/render/osmesa_api.cpp
   src/render/text.cpp
   src/render/png.cpp
