@@ -56,8 +56,10 @@ add_library(online_coverage_core
   src/core/dstar_lite.cpp
   src/core/twps.cpp
   src/core/run.cpp
+  src/core/run_json.cpp
   src/core/executor.cpp
   src/core/run_state.cpp
+  src/core/run_state_json.cpp
   src/core/sensor.cpp
   src/core/limits.cpp
   src/core/coverage_area.cpp
