@@ -79,7 +79,7 @@ target_link_libraries(online_coverage_planner_plugins online_coverage_core ${cat
 
 # ---- The benchmark CLI: runs without a ROS master ----
 add_executable(coverage_bench src/tools/coverage_bench.cpp src/tools/bench_table.cpp src/tools/bench_sensors.cpp
-  src/tools/bench_dynamic.cpp src/tools/bench_json_stream.cpp)
+  src/tools/bench_dynamic.cpp src/tools/bench_json_stream.cpp src/tools/bench_options.cpp src/tools/cli_args.cpp)
 target_link_libraries(coverage_bench online_coverage_core nlohmann_json::nlohmann_json)
 target_compile_definitions(coverage_bench PRIVATE ONLINE_COVERAGE_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps")
 
@@ -223,7 +223,7 @@ add_library(online_coverage_render
 target_include_directories(online_coverage_render PUBLIC include PRIVATE ${OSMESA_INCLUDE_DIRS})
 target_link_libraries(online_coverage_render PUBLIC online_coverage_core
   PRIVATE PkgConfig::OC_FREETYPE PkgConfig::OC_PNG ${CMAKE_DL_LIBS})
-add_executable(coverage_snapshot src/tools/coverage_snapshot.cpp)
+add_executable(coverage_snapshot src/tools/coverage_snapshot.cpp src/tools/cli_args.cpp)
 target_link_libraries(coverage_snapshot online_coverage_render)
 target_link_libraries(coverage_bench online_coverage_render)
 install(TARGETS online_coverage_render

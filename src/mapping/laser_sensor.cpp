@@ -1,8 +1,8 @@
 #include <online_coverage/mapping/laser_sensor.h>
 
 #include <online_coverage/core/cpu_time.h>
+#include <online_coverage/core/stopwatch.h>
 
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -11,12 +11,6 @@ namespace online_coverage
 {
 namespace mapping
 {
-namespace
-{
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-}  // namespace
-
 void LaserSensorConfig::validate() const
 {
   laser.validate();
@@ -75,21 +69,21 @@ SenseResult LaserSensor::sense(const Pose2D& pose, CoverageModel& model)
   // watches every scan for them (lastScan()).
   if (dynamic_.empty() && mapper_.filterScan(pose, model))
     return {};
-  const auto t0 = Clock::now();
+  const Stopwatch timer;
   const double c0 = processCpuSeconds();
   last_scan_ = dynamic_.empty() ? laser_.scan(pose) : laser_.scan(pose, dynamic_);
   raycast_cpu_seconds_ += processCpuSeconds() - c0;
-  raycast_seconds_ += since(t0);
+  raycast_seconds_ += timer.seconds();
   return insertScan(last_scan_, model);
 }
 
 SenseResult LaserSensor::insertScan(const LaserScan& scan, CoverageModel& model)
 {
-  const auto t0 = Clock::now();
+  const Stopwatch timer;
   const double c0 = processCpuSeconds();
   SenseResult r = mapper_.insertScan(scan, model);
   mapping_cpu_seconds_ += processCpuSeconds() - c0;
-  mapping_seconds_ += since(t0);
+  mapping_seconds_ += timer.seconds();
   return r;
 }
 

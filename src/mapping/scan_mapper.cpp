@@ -1,7 +1,8 @@
 #include <online_coverage/mapping/scan_mapper.h>
 
+#include <online_coverage/core/stopwatch.h>
+
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -10,12 +11,6 @@ namespace online_coverage
 {
 namespace mapping
 {
-namespace
-{
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-}  // namespace
-
 void ScanMapperConfig::validate() const
 {
   map.validate();
@@ -122,20 +117,20 @@ SenseResult ScanMapper::insertScan(const LaserScan& scan, CoverageModel& model)
   followGrid(model);
   if (filterScan(scan.pose, model))
     return {};
-  const auto t0 = Clock::now();
+  const Stopwatch timer;
   const InsertStats ins = map_.insertScan(scan);
   if (!ins.scan_rejected && !ins.memory_full)
     last_inserted_ = scan.pose;
-  return apply(ins, since(t0), model);
+  return apply(ins, timer.seconds(), model);
 }
 
 SenseResult ScanMapper::insertCloud(const Eigen::Vector3d& origin, const std::vector<Eigen::Vector3d>& points,
                                     double max_range, CoverageModel& model)
 {
   followGrid(model);
-  const auto t0 = Clock::now();
+  const Stopwatch timer;
   const InsertStats ins = map_.insertPoints(origin, points, max_range);
-  return apply(ins, since(t0), model);
+  return apply(ins, timer.seconds(), model);
 }
 
 SenseResult ScanMapper::apply(const InsertStats& ins, double insert_seconds, CoverageModel& model)
@@ -157,7 +152,7 @@ SenseResult ScanMapper::apply(const InsertStats& ins, double insert_seconds, Cov
     ++stats_.dropped_scans;
     return result;
   }
-  const auto t0 = Clock::now();
+  const Stopwatch timer;
   const std::vector<octomap::OcTreeKey> keys = map_.takeChangedKeys();
   Eigen::Vector2d lo, hi;
   // A growing model (issue 11) grows to hold every tile this scan changed, before they are projected.
@@ -200,7 +195,7 @@ SenseResult ScanMapper::apply(const InsertStats& ins, double insert_seconds, Cov
   }
   if (pending_count_ > 0)
     result.changed_tiles += recheckPending(model);
-  stats_.projection_seconds += since(t0);
+  stats_.projection_seconds += timer.seconds();
   return result;
 }
 

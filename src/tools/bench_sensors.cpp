@@ -1,5 +1,7 @@
 #include "bench_sensors.h"
 
+#include "cli_args.h"
+
 #include <online_coverage/mapping/octomap_io.h>
 
 #include <cmath>
@@ -16,38 +18,6 @@ namespace
 {
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
-double number(const std::string& flag, const std::string& v, void (*fail)(const std::string&))
-{
-  try
-  {
-    std::size_t used = 0;
-    const double d = std::stod(v, &used);
-    if (used == v.size() && std::isfinite(d))
-      return d;
-  }
-  catch (const std::exception&)
-  {
-  }
-  fail(flag + ": '" + v + "' is not a number");
-  return 0.0;
-}
-
-long integer(const std::string& flag, const std::string& v, void (*fail)(const std::string&))
-{
-  try
-  {
-    std::size_t used = 0;
-    const long n = std::stol(v, &used);
-    if (used == v.size())
-      return n;
-  }
-  catch (const std::exception&)
-  {
-  }
-  fail(flag + ": '" + v + "' is not an integer");
-  return 0;
-}
-
 std::string stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
 std::string replaceAll(std::string s, const std::string& from, const std::string& to)
@@ -58,9 +28,9 @@ std::string replaceAll(std::string s, const std::string& from, const std::string
 }
 }  // namespace
 
-bool parseSensorFlag(int argc, char** argv, int& k, SensorOptions& options, void (*fail)(const std::string&))
+bool parseSensorFlag(cli::Args& args, SensorOptions& options)
 {
-  const std::string a = argv[k];
+  const std::string a = args.flag();
   static const std::set<std::string> kFlags = { "--sensor",        "--beams",       "--fov",          "--range",
                                                 "--min-range",     "--noise",       "--angular-noise", "--seed",
                                                 "--voxel",         "--mount-height", "--height-band", "--free-fraction",
@@ -69,65 +39,63 @@ bool parseSensorFlag(int argc, char** argv, int& k, SensorOptions& options, void
                                                 "--linear-update", "--angular-update" };
   if (!kFlags.count(a))
     return false;
-  if (k + 1 >= argc)
-    fail(a + " needs a value (see --help)");
-  const std::string v = argv[++k];
+  const std::string v = args.value();
   mapping::LaserSensorConfig& c = options.laser;
   if (a == "--sensor")
     options.name = v;
   else if (a == "--beams")
   {
-    const long n = integer(a, v, fail);
+    const long n = cli::integer(a, v);
     if (n < 1 || n > 1000000)
-      fail("--beams: " + v + " must be between 1 and 1000000");
+      cli::fail("--beams: " + v + " must be between 1 and 1000000");
     c.laser.beams = static_cast<int>(n);
   }
   else if (a == "--fov")
-    c.laser.fov = number(a, v, fail) * kDegToRad;
+    c.laser.fov = cli::number(a, v) * kDegToRad;
   else if (a == "--range")
-    c.laser.max_range = number(a, v, fail);
+    c.laser.max_range = cli::number(a, v);
   else if (a == "--min-range")
-    c.laser.min_range = number(a, v, fail);
+    c.laser.min_range = cli::number(a, v);
   else if (a == "--noise")
-    c.laser.range_noise = number(a, v, fail);
+    c.laser.range_noise = cli::number(a, v);
   else if (a == "--angular-noise")
-    c.laser.angular_noise = number(a, v, fail) * kDegToRad;
+    c.laser.angular_noise = cli::number(a, v) * kDegToRad;
   else if (a == "--seed")
   {
-    const long n = integer(a, v, fail);
+    const long n = cli::integer(a, v);
     if (n < 0 || n > 4294967295L)
-      fail("--seed: " + v + " must be between 0 and 4294967295");
+      cli::fail("--seed: " + v + " must be between 0 and 4294967295");
     c.laser.seed = static_cast<std::uint32_t>(n);
   }
   else if (a == "--voxel")
   {
-    c.map.resolution = number(a, v, fail);
+    c.map.resolution = cli::number(a, v);
     options.voxel_given = true;
   }
   else if (a == "--mount-height")
-    c.laser.mount_height = number(a, v, fail);
+    c.laser.mount_height = cli::number(a, v);
   else if (a == "--height-band")
   {
     const auto comma = v.find(',');
     if (comma == std::string::npos)
-      fail("--height-band: '" + v + "' is not ZMIN,ZMAX");
-    c.projection.z_min = number(a, v.substr(0, comma), fail);
-    c.projection.z_max = number(a, v.substr(comma + 1), fail);
+      cli::fail("--height-band: '" + v + "' is not ZMIN,ZMAX");
+    c.projection.z_min = cli::number(a, v.substr(0, comma));
+    c.projection.z_max = cli::number(a, v.substr(comma + 1));
   }
   else if (a == "--free-fraction")
-    c.projection.free_fraction = number(a, v, fail);
+    c.projection.free_fraction = cli::number(a, v);
   else if (a == "--save-octomap")
     options.save_octomap = v;
   else if (a == "--prob-hit")
-    c.map.prob_hit = number(a, v, fail);
+    c.map.prob_hit = cli::number(a, v);
   else if (a == "--prob-miss")
-    c.map.prob_miss = number(a, v, fail);
+    c.map.prob_miss = cli::number(a, v);
   else if (a == "--hit-offset")
-    c.map.hit_offset = number(a, v, fail);
+    c.map.hit_offset = cli::number(a, v);
   else if (a == "--linear-update")
-    c.linear_update = number(a, v, fail);
+    c.linear_update = cli::number(a, v);
   else if (a == "--angular-update")
-    c.angular_update = number(a, v, fail) * M_PI / 180.0;
+    c.angular_update = cli::number(a, v) * M_PI / 180.0;
   else if (a == "--obstacle-rule")
   {
     try
@@ -136,13 +104,13 @@ bool parseSensorFlag(int argc, char** argv, int& k, SensorOptions& options, void
     }
     catch (const std::invalid_argument&)
     {
-      fail("--obstacle-rule: '" + v + "' is not centre or overlap");
+      cli::fail("--obstacle-rule: '" + v + "' is not centre or overlap");
     }
   }
   else if (a == "--clear-obstacles")
   {
     if (v != "0" && v != "1")
-      fail("--clear-obstacles: '" + v + "' is not 0 or 1");
+      cli::fail("--clear-obstacles: '" + v + "' is not 0 or 1");
     c.clear_obstacles = v == "1";
   }
   return true;

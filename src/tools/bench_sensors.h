@@ -12,6 +12,11 @@
 
 namespace online_coverage
 {
+namespace cli
+{
+class Args;
+}
+
 namespace bench
 {
 /// Sensor selection and its parameters, from the command line.
@@ -24,9 +29,9 @@ struct SensorOptions
                                        //!< mapping::alignedVoxelSize(tile, grid origin) (at most 0.05 m)
 };
 
-/// If argv[k] is a sensor flag, consumes it (and its value, advancing k) and returns true.
-/// Calls `fail` with a message on a bad value.
-bool parseSensorFlag(int argc, char** argv, int& k, SensorOptions& options, void (*fail)(const std::string&));
+/// If the current argument is a sensor flag, consumes it and its value and returns true; a bad value is one
+/// error line (cli::fail).
+bool parseSensorFlag(cli::Args& args, SensorOptions& options);
 
 /// Checks the options once all flags are read. @return an error message, empty when fine.
 std::string validateSensorOptions(const SensorOptions& options);

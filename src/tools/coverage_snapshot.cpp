@@ -1,15 +1,17 @@
 // coverage_snapshot: draws a saved coverage run (coverage_bench --json) as a PNG in the style of the paper's
 // Fig. 6-8, offscreen with OSMesa: no display, no ROS master.
+#include "cli_args.h"
+
 #include <online_coverage/core/map_generator.h>
 #include <online_coverage/core/planners.h>
 #include <online_coverage/core/reachability.h>
 #include <online_coverage/core/run.h>
 #include <online_coverage/core/run_state.h>
 #include <online_coverage/core/sensor.h>
+#include <online_coverage/core/stopwatch.h>
 #include <online_coverage/render/snapshot.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -75,26 +77,7 @@ struct Options
   int timing = 0;
 };
 
-[[noreturn]] void fail(const std::string& message)
-{
-  std::cerr << "coverage_snapshot: " << message << "\n";
-  std::exit(2);
-}
-
-long parseInt(const std::string& flag, const std::string& v, long lo, long hi)
-{
-  try
-  {
-    std::size_t used = 0;
-    const long n = std::stol(v, &used);
-    if (used == v.size() && n >= lo && n <= hi)
-      return n;
-  }
-  catch (const std::exception&)
-  {
-  }
-  fail(flag + ": '" + v + "' is not an integer in " + std::to_string(lo) + ".." + std::to_string(hi));
-}
+using oc::cli::fail;
 
 /// A run state's folder, or a file that starts as a run state manifest does.
 bool isRunState(const std::string& path)
@@ -111,34 +94,29 @@ bool isRunState(const std::string& path)
 Options parse(int argc, char** argv)
 {
   Options o;
-  auto value = [&](int& k) -> std::string {
-    if (k + 1 >= argc)
-      fail(std::string(argv[k]) + " needs a value (see --help)");
-    return argv[++k];
-  };
-  for (int k = 1; k < argc; ++k)
+  for (oc::cli::Args args(argc, argv); args.next();)
   {
-    const std::string a = argv[k];
+    const std::string a = args.flag();
     if (a == "-h" || a == "--help")
     {
       std::fputs(kUsage, stdout);
       std::exit(0);
     }
     else if (a == "--json")
-      o.json = value(k);
+      o.json = args.value();
     else if (a == "--state")
-      o.state = value(k);
+      o.state = args.value();
     else if (a == "--run")
-      o.run = static_cast<std::size_t>(parseInt(a, value(k), 0, 1000000000));
+      o.run = static_cast<std::size_t>(oc::cli::integerIn(a, args.value(), 0, 1000000000));
     else if (a == "--map")
-      o.map = value(k);
+      o.map = args.value();
     else if (a == "--generate")
-      o.generate = value(k);
+      o.generate = args.value();
     else if (a == "--planner")
-      o.planner = value(k);
+      o.planner = args.value();
     else if (a == "--robot-radius")
     {
-      const std::string v = value(k);
+      const std::string v = args.value();
       try
       {
         std::size_t used = 0;
@@ -152,22 +130,22 @@ Options parse(int argc, char** argv)
       }
     }
     else if (a == "--out")
-      o.out = value(k);
+      o.out = args.value();
     else if (a == "--width")
-      o.snapshot.width = static_cast<int>(parseInt(a, value(k), 200, 16000));
+      o.snapshot.width = static_cast<int>(oc::cli::integerIn(a, args.value(), 200, 16000));
     else if (a == "--title")
-      o.snapshot.title = value(k);
+      o.snapshot.title = args.value();
     else if (a == "--no-labels")
       o.snapshot.show_labels = false;
     else if (a == "--no-lanes")
       o.snapshot.show_lanes = false;
     else if (a == "--font")
-      o.snapshot.font_path = value(k);
+      o.snapshot.font_path = args.value();
     else if (a == "--timing")
     {
       o.timing = 5;
-      if (k + 1 < argc && argv[k + 1][0] != '-')
-        o.timing = static_cast<int>(parseInt(a, value(k), 1, 1000));
+      if (args.valueFollows())
+        o.timing = static_cast<int>(oc::cli::integerIn(a, args.value(), 1, 1000));
     }
     else
       fail("unknown option '" + a + "' (see --help)");
@@ -207,12 +185,11 @@ oc::GroundTruth groundTruthOf(const oc::RunRecord& run, const Options& opt)
   return oc::loadGroundTruth(path, run.robot_radius);
 }
 
-double millis(std::chrono::steady_clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
-
 }  // namespace
 
 int main(int argc, char** argv)
 {
+  oc::cli::setProgramName("coverage_snapshot");
   const Options opt = parse(argc, argv);
   try
   {
@@ -266,12 +243,12 @@ int main(int argc, char** argv)
         fail(std::string("--planner: ") + e.what());
       }
       oc::NeighbourSensor sensor(truth);
-      const auto t0 = std::chrono::steady_clock::now();
+      const oc::Stopwatch coverage_time;
       run = oc::simulateCoverage(truth, "generated:" + opt.generate, sensor, *planner, oc::defaultStart(truth));
       run.robot_radius = opt.robot_radius;
       if (opt.timing > 0)
         std::fprintf(stderr, "coverage_snapshot: coverage of %dx%d tiles: %.0f ms\n", truth.cols, truth.rows,
-                     millis(std::chrono::steady_clock::now() - t0));
+                     coverage_time.millis());
     }
 
     if (!opt.state.empty() && !opt.map.empty())
@@ -290,13 +267,13 @@ int main(int argc, char** argv)
     std::vector<double> render_ms;
     for (int k = 0; k < std::max(1, opt.timing); ++k)
     {
-      const auto t0 = std::chrono::steady_clock::now();
+      const oc::Stopwatch render_time;
       image = model ? ocr::renderSnapshot(run, *model, opt.snapshot) : ocr::renderSnapshot(run, truth, opt.snapshot);
-      render_ms.push_back(millis(std::chrono::steady_clock::now() - t0));
+      render_ms.push_back(render_time.millis());
     }
-    const auto t1 = std::chrono::steady_clock::now();
+    const oc::Stopwatch write_time;
     ocr::writePng(opt.out, image);
-    const double write_ms = millis(std::chrono::steady_clock::now() - t1);
+    const double write_ms = write_time.millis();
     if (opt.timing > 0)
     {
       std::sort(render_ms.begin(), render_ms.end());
