@@ -2,6 +2,8 @@
 #include <online_coverage/core/backtracking_points.h>
 #include <online_coverage/core/coverage_model.h>
 
+#include "test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,11 +19,6 @@ namespace oc = online_coverage;
 using oc::Criterion;
 using oc::Tile;
 using oc::TileState;
-
-namespace online_coverage
-{
-inline void PrintTo(const Tile& t, std::ostream* os) { *os << "(" << t.i << ", " << t.j << ")"; }
-}  // namespace online_coverage
 
 namespace
 {

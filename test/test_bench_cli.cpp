@@ -35,13 +35,9 @@ public:
 
 using online_coverage::testing_support::readText;
 
-std::string quote(const std::string& s)
-{
-  std::string out = "'";
-  for (char c : s)
-    out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
+using online_coverage::testing_support::CommandResult;
+using online_coverage::testing_support::runCommand;
+using online_coverage::testing_support::shellQuote;
 
 std::vector<std::string> lines(const std::string& text)
 {
@@ -52,13 +48,6 @@ std::vector<std::string> lines(const std::string& text)
       out.push_back(line);
   return out;
 }
-
-struct Result
-{
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
 
 /**
  * Fixtures written at test time: a 6 x 5 tile room (0.02 m/px, 10 px per tile) with a one-tile wall, a
@@ -85,23 +74,13 @@ protected:
     std::ofstream(dir_.file("not_an_image.yaml")) << "image: text.png\n" << head;
   }
 
-  Result run(const std::string& args) const
-  {
-    const std::string out = dir_.file("stdout.txt"), err = dir_.file("stderr.txt");
-    const std::string cmd = quote(COVERAGE_BENCH) + " " + args + " >" + quote(out) + " 2>" + quote(err) + " </dev/null";
-    const int status = std::system(cmd.c_str());
-    Result r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = readText(out);
-    r.err = readText(err);
-    return r;
-  }
+  CommandResult run(const std::string& args) const { return runCommand(shellQuote(COVERAGE_BENCH) + " " + args); }
 
   /// A bad invocation: non-zero exit, nothing on stdout, exactly one error line naming `needle`.
   void expectOneError(const std::string& args, const std::vector<std::string>& needles) const
   {
     SCOPED_TRACE(args);
-    const Result r = run(args);
+    const CommandResult r = run(args);
     EXPECT_NE(r.exit_code, 0);
     EXPECT_NE(r.exit_code, -1) << "did not exit normally";
     EXPECT_EQ(r.out, "");
@@ -148,7 +127,7 @@ protected:
     return rows;
   }
 
-  std::string room() const { return quote(dir_.file("room.yaml")); }
+  std::string room() const { return shellQuote(dir_.file("room.yaml")); }
 
   TempDir dir_;
 };
@@ -159,7 +138,7 @@ TEST_F(BenchCli, EmptyRoomWithTwps)
 {
   if (!fs::exists(emptyRoom()))
     GTEST_SKIP() << emptyRoom() << " does not exist";
-  const Result r = run("--map " + quote(emptyRoom()) + " --planner TWPS");
+  const CommandResult r = run("--map " + shellQuote(emptyRoom()) + " --planner TWPS");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   bool found = false;
   for (const std::string& line : lines(r.out))
@@ -172,7 +151,7 @@ TEST_F(BenchCli, EmptyRoomWithTwps)
 
 TEST_F(BenchCli, OwnRoomWithEveryPlanner)
 {
-  const Result r = run("--map " + room() + " --planner all --quiet");
+  const CommandResult r = run("--map " + room() + " --planner all --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "");  // --quiet: no progress lines
   const auto rows = runRowsWithoutTimes(r.out);
@@ -189,8 +168,8 @@ TEST_F(BenchCli, OwnRoomWithEveryPlanner)
 TEST_F(BenchCli, JsonIsAnArrayOfTheRuns)
 {
   const std::string json_path = dir_.file("runs.json");
-  const Result r = run("--map " + room() + " --planner TWPS --planner AStar --criterion both --quiet --json " +
-                       quote(json_path));
+  const CommandResult r = run("--map " + room() + " --planner TWPS --planner AStar --criterion both --quiet --json " +
+                       shellQuote(json_path));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   ASSERT_TRUE(fs::exists(json_path));
   const auto j = nlohmann::json::parse(readText(json_path));
@@ -212,7 +191,7 @@ TEST_F(BenchCli, JsonIsAnArrayOfTheRuns)
 TEST_F(BenchCli, SaveStateWritesOneStatePerRunAndReportsItsCost)
 {
   const std::string folder = dir_.file("states");
-  const Result r = run("--map " + room() + " --planner TWPS --planner AStar --save-state " + quote(folder));
+  const CommandResult r = run("--map " + room() + " --planner TWPS --planner AStar --save-state " + shellQuote(folder));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const std::string planner : { "TWPS", "AStar" })
   {
@@ -234,7 +213,7 @@ TEST_F(BenchCli, SaveStateWritesOneStatePerRunAndReportsItsCost)
 TEST_F(BenchCli, SaveStateIntoAFileIsOneError)
 {
   std::ofstream(dir_.file("a_file")) << "x";
-  expectOneError("--map " + room() + " --planner TWPS --save-state " + quote(dir_.file("a_file")),
+  expectOneError("--map " + room() + " --planner TWPS --save-state " + shellQuote(dir_.file("a_file")),
                  { "--save-state", "a_file" });
 }
 
@@ -242,7 +221,7 @@ TEST_F(BenchCli, StartInsideTheRoom)
 {
   // Metres: (0.3, 0.3) is the centre of tile (1, 1), the south-west corner of the room: one region.
   const std::string json_path = dir_.file("start.json");
-  const Result r = run("--map " + room() + " --planner AStar --start 0.3,0.3 --quiet --json " + quote(json_path));
+  const CommandResult r = run("--map " + room() + " --planner AStar --start 0.3,0.3 --quiet --json " + shellQuote(json_path));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(readText(json_path));
   ASSERT_EQ(j.size(), 1u);
@@ -254,8 +233,8 @@ TEST_F(BenchCli, StartInsideTheRoom)
 TEST_F(BenchCli, OutputIsDeterministicApartFromTimes)
 {
   const std::string args = "--map " + room() + " --planner all --criterion both --quiet";
-  const Result a = run(args);
-  const Result b = run(args);
+  const CommandResult a = run(args);
+  const CommandResult b = run(args);
   ASSERT_EQ(a.exit_code, 0) << a.err;
   ASSERT_EQ(b.exit_code, 0) << b.err;
   const auto ra = runRowsWithoutTimes(a.out), rb = runRowsWithoutTimes(b.out);
@@ -263,8 +242,8 @@ TEST_F(BenchCli, OutputIsDeterministicApartFromTimes)
   EXPECT_EQ(ra, rb);
   if (fs::exists(emptyRoom()))
   {
-    const Result c = run("--map " + quote(emptyRoom()) + " --planner all --quiet");
-    const Result d = run("--map " + quote(emptyRoom()) + " --planner all --quiet");
+    const CommandResult c = run("--map " + shellQuote(emptyRoom()) + " --planner all --quiet");
+    const CommandResult d = run("--map " + shellQuote(emptyRoom()) + " --planner all --quiet");
     ASSERT_EQ(c.exit_code, 0) << c.err;
     EXPECT_EQ(runRowsWithoutTimes(c.out), runRowsWithoutTimes(d.out));
     EXPECT_EQ(runRowsWithoutTimes(c.out).size(), 4u);
@@ -273,7 +252,7 @@ TEST_F(BenchCli, OutputIsDeterministicApartFromTimes)
 
 TEST_F(BenchCli, HelpExitsZero)
 {
-  const Result r = run("--help");
+  const CommandResult r = run("--help");
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.out.find("--planner"), std::string::npos);
 }
@@ -283,17 +262,17 @@ TEST_F(BenchCli, HelpExitsZero)
 TEST_F(BenchCli, MissingYaml)
 {
   const std::string path = dir_.file("no_such_map.yaml");
-  expectOneError("--map " + quote(path), { path });
+  expectOneError("--map " + shellQuote(path), { path });
 }
 
 TEST_F(BenchCli, MalformedYaml)
 {
-  expectOneError("--map " + quote(dir_.file("malformed.yaml")), { dir_.file("malformed.yaml") });
+  expectOneError("--map " + shellQuote(dir_.file("malformed.yaml")), { dir_.file("malformed.yaml") });
 }
 
 TEST_F(BenchCli, NotAnImage)
 {
-  expectOneError("--map " + quote(dir_.file("not_an_image.yaml")), { "text.png" });
+  expectOneError("--map " + shellQuote(dir_.file("not_an_image.yaml")), { "text.png" });
 }
 
 TEST_F(BenchCli, SharedBadInputFixtures)
@@ -309,7 +288,7 @@ TEST_F(BenchCli, SharedBadInputFixtures)
     if (!fs::exists(data + "/" + file))
       continue;
     ++checked;
-    expectOneError("--map " + quote(data + "/" + file), { needle });
+    expectOneError("--map " + shellQuote(data + "/" + file), { needle });
   }
   if (checked == 0)
     GTEST_SKIP() << "no fixtures in " << data;
@@ -432,8 +411,8 @@ TEST_F(BenchCli, StreamedJsonEqualsTheRunsOfTheBatch)
 {
   // Run by run, the file holds the same runs as a batch's array: every planner and criterion, in order.
   const std::string json_path = dir_.file("all.json");
-  const Result r = run("--map " + room() + " --map " + room() + " --planner all --criterion both --sensor neighbours "
-                       "--quiet --json " + quote(json_path));
+  const CommandResult r = run("--map " + room() + " --map " + room() + " --planner all --criterion both --sensor neighbours "
+                       "--quiet --json " + shellQuote(json_path));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(readText(json_path));
   ASSERT_TRUE(j.is_array());
@@ -458,10 +437,10 @@ TEST_F(BenchCli, StreamedJsonEqualsTheRunsOfTheBatch)
 TEST_F(BenchCli, JsonIntoAMissingFolderFailsBeforeTheFirstRun)
 {
   expectOneError("--map " + room() + " --planner TWPS --sensor neighbours --json " +
-                     quote(dir_.file("no_such_dir/runs.json")),
+                     shellQuote(dir_.file("no_such_dir/runs.json")),
                  { "--json", "no_such_dir/runs.json" });
   fs::create_directory(dir_.file("a_folder"));
-  expectOneError("--map " + room() + " --planner TWPS --sensor neighbours --json " + quote(dir_.file("a_folder")),
+  expectOneError("--map " + room() + " --planner TWPS --sensor neighbours --json " + shellQuote(dir_.file("a_folder")),
                  { "--json", "a_folder", "not a regular file" });
 }
 
@@ -478,7 +457,7 @@ std::vector<std::string> progressLines(const std::string& err)
 TEST_F(BenchCli, ProgressLinesDuringARun)
 {
   // A 200 x 200-tile building takes tens of milliseconds: a line every millisecond gives several.
-  const Result r = run("--generate rooms:200x200:1 --planner TWPS --sensor neighbours --progress-interval 0.001");
+  const CommandResult r = run("--generate rooms:200x200:1 --planner TWPS --sensor neighbours --progress-interval 0.001");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto progress = progressLines(r.err);
   ASSERT_GE(progress.size(), 2u) << r.err;
@@ -503,7 +482,7 @@ TEST_F(BenchCli, ProgressLinesDuringARun)
   EXPECT_NE(final_line.find("100.00% of " + std::to_string(reachable) + " tiles"), std::string::npos) << r.err;
   EXPECT_NE(final_line.find("s CPU)"), std::string::npos) << r.err;
 
-  const Result quiet = run("--generate rooms:200x200:1 --planner TWPS --sensor neighbours --progress-interval 0.001 "
+  const CommandResult quiet = run("--generate rooms:200x200:1 --planner TWPS --sensor neighbours --progress-interval 0.001 "
                            "--quiet");
   ASSERT_EQ(quiet.exit_code, 0) << quiet.err;
   EXPECT_EQ(quiet.err, "");
@@ -512,8 +491,8 @@ TEST_F(BenchCli, ProgressLinesDuringARun)
 TEST_F(BenchCli, RepetitionsGiveOneRunAndTheSpreadOfItsTimes)
 {
   const std::string json_path = dir_.file("repeat.json");
-  const Result r = run("--map " + room() + " --planner AStarSPT --planner TWPS --sensor neighbours --repeat 3 --json " +
-                       quote(json_path));
+  const CommandResult r = run("--map " + room() + " --planner AStarSPT --planner TWPS --sensor neighbours --repeat 3 --json " +
+                       shellQuote(json_path));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // The JSON and the run table hold each configuration once; stderr has a line per repetition.
   EXPECT_EQ(nlohmann::json::parse(readText(json_path)).size(), 2u);
@@ -531,7 +510,7 @@ TEST_F(BenchCli, RepetitionsGiveOneRunAndTheSpreadOfItsTimes)
   EXPECT_TRUE(timing_row) << r.out;
   EXPECT_NE(r.out.find("median [min-max] over 3 repetitions"), std::string::npos) << r.out;
 
-  const Result once = run("--map " + room() + " --planner AStarSPT --planner TWPS --sensor neighbours --quiet");
+  const CommandResult once = run("--map " + room() + " --planner AStarSPT --planner TWPS --sensor neighbours --quiet");
   ASSERT_EQ(once.exit_code, 0) << once.err;
   EXPECT_NE(once.out.find("Time ratios from one run each: no spread"), std::string::npos) << once.out;
 }

@@ -8,6 +8,8 @@
 #include <online_coverage/core/run.h>
 #include <online_coverage/core/sensor.h>
 
+#include "test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -21,11 +23,6 @@ namespace oc = online_coverage;
 using oc::StepType;
 using oc::Tile;
 using oc::TileState;
-
-namespace online_coverage
-{
-inline void PrintTo(const Tile& t, std::ostream* os) { *os << "(" << t.i << ", " << t.j << ")"; }
-}  // namespace online_coverage
 
 namespace
 {

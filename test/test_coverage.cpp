@@ -9,6 +9,8 @@
 #include <online_coverage/core/run.h>
 #include <online_coverage/core/sensor.h>
 
+#include "test_support.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -26,11 +28,6 @@
 namespace oc = online_coverage;
 namespace fs = std::filesystem;
 using oc::Tile;
-
-namespace online_coverage
-{
-inline void PrintTo(const Tile& t, std::ostream* os) { *os << "(" << t.i << ", " << t.j << ")"; }
-}  // namespace online_coverage
 
 namespace
 {

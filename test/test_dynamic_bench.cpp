@@ -4,8 +4,6 @@
 #include "test_support.h"
 #include <nlohmann/json.hpp>
 
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -16,13 +14,12 @@ namespace
 using online_coverage::testing_support::readText;
 using online_coverage::testing_support::TempDir;
 
+/// Runs coverage_bench with args: its exit status, and its stderr in err.
 int run(const std::string& args, std::string& err)
 {
-  TempDir dir("oc_dynamic_bench");
-  const std::string err_file = dir.path().string() + "/err";
-  const int status = std::system((std::string(COVERAGE_BENCH) + " " + args + " > /dev/null 2> " + err_file).c_str());
-  err = readText(err_file);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const auto r = online_coverage::testing_support::runCommand(std::string(COVERAGE_BENCH) + " " + args);
+  err = r.err;
+  return r.exit_code;
 }
 
 const std::string kScenario = std::string(TEST_DATA_DIR) + "/../scenarios/room_crossing.yaml";

@@ -15,13 +15,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <limits>
 #include <string>
-#include <sys/wait.h>
 
 namespace oc = online_coverage;
 namespace ocm = online_coverage::mapping;
@@ -310,24 +308,12 @@ TEST(HostileCoordinates, GroundTruthTileAt)
 
 // ---- the command-line tools on the fixtures: exit code and one line naming the file ----
 
-struct ToolRun
-{
-  int exit_code = -1;
-  std::string output;
-};
+using online_coverage::testing_support::CommandResult;
 
-ToolRun runTool(const std::string& command)
+/// Runs a tool's command line, its stderr with its stdout.
+CommandResult runTool(const std::string& command)
 {
-  ToolRun r;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (!pipe)
-    return r;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe))
-    r.output += buf.data();
-  const int status = ::pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
+  return online_coverage::testing_support::runCommand(command, online_coverage::testing_support::Stderr::kMerge);
 }
 
 TEST(HostileCli, CoverageBenchFailsWithOneLineOnEachFixture)
@@ -350,28 +336,28 @@ TEST(HostileCli, CoverageBenchFailsWithOneLineOnEachFixture)
   };
   for (const auto& [args, needle] : cases)
   {
-    const ToolRun r = runTool(bench + args);
-    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
-    EXPECT_NE(r.output.find(needle), std::string::npos) << args << "\n" << r.output;
-    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << args << "\n" << r.output;
+    const CommandResult r = runTool(bench + args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find(needle), std::string::npos) << args << "\n" << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << "\n" << r.out;
   }
   // The padded OctoMap slice is a world the benchmark covers...
-  const ToolRun ok = runTool(bench + "--sensor neighbours --robot-radius 0.075 --map " + kHostile + "keys_below_zero.bt");
-  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  const CommandResult ok = runTool(bench + "--sensor neighbours --robot-radius 0.075 --map " + kHostile + "keys_below_zero.bt");
+  EXPECT_EQ(ok.exit_code, 0) << ok.out;
   // ...where the laser, mounted above the 0.1 m voxel layer, does not see the start free: one line, exit 2.
-  const ToolRun laser = runTool(bench + "--sensor laser --robot-radius 0.075 --map " + kHostile + "keys_below_zero.bt");
-  EXPECT_EQ(laser.exit_code, 2) << laser.output;
-  EXPECT_NE(laser.output.find("keys_below_zero.bt (TWPS): "), std::string::npos) << laser.output;
+  const CommandResult laser = runTool(bench + "--sensor laser --robot-radius 0.075 --map " + kHostile + "keys_below_zero.bt");
+  EXPECT_EQ(laser.exit_code, 2) << laser.out;
+  EXPECT_NE(laser.out.find("keys_below_zero.bt (TWPS): "), std::string::npos) << laser.out;
 }
 
 TEST(HostileCli, BudgetFlagsOfCoverageBench)
 {
   const std::string bench = std::string(COVERAGE_BENCH) + " --quiet --planner TWPS ";
-  const ToolRun low = runTool(bench + "--max-tiles 50 --map " + std::string(MAPS_DIR) + "/test/empty_room.yaml");
-  EXPECT_EQ(low.exit_code, 2) << low.output;
-  EXPECT_NE(low.output.find("more than the limit of 50"), std::string::npos) << low.output;
-  const ToolRun bad = runTool(bench + "--max-pixels 0");
-  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  const CommandResult low = runTool(bench + "--max-tiles 50 --map " + std::string(MAPS_DIR) + "/test/empty_room.yaml");
+  EXPECT_EQ(low.exit_code, 2) << low.out;
+  EXPECT_NE(low.out.find("more than the limit of 50"), std::string::npos) << low.out;
+  const CommandResult bad = runTool(bench + "--max-pixels 0");
+  EXPECT_EQ(bad.exit_code, 2) << bad.out;
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include <online_coverage/core/planners.h>
 #include <online_coverage/core/sensor.h>
 
+#include "test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -23,11 +25,6 @@ namespace oc = online_coverage;
 using oc::PlanStatus;
 using oc::Tile;
 using oc::TileState;
-
-namespace online_coverage
-{
-inline void PrintTo(const Tile& t, std::ostream* os) { *os << "(" << t.i << ", " << t.j << ")"; }
-}  // namespace online_coverage
 
 namespace
 {

@@ -6,6 +6,8 @@
 #include <online_coverage/core/planners.h>
 #include <online_coverage/core/sensor.h>
 
+#include "test_support.h"
+
 #include <gtest/gtest.h>
 #include <pluginlib/class_loader.hpp>
 
@@ -16,11 +18,6 @@
 
 namespace oc = online_coverage;
 using oc::Tile;
-
-namespace online_coverage
-{
-inline void PrintTo(const Tile& t, std::ostream* os) { *os << "(" << t.i << ", " << t.j << ")"; }
-}  // namespace online_coverage
 
 namespace
 {

@@ -8,10 +8,11 @@
 #include <online_coverage/core/sensor.h>
 #include <online_coverage/render/snapshot.h>
 
+#include "test_support.h"
+
 #include <gtest/gtest.h>
 #include <stb/stb_image.h>
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -361,26 +362,13 @@ TEST_F(RenderTest, FileNameOfABenchmarkRun)
 
 // ---- The coverage_snapshot CLI ----
 
-struct Result
-{
-  int status;
-  std::string output;  //!< stdout and stderr
-};
+using oc::testing_support::CommandResult;
+using oc::testing_support::Stderr;
 
-/// Runs coverage_snapshot with args (and environment assignments "NAME=value ..." before it).
-Result runCli(const std::string& args, const std::string& env = "")
+/// Runs coverage_snapshot with args (and environment assignments "NAME=value ..." before it), stderr into out.
+CommandResult runCli(const std::string& args, const std::string& env = "")
 {
-  const std::string command = env + " " + std::string(COVERAGE_SNAPSHOT) + " " + args + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr)
-    return { -1, "popen failed" };
-  std::string out;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0)
-    out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  return { WIFEXITED(status) ? WEXITSTATUS(status) : -1, out };
+  return oc::testing_support::runCommand(env + " " + std::string(COVERAGE_SNAPSHOT) + " " + args, Stderr::kMerge);
 }
 
 class SnapshotCliTest : public RenderTest
@@ -400,8 +388,8 @@ protected:
 TEST_F(SnapshotCliTest, WritesAPng)
 {
   const std::string out = (dir_ / "ok.png").string();
-  const Result r = runCli("--json " + json_ + " --out " + out + " --width 600");
-  EXPECT_EQ(r.status, 0) << r.output;
+  const CommandResult r = runCli("--json " + json_ + " --out " + out + " --width 600");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
   int w = 0, h = 0, c = 0;
   ASSERT_TRUE(stbi_info(out.c_str(), &w, &h, &c)) << out;
   EXPECT_EQ(w, 600);
@@ -424,10 +412,10 @@ TEST_F(SnapshotCliTest, BadInputExitsWithOneClearError)
   };
   for (const auto& [args, fragment] : cases)
   {
-    const Result r = runCli(args);
-    EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
-    EXPECT_NE(r.output.find(fragment), std::string::npos) << args << "\n" << r.output;
-    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << args << "\n" << r.output;
+    const CommandResult r = runCli(args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find(fragment), std::string::npos) << args << "\n" << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << "\n" << r.out;
   }
   EXPECT_FALSE(fs::exists(out));
 }
@@ -439,9 +427,9 @@ TEST_F(SnapshotCliTest, NoOsMesaIsAClearError)
            { "ONLINE_COVERAGE_OSMESA=/nonexistent/libOSMesa.so.8", "OSMesa is not available" },
            { "GALLIUM_DRIVER=no_such_driver", "GALLIUM_DRIVER=no_such_driver" } })
   {
-    const Result r = runCli("--json " + json_ + " --out " + out, env);
-    EXPECT_EQ(r.status, 2) << env << "\n" << r.output;
-    EXPECT_NE(r.output.find(fragment), std::string::npos) << env << "\n" << r.output;
+    const CommandResult r = runCli("--json " + json_ + " --out " + out, env);
+    EXPECT_EQ(r.exit_code, 2) << env << "\n" << r.out;
+    EXPECT_NE(r.out.find(fragment), std::string::npos) << env << "\n" << r.out;
   }
   EXPECT_FALSE(fs::exists(out));
 }
@@ -466,9 +454,9 @@ TEST_F(SnapshotCliTest, MalformedOrEmptyJson)
            { empty_json, "no regions" },
            { none_json, "holds no runs" } })
   {
-    const Result r = runCli("--json " + json + " --out " + out);
-    EXPECT_EQ(r.status, 2) << json << "\n" << r.output;
-    EXPECT_NE(r.output.find(fragment), std::string::npos) << json << "\n" << r.output;
+    const CommandResult r = runCli("--json " + json + " --out " + out);
+    EXPECT_EQ(r.exit_code, 2) << json << "\n" << r.out;
+    EXPECT_NE(r.out.find(fragment), std::string::npos) << json << "\n" << r.out;
   }
   EXPECT_FALSE(fs::exists(out));
 }
@@ -508,8 +496,8 @@ TEST_F(SnapshotCliTest, DrawsASavedStateOnItsOwnWithTheMapNameInTheTitle)
   {
     const std::string out = (dir_ / "state.png").string();
     fs::remove(out);
-    const Result r = runCli(args + " --out " + out + " --width 400");
-    EXPECT_EQ(r.status, 0) << args << "\n" << r.output;
+    const CommandResult r = runCli(args + " --out " + out + " --width 400");
+    EXPECT_EQ(r.exit_code, 0) << args << "\n" << r.out;
     int w = 0, h = 0, c = 0;
     ASSERT_TRUE(stbi_info(out.c_str(), &w, &h, &c)) << args;
     EXPECT_EQ(w, 400);
@@ -540,15 +528,15 @@ TEST_F(SnapshotCliTest, DrawsARunJsonWithTileStatesWithoutItsMap)
   ASSERT_EQ(back.size(), 1u);
   EXPECT_EQ(back[0].tile_states, run.tile_states);
   const std::string out = (dir_ / "nodelet_run.png").string();
-  const Result r = runCli("--json " + json + " --out " + out + " --width 400");
-  EXPECT_EQ(r.status, 0) << r.output;
+  const CommandResult r = runCli("--json " + json + " --out " + out + " --width 400");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
   EXPECT_TRUE(fs::exists(out));
   // Without tile states the map is needed, as before.
   run.tile_states.clear();
   oc::writeRunsJson(json, { run });
-  const Result no_states = runCli("--json " + json + " --out " + out);
-  EXPECT_EQ(no_states.status, 2);
-  EXPECT_NE(no_states.output.find("'ros:map' is found neither"), std::string::npos) << no_states.output;
+  const CommandResult no_states = runCli("--json " + json + " --out " + out);
+  EXPECT_EQ(no_states.exit_code, 2);
+  EXPECT_NE(no_states.out.find("'ros:map' is found neither"), std::string::npos) << no_states.out;
 }
 
 TEST_F(SnapshotCliTest, ABadStateIsOneClearErrorAndIsKept)
@@ -563,17 +551,17 @@ TEST_F(SnapshotCliTest, ABadStateIsOneClearErrorAndIsKept)
   }
   std::ofstream(manifest, std::ios::trunc) << text.substr(0, text.size() / 2);
   const std::string out = (dir_ / "bad_state.png").string();
-  const Result r = runCli("--state " + folder + " --out " + out);
-  EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find(manifest + ": truncated"), std::string::npos) << r.output;
-  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  const CommandResult r = runCli("--state " + folder + " --out " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find(manifest + ": truncated"), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
   EXPECT_FALSE(fs::exists(out));
   std::ifstream f(manifest);
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()),
             text.substr(0, text.size() / 2));
-  const Result missing = runCli("--state " + (dir_ / "no_state_here").string() + " --out " + out);
-  EXPECT_EQ(missing.status, 2);
-  EXPECT_NE(missing.output.find("no_state_here"), std::string::npos) << missing.output;
+  const CommandResult missing = runCli("--state " + (dir_ / "no_state_here").string() + " --out " + out);
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.out.find("no_state_here"), std::string::npos) << missing.out;
 }
 
 }  // namespace

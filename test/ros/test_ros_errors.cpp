@@ -3,6 +3,8 @@
 // (COVERAGE_NODE, SIMULATED_ROBOT_NODE), not through rosrun, which walks the whole package folder.
 #include <online_coverage/core/run_state.h>
 
+#include "../test_support.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -11,11 +13,9 @@
 #include <unistd.h>
 #include <ros/ros.h>
 
-#include <array>
 #include <cstdio>
 #include <memory>
 #include <string>
-#include <sys/wait.h>
 
 namespace
 {
@@ -25,18 +25,12 @@ struct Output
   std::string text;
 };
 
+/// Runs a command line, its stderr with its stdout.
 Output run(const std::string& cmd)
 {
-  std::array<char, 4096> buf{};
-  std::string text;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p)
-    return { -1, "" };
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0)
-    text.append(buf.data(), n);
-  const int rc = pclose(p);
-  return { WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, text };
+  using online_coverage::testing_support::Stderr;
+  const auto r = online_coverage::testing_support::runCommand(cmd, Stderr::kMerge);
+  return { r.exit_code, r.out };
 }
 
 }  // namespace
