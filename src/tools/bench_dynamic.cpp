@@ -1,4 +1,5 @@
 #include "bench_dynamic.h"
+#include "cli_args.h"
 #include "sim_robot.h"
 
 #include <online_coverage/core/coverage.h>
@@ -27,12 +28,6 @@ namespace bench
 {
 namespace
 {
-[[noreturn]] void die(const std::string& message)
-{
-  std::cerr << "coverage_bench: " << message << "\n";
-  std::exit(2);
-}
-
 using Robot = SimRobot;
 
 struct Result
@@ -45,6 +40,78 @@ struct Result
   std::size_t wall_collisions = 0, obstacle_collisions = 0, struck_while_stopped = 0;
   ExecutorStats stats;
 };
+
+/// A contact with a moving obstacle or furniture at time t: the robot's fault when it moved into it (faster
+/// towards it than the obstacle towards the robot), else it was struck while stopping or stopped.
+void recordContact(Result& res, const Scenario& scenario, const Robot& robot, int which, const Eigen::Vector2d& p,
+                   double t, double sub, bool verbose, ExecutionState state)
+{
+  // Who moved into whom: the robot's speed towards the obstacle against the obstacle's towards the robot.
+  double towards_robot = 0.0, robot_towards = 0.0;
+  const Eigen::Vector2d forward(std::cos(robot.pose.z()), std::sin(robot.pose.z()));
+  if (which > 0)
+  {
+    const MovingDisc& d = scenario.discs[which - 1];
+    const Eigen::Vector2d c = d.position(t);
+    const Eigen::Vector2d u = (p - c).normalized();
+    towards_robot = ((c - d.position(t - sub)) / sub).dot(u);
+    robot_towards = -(forward * robot.v).dot(u);
+  }
+  else
+    robot_towards = robot.v;  // furniture stands still (it may appear on the robot: then v is 0)
+  const bool robot_fault = robot_towards > 0.01 && robot_towards >= towards_robot;
+  (robot_fault ? res.obstacle_collisions : res.struck_while_stopped) += 1;
+  if (verbose)
+    std::fprintf(stderr, "  t=%.2f s: %s %s, robot at (%.2f, %.2f) %s at %.2f m/s, %s\n", t,
+                 robot_fault ? "ran into" : "was walked into by",
+                 which > 0 ? scenario.discs[which - 1].name.c_str() : scenario.furniture[-which - 1].name.c_str(),
+                 p.x(), p.y(), robot.goal ? "driving" : "braking", robot.v, toString(state));
+}
+
+/// Hands the scan's valid readings to the executor (its end points in the map, and which are hits).
+void observeScan(CoverageExecutor& exec, const mapping::LaserScan& scan, const Eigen::Vector2d& robot, double now)
+{
+  std::vector<Eigen::Vector2d> ends;
+  std::vector<std::uint8_t> hits;
+  ends.reserve(scan.size());
+  hits.reserve(scan.size());
+  for (std::size_t k = 0; k < scan.size(); ++k)
+  {
+    const double range = scan.ranges[k];
+    if (!std::isfinite(range) || range < scan.min_range || range > scan.max_range)
+      continue;
+    ends.push_back(scan.pointInMap(k).head<2>());
+    hits.push_back(range < scan.max_range ? 1 : 0);
+  }
+  exec.observeScan(robot, std::move(ends), std::move(hits), now);
+}
+
+/// The end of a run: its free tiles covered, unseen or unreachable, and its blocked tiles, explained when an
+/// obstacle of the scenario still covers them at the end (last).
+void tally(Result& res, const GroundTruth& truth, const CoverageModel& model, const std::vector<Tile>& blocked,
+           const ObstacleSnapshot& last, const Tile& start)
+{
+  const std::vector<std::uint8_t> reach = reachableFrom(truth, start);
+  // Blocked tiles that are free in the static map (the others are walls the mapping saw free for a while), and
+  // of those the ones an obstacle of the scenario still covers at the end.
+  for (const Tile& t : blocked)
+    if (reach[static_cast<std::size_t>(model.index(t))])
+    {
+      ++res.blocked;
+      res.blocked_explained += last.overlapsDisc(model.tileCenter(t), 0.75 * model.tileSize(), 0.0) ? 1 : 0;
+    }
+  res.blocked_other = blocked.size() - res.blocked;
+  for (std::size_t k = 0; k < reach.size(); ++k)
+  {
+    if (!reach[k])
+      continue;
+    ++res.free_tiles;
+    const TileState s = model.stateAt(static_cast<int>(k));
+    res.covered += s == TileState::kCovered;
+    res.unseen += s == TileState::kUnknown;
+    res.unreachable += s == TileState::kUnreachable;
+  }
+}
 
 Result runOnce(const GroundTruth& truth, const Scenario& scenario, const std::string& planner_name,
                const DynamicOptions& options, const SensorOptions& sensor_options)
@@ -97,28 +164,7 @@ Result runOnce(const GroundTruth& truth, const Scenario& scenario, const std::st
       int which = 0;
       const bool hit = !scenario.empty() && scenario.snapshot(t).overlapsDisc(p, r, 0.005, &which);
       if (hit && !in_obstacle)
-      {
-        // Who moved into whom: the robot's speed towards the obstacle against the obstacle's towards the robot.
-        double towards_robot = 0.0, robot_towards = 0.0;
-        const Eigen::Vector2d forward(std::cos(robot.pose.z()), std::sin(robot.pose.z()));
-        if (which > 0)
-        {
-          const MovingDisc& d = scenario.discs[which - 1];
-          const Eigen::Vector2d c = d.position(t);
-          const Eigen::Vector2d u = (p - c).normalized();
-          towards_robot = ((c - d.position(t - sub)) / sub).dot(u);
-          robot_towards = -(forward * robot.v).dot(u);
-        }
-        else
-          robot_towards = robot.v;  // furniture stands still (it may appear on the robot: then v is 0)
-        const bool robot_fault = robot_towards > 0.01 && robot_towards >= towards_robot;
-        (robot_fault ? res.obstacle_collisions : res.struck_while_stopped) += 1;
-        if (options.verbose)
-          std::fprintf(stderr, "  t=%.2f s: %s %s, robot at (%.2f, %.2f) %s at %.2f m/s, %s\n", t,
-                       robot_fault ? "ran into" : "was walked into by",
-                       which > 0 ? scenario.discs[which - 1].name.c_str() : scenario.furniture[-which - 1].name.c_str(),
-                       p.x(), p.y(), robot.goal ? "driving" : "braking", robot.v, toString(exec.state()));
-      }
+        recordContact(res, scenario, robot, which, p, t, sub, options.verbose, exec.state());
       in_obstacle = hit;
     }
     now += control;
@@ -130,20 +176,7 @@ Result runOnce(const GroundTruth& truth, const Scenario& scenario, const std::st
         sensor.setDynamicObstacles(scenario.snapshot(now));
       sensor.sense(pose, model);
       exec.scanInserted();
-      const mapping::LaserScan& scan = sensor.lastScan();
-      std::vector<Eigen::Vector2d> ends;
-      std::vector<std::uint8_t> hits;
-      ends.reserve(scan.size());
-      hits.reserve(scan.size());
-      for (std::size_t k = 0; k < scan.size(); ++k)
-      {
-        const double range = scan.ranges[k];
-        if (!std::isfinite(range) || range < scan.min_range || range > scan.max_range)
-          continue;
-        ends.push_back(scan.pointInMap(k).head<2>());
-        hits.push_back(range < scan.max_range ? 1 : 0);
-      }
-      exec.observeScan(robot.pose.head<2>(), std::move(ends), std::move(hits), now);
+      observeScan(exec, sensor.lastScan(), robot.pose.head<2>(), now);
     }
     exec.update({ robot.pose.x(), robot.pose.y(), robot.pose.z() }, now);
     if (exec.takeCancel())
@@ -160,28 +193,7 @@ Result runOnce(const GroundTruth& truth, const Scenario& scenario, const std::st
   res.stats = exec.stats();
   res.seconds = (res.complete ? exec.stats().completed_at : now) - exec.stats().started_at;
   res.length = exec.stats().travelled;
-  const std::vector<std::uint8_t> reach = reachableFrom(truth, start);
-  const ObstacleSnapshot last = scenario.snapshot(now);
-  const std::vector<Tile> blocked = exec.blockedTiles();
-  // Blocked tiles that are free in the static map (the others are walls the mapping saw free for a while), and
-  // of those the ones an obstacle of the scenario still covers at the end.
-  for (const Tile& t : blocked)
-    if (reach[static_cast<std::size_t>(model.index(t))])
-    {
-      ++res.blocked;
-      res.blocked_explained += last.overlapsDisc(model.tileCenter(t), 0.75 * model.tileSize(), 0.0) ? 1 : 0;
-    }
-  res.blocked_other = blocked.size() - res.blocked;
-  for (std::size_t k = 0; k < reach.size(); ++k)
-  {
-    if (!reach[k])
-      continue;
-    ++res.free_tiles;
-    const TileState s = model.stateAt(static_cast<int>(k));
-    res.covered += s == TileState::kCovered;
-    res.unseen += s == TileState::kUnknown;
-    res.unreachable += s == TileState::kUnreachable;
-  }
+  tally(res, truth, model, exec.blockedTiles(), scenario.snapshot(now), start);
   return res;
 }
 
@@ -198,7 +210,7 @@ double median(std::vector<double> v)
 int runDynamic(const DynamicOptions& options, const SensorOptions& sensor, std::ostream& out)
 {
   if (sensor.name != "laser")
-    die("--dynamic needs the laser sensor (the moving obstacles are seen by its beams)");
+    cli::fail("--dynamic needs the laser sensor (the moving obstacles are seen by its beams)");
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
   out << "## Dynamic scenarios (issue 13)\n\n"
       << "| scenario | planner | complete | covered / static-free | blocked static-free (explained) | unseen | unreachable | "
@@ -218,17 +230,17 @@ int runDynamic(const DynamicOptions& options, const SensorOptions& sensor, std::
       if (map.empty())
         map = options.map;
       if (map.empty())
-        die(path + ": the scenario names no map: give one with --map");
+        cli::fail(path + ": the scenario names no map: give one with --map");
       truth = loadWorld(map, options.robot_radius, sensor);
       scenario = loadScenario(path, truth);
     }
     catch (const ScenarioError& e)
     {
-      die(e.what());
+      cli::fail(e.what());
     }
     catch (const MapLoadError& e)
     {
-      die(path + ": " + e.what());
+      cli::fail(path + ": " + e.what());
     }
     const Scenario none;
     for (const std::string& planner : options.planners)
@@ -304,7 +316,7 @@ int runDynamic(const DynamicOptions& options, const SensorOptions& sensor, std::
     std::ofstream f(options.json);
     f << runs.dump(2) << "\n";
     if (!f)
-      die(options.json + ": cannot write the JSON");
+      cli::fail(options.json + ": cannot write the JSON");
   }
   return status;
 }
