@@ -5,16 +5,13 @@
 #include "raster.h"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <iostream>
-#include <memory>
-#include <optional>
 #include <sstream>
-#include <unordered_set>
 
 namespace online_coverage
 {
