@@ -7,9 +7,9 @@ report only: it does not change the exit status).
 
 The function finder reads the package's style (Allman braces, namespaces not indented): a function defined at
 namespace scope opens with a "{" alone in column 0 and closes with the next "}" in column 0. Member functions
-defined inside a class body are not measured. The count runs from the line after the signature's last line
-to the closing brace, both braces included, as clang-tidy's readability-function-size LineThreshold does
-within a line or two.
+defined inside a class body are not measured. A function's length is the line count clang-tidy's
+readability-function-size gives it (LineThreshold): from the opening brace's line to the line before the
+closing brace.
 
 Usage: scripts/check_sizes.py [--functions] [--root DIR]
 """
@@ -74,7 +74,7 @@ def long_functions(path, limit):
             end = k + 1
             while end < len(lines) and lines[end] != "}" and not lines[end].startswith("};"):
                 end += 1
-            length = end - k + 1
+            length = end - k
             if "(" in signature and length > limit and not signature.startswith(("struct", "class", "enum")):
                 found.append((s + 1, length, signature[:100]))
             k = end
