@@ -116,8 +116,8 @@ def main():
                     print("%s:%d: function of %d lines: %s" % (rel, line, length, signature))
 
     if over:
-        print("check_sizes: %d file(s) of src/ over %d lines and not on the allow-list of %s"
-              % (len(over), MAX_FILE_LINES, os.path.relpath(os.path.abspath(__file__), root)), file=sys.stderr)
+        print("check_sizes: %d file(s) of src/ over %d lines and not on the allow-list (ALLOWED_LONG_FILES in %s)"
+              % (len(over), MAX_FILE_LINES, os.path.abspath(__file__)), file=sys.stderr)
         return 1
     return 0
 
