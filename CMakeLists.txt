@@ -46,14 +46,20 @@ add_library(online_coverage_core
   src/core/coverage_model.cpp
   src/core/grid_search.cpp
   src/core/map_io.cpp
+  src/core/ground_truth.cpp
+  src/core/ascii_map.cpp
+  src/core/reachability.cpp
   src/core/map_generator.cpp
+  src/core/backtracking_planner.cpp
   src/core/planners.cpp
   src/core/astar.cpp
   src/core/dstar_lite.cpp
   src/core/twps.cpp
   src/core/run.cpp
+  src/core/run_json.cpp
   src/core/executor.cpp
   src/core/run_state.cpp
+  src/core/run_state_json.cpp
   src/core/sensor.cpp
   src/core/limits.cpp
   src/core/coverage_area.cpp
@@ -73,7 +79,7 @@ target_link_libraries(online_coverage_planner_plugins online_coverage_core ${cat
 
 # ---- The benchmark CLI: runs without a ROS master ----
 add_executable(coverage_bench src/tools/coverage_bench.cpp src/tools/bench_table.cpp src/tools/bench_sensors.cpp
-  src/tools/bench_dynamic.cpp src/tools/bench_json_stream.cpp)
+  src/tools/bench_dynamic.cpp src/tools/bench_json_stream.cpp src/tools/bench_options.cpp src/tools/cli_args.cpp)
 target_link_libraries(coverage_bench online_coverage_core nlohmann_json::nlohmann_json)
 target_compile_definitions(coverage_bench PRIVATE ONLINE_COVERAGE_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps")
 
@@ -206,6 +212,9 @@ pkg_check_modules(OC_FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 pkg_check_modules(OC_PNG REQUIRED IMPORTED_TARGET libpng)
 add_library(online_coverage_render
   src/render/snapshot.cpp
+  src/render/snapshot_render.cpp
+  src/render/raster.cpp
+  src/render/labels.cpp
   src/render/osmesa_api.cpp
   src/render/text.cpp
   src/render/png.cpp
@@ -214,7 +223,7 @@ add_library(online_coverage_render
 target_include_directories(online_coverage_render PUBLIC include PRIVATE ${OSMESA_INCLUDE_DIRS})
 target_link_libraries(online_coverage_render PUBLIC online_coverage_core
   PRIVATE PkgConfig::OC_FREETYPE PkgConfig::OC_PNG ${CMAKE_DL_LIBS})
-add_executable(coverage_snapshot src/tools/coverage_snapshot.cpp)
+add_executable(coverage_snapshot src/tools/coverage_snapshot.cpp src/tools/cli_args.cpp)
 target_link_libraries(coverage_snapshot online_coverage_render)
 target_link_libraries(coverage_bench online_coverage_render)
 install(TARGETS online_coverage_render

@@ -1,11 +1,15 @@
 // Full coverage runs on the package's maps and on generated buildings, with every planner and criterion.
+#include <online_coverage/core/ascii_map.h>
 #include <online_coverage/core/coverage.h>
 #include <online_coverage/core/grid_search.h>
 #include <online_coverage/core/map_generator.h>
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/core/planners.h>
+#include <online_coverage/core/reachability.h>
 #include <online_coverage/core/run.h>
 #include <online_coverage/core/sensor.h>
+
+#include "test_support.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -24,11 +28,6 @@
 namespace oc = online_coverage;
 namespace fs = std::filesystem;
 using oc::Tile;
-
-namespace online_coverage
-{
-inline void PrintTo(const Tile& t, std::ostream* os) { *os << "(" << t.i << ", " << t.j << ")"; }
-}  // namespace online_coverage
 
 namespace
 {

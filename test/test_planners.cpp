@@ -1,8 +1,11 @@
 // The backtracking planners: one conformance suite over every planner, plus TWPS and D* Lite specifics.
+#include <online_coverage/core/ascii_map.h>
 #include <online_coverage/core/grid_search.h>
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/core/planners.h>
 #include <online_coverage/core/sensor.h>
+
+#include "test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -22,11 +25,6 @@ namespace oc = online_coverage;
 using oc::PlanStatus;
 using oc::Tile;
 using oc::TileState;
-
-namespace online_coverage
-{
-inline void PrintTo(const Tile& t, std::ostream* os) { *os << "(" << t.i << ", " << t.j << ")"; }
-}  // namespace online_coverage
 
 namespace
 {
