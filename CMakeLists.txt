@@ -60,7 +60,9 @@ catkin_package(
 
 # The ROS-free core: the tile model, map loading, sensing, the coverage loop, the planners, the run records.
 add_library(online_coverage_core
+  src/core/ascii_map.cpp
   src/core/astar.cpp
+  src/core/backtracking_planner.cpp
   src/core/backtracking_points.cpp
   src/core/coverage.cpp
   src/core/coverage_area.cpp
@@ -68,12 +70,16 @@ add_library(online_coverage_core
   src/core/dstar_lite.cpp
   src/core/executor.cpp
   src/core/grid_search.cpp
+  src/core/ground_truth.cpp
   src/core/limits.cpp
   src/core/map_generator.cpp
   src/core/map_io.cpp
   src/core/planners.cpp
+  src/core/reachability.cpp
   src/core/run.cpp
+  src/core/run_json.cpp
   src/core/run_state.cpp
+  src/core/run_state_json.cpp
   src/core/scenario.cpp
   src/core/sensor.cpp
   src/core/strategy.cpp
@@ -99,9 +105,12 @@ target_link_libraries(online_coverage_mapping PUBLIC online_coverage_core ${OCTO
 # Offscreen snapshots (ROS-free): a run drawn into an OSMesa context, FreeType text, libpng output.
 # libOSMesa is dlopen'ed at run time (src/render/osmesa_api.h): its headers are needed, not its link.
 add_library(online_coverage_render
+  src/render/labels.cpp
   src/render/osmesa_api.cpp
   src/render/png.cpp
+  src/render/raster.cpp
   src/render/snapshot.cpp
+  src/render/snapshot_render.cpp
   src/render/text.cpp
 )
 target_include_directories(online_coverage_render PUBLIC include PRIVATE ${OSMESA_INCLUDE_DIRS})
@@ -141,19 +150,24 @@ add_dependencies(online_coverage_rviz ${PROJECT_NAME}_generate_messages_cpp)
 
 ## Executables
 
-# Command-line tools; they run without a ROS master.
+# Command-line tools; they run without a ROS master. One argument parser for both (not installed).
+add_library(online_coverage_cli STATIC src/tools/cli_args.cpp)
+target_include_directories(online_coverage_cli PUBLIC src/tools)
+
 add_executable(coverage_bench
   src/tools/bench_dynamic.cpp
   src/tools/bench_json_stream.cpp
+  src/tools/bench_options.cpp
   src/tools/bench_sensors.cpp
   src/tools/bench_table.cpp
   src/tools/coverage_bench.cpp
 )
-target_link_libraries(coverage_bench online_coverage_mapping online_coverage_render nlohmann_json::nlohmann_json)
+target_link_libraries(coverage_bench online_coverage_cli online_coverage_mapping online_coverage_render
+  nlohmann_json::nlohmann_json)
 target_compile_definitions(coverage_bench PRIVATE ONLINE_COVERAGE_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps")
 
 add_executable(coverage_snapshot src/tools/coverage_snapshot.cpp)
-target_link_libraries(coverage_snapshot online_coverage_render)
+target_link_libraries(coverage_snapshot online_coverage_cli online_coverage_render)
 
 # The execution layer against a kinematic robot, in simulated time: lanes against stop and go.
 add_executable(execution_bench src/tools/execution_bench.cpp)

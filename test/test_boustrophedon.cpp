@@ -1,10 +1,14 @@
 // Online boustrophedon motion (Algorithm 1) and the coverage loop's step() API (Algorithm 3).
+#include <online_coverage/core/ascii_map.h>
 #include <online_coverage/core/coverage.h>
 #include <online_coverage/core/map_generator.h>
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/core/planners.h>
+#include <online_coverage/core/reachability.h>
 #include <online_coverage/core/run.h>
 #include <online_coverage/core/sensor.h>
+
+#include "test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -19,11 +23,6 @@ namespace oc = online_coverage;
 using oc::StepType;
 using oc::Tile;
 using oc::TileState;
-
-namespace online_coverage
-{
-inline void PrintTo(const Tile& t, std::ostream* os) { *os << "(" << t.i << ", " << t.j << ")"; }
-}  // namespace online_coverage
 
 namespace
 {

@@ -1,9 +1,12 @@
 // The planners through pluginlib (no roscore needed): declared, loadable, named and working.
+#include <online_coverage/core/ascii_map.h>
 #include <online_coverage/core/backtracking_planner.h>
 #include <online_coverage/core/grid_search.h>
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/core/planners.h>
 #include <online_coverage/core/sensor.h>
+
+#include "test_support.h"
 
 #include <gtest/gtest.h>
 #include <pluginlib/class_loader.hpp>
@@ -15,11 +18,6 @@
 
 namespace oc = online_coverage;
 using oc::Tile;
-
-namespace online_coverage
-{
-inline void PrintTo(const Tile& t, std::ostream* os) { *os << "(" << t.i << ", " << t.j << ")"; }
-}  // namespace online_coverage
 
 namespace
 {
