@@ -28,6 +28,10 @@ goal_tolerance: 0.1        # double [m]: arrival at a waypoint, in (0, tile]; <=
 progress_timeout: 20.0     # double [s]: no progress towards a goal for this long fails the try (retried once)
 continuous_lanes: true     # bool: one goal per boustrophedon lane (false: one goal per tile, stop and go)
 max_reoffers: 2            # int: how often a tile marked unreachable is offered again
+wait_for_clear: 10.0       # double [s]: stopped for an obstacle that appeared in the way, wait this long for it to leave, then replan (0: at once)
+lookahead: 0.6             # double [m]: how far ahead along the goal's path scans are watched for obstacles (> the base's braking distance)
+clearance: 0.1             # double [m]: the watched corridor is the robot's sweep widened by this on each side
+max_redirects: 8           # int: replans of one backtrack target before it is given up (its tiles reported as blocked)
 control_rate: 20.0         # double [Hz]: coverage control loop
 visualization_rate: 2.0    # double [Hz]: ~tiles, ~markers, paths, ~status
 plan_rate: 1.0             # double [Hz]: passive mode's plan preview

@@ -30,6 +30,9 @@
   <arg name="start" default="[]" doc="the simulated robot's start [x, y] in metres ([]: near the map centre)"/>
   <arg name="start_yaw" default="0.0" doc="the simulated robot's start heading [rad]"/>
   <arg name="watch_required" default="true" doc="with watch: the launch ends when coverage_watch exits (complete, or timeout); false: it keeps running"/>
+  <arg name="obstacles" default="" doc="a scenario file (maps/scenarios/*.yaml): moving obstacles the simulated laser sees ('': none)"/>
+  <arg name="clear_obstacles" default="false" doc="the coverage's ~clear_obstacles: obstacle tiles seen free again become free (true with moving obstacles)"/>
+  <arg name="wait_for_clear" default="10.0" doc="the coverage's ~wait_for_clear [s]"/>
   <arg name="rviz_required" default="false" doc="with rviz: the launch ends when rviz is closed (scripts/demo.sh --rviz)"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -52,6 +55,7 @@
     <param name="xy_goal_tolerance" value="$(arg xy_goal_tolerance)"/>
     <param name="abort_every" value="$(arg abort_every)"/>
     <param name="start_yaw" value="$(arg start_yaw)"/>
+    <param name="obstacles" value="$(arg obstacles)"/>
     <rosparam param="start" subst_value="true">$(arg start)</rosparam>
     <remap unless="$(arg use_move_base)" from="goal" to="coverage/goal"/>
     <remap if="$(arg use_move_base)" from="goal" to="simulated_robot/unused_goal"/>
@@ -69,6 +73,8 @@
     <param name="goal_tolerance" value="$(arg goal_tolerance)"/>
     <param name="progress_timeout" value="$(arg progress_timeout)"/>
     <param name="continuous_lanes" value="$(arg continuous_lanes)"/>
+    <param name="clear_obstacles" value="$(arg clear_obstacles)"/>
+    <param name="wait_for_clear" value="$(arg wait_for_clear)"/>
     <rosparam param="grid_origin" subst_value="true">$(arg grid_origin)</rosparam>
     <rosparam param="grid_size" subst_value="true">$(arg grid_size)</rosparam>
     <rosparam param="coverage_polygon" subst_value="true">$(arg coverage_polygon)</rosparam>

@@ -56,3 +56,8 @@ uint32 scan_queue_peak         # the most that ever waited (at most ~scan_queue_
 bool preview                   # true in passive mode (~drive false, bag.launch): the counts, the coverage rate
                                # and the lengths are those of a plan preview on what has been sensed; nothing
                                # is driven or covered
+# a changing world (appended, issue 13)
+uint32 blocked_tiles           # tiles seen free that an obstacle that appeared blocks now (at completion: the
+                               # tiles that stayed blocked, not covered; run.json's "blocked_tiles")
+uint32 obstacle_stops          # stops for an obstacle in the corridor ahead or at a lane it cut
+uint32 obstacle_replans        # waits that ran out (~wait_for_clear): the lane or backtrack replanned around it

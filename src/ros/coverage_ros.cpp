@@ -113,6 +113,10 @@ CoverageRosParams CoverageRosParams::load(const ros::NodeHandle& pnh)
   params::readParam(pnh, "progress_timeout", p.progress_timeout);
   params::readParam(pnh, "continuous_lanes", p.continuous_lanes);
   params::readParam(pnh, "max_reoffers", p.max_reoffers);
+  params::readParam(pnh, "wait_for_clear", p.wait_for_clear);
+  params::readParam(pnh, "lookahead", p.lookahead);
+  params::readParam(pnh, "clearance", p.clearance);
+  params::readParam(pnh, "max_redirects", p.max_redirects);
   params::readParam(pnh, "control_rate", p.control_rate);
   params::readParam(pnh, "visualization_rate", p.visualization_rate);
   params::readParam(pnh, "plan_rate", p.plan_rate);
@@ -138,7 +142,7 @@ CoverageRosParams CoverageRosParams::load(const ros::NodeHandle& pnh)
   else
     params::readParam(pnh, "coverage_polygon", p.coverage_polygon, 2);
   // A misspelt private parameter would silently keep its default: name it.
-  params::warnUnknownParams(pnh, { "backtracking_planner", "robot_radius", "criterion", "selection", "strategy", "fallback", "grid_origin", "grid_size", "map_frame", "base_frame", "scan_topic", "cloud_topic", "prior_topic", "octomap_resolution", "obstacle_rule", "z_min", "z_max", "free_fraction", "max_range", "drive", "use_move_base", "move_base_action", "goal_tolerance", "progress_timeout", "continuous_lanes", "max_reoffers", "control_rate", "visualization_rate", "plan_rate", "tf_timeout", "output_dir", "snapshot_period", "snapshot_width", "autosave_period", "resume_from", "map_name", "max_octree_mb", "scan_queue_size", "tf_cache", "clear_obstacles", "reopen_probability", "linear_update", "angular_update", "coverage_polygon", "max_grid_tiles" });
+  params::warnUnknownParams(pnh, { "backtracking_planner", "robot_radius", "criterion", "selection", "strategy", "fallback", "grid_origin", "grid_size", "map_frame", "base_frame", "scan_topic", "cloud_topic", "prior_topic", "octomap_resolution", "obstacle_rule", "z_min", "z_max", "free_fraction", "max_range", "drive", "use_move_base", "move_base_action", "goal_tolerance", "progress_timeout", "continuous_lanes", "max_reoffers", "wait_for_clear", "lookahead", "clearance", "max_redirects", "control_rate", "visualization_rate", "plan_rate", "tf_timeout", "output_dir", "snapshot_period", "snapshot_width", "autosave_period", "resume_from", "map_name", "max_octree_mb", "scan_queue_size", "tf_cache", "clear_obstacles", "reopen_probability", "linear_update", "angular_update", "coverage_polygon", "max_grid_tiles" });
   return p;
 }
 
@@ -170,6 +174,13 @@ void CoverageRosParams::validate() const
   positive("progress_timeout", progress_timeout);
   if (max_reoffers < 0)
     bad("max_reoffers", std::to_string(max_reoffers), "must be >= 0");
+  if (!(wait_for_clear >= 0.0) || !std::isfinite(wait_for_clear))
+    bad("wait_for_clear", std::to_string(wait_for_clear), "must be a finite number of seconds >= 0 (0: replan at once)");
+  positive("lookahead", lookahead);
+  if (!(clearance >= 0.0) || !std::isfinite(clearance))
+    bad("clearance", std::to_string(clearance), "must be a finite number of metres >= 0");
+  if (max_redirects < 0)
+    bad("max_redirects", std::to_string(max_redirects), "must be >= 0");
   positive("control_rate", control_rate);
   positive("visualization_rate", visualization_rate);
   positive("plan_rate", plan_rate);
@@ -449,6 +460,10 @@ void CoverageRos::makeExecutor()
   exec.progress_timeout = params_.progress_timeout;
   exec.continuous_lanes = params_.continuous_lanes;
   exec.max_reoffers = params_.max_reoffers;
+  exec.wait_for_clear = params_.wait_for_clear;
+  exec.lookahead = params_.lookahead;
+  exec.clearance = params_.clearance;
+  exec.max_redirects = params_.max_redirects;
   executor_ = std::make_unique<CoverageExecutor>(*model_, *engine_, *planner_, exec);
   executor_->on_event = [](const std::string& line) { ROS_INFO_STREAM_NAMED(kLogger, line); };
   if (action_goal_active_ && move_base_)
@@ -619,6 +634,24 @@ void CoverageRos::insertScan(const sensor_msgs::LaserScan& msg, const geometry_m
     if (std::isinf(r) && r > 0)
       r = scan.max_range;
     scan.ranges.push_back(r);
+  }
+  // The executor watches the corridor ahead with every scan's end points in the map frame (the transform the scan
+  // is inserted with), whatever the mapping does with the scan (a motion filter, a full queue).
+  if (executor_ && params_.drive)
+  {
+    std::vector<Eigen::Vector2d> ends;
+    std::vector<std::uint8_t> hits;
+    ends.reserve(scan.ranges.size());
+    hits.reserve(scan.ranges.size());
+    for (std::size_t k = 0; k < scan.ranges.size(); ++k)
+    {
+      const double r = scan.ranges[k];
+      if (!std::isfinite(r) || r < scan.min_range || r > scan.max_range)
+        continue;
+      ends.push_back(scan.pointInMap(k).head<2>());
+      hits.push_back(r < scan.max_range ? 1 : 0);
+    }
+    executor_->observeScan({ scan.pose.x, scan.pose.y }, std::move(ends), std::move(hits), msg.header.stamp.toSec());
   }
   const std::size_t dropped_before = mapper_->stats().dropped_scans;
   const SenseResult result = mapper_->insertScan(scan, *model_);
@@ -1143,6 +1176,9 @@ void CoverageRos::publishStatus()
     s.goal_failures = static_cast<uint32_t>(x.failures);
     s.progress_timeouts = static_cast<uint32_t>(x.timeouts);
     s.travelled_distance = x.travelled;
+    s.blocked_tiles = static_cast<uint32_t>(executor_->blockedTiles().size());
+    s.obstacle_stops = static_cast<uint32_t>(x.obstacle_stops + x.lane_waits);
+    s.obstacle_replans = static_cast<uint32_t>(x.obstacle_replans);
     if (engine_->started())
       s.execution_seconds = (executor_->state() == ExecutionState::kComplete ? x.completed_at : ros::Time::now().toSec()) -
                             x.started_at;
@@ -1390,6 +1426,8 @@ CoverageRos::SaveJob CoverageRos::captureSave(bool full)
     {
       RunRecord r = runRecordFromState(state);  // with the tile states: coverage_snapshot draws it without a map
       job.runs.push_back(std::move(r));
+      if (params_.drive && executor_)
+        job.blocked = executor_->blockedTiles();
     }
     job.state = std::move(state);
   }
@@ -1428,7 +1466,19 @@ std::string CoverageRos::saveNow(bool full)
     const std::string octomap_path = (dir / "octomap.bt").string();
     const std::string run_path = (dir / "run.json").string();
     writeFileAtomic(octomap_path, job.octomap);
-    writeFileAtomic(run_path, runsToJson(job.runs) + "\n");
+    std::string json = runsToJson(job.runs);
+    // Issue 13: the tiles an obstacle that appeared still blocks (not covered, not dropped) as [i, j] pairs, the
+    // first member of the run's object (the run schema of the core has no such field).
+    if (const auto brace = json.find('{'); brace != std::string::npos)
+    {
+      std::ostringstream blocked;
+      blocked << "\"blocked_tiles\": [";
+      for (std::size_t k = 0; k < job.blocked.size(); ++k)
+        blocked << (k ? ", " : "") << "[" << job.blocked[k].i << ", " << job.blocked[k].j << "]";
+      blocked << "], ";
+      json.insert(brace + 1, blocked.str());
+    }
+    writeFileAtomic(run_path, json + "\n");
     written += (written.empty() ? "" : ", ") + octomap_path + " and " + run_path;
   }
   const double total_ms = std::chrono::duration<double, std::milli>(SteadyClock::now() - t0).count();

@@ -81,6 +81,11 @@ struct CoverageRosParams
   double progress_timeout = 20.0;     //!< [s] without progress towards the goal: the try failed
   bool continuous_lanes = true;       //!< one goal per lane (false: one per tile, stop and go)
   int max_reoffers = 2;               //!< how often an unreachable tile is offered again
+  // A changing world (issue 13): the scans' end points watch the corridor ahead (ExecutorOptions).
+  double wait_for_clear = 10.0;       //!< [s] stopped for an obstacle in the way: wait this long, then replan
+  double lookahead = 0.6;             //!< [m] how far ahead along the goal's path the corridor is watched
+  double clearance = 0.1;             //!< [m] the watched corridor: the disc's sweep widened by this each side
+  int max_redirects = 8;              //!< replans of one backtrack target before it is given up (reported blocked)
   double control_rate = 20.0;         //!< [Hz]
   double visualization_rate = 2.0;    //!< markers, tiles, paths [Hz]
   double plan_rate = 1.0;             //!< passive mode: plan preview [Hz]
@@ -204,6 +209,7 @@ private:
     std::optional<RunState> state;  //!< none before the coverage (or the passive preview) has started
     std::string octomap;            //!< the OcTree as .bt bytes
     std::vector<RunRecord> runs;    //!< run.json
+    std::vector<Tile> blocked;      //!< run.json's "blocked_tiles" (CoverageExecutor::blockedTiles)
     bool full = true;               //!< also octomap.bt and run.json (~save), not only the state (autosave)
   };
   SaveJob captureSave(bool full);  //!< needs mutex_
