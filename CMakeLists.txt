@@ -97,7 +97,13 @@ install(DIRECTORY maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # ---- The ROS layer: the coverage and simulated-robot classes, their nodelets and nodes ----
 add_library(online_coverage_ros
   src/ros/coverage_ros.cpp
+  src/ros/coverage_ros_goals.cpp
+  src/ros/coverage_ros_mapping.cpp
+  src/ros/coverage_ros_params.cpp
+  src/ros/coverage_ros_services.cpp
   src/ros/simulated_robot.cpp
+  src/ros/simulated_robot_goals.cpp
+  src/ros/simulated_robot_params.cpp
   src/ros/visualization.cpp
 )
 target_include_directories(online_coverage_ros PUBLIC include ${catkin_INCLUDE_DIRS})
@@ -287,8 +293,9 @@ endif()
 # rviz is a catkin package; its own find_package keeps catkin_* of the top-level call untouched.
 find_package(rviz REQUIRED)
 find_package(Qt5 REQUIRED COMPONENTS Widgets)
-# One translation unit: coverage_panel.cpp includes its moc output itself.
-add_library(online_coverage_rviz src/rviz/coverage_panel.cpp include/online_coverage/rviz/coverage_panel.h)
+# coverage_panel.cpp includes the moc output of coverage_panel.h itself.
+add_library(online_coverage_rviz src/rviz/coverage_panel.cpp src/rviz/coverage_panel_calls.cpp
+  src/rviz/coverage_panel_legend.cpp include/online_coverage/rviz/coverage_panel.h)
 set_target_properties(online_coverage_rviz PROPERTIES AUTOMOC ON)
 target_include_directories(online_coverage_rviz PRIVATE include ${catkin_INCLUDE_DIRS} ${rviz_INCLUDE_DIRS})
 target_link_libraries(online_coverage_rviz online_coverage_core ${rviz_LIBRARIES} Qt5::Widgets ${catkin_LIBRARIES})

@@ -1,7 +1,5 @@
 #include <online_coverage/ros/simulated_robot.h>
 
-#include <online_coverage/ros/param_reader.h>
-
 #include <online_coverage/core/grid_search.h>
 #include <online_coverage/core/planners.h>
 #include <online_coverage/core/sensor.h>
@@ -41,69 +39,6 @@ geometry_msgs::TransformStamped transform(const std::string& parent, const std::
 }
 
 }  // namespace
-
-SimulatedRobotParams SimulatedRobotParams::load(const ros::NodeHandle& pnh)
-{
-  SimulatedRobotParams p;
-  params::readParam(pnh, "map", p.map);
-  params::readParam(pnh, "robot_radius", p.robot_radius);
-  params::readParam(pnh, "start", p.start);
-  params::readParam(pnh, "start_yaw", p.start_yaw);
-  params::readParam(pnh, "map_frame", p.map_frame);
-  params::readParam(pnh, "odom_frame", p.odom_frame);
-  params::readParam(pnh, "base_frame", p.base_frame);
-  params::readParam(pnh, "laser_frame", p.laser_frame);
-  params::readParam(pnh, "beams", p.beams);
-  params::readParam(pnh, "fov", p.fov);
-  params::readParam(pnh, "range_min", p.range_min);
-  params::readParam(pnh, "range_max", p.range_max);
-  params::readParam(pnh, "angular_noise", p.angular_noise);
-  params::readParam(pnh, "range_noise", p.range_noise);
-  params::readParam(pnh, "seed", p.seed);
-  params::readParam(pnh, "mount_height", p.mount_height);
-  params::readParam(pnh, "scan_rate", p.scan_rate);
-  params::readParam(pnh, "max_speed", p.max_speed);
-  params::readParam(pnh, "max_turn_rate", p.max_turn_rate);
-  params::readParam(pnh, "max_accel", p.max_accel);
-  params::readParam(pnh, "xy_goal_tolerance", p.xy_goal_tolerance);
-  params::readParam(pnh, "abort_every", p.abort_every);
-  params::readParam(pnh, "abort_delay", p.abort_delay);
-  params::readParam(pnh, "speed", p.speed);
-  params::readParam(pnh, "publish_clock", p.publish_clock);
-  params::readParam(pnh, "step", p.step);
-  params::readParam(pnh, "update_rate", p.update_rate);
-  params::readParam(pnh, "obstacles", p.obstacles);
-  // A misspelt private parameter would silently keep its default: name it.
-  params::warnUnknownParams(pnh, { "map", "robot_radius", "start", "start_yaw", "map_frame", "odom_frame", "base_frame", "laser_frame", "beams", "fov", "range_min", "range_max", "angular_noise", "range_noise", "seed", "mount_height", "scan_rate", "max_speed", "max_turn_rate", "max_accel", "xy_goal_tolerance", "abort_every", "abort_delay", "speed", "publish_clock", "step", "update_rate", "obstacles" });
-  return p;
-}
-
-void SimulatedRobotParams::validate() const
-{
-  auto bad = [](const std::string& name, const std::string& value, const std::string& why) {
-    throw std::invalid_argument("parameter ~" + name + " = " + value + ": " + why);
-  };
-  if (map.empty())
-    bad("map", "''", "is required: the map_server YAML of the simulated world");
-  for (const auto& [name, v] : { std::pair<const char*, double>{ "robot_radius", robot_radius },
-                                 { "scan_rate", scan_rate },
-                                 { "max_speed", max_speed },
-                                 { "max_turn_rate", max_turn_rate },
-                                 { "max_accel", max_accel },
-                                 { "speed", speed },
-                                 { "step", step },
-                                 { "update_rate", update_rate } })
-    if (!(v > 0.0) || !std::isfinite(v))
-      bad(name, std::to_string(v), "must be a positive number");
-  if (!(xy_goal_tolerance >= 0.0) || !std::isfinite(xy_goal_tolerance))
-    bad("xy_goal_tolerance", std::to_string(xy_goal_tolerance), "must be >= 0 metres");
-  if (abort_every < 0)
-    bad("abort_every", std::to_string(abort_every), "must be >= 0 (0: no injected aborts)");
-  if (!(abort_delay >= 0.0) || !std::isfinite(abort_delay))
-    bad("abort_delay", std::to_string(abort_delay), "must be >= 0 seconds");
-  if (!start.empty() && start.size() != 2)
-    bad("start", std::to_string(start.size()) + " values", "must be [x, y] in metres");
-}
 
 SimulatedRobot::SimulatedRobot(ros::NodeHandle nh, ros::NodeHandle pnh)
   : nh_(nh), pnh_(pnh), params_(SimulatedRobotParams::load(pnh))
@@ -344,6 +279,12 @@ SimulatedRobot::ActionEnd SimulatedRobot::step(double dt)
     v_ = std::max(0.0, v_ - params_.max_accel * dt);
     pose_.head<2>() += Eigen::Vector2d(std::cos(pose_.z()), std::sin(pose_.z())) * v_ * dt;
   }
+  countCollisions(dt);
+  return end;
+}
+
+void SimulatedRobot::countCollisions(double dt)
+{
   // Collision counting: the disc (90 % of its radius) against the ground truth's blocked pixels.
   const bool hit = discBlocked(pose_.head<2>());
   if (hit && !in_collision_)
@@ -379,7 +320,6 @@ SimulatedRobot::ActionEnd SimulatedRobot::step(double dt)
     }
     in_obstacle_ = touch;
   }
-  return end;
 }
 
 bool SimulatedRobot::discBlocked(const Eigen::Vector2d& p) const
@@ -433,93 +373,6 @@ void SimulatedRobot::publishScan(const ros::Time& now)
   scan_pub_.publish(msg);
 }
 
-void SimulatedRobot::onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg)
-{
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (!msg->header.frame_id.empty() && msg->header.frame_id != params_.map_frame)
-  {
-    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "goal in frame '" << msg->header.frame_id << "' ignored: goals must be in '"
-                                                                   << params_.map_frame << "'");
-    return;
-  }
-  goal_ = Eigen::Vector2d(msg->pose.position.x, msg->pose.position.y);
-  route_ = { *goal_ };  // a goal on the topic is driven to in a straight line
-}
-
-std::vector<Eigen::Vector2d> SimulatedRobot::planRoute(const Eigen::Vector2d& goal) const
-{
-  const auto from = known_->worldToTile(pose_.head<2>());
-  const auto to = known_->worldToTile(goal);
-  if (!from || !to)
-    return {};
-  if (*from == *to)
-    return { goal };
-  const PlanResult plan = route_planner_->plan(*known_, *from, *to);
-  if (plan.status == PlanStatus::kInvalidStart)
-    return { goal };  // the robot's centre is on a tile with an obstacle pixel: no plan from there, drive straight
-  if (!plan.solved())
-    return {};
-  std::vector<Eigen::Vector2d> route;
-  const auto units = [&](const Eigen::Vector2d& p) -> Eigen::Vector2d {
-    return (p - known_->origin()) / known_->tileSize();
-  };
-  // Leave out the own tile's centre when the way to the next vertex is clear from where the robot is.
-  std::size_t first = 0;
-  if (plan.waypoints.size() >= 2 &&
-      segmentClear(*known_, units(pose_.head<2>()), units(known_->tileCenter(plan.waypoints[1])), kRobotRadiusInTiles))
-    first = 1;
-  for (std::size_t k = first; k + 1 < plan.waypoints.size(); ++k)
-    route.push_back(known_->tileCenter(plan.waypoints[k]));
-  route.push_back(goal);
-  return route;
-}
-
-void SimulatedRobot::onActionGoal()
-{
-  std::lock_guard<std::mutex> lock(mutex_);
-  const auto goal = action_->acceptNewGoal();
-  goal_ = Eigen::Vector2d(goal->target_pose.pose.position.x, goal->target_pose.pose.position.y);
-  action_active_ = true;
-  abort_in_.reset();
-  ++action_goals_;
-  // Failure injection, and what move_base does with a goal in an obstacle: no plan, abort after a while.
-  if (params_.abort_every > 0 && action_goals_ % static_cast<std::uint64_t>(params_.abort_every) == 0)
-  {
-    abort_in_ = params_.abort_delay;
-    abort_reason_ = "injected failure (~abort_every " + std::to_string(params_.abort_every) + ")";
-  }
-  else if (discBlocked(*goal_))
-  {
-    abort_in_ = params_.abort_delay;
-    abort_reason_ = "the goal lies in an obstacle: no plan";
-  }
-  else
-  {
-    // As move_base: a global plan around what is known (here the ground truth), then the local motion.
-    route_ = planRoute(*goal_);
-    ROS_DEBUG_STREAM_NAMED(kLogger, "goal from (" << pose_.x() << ", " << pose_.y() << ") at " << v_ << " m/s: route of "
-                                                  << route_.size() << " points to (" << goal_->x() << ", "
-                                                  << goal_->y() << ")");
-    if (route_.empty())
-    {
-      abort_in_ = params_.abort_delay;
-      abort_reason_ = "no global plan to the goal";
-    }
-  }
-}
-
-void SimulatedRobot::onActionPreempt()
-{
-  std::lock_guard<std::mutex> lock(mutex_);
-  action_->setPreempted();
-  action_active_ = false;
-  goal_.reset();
-}
-
-}  // namespace online_coverage
-
-namespace online_coverage
-{
 void SimulatedRobot::publishObstacles(const ObstacleSnapshot& obstacles, const ros::Time& now)
 {
   visualization_msgs::MarkerArray array;

@@ -1,6 +1,8 @@
 // online_coverage/CoveragePanel: the live coverage status and the nodelet's services in rviz.
 #include <online_coverage/rviz/coverage_panel.h>
 
+#include "coverage_panel_parts.h"
+
 #include <online_coverage/Configure.h>
 #include <online_coverage/core/backtracking_planner.h>
 #include <online_coverage/ros/tile_colours.h>
@@ -41,7 +43,6 @@ namespace online_coverage
 {
 namespace
 {
-constexpr double kServiceWaitSeconds = 1.0;  //!< how long a call waits for the service to appear
 constexpr double kStaleSeconds = 5.0;         //!< wall time after which the status is shown as old
 const char* const kTopicKey = "Status Topic";
 const char* const kTabKey = "Tab";  //!< the tab shown: "Status" or "Legend"
@@ -56,86 +57,6 @@ QLabel* valueLabel()
   auto* l = new QLabel("-");
   l->setTextInteractionFlags(Qt::TextSelectableByMouse);
   return l;
-}
-
-/// Waits for the service (bounded), then calls it. Runs on the worker thread only.
-template <class Srv>
-bool callService(const std::string& name, Srv& srv, QString* error)
-{
-  if (!ros::ok())
-  {
-    *error = "ROS is shutting down";
-    return false;
-  }
-  if (!ros::service::waitForService(name, ros::Duration(kServiceWaitSeconds)))
-  {
-    *error = QString("service %1 is not available (is the coverage nodelet running?)").arg(QString::fromStdString(name));
-    return false;
-  }
-  if (!ros::service::call(name, srv))
-  {
-    *error = QString("call of %1 failed").arg(QString::fromStdString(name));
-    return false;
-  }
-  return true;
-}
-
-/// A small square of a colour with a thin dark border, for the legend.
-QLabel* swatch(const Rgba8& c, bool round = false)
-{
-  const int side = 12;
-  QPixmap pixmap(side, side);
-  pixmap.fill(Qt::transparent);
-  QPainter painter(&pixmap);
-  painter.setRenderHint(QPainter::Antialiasing, round);
-  painter.setPen(QColor(60, 60, 60));
-  painter.setBrush(QColor(c.r, c.g, c.b));
-  if (round)
-    painter.drawEllipse(1, 1, side - 2, side - 2);
-  else
-    painter.drawRect(0, 0, side - 1, side - 1);
-  painter.end();
-  auto* l = new QLabel;
-  l->setPixmap(pixmap);
-  l->setFixedSize(side, side);
-  return l;
-}
-
-/// The legend, in two columns of six rows: the five tile states as the Tiles display (colour scheme "map")
-/// draws them and the region tint, and the markers; what each means is in its tooltip. Every row's name goes
-/// into `rows` (with its widgets), so that reportLayout() can check that each one is visible.
-QWidget* makeLegend(std::vector<std::pair<QString, std::vector<QWidget*>>>* rows)
-{
-  auto* box = new QWidget;
-  auto* grid = new QGridLayout;
-  grid->setContentsMargins(6, 3, 6, 3);
-  grid->setVerticalSpacing(1);
-  grid->setHorizontalSpacing(5);
-  int row[2] = { 0, 0 };
-  auto add = [&](int column, QLabel* mark, const QString& name, const QString& meaning) {
-    auto* text = new QLabel(name);
-    text->setToolTip(meaning);
-    mark->setToolTip(meaning);
-    grid->addWidget(mark, row[column], 2 * column, Qt::AlignVCenter);
-    grid->addWidget(text, row[column], 2 * column + 1);
-    ++row[column];
-    rows->push_back({ QString(name).remove(QRegularExpression("<[^>]*>")), { mark, text } });
-  };
-  for (TileState s : kAllTileStates)
-    add(0, swatch(tileColour(s)), toString(s), tileMeaning(s));
-  add(0, swatch(Rgba8{ 120, 170, 230, 255 }), "<i>tint: region</i>",
-      "covered tiles are tinted by their region (the Regions display, one shade per region)");
-  add(1, swatch(kStartColour, true), "S<sub>i</sub> start", "start of region i; its label sits above-left");
-  add(1, swatch(kEndColour, true), "E<sub>i</sub> end", "end of region i, a critical point; its label sits below-right");
-  add(1, swatch(kBacktrackColour), "backtrack", "the path from E_i to S_(i+1)");
-  add(1, swatch(kBacktrackingPointColour, true), "BL points", "the backtracking points");
-  add(1, swatch(kCriticalPointColour, true), "critical", "where the last backtrack started");
-  add(1, swatch(kFootprintColour, true), "robot", "the footprint: a disc of ~robot_radius, the arrow its heading");
-  grid->setRowStretch(std::max(row[0], row[1]), 1);  // the rows stay compact when the Status tab is taller
-  grid->setColumnStretch(1, 1);
-  grid->setColumnStretch(3, 1);
-  box->setLayout(grid);
-  return box;
 }
 
 QStringList declaredPlanners()
@@ -230,7 +151,7 @@ CoveragePanel::CoveragePanel(QWidget* parent) : rviz::Panel(parent)
   // The status and the legend share one place below Configure, as tabs (short docks).
   tabs_ = new QTabWidget;
   tabs_->addTab(status_box, "Status");
-  legend_ = makeLegend(&legend_rows_);
+  legend_ = panel_detail::makeLegend(&legend_rows_);
   tabs_->addTab(legend_, "Legend");
   tabs_->setTabToolTip(1, "the tile colours of the Tiles display and the markers");
   layout->addWidget(tabs_);
@@ -522,116 +443,9 @@ void CoveragePanel::reportLayout()
                                               << " rows cut off: " << cut.join(", ").toStdString());
 }
 
-void CoveragePanel::setPlanners(const QStringList& planners, const QString& current)
-{
-  const QString keep = current.isEmpty() ? planner_combo_->currentText() : current;
-  if (!planners.isEmpty())
-  {
-    planner_combo_->clear();
-    planner_combo_->addItems(planners);
-  }
-  if (keep.isEmpty())
-    return;
-  int i = planner_combo_->findText(keep);
-  if (i < 0)
-  {
-    planner_combo_->addItem(keep);
-    i = planner_combo_->count() - 1;
-  }
-  planner_combo_->setCurrentIndex(i);
-}
-
-void CoveragePanel::showMessage(const QString& text, bool error)
-{
-  message_label_->setText(error ? QString("<font color='#c0392b'>%1</font>").arg(text.toHtmlEscaped()) :
-                                  text.toHtmlEscaped());
-  message_label_->setVisible(!text.isEmpty());
-}
-
-bool CoveragePanel::runInWorker(const QString& what, std::function<PanelCallResult()> job)
-{
-  if (busy_)
-  {
-    showMessage("a service call is still running", true);
-    return false;
-  }
-  if (worker_.joinable())
-    worker_.join();  // finished: busy_ is cleared as its last step
-  busy_ = true;
-  for (QPushButton* b : { apply_button_, reset_button_, snapshot_button_ })
-    b->setEnabled(false);
-  showMessage(what + " ...", false);
-  worker_ = std::thread([this, job = std::move(job)] {
-    PanelCallResult result;
-    try
-    {
-      result = job();
-    }
-    catch (const std::exception& e)
-    {
-      result.ok = false;
-      result.text = e.what();
-    }
-    // Queued to the GUI thread; the destructor joins this thread first, and Qt drops events of a deleted object.
-    QMetaObject::invokeMethod(this, [this, result] { onCallDone(result); }, Qt::QueuedConnection);
-    busy_ = false;
-  });
-  return true;
-}
-
-void CoveragePanel::onCallDone(const PanelCallResult& result)
-{
-  for (QPushButton* b : { apply_button_, reset_button_, snapshot_button_ })
-    b->setEnabled(true);
-  if (!result.planners.isEmpty())
-    setPlanners(result.planners, QString());
-  showMessage(result.text, !result.ok);
-  if (result.ok)
-    ROS_INFO_STREAM("CoveragePanel: " << result.text.toStdString());
-  else
-    ROS_WARN_STREAM("CoveragePanel: " << result.text.toStdString());
-}
-
-void CoveragePanel::onApply()
-{
-  online_coverage::Configure srv;
-  srv.request.backtracking_planner = planner_combo_->currentText().trimmed().toStdString();
-  srv.request.criterion = criterion_combo_->currentText().toStdString();
-  const std::string name = serviceName("configure");
-  if (runInWorker(QString("calling %1").arg(QString::fromStdString(name)), [name, srv]() mutable {
-        PanelCallResult r;
-        if (!callService(name, srv, &r.text))
-          return r;
-        r.ok = srv.response.success;
-        r.text = QString::fromStdString(srv.response.message);
-        for (const auto& p : srv.response.available_planners)
-          r.planners << QString::fromStdString(p);
-        return r;
-      }))
-    user_picked_ = false;  // mirror the status again once the nodelet has applied it
-}
-
-void CoveragePanel::callTrigger(const char* service)
-{
-  const std::string name = serviceName(service);
-  runInWorker(QString("calling %1").arg(QString::fromStdString(name)), [name] {
-    PanelCallResult r;
-    std_srvs::Trigger srv;
-    if (!callService(name, srv, &r.text))
-      return r;
-    r.ok = srv.response.success;
-    r.text = QString::fromStdString(srv.response.message);
-    return r;
-  });
-}
-
-void CoveragePanel::onReset() { callTrigger("reset"); }
-
-void CoveragePanel::onSnapshot() { callTrigger("snapshot"); }
-
 }  // namespace online_coverage
 
 PLUGINLIB_EXPORT_CLASS(online_coverage::CoveragePanel, rviz::Panel)
 
-// AUTOMOC: the moc output of coverage_panel.h, compiled here so that the library stays one translation unit.
+// AUTOMOC: the moc output of coverage_panel.h, compiled here (once) rather than as a file of its own.
 #include "online_coverage/rviz/moc_coverage_panel.cpp"

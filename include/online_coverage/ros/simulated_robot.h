@@ -87,6 +87,9 @@ private:
   };
   /// One sub-step of the motion under mutex_; @return how the action goal ended in it, if it did.
   ActionEnd step(double dt);
+  /// After a sub-step of dt: counts (and reports) a new collision with a wall or with one of the scenario's
+  /// obstacles. Under mutex_.
+  void countCollisions(double dt);
   /// The route an emulated move_base drives to goal: a global plan on the ground truth's tiles (A*SPT),
   /// ending at the goal itself; empty when there is none.
   std::vector<Eigen::Vector2d> planRoute(const Eigen::Vector2d& goal) const;

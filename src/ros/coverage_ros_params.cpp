@@ -1,0 +1,205 @@
+// CoverageRosParams: reading and checking the nodelet's private parameters.
+#include <online_coverage/ros/coverage_ros.h>
+
+#include "coverage_ros_common.h"
+
+#include <online_coverage/mapping/tile_projection.h>
+#include <online_coverage/ros/param_reader.h>
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace online_coverage
+{
+
+namespace
+{
+/// "[[x, y], ...]" (YAML) as vertices; @throws std::invalid_argument naming the parameter
+std::vector<std::vector<double>> parsePolygonString(const std::string& text, const std::string& name)
+{
+  std::vector<std::vector<double>> out;
+  try
+  {
+    const YAML::Node node = YAML::Load(text);
+    if (!node.IsSequence())
+      throw std::invalid_argument("not a list");
+    for (std::size_t k = 0; k < node.size(); ++k)
+    {
+      if (!node[k].IsSequence() || node[k].size() != 2)
+        throw std::invalid_argument("vertex " + std::to_string(k) + " is not [x, y]");
+      out.push_back({ node[k][0].as<double>(), node[k][1].as<double>() });
+    }
+  }
+  catch (const std::exception& e)  // YAML::Exception and the above
+  {
+    throw std::invalid_argument("parameter " + name + " = '" + text + "': expected a list of [x, y] lists (" + e.what() + ")");
+  }
+  return out;
+}
+}  // namespace
+
+CoverageRosParams CoverageRosParams::load(const ros::NodeHandle& pnh)
+{
+  CoverageRosParams p;
+  params::readParam(pnh, "backtracking_planner", p.backtracking_planner);
+  params::readParam(pnh, "robot_radius", p.robot_radius);
+  params::readParam(pnh, "criterion", p.criterion);
+  params::readParam(pnh, "selection", p.selection);
+  params::readParam(pnh, "strategy", p.strategy);
+  params::readParam(pnh, "fallback", p.fallback);
+  params::readParam(pnh, "grid_origin", p.grid_origin);  // [] or [x, y], checked in validate()
+  params::readParam(pnh, "grid_size", p.grid_size);
+  params::readParam(pnh, "max_grid_tiles", p.max_grid_tiles);
+  params::readParam(pnh, "map_frame", p.map_frame);
+  params::readParam(pnh, "base_frame", p.base_frame);
+  params::readParam(pnh, "scan_topic", p.scan_topic);
+  params::readParam(pnh, "cloud_topic", p.cloud_topic);
+  params::readParam(pnh, "prior_topic", p.prior_topic);
+  params::readParam(pnh, "octomap_resolution", p.octomap_resolution);
+  params::readParam(pnh, "obstacle_rule", p.obstacle_rule);
+  params::readParam(pnh, "z_min", p.z_min);
+  params::readParam(pnh, "z_max", p.z_max);
+  params::readParam(pnh, "free_fraction", p.free_fraction);
+  params::readParam(pnh, "max_range", p.max_range);
+  params::readParam(pnh, "drive", p.drive);
+  params::readParam(pnh, "use_move_base", p.use_move_base);
+  params::readParam(pnh, "move_base_action", p.move_base_action);
+  params::readParam(pnh, "goal_tolerance", p.goal_tolerance);
+  params::readParam(pnh, "progress_timeout", p.progress_timeout);
+  params::readParam(pnh, "continuous_lanes", p.continuous_lanes);
+  params::readParam(pnh, "max_reoffers", p.max_reoffers);
+  params::readParam(pnh, "wait_for_clear", p.wait_for_clear);
+  params::readParam(pnh, "lookahead", p.lookahead);
+  params::readParam(pnh, "clearance", p.clearance);
+  params::readParam(pnh, "max_redirects", p.max_redirects);
+  params::readParam(pnh, "control_rate", p.control_rate);
+  params::readParam(pnh, "visualization_rate", p.visualization_rate);
+  params::readParam(pnh, "plan_rate", p.plan_rate);
+  params::readParam(pnh, "tf_timeout", p.tf_timeout);
+  params::readParam(pnh, "output_dir", p.output_dir);
+  params::readParam(pnh, "snapshot_period", p.snapshot_period);
+  params::readParam(pnh, "snapshot_width", p.snapshot_width);
+  params::readParam(pnh, "autosave_period", p.autosave_period);
+  params::readParam(pnh, "resume_from", p.resume_from);
+  params::readParam(pnh, "map_name", p.map_name);
+  params::readParam(pnh, "max_octree_mb", p.max_octree_mb);
+  params::readParam(pnh, "scan_queue_size", p.scan_queue_size);
+  params::readParam(pnh, "tf_cache", p.tf_cache);
+  params::readParam(pnh, "clear_obstacles", p.clear_obstacles);
+  params::readParam(pnh, "reopen_probability", p.reopen_probability);
+  params::readParam(pnh, "linear_update", p.linear_update);
+  params::readParam(pnh, "angular_update", p.angular_update);
+  // As move_base's footprint: a list of [x, y] lists, or the same as a string (a `_coverage_polygon:=...` on the
+  // command line arrives as one).
+  XmlRpc::XmlRpcValue polygon;
+  if (pnh.getParam("coverage_polygon", polygon) && polygon.getType() == XmlRpc::XmlRpcValue::TypeString)
+    p.coverage_polygon = parsePolygonString(static_cast<std::string&>(polygon), pnh.resolveName("coverage_polygon"));
+  else
+    params::readParam(pnh, "coverage_polygon", p.coverage_polygon, 2);
+  // A misspelt private parameter would silently keep its default: name it.
+  params::warnUnknownParams(pnh, { "backtracking_planner", "robot_radius", "criterion", "selection", "strategy", "fallback", "grid_origin", "grid_size", "map_frame", "base_frame", "scan_topic", "cloud_topic", "prior_topic", "octomap_resolution", "obstacle_rule", "z_min", "z_max", "free_fraction", "max_range", "drive", "use_move_base", "move_base_action", "goal_tolerance", "progress_timeout", "continuous_lanes", "max_reoffers", "wait_for_clear", "lookahead", "clearance", "max_redirects", "control_rate", "visualization_rate", "plan_rate", "tf_timeout", "output_dir", "snapshot_period", "snapshot_width", "autosave_period", "resume_from", "map_name", "max_octree_mb", "scan_queue_size", "tf_cache", "clear_obstacles", "reopen_probability", "linear_update", "angular_update", "coverage_polygon", "max_grid_tiles" });
+  return p;
+}
+
+void CoverageRosParams::validate() const
+{
+  auto bad = [](const std::string& name, const std::string& value, const std::string& why) {
+    throw std::invalid_argument("parameter ~" + name + " = " + value + ": " + why);
+  };
+  auto positive = [&](const std::string& name, double v) {
+    if (!(v > 0.0) || !std::isfinite(v))
+      bad(name, std::to_string(v), "must be a positive number");
+  };
+  positive("robot_radius", robot_radius);
+  if (!(octomap_resolution >= 0.0) || !std::isfinite(octomap_resolution))
+    bad("octomap_resolution", std::to_string(octomap_resolution), "must be a voxel side > 0 in metres, or 0 for the automatic choice");
+  try
+  {
+    mapping::parseObstacleRule(obstacle_rule);
+  }
+  catch (const std::invalid_argument&)
+  {
+    bad("obstacle_rule", "'" + obstacle_rule + "'", "must be centre or overlap");
+  }
+  positive("max_range", max_range);
+  if (!(goal_tolerance > 0.0) || !(goal_tolerance <= 2.0 * robot_radius + 1e-12))
+    bad("goal_tolerance", std::to_string(goal_tolerance),
+        "must be > 0 and at most one tile (2 x ~robot_radius = " + std::to_string(2.0 * robot_radius) +
+            " m); <= ~robot_radius makes an arrival sweep the tile's centre");
+  positive("progress_timeout", progress_timeout);
+  if (max_reoffers < 0)
+    bad("max_reoffers", std::to_string(max_reoffers), "must be >= 0");
+  if (!(wait_for_clear >= 0.0) || !std::isfinite(wait_for_clear))
+    bad("wait_for_clear", std::to_string(wait_for_clear), "must be a finite number of seconds >= 0 (0: replan at once)");
+  positive("lookahead", lookahead);
+  if (!(clearance >= 0.0) || !std::isfinite(clearance))
+    bad("clearance", std::to_string(clearance), "must be a finite number of metres >= 0");
+  if (max_redirects < 0)
+    bad("max_redirects", std::to_string(max_redirects), "must be >= 0");
+  positive("control_rate", control_rate);
+  positive("visualization_rate", visualization_rate);
+  positive("plan_rate", plan_rate);
+  positive("tf_timeout", tf_timeout);
+  if (!parseCriterion(criterion))
+    bad("criterion", "'" + criterion + "'", "must be eq2 or eq5");
+  if (!parseSelection(selection))
+    bad("selection", "'" + selection + "'", "must be euclidean or geodesic");
+  if (!parseStrategy(strategy))
+    bad("strategy", "'" + strategy + "'", "must be adaptive or paper");
+  // Both may be [] (issue 11): no ~grid_size means a grid that grows; no ~grid_origin, tiles on the map frame's origin.
+  if (!grid_origin.empty() &&
+      (grid_origin.size() != 2 || !std::isfinite(grid_origin[0]) || !std::isfinite(grid_origin[1])))
+    bad("grid_origin", std::to_string(grid_origin.size()) + " values", "must be [] or [x, y] in metres");
+  if (!grid_size.empty() && (grid_size.size() != 2 || !(grid_size[0] > 0) || !(grid_size[1] > 0) ||
+                             !std::isfinite(grid_size[0]) || !std::isfinite(grid_size[1])))
+    bad("grid_size", std::to_string(grid_size.size()) + " values",
+        "must be [] (a grid that grows) or [width, height] > 0 in metres");
+  if (grid_size.size() == 2 && grid_size[0] * grid_size[1] / (4.0 * robot_radius * robot_radius) > 4e7)
+    bad("grid_size", std::to_string(grid_size[0]) + " x " + std::to_string(grid_size[1]), "gives too many tiles");
+  if (max_grid_tiles < 1)
+    bad("max_grid_tiles", std::to_string(max_grid_tiles), "must be at least 1");
+  if (!(z_max >= z_min) || !std::isfinite(z_min) || !std::isfinite(z_max))
+    bad("z_max", std::to_string(z_max), "must be finite and >= ~z_min (" + std::to_string(z_min) + ")");
+  if (!(free_fraction > 0.0 && free_fraction <= 1.0))
+    bad("free_fraction", std::to_string(free_fraction), "must lie in (0, 1]");
+  if (map_frame.empty())
+    bad("map_frame", "''", "must not be empty");
+  if (base_frame.empty())
+    bad("base_frame", "''", "must not be empty");
+  if (!(snapshot_period >= 0.0) || !std::isfinite(snapshot_period))
+    bad("snapshot_period", std::to_string(snapshot_period), "must be >= 0 (0: snapshots only on request)");
+  if (!(autosave_period >= 0.0) || !std::isfinite(autosave_period))
+    bad("autosave_period", std::to_string(autosave_period), "must be >= 0 seconds (0: no autosave)");
+  if (snapshot_width < 200 || snapshot_width > 16000)
+    bad("snapshot_width", std::to_string(snapshot_width), "must lie in [200, 16000] pixels");
+  if (scan_topic.empty() && cloud_topic.empty())
+    bad("scan_topic", "''", "~scan_topic and ~cloud_topic are both empty: no range data");
+  positive("max_octree_mb", max_octree_mb);
+  if (!(tf_cache >= 1.0) || !std::isfinite(tf_cache))
+    bad("tf_cache", std::to_string(tf_cache), "must be at least 1 s");
+  if (!(reopen_probability > 0.0 && reopen_probability < 0.5))
+    bad("reopen_probability", std::to_string(reopen_probability), "must lie in (0, 0.5), below the occupancy threshold");
+  if (!(linear_update >= 0.0) || !std::isfinite(linear_update))
+    bad("linear_update", std::to_string(linear_update), "must be finite and >= 0 m (0: every scan)");
+  if (!(angular_update >= 0.0) || !std::isfinite(angular_update))
+    bad("angular_update", std::to_string(angular_update), "must be finite and >= 0 rad (0: every scan)");
+  if (scan_queue_size < 1 || scan_queue_size > 10000)
+    bad("scan_queue_size", std::to_string(scan_queue_size), "must lie in [1, 10000] messages");
+  coverageArea();
+}
+
+std::optional<CoverageArea> CoverageRosParams::coverageArea() const
+{
+  if (coverage_polygon.empty())
+    return std::nullopt;
+  std::vector<Eigen::Vector2d> vertices;
+  for (const auto& v : coverage_polygon)
+    vertices.emplace_back(v.at(0), v.at(1));
+  return CoverageArea(vertices, "parameter ~coverage_polygon");
+}
+
+}  // namespace online_coverage
