@@ -96,6 +96,7 @@ install(DIRECTORY maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # ---- The ROS layer: the coverage and simulated-robot classes, their nodelets and nodes ----
 add_library(online_coverage_ros
+  src/ros/conversions.cpp
   src/ros/coverage_ros.cpp
   src/ros/coverage_ros_goals.cpp
   src/ros/coverage_ros_mapping.cpp
@@ -247,7 +248,7 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(launch/coverage.launch)
   roslaunch_add_file_check(launch/bag.launch bag:=${PROJECT_SOURCE_DIR}/test/data/u_trap.bag)
   roslaunch_add_file_check(test/rostest USE_TEST_DEPENDENCIES)
-  foreach(t test_coverage_run test_bag_mode test_ros_errors)
+  foreach(t test_coverage_run test_bag_mode test_ros_errors test_services)
     add_executable(${t} EXCLUDE_FROM_ALL test/ros/${t}.cpp)
     target_link_libraries(${t} online_coverage_ros ${GTEST_LIBRARIES})
     target_include_directories(${t} PRIVATE ${GTEST_INCLUDE_DIRS})
@@ -286,6 +287,8 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_ros_errors PRIVATE COVERAGE_NODE="$<TARGET_FILE:coverage_node>"
     SIMULATED_ROBOT_NODE="$<TARGET_FILE:simulated_robot_node>" MAPS_DIR="${PROJECT_SOURCE_DIR}/maps")
   add_rostest(test/rostest/errors.test DEPENDENCIES test_ros_errors coverage_node simulated_robot_node)
+  # Every service of the nodelet, with a prior and a cloud fed in, on a robot standing still.
+  add_rostest(test/rostest/services.test DEPENDENCIES test_services coverage_node online_coverage_planner_plugins)
 endif()
 
 # ---- rviz panel (issue 5) ----
@@ -348,6 +351,12 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_param_reader test/test_param_reader.cpp)
   if(TARGET test_param_reader)
     target_link_libraries(test_param_reader online_coverage_params)
+  endif()
+  # config/*.yaml and the README's parameter table against the params structs' defaults (no master).
+  catkin_add_gtest(test_ros_params test/test_ros_params.cpp)
+  if(TARGET test_ros_params)
+    target_link_libraries(test_ros_params online_coverage_ros)
+    target_compile_definitions(test_ros_params PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endif()
 endif()
 # scripts/test.sh --sanitize passes its list of gtests: one target builds them all in parallel (several

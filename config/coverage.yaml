@@ -1,5 +1,6 @@
 # Parameters of online_coverage/CoverageNodelet (private namespace). Every value here is the default
-# of CoverageRosParams (include/online_coverage/ros/coverage_ros.h); the README lists the same.
+# of CoverageRosParams (include/online_coverage/ros/coverage_ros.h); the README lists the same
+# (test_ros_params checks all three).
 
 backtracking_planner: online_coverage/TWPS  # string: pluginlib name (online_coverage/AStar, AStarSPT, DStarLite, TWPS, TWPSAStar)
 robot_radius: 0.1          # double [m]: robot radius; tiles are 2 x robot_radius
@@ -50,3 +51,4 @@ clear_obstacles: false     # bool: obstacle tiles whose voxels are all seen free
 reopen_probability: 0.2    # double (0, 0.5): ... once every voxel of the tile is at most this occupancy probability
 linear_update: 0.0        # double >= 0 [m]: motion filter (gmapping's linearUpdate): insert a scan only after moving this far since the last one (or while a tile around the robot is not covered); 0 with angular_update 0: every scan
 angular_update: 0.0       # double >= 0 [rad]: the same for turning; 0: turning alone inserts no scan (when linear_update is set)
+coverage_polygon: []      # [[x, y], ...] [m] in map_frame: the area to cover (at least 3 vertices); default [] = everywhere

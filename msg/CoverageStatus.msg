@@ -1,10 +1,24 @@
 # The state of the online coverage, published on ~status by online_coverage/CoverageNodelet.
 Header header
 
-# waiting (no scan of the start tile yet), exploring (boustrophedon lanes), backtracking (following a
-# backtrack to the next start), paused (~pause), stopped (~stop), complete (every known reachable tile
-# covered or reported unreachable), passive (bag mode: a plan preview)
-string state
+# The values of state (compare with these constants, not with string literals). The line of a string
+# constant holds its value up to the end, so the comments are above each.
+# no scan of the start tile yet
+string WAITING=waiting
+# boustrophedon lanes
+string EXPLORING=exploring
+# following a backtrack to the next start
+string BACKTRACKING=backtracking
+# ~pause
+string PAUSED=paused
+# ~stop
+string STOPPED=stopped
+# every known reachable tile covered or reported unreachable
+string COMPLETE=complete
+# bag mode (~drive false): a plan preview
+string PASSIVE=passive
+
+string state              # one of the constants above
 string planner            # the backtracking planner plugin in use, e.g. online_coverage/TWPS
 string criterion          # eq2 or eq5
 string selection          # euclidean (Eq. 4) or geodesic
@@ -56,7 +70,7 @@ uint32 scan_queue_peak         # the most that ever waited (at most ~scan_queue_
 bool preview                   # true in passive mode (~drive false, bag.launch): the counts, the coverage rate
                                # and the lengths are those of a plan preview on what has been sensed; nothing
                                # is driven or covered
-# a changing world (appended, issue 13)
+# a changing world (appended)
 uint32 blocked_tiles           # tiles seen free that an obstacle that appeared blocks now (at completion: the
                                # tiles that stayed blocked, not covered; run.json's "blocked_tiles")
 uint32 obstacle_stops          # stops for an obstacle in the corridor ahead or at a lane it cut

@@ -41,9 +41,9 @@ def probe(args):
     def on_status(msg):
         now = rospy.Time.now().to_sec()
         state["last"] = msg
-        if state["start"] is None and msg.state not in ("waiting", ""):
+        if state["start"] is None and msg.state not in (CoverageStatus.WAITING, ""):
             state["start"] = now
-        if msg.state == "complete" and state["end"] is None:
+        if msg.state == CoverageStatus.COMPLETE and state["end"] is None:
             state["end"] = now
 
     def on_collisions(msg):

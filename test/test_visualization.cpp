@@ -1,18 +1,23 @@
 // The rviz messages built from the core's state (src/ros/visualization.cpp), without a roscore: tile colours
 // for all five states, the tile grid following the model's size and origin, label placement (S_i above-left,
 // E_i below-right, no two labels overlapping), and the coverage markers as a fixed handful of list markers
-// on real runs, with their size measured on a 1000 x 1000-tile run.
+// on real runs, with their size measured on a 1000 x 1000-tile run; and the message conversions of the ROS layer
+// (src/ros/conversions.cpp: LaserScan, PointCloud2, tf, polygons, the prior OccupancyGrid, CoverageStatus.state)
+// and its callback guard.
 #include <online_coverage/core/coverage.h>
 #include <online_coverage/core/map_generator.h>
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/core/planners.h>
 #include <online_coverage/core/run.h>
 #include <online_coverage/core/sensor.h>
+#include <online_coverage/ros/callback_guard.h>
+#include <online_coverage/ros/conversions.h>
 #include <online_coverage/ros/tile_colours.h>
 #include <online_coverage/ros/visualization.h>
 
 #include <gtest/gtest.h>
 #include <ros/serialization.h>
+#include <sensor_msgs/point_cloud2_iterator.h>
 
 #include <chrono>
 #include <cmath>
@@ -413,6 +418,190 @@ TEST(CoverageMarkers, SizeOnA1000By1000Run)
   EXPECT_LT(grid_bytes, 1000000u + 1000u);
   EXPECT_LT(tint_bytes, 1000000u + 1000u);
   EXPECT_EQ(overlaps(labelBoxes(a)), 0u);
+}
+
+// ---------------------------------------------------------------- message conversions (src/ros/conversions.cpp)
+
+namespace
+{
+geometry_msgs::TransformStamped makeTf(double x, double y, double z, double yaw)
+{
+  return oc::makeTransform("map", "laser", kStamp, x, y, z, yaw);
+}
+
+sensor_msgs::LaserScan makeScan(std::size_t beams)
+{
+  sensor_msgs::LaserScan msg;
+  msg.angle_min = -M_PI / 2;
+  msg.angle_increment = beams > 1 ? M_PI / static_cast<double>(beams - 1) : 0.0;
+  msg.angle_max = M_PI / 2;
+  msg.range_min = 0.1f;
+  msg.range_max = 5.0f;
+  msg.ranges.assign(beams, 2.0f);
+  return msg;
+}
+}  // namespace
+
+TEST(Conversions, TransformToEigen)
+{
+  const Eigen::Isometry3d T = oc::toEigen(makeTf(1.0, 2.0, 0.3, M_PI / 2));
+  const Eigen::Vector3d p = T * Eigen::Vector3d(1.0, 0.0, 0.0);
+  EXPECT_NEAR(p.x(), 1.0, 1e-12);
+  EXPECT_NEAR(p.y(), 3.0, 1e-12);
+  EXPECT_NEAR(p.z(), 0.3, 1e-12);
+  // An unnormalised quaternion is normalised: the rotation stays a rotation.
+  geometry_msgs::TransformStamped tf = makeTf(0, 0, 0, 0);
+  tf.transform.rotation.w = 2.0;
+  EXPECT_NEAR((oc::toEigen(tf).linear() - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-12);
+}
+
+TEST(Conversions, LaserScanTakesThePoseAnglesAndNoReturns)
+{
+  sensor_msgs::LaserScan msg = makeScan(5);
+  msg.ranges[1] = std::numeric_limits<float>::infinity();   // REP 117: no return
+  msg.ranges[2] = std::numeric_limits<float>::quiet_NaN();  // invalid: left to the mapper, which skips it
+  msg.ranges[3] = 0.05f;                                     // below range_min
+  std::string why;
+  const auto scan = oc::toLaserScan(msg, makeTf(1.0, -2.0, 0.25, M_PI), &why);
+  ASSERT_TRUE(scan) << why;
+  EXPECT_DOUBLE_EQ(scan->pose.x, 1.0);
+  EXPECT_DOUBLE_EQ(scan->pose.y, -2.0);
+  EXPECT_NEAR(std::abs(scan->pose.yaw), M_PI, 1e-9);
+  EXPECT_DOUBLE_EQ(scan->mount_height, 0.25);
+  EXPECT_FLOAT_EQ(scan->min_range, 0.1f);
+  EXPECT_FLOAT_EQ(scan->max_range, 5.0f);
+  ASSERT_EQ(scan->size(), 5u);
+  EXPECT_NEAR(scan->angles.front(), -M_PI / 2, 1e-6);
+  EXPECT_NEAR(scan->angles.back(), M_PI / 2, 1e-6);
+  EXPECT_FLOAT_EQ(scan->ranges[1], 5.0f);  // +inf -> range_max
+  EXPECT_TRUE(std::isnan(scan->ranges[2]));
+  // The end points: the valid beams only; the no-return one is no hit. Beam 0 (-90 deg) of a robot facing -x
+  // ends at +y.
+  const oc::ScanEnds ends = oc::scanEndPoints(*scan);
+  ASSERT_EQ(ends.points.size(), 3u);  // beams 0, 1 (no return), 4
+  EXPECT_EQ(ends.hits, (std::vector<std::uint8_t>{ 1, 0, 1 }));
+  EXPECT_NEAR(ends.points[0].x(), 1.0, 1e-6);
+  EXPECT_NEAR(ends.points[0].y(), 0.0, 1e-6);
+}
+
+TEST(Conversions, LaserScanWhoseAnglesCannotHoldItsBeamsIsRefused)
+{
+  sensor_msgs::LaserScan msg = makeScan(5);
+  msg.ranges.resize(50, 1.0f);  // 50 beams by pi/4 end far beyond angle_max
+  std::string why;
+  EXPECT_FALSE(oc::toLaserScan(msg, makeTf(0, 0, 0, 0), &why));
+  EXPECT_NE(why.find("50 beams"), std::string::npos) << why;
+  EXPECT_NE(why.find("angle_max"), std::string::npos) << why;
+  // An empty scan is no error: nothing to insert.
+  msg.ranges.clear();
+  EXPECT_TRUE(oc::toLaserScan(msg, makeTf(0, 0, 0, 0), &why));
+}
+
+TEST(Conversions, PointCloudMovedIntoTheMapFrameAndInvalidPointsCounted)
+{
+  sensor_msgs::PointCloud2 msg;
+  sensor_msgs::PointCloud2Modifier modifier(msg);
+  modifier.setPointCloud2FieldsByString(1, "xyz");
+  modifier.resize(3);
+  sensor_msgs::PointCloud2Iterator<float> x(msg, "x"), y(msg, "y"), z(msg, "z");
+  const float values[3][3] = { { 1, 0, 0 }, { std::numeric_limits<float>::quiet_NaN(), 0, 0 }, { 0, 2, 0.5f } };
+  for (int k = 0; k < 3; ++k, ++x, ++y, ++z)
+  {
+    *x = values[k][0];
+    *y = values[k][1];
+    *z = values[k][2];
+  }
+  const oc::CloudPoints cloud = oc::toCloudPoints(msg, oc::toEigen(makeTf(10.0, 0.0, 1.0, M_PI / 2)));
+  EXPECT_EQ(cloud.invalid, 1u);
+  ASSERT_EQ(cloud.points.size(), 2u);
+  EXPECT_NEAR((cloud.points[0] - Eigen::Vector3d(10.0, 1.0, 1.0)).norm(), 0.0, 1e-6);
+  EXPECT_NEAR((cloud.points[1] - Eigen::Vector3d(8.0, 0.0, 1.5)).norm(), 0.0, 1e-6);
+  // A cloud without x, y, z is an error, not a crash.
+  sensor_msgs::PointCloud2 bare;
+  sensor_msgs::PointCloud2Modifier(bare).setPointCloud2FieldsByString(1, "rgb");
+  EXPECT_THROW(oc::toCloudPoints(bare, Eigen::Isometry3d::Identity()), std::runtime_error);
+}
+
+TEST(Conversions, PolygonTransformed)
+{
+  geometry_msgs::Polygon polygon;
+  for (const auto& [px, py] : { std::pair<float, float>{ 0, 0 }, { 2, 0 }, { 2, 1 } })
+  {
+    geometry_msgs::Point32 p;
+    p.x = px;
+    p.y = py;
+    polygon.points.push_back(p);
+  }
+  const auto v = oc::transformPolygon(polygon, makeTf(5.0, 5.0, 0.0, M_PI));
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_NEAR((v[0] - Eigen::Vector2d(5, 5)).norm(), 0.0, 1e-6);
+  EXPECT_NEAR((v[1] - Eigen::Vector2d(3, 5)).norm(), 0.0, 1e-6);
+  EXPECT_NEAR((v[2] - Eigen::Vector2d(3, 4)).norm(), 0.0, 1e-6);
+}
+
+TEST(Conversions, PriorGridSetsTilesByTheirCells)
+{
+  // 4 x 2 tiles of 0.2 m; the prior has 0.1 m cells over the left 2 x 2 tiles: 4 cells per tile.
+  oc::CoverageModel model(4, 2, Eigen::Vector2d(0.0, 0.0), 0.2);
+  nav_msgs::OccupancyGrid grid;
+  grid.info.resolution = 0.1f;
+  grid.info.width = 4;
+  grid.info.height = 4;
+  grid.info.origin.orientation.w = 1.0;
+  grid.data.assign(16, 0);
+  grid.data[0] = 100;              // cell (0, 0): tile (0, 0) is an obstacle
+  grid.data[1 * 4 + 2] = -1;       // cell (2, 1): tile (1, 0) has an unknown cell: stays unknown
+  grid.data[3 * 4 + 3] = 50;       // cell (3, 3): tile (1, 1) has a cell neither free nor occupied: unknown
+  EXPECT_TRUE(oc::priorConsistent(grid));
+  EXPECT_EQ(oc::applyPrior(grid, model), 2u);
+  EXPECT_EQ(model.state({ 0, 0 }), TileState::kObstacle);
+  EXPECT_EQ(model.state({ 1, 0 }), TileState::kUnknown);
+  EXPECT_EQ(model.state({ 0, 1 }), TileState::kFree);
+  EXPECT_EQ(model.state({ 1, 1 }), TileState::kUnknown);
+  EXPECT_EQ(model.state({ 3, 1 }), TileState::kUnknown);  // no prior cell
+  // A grid whose data do not match its size is refused.
+  grid.data.pop_back();
+  EXPECT_FALSE(oc::priorConsistent(grid));
+  EXPECT_THROW(oc::applyPrior(grid, model), std::invalid_argument);
+  grid.data.push_back(0);
+  grid.info.resolution = 0.0f;
+  EXPECT_FALSE(oc::priorConsistent(grid));
+}
+
+TEST(Conversions, StatusStatesAreTheMessageConstantsAndTheExecutorsNames)
+{
+  const std::vector<std::pair<oc::ExecutionState, std::string>> expected = {
+    { oc::ExecutionState::kWaiting, online_coverage::CoverageStatus::WAITING },
+    { oc::ExecutionState::kExploring, online_coverage::CoverageStatus::EXPLORING },
+    { oc::ExecutionState::kBacktracking, online_coverage::CoverageStatus::BACKTRACKING },
+    { oc::ExecutionState::kPaused, online_coverage::CoverageStatus::PAUSED },
+    { oc::ExecutionState::kStopped, online_coverage::CoverageStatus::STOPPED },
+    { oc::ExecutionState::kComplete, online_coverage::CoverageStatus::COMPLETE },
+  };
+  std::set<std::string> all;
+  for (const auto& [state, constant] : expected)
+  {
+    EXPECT_EQ(oc::statusState(state), constant);
+    EXPECT_EQ(oc::toString(state), constant) << "the core's name and the message's constant differ";
+    all.insert(constant);
+  }
+  all.insert(online_coverage::CoverageStatus::PASSIVE);
+  EXPECT_EQ(all.size(), 7u);
+}
+
+TEST(CallbackGuard, AThrowingCallbackIsLoggedAndReturns)
+{
+  int calls = 0;
+  EXPECT_TRUE(oc::guardCallback("test", "a callback", [&] { ++calls; }));
+  EXPECT_FALSE(oc::guardCallback("test", "a callback", [&] {
+    ++calls;
+    throw std::runtime_error("broken message");
+  }));
+  EXPECT_FALSE(oc::guardCallback("test", "a callback", [&] {
+    ++calls;
+    throw 42;  // not a std::exception
+  }));
+  EXPECT_EQ(calls, 3);
 }
 
 int main(int argc, char** argv)

@@ -43,7 +43,7 @@ int main(int argc, char** argv)
                   last.known_reachable_tiles, last.regions, last.coverage_length, last.scans_inserted);
       std::fflush(stdout);
     }
-    if (have && last.state == "complete")
+    if (have && last.state == online_coverage::CoverageStatus::COMPLETE)
     {
       std_srvs::Trigger save;
       if (ros::service::waitForService(save_service, ros::Duration(5.0)) && ros::service::call(save_service, save))

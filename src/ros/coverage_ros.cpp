@@ -3,6 +3,7 @@
 #include "coverage_ros_common.h"
 
 #include <online_coverage/core/grid_search.h>
+#include <online_coverage/ros/callback_guard.h>
 #include <online_coverage/ros/visualization.h>
 
 #include <algorithm>
@@ -160,7 +161,7 @@ void CoverageRos::resetState()
       params_.grid_origin.empty() ? Eigen::Vector2d::Zero() : Eigen::Vector2d(params_.grid_origin[0], params_.grid_origin[1]);
   if (params_.growing())
   {
-    // No ~grid_size (issue 11): one chunk around the anchor, which moves to the first scan and grows with the map.
+    // No ~grid_size: one chunk around the anchor, which moves to the first scan and grows with the map.
     model_ = std::make_unique<CoverageModel>(kGrowthChunk, kGrowthChunk,
                                              anchor - Eigen::Vector2d::Constant(kGrowthChunk / 2 * tile), tile);
     model_->setGrowthPolicy(growthPolicy());
@@ -204,23 +205,29 @@ void CoverageRos::resetState()
   memory_warned_ = false;
   mapper_ = std::make_unique<mapping::ScanMapper>(*model_, mapper);
   planner_->reset();
-  CoverageOptions options;
-  options.criterion = criterion_;
-  options.selection = selection_;
-  options.strategy = strategy_;
-  options.fallback = params_.fallback;
+  const CoverageOptions options = coverageOptions();
   executor_.reset();
   engine_ = std::make_unique<OnlineCoverage>(*model_, *planner_, options);
   makeExecutor();
   preview_.reset();
   preview_model_.reset();
   preview_journal_size_ = 0;
-  state_ = "waiting";
+  state_ = online_coverage::CoverageStatus::WAITING;
   summary_logged_ = false;
   started_wall_ = ros::WallTime::now();
   resumed_seconds_ = 0.0;
   saved_journal_size_ = 0;
   saved_path_size_ = 0;
+}
+
+CoverageOptions CoverageRos::coverageOptions() const
+{
+  CoverageOptions options;
+  options.criterion = criterion_;
+  options.selection = selection_;
+  options.strategy = strategy_;
+  options.fallback = params_.fallback;
+  return options;
 }
 
 void CoverageRos::makeExecutor()
@@ -255,7 +262,7 @@ void CoverageRos::updatePassivePlan()
   const auto tile = model_->worldToTile(last_robot_);
   if (!tile || model_->state(*tile) != TileState::kFree)
   {
-    state_ = "waiting";
+    state_ = online_coverage::CoverageStatus::WAITING;
     return;
   }
   // The plan the robot would follow from here on what has been seen: the coverage loop on a copy of M,
@@ -263,11 +270,7 @@ void CoverageRos::updatePassivePlan()
   preview_journal_size_ = model_->journal().size();
   preview_model_ = std::make_unique<CoverageModel>(*model_);
   preview_planner_->reset();
-  CoverageOptions options;
-  options.criterion = criterion_;
-  options.selection = selection_;
-  options.strategy = strategy_;
-  options.fallback = params_.fallback;
+  const CoverageOptions options = coverageOptions();
   preview_ = std::make_unique<OnlineCoverage>(*preview_model_, *preview_planner_, options);
   preview_->start(*tile);
   const std::size_t limit = 2 * preview_model_->size() + 2;
@@ -275,57 +278,59 @@ void CoverageRos::updatePassivePlan()
   {
   }
   start_point_ = model_->tileCenter(*tile);
-  state_ = "passive";
+  state_ = online_coverage::CoverageStatus::PASSIVE;
 }
 
 void CoverageRos::onVisualization(const ros::TimerEvent&)
 {
-  std::lock_guard<std::mutex> lock(mutex_);
-  const ros::Time stamp = ros::Time::now();
-  const OnlineCoverage* shown = params_.drive ? engine_.get() : preview_.get();
-  const CoverageModel* model = params_.drive ? model_.get() : preview_model_.get();
-  if (tiles_pub_.getNumSubscribers() > 0)
-    tiles_pub_.publish(makeTileGrid(*model_, params_.map_frame, stamp));
-  if (shown && model && shown->started())
-  {
-    if (coverage_path_pub_.getNumSubscribers() > 0)
-    {
-      // Driving: the path the robot really drove; passive: the preview's planned path.
-      if (params_.drive && executor_)
-        coverage_path_pub_.publish(makePointPath(executor_->robotPath(), params_.map_frame, stamp));
-      else
-        coverage_path_pub_.publish(makePath(shown->fullPath(), *model, params_.map_frame, stamp));
-    }
-    if (regions_pub_.getNumSubscribers() > 0)
-      regions_pub_.publish(makeRegionGrid(*shown, *model, params_.map_frame, stamp));
-    if (backtracking_path_pub_.getNumSubscribers() > 0)
-    {
-      const std::vector<Tile> last = shown->backtracks().empty() ? std::vector<Tile>{} : shown->backtracks().back().waypoints;
-      backtracking_path_pub_.publish(makePath(last, *model, params_.map_frame, stamp));
-    }
-  }
-  else if (regions_pub_.getNumSubscribers() > 0)
-  {
-    regions_pub_.publish(makeEmptyRegionGrid(*model_, params_.map_frame, stamp));  // nothing stale after ~reset
-  }
-  if (markers_pub_.getNumSubscribers() > 0)
-  {
-    // The coverage's markers once it started, and always the robot's footprint (it follows base_frame).
-    visualization_msgs::MarkerArray markers = makeClearMarkers(params_.map_frame, stamp);
+  guardCallback(kLogger, "the visualization timer", [&] {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const ros::Time stamp = ros::Time::now();
+    const OnlineCoverage* shown = params_.drive ? engine_.get() : preview_.get();
+    const CoverageModel* model = params_.drive ? model_.get() : preview_model_.get();
+    if (tiles_pub_.getNumSubscribers() > 0)
+      tiles_pub_.publish(makeTileGrid(*model_, params_.map_frame, stamp));
     if (shown && model && shown->started())
     {
-      std::optional<Tile> critical;
-      if (!shown->backtracks().empty())
-        critical = shown->backtracks().back().from;
-      markers = makeCoverageMarkers(*shown, *model, params_.map_frame, stamp, critical);
+      if (coverage_path_pub_.getNumSubscribers() > 0)
+      {
+        // Driving: the path the robot really drove; passive: the preview's planned path.
+        if (params_.drive && executor_)
+          coverage_path_pub_.publish(makePointPath(executor_->robotPath(), params_.map_frame, stamp));
+        else
+          coverage_path_pub_.publish(makePath(shown->fullPath(), *model, params_.map_frame, stamp));
+      }
+      if (regions_pub_.getNumSubscribers() > 0)
+        regions_pub_.publish(makeRegionGrid(*shown, *model, params_.map_frame, stamp));
+      if (backtracking_path_pub_.getNumSubscribers() > 0)
+      {
+        const std::vector<Tile> last = shown->backtracks().empty() ? std::vector<Tile>{} : shown->backtracks().back().waypoints;
+        backtracking_path_pub_.publish(makePath(last, *model, params_.map_frame, stamp));
+      }
     }
-    for (auto& m : makeFootprintMarkers(params_.robot_radius, params_.base_frame))
-      markers.markers.push_back(std::move(m));
-    markers_pub_.publish(markers);
-  }
-  if (octomap_markers_pub_.getNumSubscribers() > 0)
-    octomap_markers_pub_.publish(makeOctomapMarkers(mapper_->map().tree(), params_.map_frame, stamp));
-  publishStatus();
+    else if (regions_pub_.getNumSubscribers() > 0)
+    {
+      regions_pub_.publish(makeEmptyRegionGrid(*model_, params_.map_frame, stamp));  // nothing stale after ~reset
+    }
+    if (markers_pub_.getNumSubscribers() > 0)
+    {
+      // The coverage's markers once it started, and always the robot's footprint (it follows base_frame).
+      visualization_msgs::MarkerArray markers = makeClearMarkers(params_.map_frame, stamp);
+      if (shown && model && shown->started())
+      {
+        std::optional<Tile> critical;
+        if (!shown->backtracks().empty())
+          critical = shown->backtracks().back().from;
+        markers = makeCoverageMarkers(*shown, *model, params_.map_frame, stamp, critical);
+      }
+      for (auto& m : makeFootprintMarkers(params_.robot_radius, params_.base_frame))
+        markers.markers.push_back(std::move(m));
+      markers_pub_.publish(markers);
+    }
+    if (octomap_markers_pub_.getNumSubscribers() > 0)
+      octomap_markers_pub_.publish(makeOctomapMarkers(mapper_->map().tree(), params_.map_frame, stamp));
+    publishStatus();
+  });
 }
 
 void CoverageRos::publishStatus()

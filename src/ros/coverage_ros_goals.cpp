@@ -4,6 +4,9 @@
 
 #include "coverage_ros_common.h"
 
+#include <online_coverage/ros/callback_guard.h>
+#include <online_coverage/ros/conversions.h>
+
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/Path.h>
 #include <tf2/utils.h>
@@ -88,34 +91,36 @@ void CoverageRos::sendActionGoal()
 
 void CoverageRos::onMoveBaseDone(std::uint64_t id, const actionlib::SimpleClientGoalState& state)
 {
-  // Called by actionlib with its own lock held, while the control loop may hold mutex_ and call into
-  // actionlib (sendGoal, cancelGoal): taking mutex_ here would deadlock. The outcome is queued under its
-  // own mutex and handed to the executor by the next control cycle.
-  std::optional<MotionOutcome> outcome;
-  switch (state.state_)
-  {
-    case actionlib::SimpleClientGoalState::SUCCEEDED:
-      outcome = MotionOutcome::kSucceeded;
-      break;
-    case actionlib::SimpleClientGoalState::ABORTED:
-      outcome = MotionOutcome::kAborted;
-      break;
-    case actionlib::SimpleClientGoalState::REJECTED:
-      outcome = MotionOutcome::kRejected;
-      break;
-    case actionlib::SimpleClientGoalState::PREEMPTED:
-    case actionlib::SimpleClientGoalState::RECALLED:
-      outcome = MotionOutcome::kPreempted;
-      break;
-    default:
-      ROS_WARN_STREAM_NAMED(kLogger, "move_base goal ended in state " << state.toString() << ": treated as aborted");
-      outcome = MotionOutcome::kAborted;
-  }
-  if (*outcome != MotionOutcome::kSucceeded)
-    ROS_WARN_STREAM_NAMED(kLogger, "move_base: goal " << id << " " << toString(*outcome)
-                                                      << (state.getText().empty() ? "" : " (" + state.getText() + ")"));
-  std::lock_guard<std::mutex> lock(outcome_mutex_);
-  outcomes_.emplace_back(id, *outcome);
+  guardCallback(kLogger, "the move_base done callback", [&] {
+    // Called by actionlib with its own lock held, while the control loop may hold mutex_ and call into
+    // actionlib (sendGoal, cancelGoal): taking mutex_ here would deadlock. The outcome is queued under its
+    // own mutex and handed to the executor by the next control cycle.
+    std::optional<MotionOutcome> outcome;
+    switch (state.state_)
+    {
+      case actionlib::SimpleClientGoalState::SUCCEEDED:
+        outcome = MotionOutcome::kSucceeded;
+        break;
+      case actionlib::SimpleClientGoalState::ABORTED:
+        outcome = MotionOutcome::kAborted;
+        break;
+      case actionlib::SimpleClientGoalState::REJECTED:
+        outcome = MotionOutcome::kRejected;
+        break;
+      case actionlib::SimpleClientGoalState::PREEMPTED:
+      case actionlib::SimpleClientGoalState::RECALLED:
+        outcome = MotionOutcome::kPreempted;
+        break;
+      default:
+        ROS_WARN_STREAM_NAMED(kLogger, "move_base goal ended in state " << state.toString() << ": treated as aborted");
+        outcome = MotionOutcome::kAborted;
+    }
+    if (*outcome != MotionOutcome::kSucceeded)
+      ROS_WARN_STREAM_NAMED(kLogger, "move_base: goal " << id << " " << toString(*outcome)
+                                                        << (state.getText().empty() ? "" : " (" + state.getText() + ")"));
+    std::lock_guard<std::mutex> lock(outcome_mutex_);
+    outcomes_.emplace_back(id, *outcome);
+  });
 }
 
 void CoverageRos::deliverOutcomes()
@@ -168,71 +173,75 @@ void CoverageRos::syncGoal(const Eigen::Vector3d& pose)
 
 void CoverageRos::onControl(const ros::TimerEvent&)
 {
-  std::lock_guard<std::mutex> lock(mutex_);
-  const auto pose = robotPose();
-  if (!pose)
-    return;
-  const Eigen::Vector2d robot = pose->head<2>();
-  last_robot_ = robot;
-  if (!params_.drive)
-    return updatePassivePlan();
-  if (!model_->worldToTile(robot) && params_.growing())
-  {
-    // A growing grid takes the robot's tile in (before any scan, or after a long jump of the localisation).
-    model_->growToInclude(robot, robot);
-    warnGrowthStopped();
-  }
-  if (!model_->worldToTile(robot))
-  {
-    if (params_.growing())
-      ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "the robot at (" << robot.x() << ", " << robot.y()
-                                                                    << ") is outside the tile grid, which cannot grow "
-                                                                       "any more (~max_grid_tiles)");
-    else
-      ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "the robot at (" << robot.x() << ", " << robot.y()
-                                                                    << ") is outside the tile grid (~grid_origin, ~grid_size)");
-    return;
-  }
-  if (area_ && !engine_->started() && !area_->contains(robot))
-  {
-    if (!std::exchange(area_start_warned_, true))
-      ROS_ERROR_STREAM_NAMED(kLogger, "the robot at (" << robot.x() << ", " << robot.y()
-                                                                   << ") is outside the coverage area (~coverage_polygon "
-                                                                      "or ~coverage_area): the coverage does not start "
-                                                                      "until it is inside");
-    return;
-  }
-  const bool was_started = engine_->started();
-  deliverOutcomes();
-  try
-  {
-    executor_->update({ robot.x(), robot.y(), pose->z() }, ros::Time::now().toSec());
-  }
-  catch (const std::exception& e)
-  {
-    ROS_ERROR_STREAM_THROTTLE_NAMED(5.0, kLogger, "coverage step failed: " << e.what());
-    return;
-  }
-  if (!was_started && engine_->started())
-  {
-    start_point_ = model_->tileCenter(engine_->regions().front().start);
-    started_wall_ = ros::WallTime::now();
-    started_ros_ = ros::Time::now();
-  }
-  syncGoal(*pose);
-  const std::string previous = state_;
-  state_ = toString(executor_->state());
-  if (executor_->state() == ExecutionState::kComplete)
-    logSummary();
-  // A state change is published at once; the counters follow at ~visualization_rate (publishStatus
-  // walks the whole model and path, too much to do at every cycle).
-  if (state_ != previous)
-    publishStatus();
+  guardCallback(kLogger, "the control timer", [&] {
+    // The pose first: the tf lookup may wait up to ~tf_timeout, and mutex_ is not held through it.
+    const auto pose = robotPose();
+    if (!pose)
+      return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    const Eigen::Vector2d robot = pose->head<2>();
+    last_robot_ = robot;
+    if (!params_.drive)
+      return updatePassivePlan();
+    if (!model_->worldToTile(robot) && params_.growing())
+    {
+      // A growing grid takes the robot's tile in (before any scan, or after a long jump of the localisation).
+      model_->growToInclude(robot, robot);
+      warnGrowthStopped();
+    }
+    if (!model_->worldToTile(robot))
+    {
+      if (params_.growing())
+        ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "the robot at (" << robot.x() << ", " << robot.y()
+                                                                      << ") is outside the tile grid, which cannot grow "
+                                                                         "any more (~max_grid_tiles)");
+      else
+        ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "the robot at (" << robot.x() << ", " << robot.y()
+                                                                      << ") is outside the tile grid (~grid_origin, ~grid_size)");
+      return;
+    }
+    if (area_ && !engine_->started() && !area_->contains(robot))
+    {
+      if (!std::exchange(area_start_warned_, true))
+        ROS_ERROR_STREAM_NAMED(kLogger, "the robot at (" << robot.x() << ", " << robot.y()
+                                                                     << ") is outside the coverage area (~coverage_polygon "
+                                                                        "or ~coverage_area): the coverage does not start "
+                                                                        "until it is inside");
+      return;
+    }
+    const bool was_started = engine_->started();
+    deliverOutcomes();
+    try
+    {
+      executor_->update({ robot.x(), robot.y(), pose->z() }, ros::Time::now().toSec());
+    }
+    catch (const std::exception& e)
+    {
+      ROS_ERROR_STREAM_THROTTLE_NAMED(5.0, kLogger, "coverage step failed: " << e.what());
+      return;
+    }
+    if (!was_started && engine_->started())
+    {
+      start_point_ = model_->tileCenter(engine_->regions().front().start);
+      started_wall_ = ros::WallTime::now();
+      started_ros_ = ros::Time::now();
+    }
+    syncGoal(*pose);
+    const std::string previous = state_;
+    state_ = statusState(executor_->state());
+    if (executor_->state() == ExecutionState::kComplete)
+      logSummary();
+    // A state change is published at once; the counters follow at ~visualization_rate (publishStatus
+    // walks the whole model and path, too much to do at every cycle).
+    if (state_ != previous)
+      publishStatus();
+  });
 }
 
 bool CoverageRos::executionService(const char* name, const std::function<bool(std::string&)>& action,
                                    std_srvs::Trigger::Response& res)
 {
+  const auto pose = robotPose();  // before mutex_: the tf lookup may wait up to ~tf_timeout
   std::lock_guard<std::mutex> lock(mutex_);
   if (!params_.drive)
   {
@@ -245,9 +254,8 @@ bool CoverageRos::executionService(const char* name, const std::function<bool(st
   res.message = why;
   if (res.success)
   {
-    const auto pose = robotPose();
     syncGoal(pose.value_or(Eigen::Vector3d(last_robot_.x(), last_robot_.y(), 0.0)));
-    state_ = toString(executor_->state());
+    state_ = statusState(executor_->state());
     if (executor_->state() == ExecutionState::kStopped)
       logSummary();
     publishStatus();

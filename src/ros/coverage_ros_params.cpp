@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 #include <string>
 #include <vector>
 
@@ -42,66 +43,33 @@ std::vector<std::vector<double>> parsePolygonString(const std::string& text, con
 }
 }  // namespace
 
+std::vector<std::string> CoverageRosParams::names()
+{
+  std::vector<std::string> out;
+  CoverageRosParams().forEach([&](const char* name, const auto&) { out.emplace_back(name); });
+  return out;
+}
+
 CoverageRosParams CoverageRosParams::load(const ros::NodeHandle& pnh)
 {
   CoverageRosParams p;
-  params::readParam(pnh, "backtracking_planner", p.backtracking_planner);
-  params::readParam(pnh, "robot_radius", p.robot_radius);
-  params::readParam(pnh, "criterion", p.criterion);
-  params::readParam(pnh, "selection", p.selection);
-  params::readParam(pnh, "strategy", p.strategy);
-  params::readParam(pnh, "fallback", p.fallback);
-  params::readParam(pnh, "grid_origin", p.grid_origin);  // [] or [x, y], checked in validate()
-  params::readParam(pnh, "grid_size", p.grid_size);
-  params::readParam(pnh, "max_grid_tiles", p.max_grid_tiles);
-  params::readParam(pnh, "map_frame", p.map_frame);
-  params::readParam(pnh, "base_frame", p.base_frame);
-  params::readParam(pnh, "scan_topic", p.scan_topic);
-  params::readParam(pnh, "cloud_topic", p.cloud_topic);
-  params::readParam(pnh, "prior_topic", p.prior_topic);
-  params::readParam(pnh, "octomap_resolution", p.octomap_resolution);
-  params::readParam(pnh, "obstacle_rule", p.obstacle_rule);
-  params::readParam(pnh, "z_min", p.z_min);
-  params::readParam(pnh, "z_max", p.z_max);
-  params::readParam(pnh, "free_fraction", p.free_fraction);
-  params::readParam(pnh, "max_range", p.max_range);
-  params::readParam(pnh, "drive", p.drive);
-  params::readParam(pnh, "use_move_base", p.use_move_base);
-  params::readParam(pnh, "move_base_action", p.move_base_action);
-  params::readParam(pnh, "goal_tolerance", p.goal_tolerance);
-  params::readParam(pnh, "progress_timeout", p.progress_timeout);
-  params::readParam(pnh, "continuous_lanes", p.continuous_lanes);
-  params::readParam(pnh, "max_reoffers", p.max_reoffers);
-  params::readParam(pnh, "wait_for_clear", p.wait_for_clear);
-  params::readParam(pnh, "lookahead", p.lookahead);
-  params::readParam(pnh, "clearance", p.clearance);
-  params::readParam(pnh, "max_redirects", p.max_redirects);
-  params::readParam(pnh, "control_rate", p.control_rate);
-  params::readParam(pnh, "visualization_rate", p.visualization_rate);
-  params::readParam(pnh, "plan_rate", p.plan_rate);
-  params::readParam(pnh, "tf_timeout", p.tf_timeout);
-  params::readParam(pnh, "output_dir", p.output_dir);
-  params::readParam(pnh, "snapshot_period", p.snapshot_period);
-  params::readParam(pnh, "snapshot_width", p.snapshot_width);
-  params::readParam(pnh, "autosave_period", p.autosave_period);
-  params::readParam(pnh, "resume_from", p.resume_from);
-  params::readParam(pnh, "map_name", p.map_name);
-  params::readParam(pnh, "max_octree_mb", p.max_octree_mb);
-  params::readParam(pnh, "scan_queue_size", p.scan_queue_size);
-  params::readParam(pnh, "tf_cache", p.tf_cache);
-  params::readParam(pnh, "clear_obstacles", p.clear_obstacles);
-  params::readParam(pnh, "reopen_probability", p.reopen_probability);
-  params::readParam(pnh, "linear_update", p.linear_update);
-  params::readParam(pnh, "angular_update", p.angular_update);
-  // As move_base's footprint: a list of [x, y] lists, or the same as a string (a `_coverage_polygon:=...` on the
-  // command line arrives as one).
-  XmlRpc::XmlRpcValue polygon;
-  if (pnh.getParam("coverage_polygon", polygon) && polygon.getType() == XmlRpc::XmlRpcValue::TypeString)
-    p.coverage_polygon = parsePolygonString(static_cast<std::string&>(polygon), pnh.resolveName("coverage_polygon"));
-  else
-    params::readParam(pnh, "coverage_polygon", p.coverage_polygon, 2);
+  p.forEach([&](const char* name, auto& value) {
+    using T = std::decay_t<decltype(value)>;
+    if constexpr (std::is_same_v<T, std::vector<std::vector<double>>>)
+    {
+      // As move_base's footprint: a list of [x, y] lists, or the same as a string (a `_coverage_polygon:=...` on
+      // the command line arrives as one).
+      XmlRpc::XmlRpcValue raw;
+      if (pnh.getParam(name, raw) && raw.getType() == XmlRpc::XmlRpcValue::TypeString)
+        value = parsePolygonString(static_cast<std::string&>(raw), pnh.resolveName(name));
+      else
+        params::readParam(pnh, name, value, 2);
+    }
+    else
+      params::readParam(pnh, name, value);  // [] or [x, y] for grid_origin and grid_size, checked in validate()
+  });
   // A misspelt private parameter would silently keep its default: name it.
-  params::warnUnknownParams(pnh, { "backtracking_planner", "robot_radius", "criterion", "selection", "strategy", "fallback", "grid_origin", "grid_size", "map_frame", "base_frame", "scan_topic", "cloud_topic", "prior_topic", "octomap_resolution", "obstacle_rule", "z_min", "z_max", "free_fraction", "max_range", "drive", "use_move_base", "move_base_action", "goal_tolerance", "progress_timeout", "continuous_lanes", "max_reoffers", "wait_for_clear", "lookahead", "clearance", "max_redirects", "control_rate", "visualization_rate", "plan_rate", "tf_timeout", "output_dir", "snapshot_period", "snapshot_width", "autosave_period", "resume_from", "map_name", "max_octree_mb", "scan_queue_size", "tf_cache", "clear_obstacles", "reopen_probability", "linear_update", "angular_update", "coverage_polygon", "max_grid_tiles" });
+  params::warnUnknownParams(pnh, names());
   return p;
 }
 
@@ -150,7 +118,7 @@ void CoverageRosParams::validate() const
     bad("selection", "'" + selection + "'", "must be euclidean or geodesic");
   if (!parseStrategy(strategy))
     bad("strategy", "'" + strategy + "'", "must be adaptive or paper");
-  // Both may be [] (issue 11): no ~grid_size means a grid that grows; no ~grid_origin, tiles on the map frame's origin.
+  // Both may be []: no ~grid_size means a grid that grows; no ~grid_origin, tiles on the map frame's origin.
   if (!grid_origin.empty() &&
       (grid_origin.size() != 2 || !std::isfinite(grid_origin[0]) || !std::isfinite(grid_origin[1])))
     bad("grid_origin", std::to_string(grid_origin.size()) + " values", "must be [] or [x, y] in metres");

@@ -3,6 +3,8 @@
 
 #include "coverage_ros_common.h"
 
+#include <online_coverage/ros/callback_guard.h>
+
 #include <online_coverage/core/run.h>
 #include <online_coverage/core/run_state.h>
 #include <online_coverage/mapping/octomap_io.h>
@@ -26,29 +28,43 @@ using coverage_ros_detail::SteadyClock;
 
 std::string CoverageRos::writeOutputs() { return saveNow(true); }
 
-std::string CoverageRos::writeSnapshotPng()
+CoverageRos::SnapshotJob CoverageRos::captureSnapshot()
 {
   const OnlineCoverage* shown = params_.drive ? engine_.get() : preview_.get();
   const CoverageModel* model = params_.drive ? model_.get() : preview_model_.get();
   if (!shown || !model || !shown->started())
     throw std::runtime_error("nothing to draw yet: the coverage has not started");
+  SnapshotJob job;
+  job.path = (std::filesystem::path(params_.output_dir) / "snapshot.png").string();
+  job.record = makeRunRecord(*shown, *model, params_.map_frame, "ros", params_.robot_radius, startTile(*model));
+  job.record.planner = params_.backtracking_planner;
+  job.record.metrics = computeMetrics(*shown, *model, knownReachable(*model, startTile(*model)),
+                                      (ros::WallTime::now() - started_wall_).toSec());
+  job.model = std::make_unique<CoverageModel>(*model);
+  return job;
+}
+
+std::string CoverageRos::writeSnapshotPng()
+{
+  std::lock_guard<std::mutex> snapshot_lock(snapshot_mutex_);
+  SnapshotJob job;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    job = captureSnapshot();
+  }
   std::error_code ec;
-  std::filesystem::create_directories(params_.output_dir, ec);
-  const std::string path = (std::filesystem::path(params_.output_dir) / "snapshot.png").string();
-  RunRecord r = makeRunRecord(*shown, *model, params_.map_frame, "ros", params_.robot_radius, startTile(*model));
-  r.planner = params_.backtracking_planner;
-  r.metrics = computeMetrics(*shown, *model, knownReachable(*model, startTile(*model)), (ros::WallTime::now() - started_wall_).toSec());
+  std::filesystem::create_directories(std::filesystem::path(job.path).parent_path(), ec);
   render::SnapshotOptions options;
   options.width = params_.snapshot_width;
   options.warn = [](const std::string& w) { ROS_WARN_STREAM_THROTTLE_NAMED(60.0, kLogger, "snapshot: " << w); };
   // Drawn from M itself: unknown tiles grey, obstacles dark, as the robot knows them now.
-  render::writePng(path, render::renderSnapshot(r, *model, options));
-  return path;
+  render::writePng(job.path, render::renderSnapshot(job.record, *job.model, options));
+  return job.path;
 }
 
 bool CoverageRos::onSnapshot(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
 {
-  std::lock_guard<std::mutex> lock(mutex_);
+  // No lock here: writeSnapshotPng() captures under mutex_ and renders without it.
   try
   {
     res.message = "wrote " + writeSnapshotPng();
@@ -65,15 +81,16 @@ bool CoverageRos::onSnapshot(std_srvs::Trigger::Request&, std_srvs::Trigger::Res
 
 void CoverageRos::onSnapshotTimer(const ros::TimerEvent&)
 {
-  std::lock_guard<std::mutex> lock(mutex_);
-  try
-  {
-    writeSnapshotPng();
-  }
-  catch (const std::exception& e)
-  {
-    ROS_WARN_STREAM_THROTTLE_NAMED(30.0, kLogger, "periodic snapshot not written: " << e.what());
-  }
+  guardCallback(kLogger, "the snapshot timer", [&] {
+    try
+    {
+      writeSnapshotPng();
+    }
+    catch (const std::exception& e)
+    {
+      ROS_WARN_STREAM_THROTTLE_NAMED(30.0, kLogger, "periodic snapshot not written: " << e.what());
+    }
+  });
 }
 
 bool CoverageRos::onConfigure(online_coverage::Configure::Request& req, online_coverage::Configure::Response& res)
@@ -117,11 +134,7 @@ bool CoverageRos::onConfigure(online_coverage::Configure::Request& req, online_c
   params_.criterion = criterion;
   criterion_ = *parsed;
   planner_->reset();
-  CoverageOptions options;
-  options.criterion = criterion_;
-  options.selection = selection_;
-  options.strategy = strategy_;
-  options.fallback = params_.fallback;
+  const CoverageOptions options = coverageOptions();
   engine_ = std::make_unique<OnlineCoverage>(*model_, *planner_, options);
   preview_model_.reset();
   preview_journal_size_ = 0;
@@ -171,7 +184,7 @@ bool CoverageRos::onSave(std_srvs::Trigger::Request&, std_srvs::Trigger::Respons
   return true;
 }
 
-// ---- Persistence and resume (issue 9) ----
+// ---- Persistence and resume ----
 
 std::string CoverageRos::mapName() const
 {
@@ -257,7 +270,7 @@ std::string CoverageRos::saveNow(bool full)
     const std::string run_path = (dir / "run.json").string();
     writeFileAtomic(octomap_path, job.octomap);
     std::string json = runsToJson(job.runs);
-    // Issue 13: the tiles an obstacle that appeared still blocks (not covered, not dropped) as [i, j] pairs, the
+    // The tiles an obstacle that appeared still blocks (not covered, not dropped) as [i, j] pairs, the
     // first member of the run's object (the run schema of the core has no such field).
     if (const auto brace = json.find('{'); brace != std::string::npos)
     {
@@ -282,22 +295,24 @@ std::string CoverageRos::saveNow(bool full)
 
 void CoverageRos::onAutosave(const ros::TimerEvent&)
 {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const bool running = params_.drive ? engine_ && engine_->started() : static_cast<bool>(preview_);
-    const std::size_t path_size =
-        engine_ ? engine_->regions().size() + engine_->backtracks().size() + engine_->boustrophedonSteps() : 0;
-    if (!running || (model_->journal().size() == saved_journal_size_ && path_size == saved_path_size_))
-      return;  // nothing new since the last save
-  }
-  try
-  {
-    ROS_INFO_STREAM_NAMED(kLogger, "autosave: wrote " << saveNow(false));
-  }
-  catch (const std::exception& e)
-  {
-    ROS_ERROR_STREAM_THROTTLE_NAMED(60.0, kLogger, "autosave failed: " << e.what());
-  }
+  guardCallback(kLogger, "the autosave timer", [&] {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const bool running = params_.drive ? engine_ && engine_->started() : static_cast<bool>(preview_);
+      const std::size_t path_size =
+          engine_ ? engine_->regions().size() + engine_->backtracks().size() + engine_->boustrophedonSteps() : 0;
+      if (!running || (model_->journal().size() == saved_journal_size_ && path_size == saved_path_size_))
+        return;  // nothing new since the last save
+    }
+    try
+    {
+      ROS_INFO_STREAM_NAMED(kLogger, "autosave: wrote " << saveNow(false));
+    }
+    catch (const std::exception& e)
+    {
+      ROS_ERROR_STREAM_THROTTLE_NAMED(60.0, kLogger, "autosave failed: " << e.what());
+    }
+  });
 }
 
 void CoverageRos::resumeFromState(const std::string& path)
@@ -344,8 +359,8 @@ void CoverageRos::resumeFromState(const std::string& path)
   {
     try
     {
-      // ScanMapper exposes its map read-only; the object itself is not const. (After issue 10 is merged a
-      // ScanMapper::restoreTree that also re-projects would be the cleaner home for this.)
+      // ScanMapper exposes its map read-only; the object itself is not const. (A ScanMapper::restoreTree that
+      // also re-projects would be the cleaner home for this.)
       const_cast<mapping::OnlineMap&>(mapper_->map()).restoreTree(std::move(tree));
     }
     catch (const std::invalid_argument& e)
@@ -354,11 +369,7 @@ void CoverageRos::resumeFromState(const std::string& path)
     }
   }
   planner_->reset();
-  CoverageOptions options;
-  options.criterion = criterion_;
-  options.selection = selection_;
-  options.strategy = strategy_;
-  options.fallback = params_.fallback;
+  const CoverageOptions options = coverageOptions();
   engine_ = std::make_unique<OnlineCoverage>(*model_, *planner_, options);
   makeExecutor();
   start_point_ = model_->tileCenter(state.start);

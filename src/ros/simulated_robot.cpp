@@ -3,6 +3,8 @@
 #include <online_coverage/core/grid_search.h>
 #include <online_coverage/core/planners.h>
 #include <online_coverage/core/sensor.h>
+#include <online_coverage/ros/callback_guard.h>
+#include <online_coverage/ros/conversions.h>
 
 #include <rosgraph_msgs/Clock.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -23,20 +25,6 @@ constexpr const char* kLogger = "simulated_robot";
 
 double wrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
-geometry_msgs::TransformStamped transform(const std::string& parent, const std::string& child, const ros::Time& t,
-                                          double x, double y, double z, double yaw)
-{
-  geometry_msgs::TransformStamped tf;
-  tf.header.frame_id = parent;
-  tf.header.stamp = t;
-  tf.child_frame_id = child;
-  tf.transform.translation.x = x;
-  tf.transform.translation.y = y;
-  tf.transform.translation.z = z;
-  tf.transform.rotation.z = std::sin(yaw / 2.0);
-  tf.transform.rotation.w = std::cos(yaw / 2.0);
-  return tf;
-}
 
 }  // namespace
 
@@ -112,8 +100,8 @@ SimulatedRobot::SimulatedRobot(ros::NodeHandle nh, ros::NodeHandle pnh)
 
   sim_time_ = params_.publish_clock ? ros::Time(1.0) : ros::Time::now();
   const ros::Time t0 = simNow();
-  static_tf_pub_.sendTransform({ transform(params_.map_frame, params_.odom_frame, t0, 0, 0, 0, 0),
-                                 transform(params_.base_frame, params_.laser_frame, t0, 0, 0, params_.mount_height, 0) });
+  static_tf_pub_.sendTransform({ makeTransform(params_.map_frame, params_.odom_frame, t0, 0, 0, 0, 0),
+                                 makeTransform(params_.base_frame, params_.laser_frame, t0, 0, 0, params_.mount_height, 0) });
   ROS_INFO_STREAM_NAMED(kLogger, "simulated robot on " << params_.map << " at (" << pose_.x() << ", " << pose_.y()
                                                        << "), laser " << params_.beams << " beams, "
                                                        << params_.range_max << " m, speed x" << params_.speed);
@@ -139,41 +127,44 @@ void SimulatedRobot::loop()
   ros::Time last = ros::Time::now();
   while (running_ && ros::ok())
   {
-    double dt;
-    if (params_.publish_clock)
-    {
-      dt = params_.speed / params_.update_rate;
-      sim_time_ += ros::Duration(dt);
-      rosgraph_msgs::Clock clock;
-      clock.clock = sim_time_;
-      clock_pub_.publish(clock);
-    }
-    else
-    {
-      const ros::Time now = ros::Time::now();
-      dt = std::max(0.0, (now - last).toSec());
-      last = now;
-    }
-    for (double done = 0.0; done < dt - 1e-12;)
-    {
-      const double h = std::min(params_.step, dt - done);
-      integrate(h);
-      done += h;
-    }
-    const ros::Time now = simNow();
-    publishTf(now);
-    since_scan_ += dt;
-    if (since_scan_ >= 1.0 / params_.scan_rate - 1e-9)
-    {
-      since_scan_ = std::fmod(since_scan_, 1.0 / params_.scan_rate);
-      publishScan(now);
-    }
-    next += period;
-    const ros::WallTime wall = ros::WallTime::now();
-    if (next > wall)
-      (next - wall).sleep();
-    else if ((wall - next).toSec() > 1.0)
-      next = wall;  // far behind (a slow machine): do not try to catch up in a burst
+    // One bad update (an exception) is logged and the loop goes on: a dead thread would leave the robot still.
+    guardCallback(kLogger, "the simulation loop", [&] {
+      double dt;
+      if (params_.publish_clock)
+      {
+        dt = params_.speed / params_.update_rate;
+        sim_time_ += ros::Duration(dt);
+        rosgraph_msgs::Clock clock;
+        clock.clock = sim_time_;
+        clock_pub_.publish(clock);
+      }
+      else
+      {
+        const ros::Time now = ros::Time::now();
+        dt = std::max(0.0, (now - last).toSec());
+        last = now;
+      }
+      for (double done = 0.0; done < dt - 1e-12;)
+      {
+        const double h = std::min(params_.step, dt - done);
+        integrate(h);
+        done += h;
+      }
+      const ros::Time now = simNow();
+      publishTf(now);
+      since_scan_ += dt;
+      if (since_scan_ >= 1.0 / params_.scan_rate - 1e-9)
+      {
+        since_scan_ = std::fmod(since_scan_, 1.0 / params_.scan_rate);
+        publishScan(now);
+      }
+      next += period;
+      const ros::WallTime wall = ros::WallTime::now();
+      if (next > wall)
+        (next - wall).sleep();
+      else if ((wall - next).toSec() > 1.0)
+        next = wall;  // far behind (a slow machine): do not try to catch up in a burst
+    });
   }
 }
 
@@ -341,7 +332,7 @@ void SimulatedRobot::publishTf(const ros::Time& now)
     std::lock_guard<std::mutex> lock(mutex_);
     p = pose_;
   }
-  tf_pub_.sendTransform(transform(params_.odom_frame, params_.base_frame, now, p.x(), p.y(), 0.0, p.z()));
+  tf_pub_.sendTransform(makeTransform(params_.odom_frame, params_.base_frame, now, p.x(), p.y(), 0.0, p.z()));
 }
 
 void SimulatedRobot::publishScan(const ros::Time& now)

@@ -7,42 +7,23 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace online_coverage
 {
+std::vector<std::string> SimulatedRobotParams::names()
+{
+  std::vector<std::string> out;
+  SimulatedRobotParams().forEach([&](const char* name, const auto&) { out.emplace_back(name); });
+  return out;
+}
+
 SimulatedRobotParams SimulatedRobotParams::load(const ros::NodeHandle& pnh)
 {
   SimulatedRobotParams p;
-  params::readParam(pnh, "map", p.map);
-  params::readParam(pnh, "robot_radius", p.robot_radius);
-  params::readParam(pnh, "start", p.start);
-  params::readParam(pnh, "start_yaw", p.start_yaw);
-  params::readParam(pnh, "map_frame", p.map_frame);
-  params::readParam(pnh, "odom_frame", p.odom_frame);
-  params::readParam(pnh, "base_frame", p.base_frame);
-  params::readParam(pnh, "laser_frame", p.laser_frame);
-  params::readParam(pnh, "beams", p.beams);
-  params::readParam(pnh, "fov", p.fov);
-  params::readParam(pnh, "range_min", p.range_min);
-  params::readParam(pnh, "range_max", p.range_max);
-  params::readParam(pnh, "angular_noise", p.angular_noise);
-  params::readParam(pnh, "range_noise", p.range_noise);
-  params::readParam(pnh, "seed", p.seed);
-  params::readParam(pnh, "mount_height", p.mount_height);
-  params::readParam(pnh, "scan_rate", p.scan_rate);
-  params::readParam(pnh, "max_speed", p.max_speed);
-  params::readParam(pnh, "max_turn_rate", p.max_turn_rate);
-  params::readParam(pnh, "max_accel", p.max_accel);
-  params::readParam(pnh, "xy_goal_tolerance", p.xy_goal_tolerance);
-  params::readParam(pnh, "abort_every", p.abort_every);
-  params::readParam(pnh, "abort_delay", p.abort_delay);
-  params::readParam(pnh, "speed", p.speed);
-  params::readParam(pnh, "publish_clock", p.publish_clock);
-  params::readParam(pnh, "step", p.step);
-  params::readParam(pnh, "update_rate", p.update_rate);
-  params::readParam(pnh, "obstacles", p.obstacles);
+  p.forEach([&](const char* name, auto& value) { params::readParam(pnh, name, value); });
   // A misspelt private parameter would silently keep its default: name it.
-  params::warnUnknownParams(pnh, { "map", "robot_radius", "start", "start_yaw", "map_frame", "odom_frame", "base_frame", "laser_frame", "beams", "fov", "range_min", "range_max", "angular_noise", "range_noise", "seed", "mount_height", "scan_rate", "max_speed", "max_turn_rate", "max_accel", "xy_goal_tolerance", "abort_every", "abort_delay", "speed", "publish_clock", "step", "update_rate", "obstacles" });
+  params::warnUnknownParams(pnh, names());
   return p;
 }
 

@@ -334,17 +334,17 @@ void CoveragePanel::refresh()
   }
   const double age = (ros::WallTime::now() - when).toSec();
   QString colour = "#2a7ab0";
-  if (s.state == "complete")
+  if (s.state == online_coverage::CoverageStatus::COMPLETE)
     colour = "#2e8b2e";
-  else if (s.state == "backtracking")
+  else if (s.state == online_coverage::CoverageStatus::BACKTRACKING)
     colour = "#c0392b";
-  else if (s.state == "waiting")
+  else if (s.state == online_coverage::CoverageStatus::WAITING)
     colour = "#7f7f7f";
   QString state = QString("<b><font color='%1'>%2</font></b>").arg(colour, QString::fromStdString(s.state).toHtmlEscaped());
   if (age > kStaleSeconds)
     state += QString(" <font color='#c0392b'>(no status for %1 s)</font>").arg(num(age, 0));
   // Passive mode (bag.launch): the counts are a plan on what was sensed; nothing was driven or covered.
-  const bool preview = s.preview || s.state == "passive";
+  const bool preview = s.preview || s.state == online_coverage::CoverageStatus::PASSIVE;
   if (preview)
   {
     state += " <i>(plan preview: nothing is driven)</i>";

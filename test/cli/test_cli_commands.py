@@ -19,6 +19,9 @@ import rospy
 import yaml
 from online_coverage.msg import CoverageStatus
 
+# The states of a coverage that has started driving.
+DRIVING = (CoverageStatus.EXPLORING, CoverageStatus.BACKTRACKING, CoverageStatus.COMPLETE)
+
 
 def sh(command, timeout=60):
     """Runs one command line in bash, as typed in a terminal; returns (exit code, stdout, stderr)."""
@@ -47,7 +50,7 @@ class CliCommands(unittest.TestCase):
                 s = rospy.wait_for_message("/coverage/status", CoverageStatus, timeout=5.0)
             except rospy.ROSException:
                 continue
-            if s.state in ("exploring", "backtracking", "complete") and s.covered_tiles > 0:
+            if s.state in DRIVING and s.covered_tiles > 0:
                 cls.status = s
                 break
             time.sleep(0.5)
@@ -63,7 +66,7 @@ class CliCommands(unittest.TestCase):
 
     def test_echo_status(self):
         msg = first_message(self.run_ok("rostopic echo -n 1 /coverage/status"))
-        self.assertIn(msg["state"], ("exploring", "backtracking", "complete"))
+        self.assertIn(msg["state"], DRIVING)
         self.assertGreater(msg["covered_tiles"], 0)
         self.assertGreaterEqual(msg["known_reachable_tiles"], msg["covered_tiles"])
         self.assertTrue(msg["planner"].startswith("online_coverage/"), msg["planner"])

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""scripts/demo.sh's argument checking and fail-fast (issue 11), on the built workspace ($OC_WS) without
+"""scripts/demo.sh's argument checking and fail-fast, on the built workspace ($OC_WS) without
 installing or building (OC_SKIP_BUILD=1), each on a ROS master port of its own (OC_DEMO_PORT, a free one):
   - an argument that demo.launch does not declare, or that is not NAME:=VALUE, or a map that does not exist:
     exit 2 at once, with a message naming it (and the arguments demo.launch declares);

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""kill -9 the nodelet manager mid-run, relaunch with resume:=true, and check the resumed run (issue 9).
+"""kill -9 the nodelet manager mid-run, relaunch with resume:=true, and check the resumed run (the run state of ~save and the autosave).
 
 Runs demo.launch as a child (against the master of the rostest, or any running roscore), waits until the
 coverage has covered ~kill_at of ~reachable tiles, sends SIGKILL to the nodelet manager (which holds the coverage
@@ -42,7 +42,7 @@ def decode_runs(runs):
 
 def world_key(origin_x, origin_y, tile, i, j):
     """A tile by its place in the map frame (its centre in whole tiles): the grid may grow between the kill, the
-    save and the end (issue 11), which changes the tiles' indices but not their places."""
+    save and the end, which changes the tiles' indices but not their places."""
     return (round((origin_x + (i + 0.5) * tile) / tile - 0.5), round((origin_y + (j + 0.5) * tile) / tile - 0.5))
 
 
@@ -165,7 +165,7 @@ class ResumeAfterKill(unittest.TestCase):
         second = Launch(common + ["resume:=true", "start:=" + start], out + ".second.log")
         try:
             self.wait_for("the resumed coverage to complete",
-                          lambda: self.status is not None and self.status.state == "complete", timeout)
+                          lambda: self.status is not None and self.status.state == CoverageStatus.COMPLETE, timeout)
             rospy.wait_for_service("/coverage/save", 10)
             reply = rospy.ServiceProxy("/coverage/save", std_srvs.srv.Trigger)()
             self.assertTrue(reply.success, reply.message)
@@ -193,7 +193,7 @@ class ResumeAfterKill(unittest.TestCase):
             with open(p("measure_file", ""), "a") as f:
                 f.write(line + "\n")
         self.assertGreaterEqual(m["coverage_rate"], float(p("min_coverage", 0.99)))
-        self.assertEqual(final_status.state, "complete")
+        self.assertEqual(final_status.state, CoverageStatus.COMPLETE)
         self.assertEqual(saved_covered - final_covered, set(), "covered tiles of the saved state were lost")
         self.assertLessEqual(len(again), float(p("max_double_share", 0.01)) * reachable)
 

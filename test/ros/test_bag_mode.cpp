@@ -33,14 +33,14 @@ TEST(BagMode, BuildsTilesAndAPlanWithoutGoals)
   while (ros::ok() && ros::WallTime::now() < end)
   {
     ros::spinOnce();
-    if (status && status->state == "passive" && status->regions >= 1 && counts(0) + counts(30) >= min_free &&
+    if (status && status->state == online_coverage::CoverageStatus::PASSIVE && status->regions >= 1 && counts(0) + counts(30) >= min_free &&
         counts(100) >= min_obstacles)
       break;
     ros::WallDuration(0.05).sleep();
   }
   ASSERT_TRUE(status) << "no /coverage/status";
   ASSERT_TRUE(tiles) << "no /coverage/tiles";
-  EXPECT_EQ(status->state, "passive");
+  EXPECT_EQ(status->state, online_coverage::CoverageStatus::PASSIVE);
   EXPECT_TRUE(status->preview) << "a passive run's status must say it is a plan preview";
   EXPECT_GT(status->scans_inserted, 0u);
   EXPECT_GE(status->regions, 1u) << "no plan preview";

@@ -145,16 +145,16 @@ protected:
     EXPECT_NE(message.find("not paused"), std::string::npos) << message;
     ASSERT_TRUE(call("/coverage/pause", message)) << message;
     EXPECT_FALSE(call("/coverage/pause", message)) << "pause while paused: " << message;
-    ASSERT_TRUE(waitFor([&] { return status_->state == "paused"; }, 10.0));
+    ASSERT_TRUE(waitFor([&] { return status_->state == online_coverage::CoverageStatus::PAUSED; }, 10.0));
     spinRos(1.0, [] {});  // the robot brakes
     const std::uint32_t covered = status_->covered_tiles;
     const double travelled = status_->travelled_distance;
     spinRos(pause_seconds_, [] {});
-    EXPECT_EQ(status_->state, "paused");
+    EXPECT_EQ(status_->state, online_coverage::CoverageStatus::PAUSED);
     EXPECT_EQ(status_->covered_tiles, covered) << "covered tiles while paused";
     EXPECT_NEAR(status_->travelled_distance, travelled, 0.05) << "moved while paused";
     ASSERT_TRUE(call("/coverage/resume", message)) << message;
-    ASSERT_TRUE(waitFor([&] { return status_->state != "paused"; }, 10.0));
+    ASSERT_TRUE(waitFor([&] { return status_->state != online_coverage::CoverageStatus::PAUSED; }, 10.0));
   }
 
   ros::NodeHandle nh_;
@@ -181,7 +181,7 @@ TEST_F(CoverageRunTest, CompletesWithTheNamedPlannerAndReportsItsTopics)
     ASSERT_TRUE(area_) << "scenario area needs ~coverage_polygon";
   else
     ASSERT_TRUE(scenario_.empty()) << "unknown ~scenario '" << scenario_ << "'";
-  ASSERT_TRUE(waitFor([&] { return status_ && status_->state == "complete"; }, timeout_))
+  ASSERT_TRUE(waitFor([&] { return status_ && status_->state == online_coverage::CoverageStatus::COMPLETE; }, timeout_))
       << "coverage not complete within " << timeout_ << " s; last state "
       << (status_ ? status_->state + ", covered " + std::to_string(status_->covered_tiles) : std::string("none"));
   EXPECT_EQ(status_->planner, expected_planner_);

@@ -66,7 +66,7 @@ TEST(RosErrors, BadParametersAreNamed)
 }
 
 /// A small valid run state on the fixed grid the test gives the node (50 x 50 m from (-25, -25), 0.2 m tiles;
-/// the nodelet's default grid grows and takes any saved grid, issue 11).
+/// the nodelet's default grid grows and takes any saved grid).
 online_coverage::RunState defaultGridState(int cols = 250)
 {
   online_coverage::RunState s;

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Reproduces rviz's crash on Ctrl-C while a large run is published (issue 11): a roscore on port 11418,
+# Reproduces rviz's crash on Ctrl-C while a large run is published: a roscore on port 11418,
 # publish_large_run 1000 1000 2, then N times rviz with $CONFIG under gdb and Xvfb, SIGINT after SECS seconds;
 # prints CRASH (gdb saw a signal; the log has every thread's backtrace) or how rviz exited, per run.
 #   PUBLISH_LARGE_RUN=... CONFIG=rviz/coverage.rviz test/rviz/repeat_sigint.sh OUTDIR N SECS

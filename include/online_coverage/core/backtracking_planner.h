@@ -56,7 +56,7 @@ public:
   BacktrackingPlanner(const BacktrackingPlanner&) = delete;
   BacktrackingPlanner& operator=(const BacktrackingPlanner&) = delete;
 
-  /// The short name: "AStar", "AStarSPT", "DStarLite" or "TWPS".
+  /// The short name: "AStar", "AStarSPT", "DStarLite", "TWPS" or "TWPSAStar".
   virtual std::string name() const = 0;
 
   /// Plans from start to goal on the model as it is now.

@@ -9,6 +9,7 @@
 #include <online_coverage/core/coverage.h>
 #include <online_coverage/core/coverage_model.h>
 #include <online_coverage/core/executor.h>
+#include <online_coverage/core/run.h>
 #include <online_coverage/core/run_state.h>
 #include <online_coverage/mapping/scan_mapper.h>
 
@@ -56,7 +57,7 @@ struct CoverageRosParams
   /// map frame's origin). With ~grid_size, the corner of tile (0, 0).
   std::vector<double> grid_origin{};
   /// Extent of a fixed tile grid [m] from ~grid_origin, a limit it never grows beyond; [] (the default): the
-  /// grid starts at the robot's tile and grows as the map grows, up to ~max_grid_tiles (issue 11).
+  /// grid starts at the robot's tile and grows as the map grows, up to ~max_grid_tiles.
   std::vector<double> grid_size{};
   int max_grid_tiles = 40000000;  //!< tile budget of a growing grid; beyond it the grid stops growing (one warning)
 
@@ -81,7 +82,7 @@ struct CoverageRosParams
   double progress_timeout = 20.0;     //!< [s] without progress towards the goal: the try failed
   bool continuous_lanes = true;       //!< one goal per lane (false: one per tile, stop and go)
   int max_reoffers = 2;               //!< how often an unreachable tile is offered again
-  // A changing world (issue 13): the scans' end points watch the corridor ahead (ExecutorOptions).
+  // A changing world: the scans' end points watch the corridor ahead (ExecutorOptions).
   double wait_for_clear = 10.0;       //!< [s] stopped for an obstacle in the way: wait this long, then replan
   double lookahead = 0.6;             //!< [m] how far ahead along the goal's path the corridor is watched
   double clearance = 0.1;             //!< [m] the watched corridor: the disc's sweep widened by this each side
@@ -120,7 +121,67 @@ struct CoverageRosParams
   /// The area of coverage_polygon; @throws std::invalid_argument naming ~coverage_polygon when it is not a polygon
   std::optional<CoverageArea> coverageArea() const;
 
-  /// Reads every parameter (missing ones keep the defaults above).
+  /// Calls f(name, field) for every parameter above: the one list of their names, read by load(), by the
+  /// unknown-parameter warning and by the test that checks config/coverage.yaml and the README against the
+  /// defaults above (test/test_ros_params.cpp).
+  template <class F>
+  void forEach(F&& f)
+  {
+    f("backtracking_planner", backtracking_planner);
+    f("robot_radius", robot_radius);
+    f("criterion", criterion);
+    f("selection", selection);
+    f("strategy", strategy);
+    f("fallback", fallback);
+    f("grid_origin", grid_origin);
+    f("grid_size", grid_size);
+    f("max_grid_tiles", max_grid_tiles);
+    f("map_frame", map_frame);
+    f("base_frame", base_frame);
+    f("scan_topic", scan_topic);
+    f("cloud_topic", cloud_topic);
+    f("prior_topic", prior_topic);
+    f("octomap_resolution", octomap_resolution);
+    f("obstacle_rule", obstacle_rule);
+    f("z_min", z_min);
+    f("z_max", z_max);
+    f("free_fraction", free_fraction);
+    f("max_range", max_range);
+    f("drive", drive);
+    f("use_move_base", use_move_base);
+    f("move_base_action", move_base_action);
+    f("goal_tolerance", goal_tolerance);
+    f("progress_timeout", progress_timeout);
+    f("continuous_lanes", continuous_lanes);
+    f("max_reoffers", max_reoffers);
+    f("wait_for_clear", wait_for_clear);
+    f("lookahead", lookahead);
+    f("clearance", clearance);
+    f("max_redirects", max_redirects);
+    f("control_rate", control_rate);
+    f("visualization_rate", visualization_rate);
+    f("plan_rate", plan_rate);
+    f("tf_timeout", tf_timeout);
+    f("output_dir", output_dir);
+    f("snapshot_period", snapshot_period);
+    f("snapshot_width", snapshot_width);
+    f("autosave_period", autosave_period);
+    f("resume_from", resume_from);
+    f("map_name", map_name);
+    f("max_octree_mb", max_octree_mb);
+    f("scan_queue_size", scan_queue_size);
+    f("tf_cache", tf_cache);
+    f("clear_obstacles", clear_obstacles);
+    f("reopen_probability", reopen_probability);
+    f("linear_update", linear_update);
+    f("angular_update", angular_update);
+    f("coverage_polygon", coverage_polygon);
+  }
+  /// The names forEach() visits.
+  static std::vector<std::string> names();
+
+  /// Reads every parameter (missing ones keep the defaults above); warns once about each private parameter
+  /// that is none of them (a misspelt name would otherwise silently keep its default).
   static CoverageRosParams load(const ros::NodeHandle& pnh);
   /// @throws std::invalid_argument with a message naming the parameter and its value
   void validate() const;
@@ -128,7 +189,9 @@ struct CoverageRosParams
 
 /**
  * The coverage nodelet's work. Threading: a nodelet manager may call the callbacks from several
- * threads; every callback takes mutex_, which protects all core state (model, map, engine, goals).
+ * threads; every callback takes mutex_, which protects all core state (model, map, engine, goals), but never
+ * while it waits for tf or renders a snapshot. Every timer and subscriber callback catches what it throws
+ * (guardCallback: one throttled error, the nodelet runs on).
  * Range data take another way, on a callback queue and thread of their own (scan_queue_): the tf
  * MessageFilter's callback only looks up the transform the filter
  * has just found available and queues the message with it (queue_mutex_, bounded by ~scan_queue_size,
@@ -143,7 +206,7 @@ public:
   ~CoverageRos();
 
 private:
-  /// Tiles a growing grid starts with and grows by at least, per side (issue 11).
+  /// Tiles a growing grid starts with and grows by at least, per side.
   static constexpr int kGrowthChunk = 32;
   GrowthPolicy growthPolicy() const;
   /// One warning when the growing grid reached ~max_grid_tiles.
@@ -151,6 +214,8 @@ private:
   void resetState();
   /// A new executor over model_, engine_ and planner_ (after any of them was made anew).
   void makeExecutor();
+  /// The engine's options from the parameters (~criterion, ~selection, ~strategy, ~fallback).
+  CoverageOptions coverageOptions() const;
   /// A message that passed the tf filter, with the transform map_frame <- its frame at its stamp.
   struct PendingScan
   {
@@ -180,6 +245,15 @@ private:
   bool onSnapshot(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool onConfigure(online_coverage::Configure::Request& req, online_coverage::Configure::Response& res);
   void onSnapshotTimer(const ros::TimerEvent&);
+  /// What a snapshot draws, captured under mutex_ so that the (slow) OSMesa render runs without it.
+  struct SnapshotJob
+  {
+    std::string path;
+    RunRecord record;
+    std::unique_ptr<CoverageModel> model;  //!< a copy of the model shown
+  };
+  SnapshotJob captureSnapshot();  //!< needs mutex_; @throws std::runtime_error before the coverage started
+  /// Takes snapshot_mutex_, captures under mutex_, renders and writes without it. @return the PNG's path
   std::string writeSnapshotPng();
 
   std::optional<Eigen::Vector3d> robotPose();  //!< x, y, yaw in the map frame
@@ -201,7 +275,7 @@ private:
   void logSummary();
   std::string writeOutputs();
 
-  // ---- Persistence and resume (issue 9) ----
+  // ---- Persistence and resume ----
   /// What a save writes, captured under mutex_ so that the (slow) writing runs without it.
   struct SaveJob
   {
@@ -256,6 +330,7 @@ private:
   ros::ServiceServer reset_srv_, save_srv_, snapshot_srv_, configure_srv_, pause_srv_, resume_srv_, stop_srv_;
   ros::Timer control_timer_, visualization_timer_, snapshot_timer_, autosave_timer_;
   std::mutex save_mutex_;  //!< serialises saves (~save and autosave); taken before mutex_, never while holding it
+  std::mutex snapshot_mutex_;  //!< serialises snapshots (~snapshot and the timer); taken before mutex_, as save_mutex_
 
   std::mutex outcome_mutex_;  //!< protects outcomes_ only (taken by actionlib's done callback)
   std::vector<std::pair<std::uint64_t, MotionOutcome>> outcomes_;
@@ -271,7 +346,7 @@ private:
   /// The centre of the coverage's start tile [m], map frame: a point, so that it survives the grid's growth.
   Eigen::Vector2d start_point_{ 0.0, 0.0 };
   Tile startTile(const CoverageModel& model) const { return model.worldToTileUnchecked(start_point_); }
-  std::string state_ = "waiting";
+  std::string state_ = online_coverage::CoverageStatus::WAITING;  //!< CoverageStatus.state
   geometry_msgs::PoseStamped last_goal_;  //!< the goal last published
   std::uint64_t sent_goal_id_ = 0;        //!< the executor's id of last_goal_ (0: none)
   bool action_goal_sent_ = false;         //!< last_goal_ went to move_base

@@ -22,6 +22,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace online_coverage
 {
@@ -55,8 +56,47 @@ struct SimulatedRobotParams
   bool publish_clock = false;          //!< publish /clock (run with /use_sim_time true)
   double step = 0.01;                  //!< integration sub-step [s of simulated time]
   double update_rate = 200.0;          //!< [Hz of wall time]: /clock, tf and at most one scan per update
-  std::string obstacles;               //!< a scenario file (issue 13): moving discs and furniture; "": none
+  std::string obstacles;               //!< a scenario file: moving discs and furniture; "": none
 
+  /// Calls f(name, field) for every parameter above: the one list of their names (load(), the unknown-parameter
+  /// warning, test/test_ros_params.cpp).
+  template <class F>
+  void forEach(F&& f)
+  {
+    f("map", map);
+    f("robot_radius", robot_radius);
+    f("start", start);
+    f("start_yaw", start_yaw);
+    f("map_frame", map_frame);
+    f("odom_frame", odom_frame);
+    f("base_frame", base_frame);
+    f("laser_frame", laser_frame);
+    f("beams", beams);
+    f("fov", fov);
+    f("range_min", range_min);
+    f("range_max", range_max);
+    f("angular_noise", angular_noise);
+    f("range_noise", range_noise);
+    f("seed", seed);
+    f("mount_height", mount_height);
+    f("scan_rate", scan_rate);
+    f("max_speed", max_speed);
+    f("max_turn_rate", max_turn_rate);
+    f("max_accel", max_accel);
+    f("xy_goal_tolerance", xy_goal_tolerance);
+    f("abort_every", abort_every);
+    f("abort_delay", abort_delay);
+    f("speed", speed);
+    f("publish_clock", publish_clock);
+    f("step", step);
+    f("update_rate", update_rate);
+    f("obstacles", obstacles);
+  }
+  /// The names forEach() visits.
+  static std::vector<std::string> names();
+
+  /// Reads every parameter (missing ones keep the defaults above); warns once about each private parameter
+  /// that is none of them.
   static SimulatedRobotParams load(const ros::NodeHandle& pnh);
   /// @throws std::invalid_argument naming the parameter and its value
   void validate() const;
@@ -130,7 +170,7 @@ private:
   std::string abort_reason_;
   std::uint32_t collisions_ = 0;
   bool in_collision_ = false;
-  // ~obstacles (issue 13): the scenario, its clock (simulated seconds since the start), collisions with it.
+  // ~obstacles: the scenario, its clock (simulated seconds since the start), collisions with it.
   Scenario scenario_;
   double scenario_time_ = 0.0;
   std::uint32_t obstacle_collisions_ = 0;
