@@ -358,7 +358,7 @@ TEST_F(BenchCli, UnknownOption) { expectOneError("--map " + room() + " --bogus",
 
 TEST_F(BenchCli, MissingOptionValue) { expectOneError("--map " + room() + " --planner", { "--planner" }); }
 
-// ---------------------------------------------------------------- issue 16: progress, streamed JSON, repetitions
+// ---------------------------------------------------------------- progress, streamed JSON, repetitions
 
 /// The JSON array in `path`, or a discarded value when the file is missing or not (yet) complete JSON.
 nlohmann::json parsedOrDiscarded(const std::string& path)

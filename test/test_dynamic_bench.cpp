@@ -1,4 +1,4 @@
-// Issue 13: coverage_bench --dynamic - the same scenario and seed give the same JSON; bad scenarios fail clearly.
+// coverage_bench --dynamic: the same scenario and seed give the same JSON; bad scenarios fail clearly.
 #include <gtest/gtest.h>
 
 #include "test_support.h"

@@ -1,4 +1,4 @@
-// Issue 13: the execution layer in a changing world - a lane blocked ahead stops the robot, an obstacle that
+// The execution layer in a changing world: a lane blocked ahead stops the robot, an obstacle that
 // leaves lets the lane go on, a tile free again is covered later, tiles that stay blocked are reported.
 #include <online_coverage/core/executor.h>
 
@@ -399,7 +399,7 @@ TEST(DynamicExecutor, WithoutScansNothingChanges)
   EXPECT_EQ(exec.stats().lane_waits, 0u);
 }
 
-// The loop of issue 13's door and corridor bench runs: a backtrack that new sensing blocks each time the robot
+// The loop of the door and corridor runs of the dynamic bench: a backtrack that new sensing blocks each time the robot
 // comes close was replanned forever. Here a person always steps onto the backtrack's path 1-2 tiles ahead of the
 // robot and leaves once the path was replanned (for 60 replans, then for good): the target must be given up after
 // max_redirects replans, its tiles reported as blocked while given up, and the coverage end.

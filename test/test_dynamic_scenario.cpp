@@ -1,4 +1,4 @@
-// Issue 13: the scenario format (moving discs, furniture), its motion as a function of time, and its errors.
+// A changing world: the scenario format (moving discs, furniture), its motion as a function of time, and its errors.
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/core/scenario.h>
 

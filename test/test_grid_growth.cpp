@@ -1,4 +1,4 @@
-// The tile grid that grows as the map grows (issue 11): CoverageModel::grow / growToInclude, the shift every
+// The tile grid that grows as the map grows: CoverageModel::grow / growToInclude, the shift every
 // holder of tiles applies once, the amortised cost of growth, the tile budget, and a whole coverage run on a
 // growing grid against the same run on a grid that was large from the start.
 #include <online_coverage/core/backtracking_points.h>

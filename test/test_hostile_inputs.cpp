@@ -1,4 +1,4 @@
-// Issue 12: every loader survives hostile files. Each fixture of test/data/hostile/ (written by its
+// Hostile input: every loader survives hostile files. Each fixture of test/data/hostile/ (written by its
 // make_hostile.py) reproduces one finding of the hardening probe: a crash, a silent misread, a multi-GB
 // allocation or undefined behaviour. Each must now be one MapLoadError (or std::runtime_error for run
 // JSON) naming the file, thrown before anything large is allocated, or a correct load where it is legal.

@@ -201,7 +201,7 @@ Outcome sweepOne(const std::string& map, double radius)
 }
 }  // namespace
 
-// Any robot radius (issue 10): tiles of 0.3, 0.34, 0.4 and 0.5 m do not all hold whole 0.05 m voxels; with the
+// Any robot radius: tiles of 0.3, 0.34, 0.4 and 0.5 m do not all hold whole 0.05 m voxels; with the
 // automatic voxel and the centre rule every map reaches 99 % and the disc never touches an obstacle.
 TEST(LaserCoverage, EveryRadiusReaches99PercentWithoutTouchingAnObstacle)
 {

@@ -1,4 +1,4 @@
-// Restoring the engine from a saved state and resuming after a restart (issue 9): a coverage interrupted at
+// Restoring the engine from a saved state and resuming after a restart: a coverage interrupted at
 // 25, 50 and 90 % of map1 and map4, with the robot going on for a while after the last save (work the restart
 // loses), completes 100 %; the tiles covered twice and the extra length against an uninterrupted run are
 // measured and bounded by the lost work.

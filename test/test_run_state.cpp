@@ -1,4 +1,4 @@
-// The run state file (issue 9): format, round trip, atomic writes, and one clear error per bad file.
+// The run state file: format, round trip, atomic writes, and one clear error per bad file.
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/core/planners.h>
 #include <online_coverage/core/run.h>

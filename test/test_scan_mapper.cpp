@@ -448,7 +448,7 @@ int main(int argc, char** argv)
   return RUN_ALL_TESTS();
 }
 
-// ---------------------------------------------------------------- a growing grid (issue 11)
+// ---------------------------------------------------------------- a growing grid
 
 TEST(GrowingGrid, TheLaserOnAGrowingGridSeesWhatItSeesOnTheWholeGrid)
 {

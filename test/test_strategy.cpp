@@ -1,4 +1,4 @@
-// Coverage strategies (issue 14): the paper's strategy pinned to its results, every strategy complete and
+// Coverage strategies: the paper's strategy pinned to its results, every strategy complete and
 // deterministic with both sensors, and never planning over tiles its sensor has not revealed.
 #include <online_coverage/core/coverage.h>
 #include <online_coverage/core/map_generator.h>

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the hostile-input fixtures of issue 12 into this folder (deterministic; run from anywhere).
+"""Writes the hostile-input fixtures into this folder (deterministic; run from anywhere).
 
 Each file reproduces one finding of the hardening probe; test/test_hostile_inputs.cpp loads every one and
 expects one clear MapLoadError (or a clean load where the input is legal). See README.md here.
