@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <string>
 
@@ -54,6 +55,7 @@ protected:
     prior_pub_.shutdown();
     cloud_pub_.shutdown();
     tf_.reset();
+    clients_.clear();
   }
 
   static void onStatus(const oc::CoverageStatus::ConstPtr& s)
@@ -100,10 +102,21 @@ protected:
       return -2;
     return tiles_->data[static_cast<std::size_t>(r) * i.width + c];
   }
+  /// A persistent client of ~name, made on first use: one connection for all the calls of a service, as a user
+  /// interface would hold it. (With ros::service::call, a new connection per call, one run in eleven on a loaded
+  /// machine saw two calls fail on the client although the node had logged handling them.)
+  template <class Srv>
+  static ros::ServiceClient& client(const std::string& name)
+  {
+    ros::ServiceClient& c = clients_[name];
+    if (!c.isValid())
+      c = ros::NodeHandle().serviceClient<Srv>("/coverage/" + name, true);
+    return c;
+  }
   static std_srvs::Trigger::Response trigger(const std::string& name)
   {
     std_srvs::Trigger srv;
-    EXPECT_TRUE(ros::service::call("/coverage/" + name, srv)) << name;
+    EXPECT_TRUE(client<std_srvs::Trigger>(name).call(srv)) << name;
     return srv.response;
   }
 
@@ -125,6 +138,7 @@ protected:
   static oc::CoverageStatus::ConstPtr status_;
   static nav_msgs::OccupancyGrid::ConstPtr tiles_;
   static std::string output_dir_;
+  static std::map<std::string, ros::ServiceClient> clients_;
 };
 
 std::unique_ptr<tf2_ros::StaticTransformBroadcaster> ServicesTest::tf_;
@@ -134,6 +148,7 @@ std::mutex ServicesTest::mutex_;
 oc::CoverageStatus::ConstPtr ServicesTest::status_;
 nav_msgs::OccupancyGrid::ConstPtr ServicesTest::tiles_;
 std::string ServicesTest::output_dir_;
+std::map<std::string, ros::ServiceClient> ServicesTest::clients_;
 }  // namespace
 
 // The tests run in this order, each on what the one before left.
@@ -196,7 +211,7 @@ TEST_F(ServicesTest, ConfigureRefusesUnknownNamesAndSwitchesThePlanner)
 {
   oc::Configure srv;
   srv.request.backtracking_planner = "online_coverage/NoSuchPlanner";
-  ASSERT_TRUE(ros::service::call("/coverage/configure", srv));
+  ASSERT_TRUE(client<oc::Configure>("configure").call(srv));
   EXPECT_FALSE(srv.response.success);
   EXPECT_NE(srv.response.message.find("NoSuchPlanner"), std::string::npos) << srv.response.message;
   const auto& planners = srv.response.available_planners;
@@ -205,13 +220,13 @@ TEST_F(ServicesTest, ConfigureRefusesUnknownNamesAndSwitchesThePlanner)
 
   srv.request.backtracking_planner = "";
   srv.request.criterion = "eq7";
-  ASSERT_TRUE(ros::service::call("/coverage/configure", srv));
+  ASSERT_TRUE(client<oc::Configure>("configure").call(srv));
   EXPECT_FALSE(srv.response.success);
   EXPECT_NE(srv.response.message.find("eq7"), std::string::npos) << srv.response.message;
 
   srv.request.backtracking_planner = "online_coverage/AStar";
   srv.request.criterion = "eq2";
-  ASSERT_TRUE(ros::service::call("/coverage/configure", srv));
+  ASSERT_TRUE(client<oc::Configure>("configure").call(srv));
   EXPECT_TRUE(srv.response.success) << srv.response.message;
   EXPECT_TRUE(waitFor([] { return status()->planner == "online_coverage/AStar" && status()->criterion == "eq2"; }, 10.0))
       << status()->planner << " " << status()->criterion;
