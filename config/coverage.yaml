@@ -1,5 +1,6 @@
 # Parameters of online_coverage/CoverageNodelet (private namespace). Every value here is the default
-# of CoverageRosParams (include/online_coverage/ros/coverage_ros.h); the README lists the same.
+# of CoverageRosParams (include/online_coverage/ros/coverage_ros.h); the README lists the same
+# (test_ros_params checks all three).
 
 backtracking_planner: online_coverage/TWPS  # string: pluginlib name (online_coverage/AStar, AStarSPT, DStarLite, TWPS, TWPSAStar)
 robot_radius: 0.1          # double [m]: robot radius; tiles are 2 x robot_radius
@@ -28,6 +29,10 @@ goal_tolerance: 0.1        # double [m]: arrival at a waypoint, in (0, tile]; <=
 progress_timeout: 20.0     # double [s]: no progress towards a goal for this long fails the try (retried once)
 continuous_lanes: true     # bool: one goal per boustrophedon lane (false: one goal per tile, stop and go)
 max_reoffers: 2            # int: how often a tile marked unreachable is offered again
+wait_for_clear: 10.0       # double [s]: stopped for an obstacle that appeared in the way, wait this long for it to leave, then replan (0: at once)
+lookahead: 0.6             # double [m]: how far ahead along the goal's path scans are watched for obstacles (> the base's braking distance)
+clearance: 0.1             # double [m]: the watched corridor is the robot's sweep widened by this on each side
+max_redirects: 8           # int: replans of one backtrack target before it is given up (its tiles reported as blocked)
 control_rate: 20.0         # double [Hz]: coverage control loop
 visualization_rate: 2.0    # double [Hz]: ~tiles, ~markers, paths, ~status
 plan_rate: 1.0             # double [Hz]: passive mode's plan preview
@@ -46,3 +51,4 @@ clear_obstacles: false     # bool: obstacle tiles whose voxels are all seen free
 reopen_probability: 0.2    # double (0, 0.5): ... once every voxel of the tile is at most this occupancy probability
 linear_update: 0.0        # double >= 0 [m]: motion filter (gmapping's linearUpdate): insert a scan only after moving this far since the last one (or while a tile around the robot is not covered); 0 with angular_update 0: every scan
 angular_update: 0.0       # double >= 0 [rad]: the same for turning; 0: turning alone inserts no scan (when linear_update is set)
+coverage_polygon: []      # [[x, y], ...] [m] in map_frame: the area to cover (at least 3 vertices); default [] = everywhere

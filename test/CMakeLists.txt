@@ -82,6 +82,11 @@ oc_add_pyunit(test_demo_sh ${PROJECT_SOURCE_DIR}/test/cli/test_demo_sh.py ENV "O
 
 oc_add_gtest(test_param_reader LIBS online_coverage_params)
 oc_add_gtest(test_visualization LIBS online_coverage_ros)
+# config/*.yaml and the README's parameter table against the params structs' defaults.
+oc_add_gtest(test_ros_params LIBS online_coverage_ros)
+if(TARGET test_ros_params)
+  target_compile_definitions(test_ros_params PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 
 ## rviz: the panel with rviz/coverage.rviz under Xvfb and a private roscore (skipped when xvfb-run is missing)
 
@@ -102,7 +107,7 @@ roslaunch_add_file_check(rostest USE_TEST_DEPENDENCIES)
 
 ## rostests
 
-foreach(t test_coverage_run test_bag_mode test_ros_errors)
+foreach(t test_coverage_run test_bag_mode test_ros_errors test_services)
   add_executable(${t} EXCLUDE_FROM_ALL ros/${t}.cpp)
   target_link_libraries(${t} online_coverage_ros ${GTEST_LIBRARIES})
   target_include_directories(${t} PRIVATE ${GTEST_INCLUDE_DIRS})
@@ -144,6 +149,8 @@ add_rostest(rostest/bag_replay.test DEPENDENCIES online_coverage_nodelets ${PROJ
 add_rostest(rostest/resume.test DEPENDENCIES online_coverage_nodelets online_coverage_planner_plugins
   ${PROJECT_NAME}_generate_messages_py)
 add_rostest(rostest/errors.test DEPENDENCIES test_ros_errors coverage_node simulated_robot_node)
+# Every service of the nodelet, with a prior and a cloud fed in, on a robot standing still.
+add_rostest(rostest/services.test DEPENDENCIES test_services coverage_node online_coverage_planner_plugins)
 # rostopic echo / rosservice call / rospack find / rosrun as a user types them, against a running demo.
 add_rostest(rostest/cli.test DEPENDENCIES online_coverage_nodelets coverage_bench ${PROJECT_NAME}_generate_messages_py)
 
