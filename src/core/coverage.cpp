@@ -379,7 +379,7 @@ std::size_t countTurns(const std::vector<Tile>& path)
 
 }  // namespace online_coverage
 
-// ---- Persistence and resume (issue 9) ----
+// ---- Persistence and resume ----
 namespace online_coverage
 {
 OnlineCoverage::Progress OnlineCoverage::progress() const

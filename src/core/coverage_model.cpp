@@ -135,7 +135,7 @@ bool CoverageModel::setState(const Tile& t, TileState s)
 
 }  // namespace online_coverage
 
-// ---- Growth (issue 11) ----
+// ---- Growth ----
 namespace online_coverage
 {
 void CoverageModel::setGrowthPolicy(const GrowthPolicy& policy)

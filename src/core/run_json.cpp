@@ -205,7 +205,7 @@ double finiteAt(const json& a, std::size_t k, const std::string& what)
   throw std::runtime_error(what + " must hold finite numbers, not " + shortDump(a[k]));
 }
 
-/// The optional "tile_states" of a run (issue 9): {"encoding": "rle", "runs": [state, count, ...]}.
+/// The optional "tile_states" of a run: {"encoding": "rle", "runs": [state, count, ...]}.
 std::vector<TileState> tileStatesFrom(const json& t, std::size_t tiles, const std::string& where)
 {
   const std::string w = where + ": tile_states";

@@ -7,7 +7,7 @@ SenseResult NeighbourSensor::sense(const Pose2D& pose, CoverageModel& model)
   SenseResult result;
   if (model.growthPolicy().enabled)
   {
-    // A growing model (issue 11): its grid is the truth's, moved by whole tiles; tiles are matched by their
+    // A growing model: its grid is the truth's, moved by whole tiles; tiles are matched by their
     // centres in the map frame, and the model grows first so that the 3 x 3 tiles around the robot are in it.
     const Eigen::Vector2d p(pose.x, pose.y);
     if (!p.allFinite() || !truth_.tileAt(p))

@@ -57,7 +57,7 @@ SenseResult LaserSensor::sense(const Pose2D& pose, CoverageModel& model)
 {
   const bool finite = std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.yaw);
   if (finite && model.growthPolicy().enabled && laser_.grid().inside(pose.x, pose.y))
-    model.growToInclude(Eigen::Vector2d(pose.x, pose.y), Eigen::Vector2d(pose.x, pose.y));  // a growing grid (issue 11)
+    model.growToInclude(Eigen::Vector2d(pose.x, pose.y), Eigen::Vector2d(pose.x, pose.y));  // a growing grid
   if (!finite || !model.worldToTile(Eigen::Vector2d(pose.x, pose.y)) || !laser_.grid().inside(pose.x, pose.y))
   {
     ++pose_rejections_;

@@ -155,7 +155,7 @@ SenseResult ScanMapper::apply(const InsertStats& ins, double insert_seconds, Cov
   const Stopwatch timer;
   const std::vector<octomap::OcTreeKey> keys = map_.takeChangedKeys();
   Eigen::Vector2d lo, hi;
-  // A growing model (issue 11) grows to hold every tile this scan changed, before they are projected.
+  // A growing model grows to hold every tile this scan changed, before they are projected.
   if (model.growthPolicy().enabled && projection_.bandBounds(keys, lo, hi) && model.growToInclude(lo, hi))
     followGrid(model);
   const auto changes = projection_.update(map_.tree(), keys);

@@ -399,7 +399,7 @@ std::vector<TileClass> TileProjection::fullProjection(const octomap::OcTree& tre
   return out;
 }
 
-// ---- A growing grid (issue 11) ----
+// ---- A growing grid ----
 
 void TileProjection::gridShifted(int di, int dj, int cols, int rows, const Eigen::Vector2d& origin)
 {

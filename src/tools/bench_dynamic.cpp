@@ -212,7 +212,7 @@ int runDynamic(const DynamicOptions& options, const SensorOptions& sensor, std::
   if (sensor.name != "laser")
     cli::fail("--dynamic needs the laser sensor (the moving obstacles are seen by its beams)");
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
-  out << "## Dynamic scenarios (issue 13)\n\n"
+  out << "## Dynamic scenarios\n\n"
       << "| scenario | planner | complete | covered / static-free | blocked static-free (explained) | unseen | unreachable | "
          "collisions: robot into obstacle / obstacle into robot / wall | stops | cleared | lane waits | replans | extra length [m] | "
          "extra time [s] | replan median / max [ms] |\n"

@@ -1,4 +1,4 @@
-// coverage_bench --dynamic: the scenarios of issue 13 (people, moved furniture, a door) without ROS.
+// coverage_bench --dynamic: the changing-world scenarios (people, moved furniture, a door) without ROS.
 #pragma once
 
 #include "bench_sensors.h"

@@ -39,7 +39,7 @@ run a progress line every --progress-interval seconds (tiles covered, rate, elap
   --start X,Y         start point in map-frame metres (default: the tile of the largest free
                       component nearest the map centre)
 %s  --no-fallback       disable the completeness fallback (the paper's rule alone)
-  --json FILE         write every run as JSON (an array, the schema of the core issue); each run is added
+  --json FILE         write every run as JSON (an array; see the README, "The JSON result"); each run is added
                       as soon as it ends, and the file is a complete array after every run
   --repeat N          run each configuration N times (default 1): the JSON and the tables hold the first
                       run, the time tables and the ratios against the paper the median [min-max] over all N
@@ -50,7 +50,7 @@ run a progress line every --progress-interval seconds (tiles covered, rate, elap
                       load times on stderr
   --max-pixels N      largest map image or OctoMap slice to load [pixels] (default 1e8)
   --max-tiles N       largest tile grid to load or generate [tiles] (default 1e8)
-  --dynamic SPEC      a changing world (issue 13): run the scenario file SPEC (maps/scenarios/*.yaml; repeatable)
+  --dynamic SPEC      a changing world: run the scenario file SPEC (maps/scenarios/*.yaml; repeatable)
                       with each planner through the execution layer in simulated time, once on the static map
                       and once with the scenario's moving obstacles; prints coverage of the static-free tiles,
                       blocked tiles, collisions, extra length and time, replanning time; --json writes it

@@ -97,7 +97,7 @@ void BM_Coverage(benchmark::State& state, std::size_t workload, std::string plan
   state.counters["length"] = length;
 }
 
-/// Growth of the tile grid (issue 11): a robot walks the diagonal from (0, 0) to (n, n) and, at every tile,
+/// Growth of the tile grid: a robot walks the diagonal from (0, 0) to (n, n) and, at every tile,
 /// senses the 3 x 3 tiles around it, so the grid grows from one chunk to about n x n tiles in both directions
 /// of both axes (every other step it looks as far towards -x, -y). The time per final tile and the tiles
 /// copied per final tile should stay flat as n grows: growth costs amortised O(1) per tile.

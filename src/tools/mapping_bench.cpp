@@ -192,7 +192,7 @@ BENCHMARK(BM_OnlineCoverageMap1)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 
-// ---- A Hokuyo UTM-30LX on a real log's geometry (issue 10) ----
+// ---- A Hokuyo UTM-30LX on a real log's geometry ----
 // The scans of a CARMEN log (OC_REAL_LOG, e.g. ../shared/data-real/intel-corrected.log.gz, plain or
 // gzip'ed through zcat) re-sampled to 1081 beams over 270 degrees: a beam inside the logged 180 degrees
 // reads the logged range linearly interpolated between its two neighbours (no return when either is

@@ -168,7 +168,7 @@ public:
   /// The whole path: every region's tiles and every backtrack's waypoints, in order, without repeats.
   std::vector<Tile> fullPath() const;
 
-  // ---- Persistence and resume (issue 9): save the engine's own state, rebuild it, continue after a restart ----
+  // ---- Persistence and resume: save the engine's own state, rebuild it, continue after a restart ----
 
   /// The engine's own state besides the model M: what a saved run needs to continue (run_state.h).
   struct Progress

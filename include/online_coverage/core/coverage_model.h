@@ -133,7 +133,7 @@ public:
   /// Sets a state directly (tests, priors). @return true when it changed.
   bool setState(const Tile& t, TileState s);
 
-  // ---- Growth (issue 11): a grid that grows as the map grows ----
+  // ---- Growth: a grid that grows as the map grows ----
 
   /// Enables or disables growth. @throws std::invalid_argument on a chunk <= 0
   void setGrowthPolicy(const GrowthPolicy& policy);

@@ -51,7 +51,7 @@ struct OccupancyImage
   bool isFree(int col, int row) const { return cells[static_cast<std::size_t>(row) * width + col] == 0; }
 };
 
-/// A ground-truth tiling: which tiles are free, by the rule of the core issue.
+/// A ground-truth tiling: which tiles are free, by the tiling rule (a tile is free when all its pixels are).
 struct GroundTruth
 {
   MapMetadata metadata;

@@ -119,7 +119,7 @@ std::vector<std::uint8_t> knownReachable(const CoverageModel& model, const Tile&
 RunRecord makeRunRecord(const OnlineCoverage& engine, const CoverageModel& model, const std::string& map_name,
                         const std::string& sensor, double robot_radius, const Tile& start);
 
-/// Writes runs as a JSON array (the schema of the core issue). @throws std::runtime_error naming the file
+/// Writes runs as a JSON array (the run schema). @throws std::runtime_error naming the file
 void writeRunsJson(const std::string& path, const std::vector<RunRecord>& runs);
 /**
  * Writes one run as a JSON object (an element of writeRunsJson's array) to `out`, region by region and

@@ -1,4 +1,4 @@
-// A changing world (issue 13): moving discs (people) and furniture that appears or disappears, as a pure
+// A changing world: moving discs (people) and furniture that appears or disappears, as a pure
 // function of simulated time. Shared by coverage_bench --dynamic and the simulated robot's ~obstacles.
 #pragma once
 

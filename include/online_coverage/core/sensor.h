@@ -37,7 +37,7 @@ protected:
   Sensor() = default;
 };
 
-/// The core issue's sensor: reveals the robot's tile and its 8 neighbours from the ground truth.
+/// The neighbour sensor: reveals the robot's tile and its 8 neighbours from the ground truth.
 class NeighbourSensor final : public Sensor
 {
 public:

@@ -1,4 +1,4 @@
-// Coverage strategies: how the online coverage picks its boustrophedon moves and its next start (issue 14).
+// Coverage strategies: how the online coverage picks its boustrophedon moves and its next start.
 #pragma once
 
 #include <online_coverage/core/backtracking_points.h>

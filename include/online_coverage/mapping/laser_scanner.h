@@ -120,7 +120,7 @@ public:
 
   /// One scan from the robot pose (map frame).
   LaserScan scan(const Pose2D& pose);
-  /// One scan that also sees the moving obstacles and furniture of `dynamic` (issue 13): each beam reads the
+  /// One scan that also sees the moving obstacles and furniture of `dynamic`: each beam reads the
   /// nearer of the map's first blocked pixel and the first obstacle surface (plus the same hit depth and noise).
   LaserScan scan(const Pose2D& pose, const ObstacleSnapshot& dynamic);
 

@@ -67,14 +67,14 @@ public:
   /// The ground truth must outlive the sensor; the projection uses its tile grid.
   /// @throws std::invalid_argument on an invalid config
   LaserSensor(const GroundTruth& truth, const LaserSensorConfig& config = {});
-  /// The same on the grid of a model (one that grows, issue 11): the projection starts on that grid and
+  /// The same on the grid of a model (one that grows): the projection starts on that grid and
   /// follows its growth. @throws std::invalid_argument on an invalid config
   LaserSensor(const GroundTruth& truth, const CoverageModel& grid, const LaserSensorConfig& config);
 
   SenseResult sense(const Pose2D& pose, CoverageModel& model) override;
   const char* name() const override { return "laser"; }
 
-  /// The moving obstacles and furniture the next sense() calls see besides the map (issue 13); an empty
+  /// The moving obstacles and furniture the next sense() calls see besides the map; an empty
   /// snapshot (the default) is the static map alone.
   void setDynamicObstacles(ObstacleSnapshot snapshot) { dynamic_ = std::move(snapshot); }
   /// The last scan sense() took (empty before the first).

@@ -122,7 +122,7 @@ public:
   void setArea(std::optional<CoverageArea> area) { config_.area = std::move(area); }
 
 private:
-  /// Follows the model's grid: the same, or the projection's grid moved by whole tiles (it grew, issue 11).
+  /// Follows the model's grid: the same, or the projection's grid moved by whole tiles (it grew).
   /// @throws std::invalid_argument when the model's grid is neither
   void followGrid(const CoverageModel& model);
   SenseResult apply(const InsertStats& inserted, double insert_seconds, CoverageModel& model);

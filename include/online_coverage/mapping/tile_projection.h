@@ -145,7 +145,7 @@ public:
   const Eigen::Vector2d& origin() const { return origin_; }
   double tileSize() const { return tile_size_; }
 
-  // ---- A growing grid (issue 11) ----
+  // ---- A growing grid ----
 
   /**
    * Follows the coverage model's growth: tile (i, j) becomes (i + di, j + dj) of a cols x rows grid whose
