@@ -53,6 +53,7 @@ add_library(online_coverage_core
   src/core/twps.cpp
   src/core/run.cpp
   src/core/executor.cpp
+  src/core/executor_obstacles.cpp
   src/core/run_state.cpp
   src/core/sensor.cpp
   src/core/limits.cpp

@@ -1,0 +1,36 @@
+// Helpers shared by the executor's translation units (executor.cpp, executor_obstacles.cpp); not installed.
+#pragma once
+
+#include <online_coverage/core/types.h>
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <chrono>
+#include <string>
+
+namespace online_coverage
+{
+namespace executor_detail
+{
+inline double pointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b)
+{
+  const Eigen::Vector2d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+using WallClock = std::chrono::steady_clock;
+inline double secondsSince(WallClock::time_point t0) { return std::chrono::duration<double>(WallClock::now() - t0).count(); }
+
+/// How long a "succeeded" may wait for the poses that show the last tile swept [s].
+constexpr double kSuccessGrace = 0.5;
+
+inline std::string tileText(const Tile& t)
+{
+  return "(" + std::to_string(t.i) + ", " + std::to_string(t.j) + ")";
+}
+
+}  // namespace executor_detail
+}  // namespace online_coverage
