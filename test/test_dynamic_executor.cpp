@@ -15,6 +15,7 @@
 #include <optional>
 #include <set>
 #include <stdexcept>
+#include <string>
 
 namespace oc = online_coverage;
 using oc::ExecutionState;
@@ -467,4 +468,54 @@ int main(int argc, char** argv)
 {
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
+}
+
+// The rostest's endless lane (issue 13): a robot stopped for a person, then moved (braking, pushed, a retreat), may
+// stand on its lane's line past the loop's next tile when the way clears. The lane then ran from there to its end:
+// the robot's disc never swept the next tile, so the lane never went on; the robot stood at the lane's end, and each
+// stop for the passing person gave the goal a fresh progress clock, so it stood there for good. It must join the lane
+// at the loop's tile first.
+TEST(DynamicExecutor, ARobotPastTheNextTileOfItsLaneJoinsTheLaneFirst)
+{
+  oc::ExecutorOptions o;
+  o.wait_for_clear = 10.0;
+  Rig rig(kRoom, o);
+  rig.place({ 1, 1 });
+  // On the first lane, north along column 1, a person walks in at (1, 4): the lane is cut short, the robot stops.
+  for (int k = 0; k < 2000 && !(rig.engine.robot() == Tile{ 1, 2 }); ++k)
+    rig.tick();
+  ASSERT_EQ(rig.engine.peekMove(), (Tile{ 1, 3 }));
+  rig.world.blocked.insert({ 1, 4 });
+  for (int k = 0; k < 100 && !rig.exec->waitingForClear(); ++k)
+    rig.tick();
+  ASSERT_TRUE(rig.exec->waitingForClear());
+  const Tile at = rig.engine.robot();
+  ASSERT_EQ(at, (Tile{ 1, 2 }));
+  // Moved while it waits (paused meanwhile, so that no join is planned on the way), without sweeping the next
+  // tile: aside to column 3, north, back onto column 1 at the lane's last tile, (1, 6); the person walks on.
+  std::string why;
+  ASSERT_TRUE(rig.exec->pause(why)) << why;
+  rig.speed = 0.0;
+  for (const Tile& t : { at, Tile{ 3, at.j }, Tile{ 3, 6 }, Tile{ 1, 6 } })
+  {
+    rig.p = rig.model.tileCenter(t);
+    rig.tick();
+  }
+  rig.world.blocked.clear();
+  rig.tick();
+  ASSERT_TRUE(rig.exec->resume(rig.now, why)) << why;
+  ASSERT_TRUE(rig.exec->waitingForClear());
+  ASSERT_EQ(rig.engine.robot(), at) << "the moves swept the next tile: the test does not test this";
+  for (int k = 0; k < 3; ++k)
+    rig.tick();
+  ASSERT_FALSE(rig.exec->waitingForClear());
+  ASSERT_TRUE(rig.exec->goal());
+  EXPECT_EQ(rig.exec->goal()->kind, oc::MotionGoal::Kind::kJoin)
+      << "a " << oc::toString(rig.exec->goal()->kind) << " goal to (" << rig.exec->goal()->position.x() << ", "
+      << rig.exec->goal()->position.y() << ") from (" << rig.p.x() << ", " << rig.p.y() << "), past the lane's next tile";
+  rig.speed = 0.5;
+  rig.runToEnd(20000);
+  ASSERT_EQ(rig.exec->state(), ExecutionState::kComplete);
+  EXPECT_EQ(rig.model.count(TileState::kCovered), freeTiles(rig.world.truth));
+  EXPECT_EQ(rig.exec->stats().failures, 0u) << "the lane waited for its next tile until the progress timeout";
 }

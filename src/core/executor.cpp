@@ -372,7 +372,7 @@ CoverageExecutor::Lane CoverageExecutor::computeLane(const Tile& from, const Til
   return lane;
 }
 
-bool CoverageExecutor::needsJoin(const Eigen::Vector2d& robot, const Tile& from, const Tile& end) const
+bool CoverageExecutor::needsJoin(const Eigen::Vector2d& robot, const Tile& from, const Tile& next, const Tile& end) const
 {
   // The robot may drive straight to the lane's end if it is on the lane's line (close enough for its
   // disc to sweep the lane's centres) and the straight segment is clear for its disc.
@@ -384,6 +384,10 @@ bool CoverageExecutor::needsJoin(const Eigen::Vector2d& robot, const Tile& from,
   const double cross = std::abs(v.x() * u.y() - v.y() * u.x());
   const Eigen::Vector2d p = (robot - model_.origin()) / model_.tileSize();
   const Eigen::Vector2d q = (b - model_.origin()) / model_.tileSize();
+  // Past the loop's next tile on the lane's line (the robot came there another way: it stopped for an obstacle, or
+  // was pushed): driving on to the end would never sweep that tile, and the lane would wait for it forever.
+  if (along > (model_.tileCenter(next) - a).dot(u) + options_.robot_radius)
+    return true;
   if (joined_ && *joined_ == from)
     return false;  // just came back to this tile: go on from wherever the base stopped
   if (cross > options_.robot_radius + 1e-9 || along < -options_.robot_radius)
@@ -540,7 +544,7 @@ void CoverageExecutor::updateLane(const Eigen::Vector2d& robot, double now)
   const Eigen::Vector2d end = model_.tileCenter(lane.end);
   if (goal_ && goal_->kind == MotionGoal::Kind::kLane && goal_->aim == end)
     return;  // already on its way
-  if (needsJoin(robot, from, lane.end))
+  if (needsJoin(robot, from, lane.next, lane.end))
   {
     planJoin(robot, from, now);
     return;

@@ -112,6 +112,7 @@ bool CoverageExecutor::watchAhead(const Eigen::Vector2d& robot, double now)
       return false;
     blocked_since_ = now;
     blocked_goal_ = goal_;
+    blocked_progress_ = { last_progress_, best_distance_ };
     goal_.reset();
     pending_.reset();
     cancel_pending_ = true;
@@ -129,12 +130,18 @@ bool CoverageExecutor::watchAhead(const Eigen::Vector2d& robot, double now)
     std::ostringstream s;
     s << "the way is clear again after " << now - *blocked_since_ << " s: going on";
     event(s.str());
+    const double stopped_at = *blocked_since_;
     blocked_since_.reset();
     const MotionGoal g = *blocked_goal_;
     blocked_goal_.reset();
     issue(g.kind, g.position, g.yaw, g.path, now);
     goal_->aim = g.aim;
     goal_->attempt = g.attempt;
+    // The same goal goes on with its progress clock, the wait left out: a robot that makes no progress between
+    // stops (a person passing again and again) still fails the try after progress_timeout, instead of standing
+    // there for as long as the stops come more often than that.
+    last_progress_ = blocked_progress_.first + (now - stopped_at);
+    best_distance_ = blocked_progress_.second;
     return false;
   }
   if (now - *blocked_since_ < options_.wait_for_clear)

@@ -220,7 +220,9 @@ private:
   void beginBacktrack(const CoverageStep& step, const Eigen::Vector2d& robot, double now);
   void finishOrReopen(double now);
   Lane computeLane(const Tile& from, const Tile& next) const;
-  bool needsJoin(const Eigen::Vector2d& robot, const Tile& from, const Tile& next) const;
+  /// Whether the robot must first join the lane from `from` over `next` to `end`: off its line, behind `from`, past
+  /// `next`, or with no straight way to `end`.
+  bool needsJoin(const Eigen::Vector2d& robot, const Tile& from, const Tile& next, const Tile& end) const;
   void planJoin(const Eigen::Vector2d& robot, const Tile& to, double now);
   void issue(MotionGoal::Kind kind, const Eigen::Vector2d& position, double yaw, std::vector<Eigen::Vector2d> path,
              double now, bool retry = false);
@@ -305,6 +307,7 @@ private:
   std::optional<LiveScan> live_;
   std::optional<double> blocked_since_;    //!< stopped for a hit in the corridor since then
   std::optional<MotionGoal> blocked_goal_;  //!< the goal withdrawn for it
+  std::pair<double, double> blocked_progress_{ 0.0, 0.0 };  //!< its last_progress_ and best_distance_ then
   std::optional<double> lane_wait_since_;  //!< waiting at a lane cut by an appeared obstacle since then
   std::optional<Tile> lane_direction_;     //!< direction of the last lane goal
   std::optional<double> final_wait_since_;  //!< waiting before completion for appeared obstacles to leave
