@@ -242,7 +242,7 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(launch/coverage.launch)
   roslaunch_add_file_check(launch/bag.launch bag:=${PROJECT_SOURCE_DIR}/test/data/u_trap.bag)
   roslaunch_add_file_check(test/rostest USE_TEST_DEPENDENCIES)
-  foreach(t test_coverage_run test_bag_mode test_ros_errors)
+  foreach(t test_coverage_run test_bag_mode test_ros_errors test_dynamic_run)
     add_executable(${t} EXCLUDE_FROM_ALL test/ros/${t}.cpp)
     target_link_libraries(${t} online_coverage_ros ${GTEST_LIBRARIES})
     target_include_directories(${t} PRIVATE ${GTEST_INCLUDE_DIRS})
@@ -274,6 +274,9 @@ if(CATKIN_ENABLE_TESTING)
   # issue 10: a coverage polygon on the left two thirds of the map: nothing outside is covered.
   add_rostest(test/rostest/demo.test ARGS scenario:=area min_rate:=1.0
     test_name:=coverage_run_area DEPENDENCIES test_coverage_run online_coverage_nodelets coverage_watch)
+  # issue 13: a person walking across the robot's lanes on u_trap: complete, nothing hit, every free tile covered.
+  add_rostest(test/rostest/person_crossing.test DEPENDENCIES test_dynamic_run online_coverage_nodelets
+    online_coverage_planner_plugins)
   add_rostest(test/rostest/bag.test DEPENDENCIES test_bag_mode online_coverage_nodelets)
   # issue 9: SIGKILL of the manager mid-run, relaunch with resume:=true (the test node runs both launches).
   add_rostest(test/rostest/resume.test DEPENDENCIES online_coverage_nodelets online_coverage_planner_plugins

@@ -145,8 +145,10 @@ SimulatedRobot::SimulatedRobot(ros::NodeHandle nh, ros::NodeHandle pnh)
     scenario_ = loadScenario(params_.obstacles, truth_);  // ScenarioError names the file, the entry and the field
     obstacle_collisions_pub_ = pnh_.advertise<std_msgs::UInt32>("obstacle_collisions", 1, true);
     obstacle_markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("obstacle_markers", 1, true);
+    robot_obstacle_collisions_pub_ = pnh_.advertise<std_msgs::UInt32>("robot_obstacle_collisions", 1, true);
     std_msgs::UInt32 zero;
     obstacle_collisions_pub_.publish(zero);
+    robot_obstacle_collisions_pub_.publish(zero);
     ROS_INFO_STREAM_NAMED(kLogger, "obstacles from " << params_.obstacles << ": " << scenario_.discs.size()
                                                      << " moving discs, " << scenario_.furniture.size()
                                                      << " pieces of furniture");
@@ -370,12 +372,29 @@ SimulatedRobot::ActionEnd SimulatedRobot::step(double dt)
     {
       ++obstacle_collisions_;
       const std::string name = which > 0 ? scenario_.discs[which - 1].name : scenario_.furniture[-which - 1].name;
+      // Who moved into whom (as coverage_bench --dynamic counts it): the robot's speed towards the obstacle against
+      // the obstacle's towards the robot; furniture stands still.
+      double robot_towards = v_, towards_robot = 0.0;
+      if (which > 0)
+      {
+        const MovingDisc& d = scenario_.discs[which - 1];
+        const Eigen::Vector2d c = d.position(scenario_time_);
+        const Eigen::Vector2d u = (pose_.head<2>() - c).normalized();
+        towards_robot = dt > 0.0 ? ((c - d.position(scenario_time_ - dt)) / dt).dot(u) : 0.0;
+        robot_towards = -(Eigen::Vector2d(std::cos(pose_.z()), std::sin(pose_.z())) * v_).dot(u);
+      }
+      const bool robot_fault = robot_towards > 0.01 && robot_towards >= towards_robot;
+      robot_obstacle_collisions_ += robot_fault ? 1 : 0;
       ROS_WARN_STREAM_NAMED(kLogger, "collision with obstacle '" << name << "' at (" << pose_.x() << ", " << pose_.y()
-                                                                 << "), robot speed " << v_ << " m/s, "
-                                                                 << obstacle_collisions_ << " so far");
+                                                                 << "), robot speed " << v_ << " m/s: "
+                                                                 << (robot_fault ? "the robot drove into it" : "it walked into the robot")
+                                                                 << ", " << obstacle_collisions_ << " so far ("
+                                                                 << robot_obstacle_collisions_ << " by the robot)");
       std_msgs::UInt32 msg;
       msg.data = obstacle_collisions_;
       obstacle_collisions_pub_.publish(msg);
+      msg.data = robot_obstacle_collisions_;
+      robot_obstacle_collisions_pub_.publish(msg);
     }
     in_obstacle_ = touch;
   }

@@ -109,6 +109,7 @@ private:
 
   ros::Publisher scan_pub_, clock_pub_, truth_pub_, collisions_pub_;
   ros::Publisher obstacle_collisions_pub_, obstacle_markers_pub_;  //!< with ~obstacles only
+  ros::Publisher robot_obstacle_collisions_pub_;  //!< those of obstacle_collisions_pub_ the robot drove into
   ros::Subscriber goal_sub_;
   tf2_ros::TransformBroadcaster tf_pub_;
   tf2_ros::StaticTransformBroadcaster static_tf_pub_;
@@ -131,6 +132,7 @@ private:
   Scenario scenario_;
   double scenario_time_ = 0.0;
   std::uint32_t obstacle_collisions_ = 0;
+  std::uint32_t robot_obstacle_collisions_ = 0;  //!< of those: the robot moved into the obstacle
   bool in_obstacle_ = false;
 
   ros::Time sim_time_;
