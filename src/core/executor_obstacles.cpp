@@ -320,8 +320,11 @@ bool CoverageExecutor::bordersWall(const Tile& t) const
 std::vector<Tile> CoverageExecutor::blockedTiles() const
 {
   std::vector<int> indices;
+  // Not the tiles next to a wall that the robot never stopped for: the mapping sees wall tiles free from afar before
+  // a beam hits the wall in them (a static run reported them: 2 on u_trap in the nodelet, 30-60 on map1 and map6
+  // at 120 beams). The same rule as for the wait before completion (anyAppearedBlocked).
   for (const auto& [idx, when] : appeared_)
-    if (model_.stateAt(idx) == TileState::kObstacle)
+    if (model_.stateAt(idx) == TileState::kObstacle && (waited_.count(idx) || !bordersWall(model_.tileAt(idx))))
       indices.push_back(idx);
   for (const auto& [idx, b] : borrowed_)
     if (b.before == TileState::kFree && model_.stateAt(idx) == TileState::kObstacle)
