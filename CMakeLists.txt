@@ -54,6 +54,8 @@ add_library(online_coverage_core
   src/core/run.cpp
   src/core/executor.cpp
   src/core/executor_obstacles.cpp
+  src/core/executor_lanes.cpp
+  src/core/executor_backtrack.cpp
   src/core/run_state.cpp
   src/core/sensor.cpp
   src/core/limits.cpp
