@@ -69,6 +69,9 @@ add_library(online_coverage_core
   src/core/coverage_model.cpp
   src/core/dstar_lite.cpp
   src/core/executor.cpp
+  src/core/executor_backtrack.cpp
+  src/core/executor_lanes.cpp
+  src/core/executor_obstacles.cpp
   src/core/grid_search.cpp
   src/core/ground_truth.cpp
   src/core/limits.cpp

@@ -107,7 +107,7 @@ roslaunch_add_file_check(rostest USE_TEST_DEPENDENCIES)
 
 ## rostests
 
-foreach(t test_coverage_run test_bag_mode test_ros_errors test_services)
+foreach(t test_coverage_run test_bag_mode test_ros_errors test_services test_dynamic_run)
   add_executable(${t} EXCLUDE_FROM_ALL ros/${t}.cpp)
   target_link_libraries(${t} online_coverage_ros ${GTEST_LIBRARIES})
   target_include_directories(${t} PRIVATE ${GTEST_INCLUDE_DIRS})
@@ -145,6 +145,9 @@ oc_add_demo_test(coverage_run_area scenario:=area min_rate:=1.0)
 add_rostest(rostest/bag.test DEPENDENCIES test_bag_mode online_coverage_nodelets)
 # The short real bag replayed twice: the same OctoMap, no scan rejected or dropped, free tiles in range.
 add_rostest(rostest/bag_replay.test DEPENDENCIES online_coverage_nodelets ${PROJECT_NAME}_generate_messages_py)
+# A person walking across the robot's lanes on the u-trap: complete, nothing hit, every free tile covered.
+add_rostest(rostest/person_crossing.test DEPENDENCIES test_dynamic_run online_coverage_nodelets
+  online_coverage_planner_plugins)
 # SIGKILL of the manager mid-run, relaunch with resume:=true (the test node runs both launches).
 add_rostest(rostest/resume.test DEPENDENCIES online_coverage_nodelets online_coverage_planner_plugins
   ${PROJECT_NAME}_generate_messages_py)
