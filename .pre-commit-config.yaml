@@ -15,7 +15,7 @@ repos:
         files: ^(scripts/make_maps\.py|scripts/oc_maps/|maps/|test/data/)
         pass_filenames: false
       - id: check-sizes
-        name: no file of src/ over 500 lines (scripts/check_sizes.py)
+        name: no file of src/ over 500 lines, no function over 120 (scripts/check_sizes.py)
         entry: /usr/bin/python3 scripts/check_sizes.py
         language: system
         files: ^src/

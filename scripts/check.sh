@@ -2,7 +2,7 @@
 # Static checks of the source tree, without a build:
 #   format     every C++ file as .clang-format says (clang-format --dry-run -Werror)
 #   maps       the generated maps and maps/README.md are what scripts/make_maps.py makes (--check)
-#   sizes      no file of src/ over 500 lines (scripts/check_sizes.py), when that script exists
+#   sizes      no file of src/ over 500 lines, no function over 120 (scripts/check_sizes.py)
 # Installs clang-format from Debian's archive when run as root and it is missing.
 # Usage: scripts/check.sh          run the checks; the last line is "N passed, N failed"; exits 1 on a failure
 #        scripts/check.sh --fix    format the C++ files in place (then review and commit the change)

@@ -1,9 +1,9 @@
 #!/usr/bin/python3
 """Checks the size limits of the package's C++ sources.
 
-Lists every file under src/ with more than MAX_FILE_LINES lines and exits 1 when one of them is not on the
-allow-list below. With --functions it also lists the functions longer than MAX_FUNCTION_LINES lines (a
-report only: it does not change the exit status).
+Lists every file under src/ with more than MAX_FILE_LINES lines and every function longer than
+MAX_FUNCTION_LINES lines, and exits 1 when one of them is not on the allow-lists below (or when an entry of
+those lists is no longer needed).
 
 The function finder reads the package's style (Allman braces, namespaces not indented): a function defined at
 namespace scope opens with a "{" alone in column 0 and closes with the next "}" in column 0. Member functions
@@ -11,7 +11,7 @@ defined inside a class body are not measured. A function's length is the line co
 readability-function-size gives it (LineThreshold): from the opening brace's line to the line before the
 closing brace.
 
-Usage: scripts/check_sizes.py [--functions] [--root DIR]
+Usage: scripts/check_sizes.py [--root DIR]
 """
 
 import argparse
@@ -22,19 +22,11 @@ import sys
 MAX_FILE_LINES = 500
 MAX_FUNCTION_LINES = 120
 
-# Files allowed over MAX_FILE_LINES, each with the reason. Remove an entry once its file is split: the check
-# prints a note for every entry that is no longer needed.
-ALLOWED_LONG_FILES = {
-    # The execution layer (goal following, redirects, dynamic obstacles): being reworked by the issue
-    # "Robot-ready execution"; split it when that lands.
-    "src/core/executor.cpp": "execution layer, under rework",
-    # The ROS layer: the node's services, timers and subscribers; goal following moves out of it with the
-    # execution-layer work, which is when it gets split.
-    "src/ros/coverage_ros.cpp": "ROS layer, under rework",
-    "src/ros/simulated_robot.cpp": "ROS layer, under rework",
-    # The rviz panel: one Qt widget; split with the ROS-layer work.
-    "src/rviz/coverage_panel.cpp": "rviz panel, under rework",
-}
+# Files allowed over MAX_FILE_LINES, and functions allowed over MAX_FUNCTION_LINES ("file:function name"),
+# each with the reason. Empty: every file and function is within the limits. An entry that is no longer
+# needed is an error too, so that the lists never outlive their reasons.
+ALLOWED_LONG_FILES = {}
+ALLOWED_LONG_FUNCTIONS = {}
 
 SOURCE_SUFFIXES = (".cpp", ".cc", ".h", ".hpp")
 
@@ -84,8 +76,6 @@ def long_functions(path, limit):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--functions", action="store_true",
-                        help="also list the functions over %d lines (report only)" % MAX_FUNCTION_LINES)
     parser.add_argument("--root", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."),
                         help="the package root (default: this script's parent folder)")
     args = parser.parse_args()
@@ -94,31 +84,40 @@ def main():
         print("check_sizes: %s has no src/ folder" % root, file=sys.stderr)
         return 2
 
-    over = []
-    allowed_seen = set()
+    errors = 0
+    files = functions = 0
+    seen = set()
     for rel, path in source_files(root):
+        files += 1
         n = count_lines(path)
         if n > MAX_FILE_LINES:
             if rel in ALLOWED_LONG_FILES:
-                allowed_seen.add(rel)
+                seen.add(rel)
                 print("%s: %d lines (allowed: %s)" % (rel, n, ALLOWED_LONG_FILES[rel]))
             else:
-                over.append(rel)
+                errors += 1
                 print("%s: %d lines, over the limit of %d" % (rel, n, MAX_FILE_LINES))
-    for rel in sorted(set(ALLOWED_LONG_FILES) - allowed_seen):
-        print("note: %s is on the allow-list but is not over %d lines (any more): drop its entry"
-              % (rel, MAX_FILE_LINES))
+        if rel.endswith(".cpp"):
+            for line, length, signature in long_functions(path, MAX_FUNCTION_LINES):
+                functions += 1
+                key = "%s:%s" % (rel, signature.split("(")[0].split()[-1])
+                if key in ALLOWED_LONG_FUNCTIONS:
+                    seen.add(key)
+                    print("%s:%d: function of %d lines (allowed: %s)" % (rel, line, length, ALLOWED_LONG_FUNCTIONS[key]))
+                else:
+                    errors += 1
+                    print("%s:%d: function of %d lines, over the limit of %d: %s"
+                          % (rel, line, length, MAX_FUNCTION_LINES, signature))
+    for key in sorted((set(ALLOWED_LONG_FILES) | set(ALLOWED_LONG_FUNCTIONS)) - seen):
+        errors += 1
+        print("%s: on an allow-list but within the limits now: drop its entry" % key)
 
-    if args.functions:
-        for rel, path in source_files(root):
-            if rel.endswith(".cpp"):
-                for line, length, signature in long_functions(path, MAX_FUNCTION_LINES):
-                    print("%s:%d: function of %d lines: %s" % (rel, line, length, signature))
-
-    if over:
-        print("check_sizes: %d file(s) of src/ over %d lines and not on the allow-list (ALLOWED_LONG_FILES in %s)"
-              % (len(over), MAX_FILE_LINES, os.path.abspath(__file__)), file=sys.stderr)
+    if errors:
+        print("check_sizes: %d problem(s) (the allow-lists are in %s)" % (errors, os.path.abspath(__file__)),
+              file=sys.stderr)
         return 1
+    print("%d files of src/ within %d lines, their functions within %d lines" % (files, MAX_FILE_LINES,
+                                                                               MAX_FUNCTION_LINES))
     return 0
 
 

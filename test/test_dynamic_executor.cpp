@@ -471,7 +471,7 @@ int main(int argc, char** argv)
   return RUN_ALL_TESTS();
 }
 
-// The rostest's endless lane (issue 13): a robot stopped for a person, then moved (braking, pushed, a retreat), may
+// The rostest's endless lane (person_crossing.test): a robot stopped for a person, then moved (braking, pushed, a retreat), may
 // stand on its lane's line past the loop's next tile when the way clears. The lane then ran from there to its end:
 // the robot's disc never swept the next tile, so the lane never went on; the robot stood at the lane's end, and each
 // stop for the passing person gave the goal a fresh progress clock, so it stood there for good. It must join the lane

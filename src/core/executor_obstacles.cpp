@@ -1,4 +1,4 @@
-// The executor in a changing world (issue 13): the corridor watch ahead of the robot, the waits for an obstacle
+// The executor in a changing world: the corridor watch ahead of the robot, the waits for an obstacle
 // that appeared in the way, the replanning around it, the tiles borrowed for it and the blocked tiles reported.
 #include <online_coverage/core/executor.h>
 

@@ -1,4 +1,4 @@
-// rostest node for a changing world (issue 13): follows a simulated coverage with moving obstacles
+// rostest node for a changing world: follows a simulated coverage with moving obstacles
 // (demo.launch obstacles:=SCENARIO) to completion and checks that nothing was hit and nothing left out.
 // Collisions: none with a wall, none that the robot drove into a moving obstacle (the simulated robot's
 // ~robot_obstacle_collisions); ~max_struck (-1: any) bounds the others, where a person walked into the robot

@@ -55,7 +55,7 @@ struct ExecutorOptions
   int max_reoffers = 2;            //!< how often one unreachable tile is offered again
   std::size_t max_lane_tiles = 100000;  //!< look-ahead bound along a lane
   /// [s] how long to wait, stopped, for an obstacle that appeared in the way (a person, moved furniture) to
-  /// leave before replanning around it (issue 13); 0: replan at once
+  /// leave before replanning around it; 0: replan at once
   double wait_for_clear = 10.0;
   /// [m] how far ahead along the goal's path the corridor swept by the robot's disc is watched for hits of the
   /// latest scan (observeScan); must exceed the base's braking distance
@@ -65,7 +65,7 @@ struct ExecutorOptions
   /// How often the backtrack to one target may be replanned (new sensing blocked it, or an obstacle stayed in
   /// its way) before the target is given up: its free neighbours are marked unreachable and reported by
   /// blockedTiles(). Without it a path that the mapping blocks and frees again, each time the robot comes
-  /// close, was replanned forever (issue 13's door and corridor runs).
+  /// close, was replanned forever (the door_opens and corridor scenarios did).
   int max_redirects = 8;
 
   /// @throws std::invalid_argument naming the option and its value (tile side for the tolerance bound)
@@ -108,7 +108,7 @@ struct ExecutorStats
   double base_tolerance = 0.0;         //!< [m] the largest distance a base reported arrival at, beyond the radius
   double started_at = 0.0;             //!< [s] clock of the first update after the start
   double completed_at = 0.0;           //!< [s] clock of completion (0 while running)
-  // A changing world (issue 13).
+  // A changing world.
   std::size_t obstacle_stops = 0;    //!< stops because a scan showed an obstacle in the corridor ahead
   std::size_t cleared_waits = 0;     //!< waits that ended with the way clear again (the goal went on)
   std::size_t lane_waits = 0;        //!< lanes cut by an obstacle that appeared, waited at
@@ -156,7 +156,7 @@ public:
   /// A scan has been inserted into the model since the last update.
   void scanInserted() { ++scans_; }
   /**
-   * The latest scan in the map frame (issue 13): the sensor's origin and the end point of every valid beam,
+   * The latest scan in the map frame: the sensor's origin and the end point of every valid beam,
    * hit[k] != 0 for a return (0: a beam without return, read at its maximum range). The executor watches the
    * corridor its disc sweeps along the goal's path, lookahead metres ahead: a hit there stops the robot
    * (the goal is withdrawn, takeCancel()), which then waits up to wait_for_clear seconds and replans.
@@ -237,7 +237,7 @@ private:
   Tile planningOrigin(const Eigen::Vector2d& robot) const;
   bool remainingBacktrackClear() const;
   void event(const std::string& line) const;
-  // Issue 13: the corridor watch, waits and replanning around obstacles that appear.
+  // A changing world: the corridor watch, waits and replanning around obstacles that appear.
   /// @return true when this cycle is spent stopped (waiting, or replanned)
   bool watchAhead(const Eigen::Vector2d& robot, double now);
   /// Hits of the latest scan in the corridor the disc sweeps along the goal's path, within lookahead.
@@ -291,7 +291,7 @@ private:
   std::size_t journal_cursor_ = 0;
   std::unordered_map<int, int> reoffers_;  //!< tile index -> times offered again
 
-  // Issue 13.
+  // A changing world: the latest scan and the tiles it blocks.
   struct LiveScan
   {
     Eigen::Vector2d origin{ 0, 0 };
