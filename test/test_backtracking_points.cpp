@@ -28,7 +28,8 @@ namespace
 ///   v6 v7 v8
 Tile offsetOf(int k)
 {
-  static const Tile offsets[9] = { { 0, 0 }, { 1, 0 }, { 1, 1 }, { 0, 1 }, { -1, 1 }, { -1, 0 }, { -1, -1 }, { 0, -1 }, { 1, -1 } };
+  static const Tile offsets[9] = { { 0, 0 },  { 1, 0 },   { 1, 1 },  { 0, 1 }, { -1, 1 },
+                                   { -1, 0 }, { -1, -1 }, { 0, -1 }, { 1, -1 } };
   return offsets[k];
 }
 
@@ -71,9 +72,9 @@ TEST(Criteria, ParseAndPrint)
 
 struct Condition
 {
-  int first;      //!< v_k that must be free
-  int second;     //!< v_k that must be blocked
-  bool in_eq2;    //!< one of Viet et al.'s six
+  int first;    //!< v_k that must be free
+  int second;   //!< v_k that must be blocked
+  bool in_eq2;  //!< one of Viet et al.'s six
 };
 
 std::string conditionName(const testing::TestParamInfo<Condition>& info)
@@ -157,8 +158,8 @@ TEST_P(SingleCondition, NonCoveredCentreIsNeverABacktrackingPoint)
 INSTANTIATE_TEST_SUITE_P(Eq5, SingleCondition,
                          testing::Values(Condition{ 1, 8, true }, Condition{ 1, 2, true }, Condition{ 5, 6, true },
                                          Condition{ 5, 4, true }, Condition{ 7, 6, true }, Condition{ 7, 8, true },
-                                         Condition{ 5, 7, false }, Condition{ 5, 3, false },
-                                         Condition{ 1, 7, false }, Condition{ 1, 3, false }),
+                                         Condition{ 5, 7, false }, Condition{ 5, 3, false }, Condition{ 1, 7, false },
+                                         Condition{ 1, 3, false }),
                          conditionName);
 
 // ---------------------------------------------------------------- whole neighbourhoods
@@ -408,7 +409,8 @@ TEST_P(BacktrackingListTest, IncrementalUpdateMatchesBruteForce)
     for (int c = 0; c < changes; ++c)
     {
       // Edge tiles often, to exercise out-of-grid neighbours.
-      Tile t{ std::uniform_int_distribution<int>(0, cols - 1)(rng), std::uniform_int_distribution<int>(0, rows - 1)(rng) };
+      Tile t{ std::uniform_int_distribution<int>(0, cols - 1)(rng),
+              std::uniform_int_distribution<int>(0, rows - 1)(rng) };
       if (c % 5 == 0)
         t.i = 0;
       m.setState(t, states[std::uniform_int_distribution<int>(0, 3)(rng)]);

@@ -1,11 +1,11 @@
 // The coverage_bench executable: its table, its JSON, and one clear error per bad input.
 #include <gtest/gtest.h>
 
-#include "test_support.h"
 #include <nlohmann/json.hpp>
+#include "test_support.h"
 
-#include <signal.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -66,10 +66,13 @@ protected:
       for (int c = 0; c < w; ++c)
         pgm.put(static_cast<char>((c < 10 || r < 10 || c >= w - 10 || r >= h - 10) ? 0 : 254));
     pgm.close();
-    const std::string head = "resolution: 0.02\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\n"
-                             "free_thresh: 0.196\nmode: trinary\n";
+    const std::string head =
+        "resolution: 0.02\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\n"
+        "free_thresh: 0.196\nmode: trinary\n";
     std::ofstream(dir_.file("room.yaml")) << "image: room.pgm\n" << head;
-    std::ofstream(dir_.file("malformed.yaml")) << "image: room.pgm\n" << "origin: [0.0, 0.0\n" << head;
+    std::ofstream(dir_.file("malformed.yaml")) << "image: room.pgm\n"
+                                               << "origin: [0.0, 0.0\n"
+                                               << head;
     std::ofstream(dir_.file("text.png")) << "This is a text file, not an image.\n";
     std::ofstream(dir_.file("not_an_image.yaml")) << "image: text.png\n" << head;
   }
@@ -169,7 +172,7 @@ TEST_F(BenchCli, JsonIsAnArrayOfTheRuns)
 {
   const std::string json_path = dir_.file("runs.json");
   const CommandResult r = run("--map " + room() + " --planner TWPS --planner AStar --criterion both --quiet --json " +
-                       shellQuote(json_path));
+                              shellQuote(json_path));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   ASSERT_TRUE(fs::exists(json_path));
   const auto j = nlohmann::json::parse(readText(json_path));
@@ -221,7 +224,8 @@ TEST_F(BenchCli, StartInsideTheRoom)
 {
   // Metres: (0.3, 0.3) is the centre of tile (1, 1), the south-west corner of the room: one region.
   const std::string json_path = dir_.file("start.json");
-  const CommandResult r = run("--map " + room() + " --planner AStar --start 0.3,0.3 --quiet --json " + shellQuote(json_path));
+  const CommandResult r =
+      run("--map " + room() + " --planner AStar --start 0.3,0.3 --quiet --json " + shellQuote(json_path));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(readText(json_path));
   ASSERT_EQ(j.size(), 1u);
@@ -270,20 +274,17 @@ TEST_F(BenchCli, MalformedYaml)
   expectOneError("--map " + shellQuote(dir_.file("malformed.yaml")), { dir_.file("malformed.yaml") });
 }
 
-TEST_F(BenchCli, NotAnImage)
-{
-  expectOneError("--map " + shellQuote(dir_.file("not_an_image.yaml")), { "text.png" });
-}
+TEST_F(BenchCli, NotAnImage) { expectOneError("--map " + shellQuote(dir_.file("not_an_image.yaml")), { "text.png" }); }
 
 TEST_F(BenchCli, SharedBadInputFixtures)
 {
   const std::string data = TEST_DATA_DIR;
   int checked = 0;
-  for (const auto& [file, needle] : std::vector<std::pair<std::string, std::string>>{
-           { "malformed.yaml", "malformed.yaml" },
-           { "missing_image.yaml", "does_not_exist" },
-           { "not_an_image.yaml", "not_an_image.png" },
-           { "missing_key.yaml", "resolution" } })
+  for (const auto& [file, needle] :
+       std::vector<std::pair<std::string, std::string>>{ { "malformed.yaml", "malformed.yaml" },
+                                                         { "missing_image.yaml", "does_not_exist" },
+                                                         { "not_an_image.yaml", "not_an_image.png" },
+                                                         { "missing_key.yaml", "resolution" } })
   {
     if (!fs::exists(data + "/" + file))
       continue;
@@ -294,7 +295,10 @@ TEST_F(BenchCli, SharedBadInputFixtures)
     GTEST_SKIP() << "no fixtures in " << data;
 }
 
-TEST_F(BenchCli, RobotRadiusZero) { expectOneError("--map " + room() + " --robot-radius 0", { "--robot-radius", "0" }); }
+TEST_F(BenchCli, RobotRadiusZero)
+{
+  expectOneError("--map " + room() + " --robot-radius 0", { "--robot-radius", "0" });
+}
 
 TEST_F(BenchCli, RobotRadiusNegative)
 {
@@ -352,9 +356,10 @@ TEST_F(BenchCli, StreamedJsonKeepsTheFirstRunWhenTheBatchIsKilled)
     GTEST_SKIP() << map1 << " does not exist";
   // Two maps: the tiny room (milliseconds), then map1 with the laser (seconds): killed during the second run.
   const std::string json_path = dir_.file("killed.json");
-  const std::vector<std::string> args = { COVERAGE_BENCH, "--map", dir_.file("room.yaml"), "--map", map1,
-                                          "--planner", "TWPS", "--sensor", "laser", "--quiet",
-                                          "--json", json_path };
+  const std::vector<std::string> args = { COVERAGE_BENCH, "--map",    dir_.file("room.yaml"),
+                                          "--map",        map1,       "--planner",
+                                          "TWPS",         "--sensor", "laser",
+                                          "--quiet",      "--json",   json_path };
   std::vector<char*> argv;
   for (const std::string& a : args)
     argv.push_back(const_cast<char*>(a.c_str()));
@@ -411,8 +416,10 @@ TEST_F(BenchCli, StreamedJsonEqualsTheRunsOfTheBatch)
 {
   // Run by run, the file holds the same runs as a batch's array: every planner and criterion, in order.
   const std::string json_path = dir_.file("all.json");
-  const CommandResult r = run("--map " + room() + " --map " + room() + " --planner all --criterion both --sensor neighbours "
-                       "--quiet --json " + shellQuote(json_path));
+  const CommandResult r = run("--map " + room() + " --map " + room() +
+                              " --planner all --criterion both --sensor neighbours "
+                              "--quiet --json " +
+                              shellQuote(json_path));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(readText(json_path));
   ASSERT_TRUE(j.is_array());
@@ -457,7 +464,8 @@ std::vector<std::string> progressLines(const std::string& err)
 TEST_F(BenchCli, ProgressLinesDuringARun)
 {
   // A 200 x 200-tile building takes tens of milliseconds: a line every millisecond gives several.
-  const CommandResult r = run("--generate rooms:200x200:1 --planner TWPS --sensor neighbours --progress-interval 0.001");
+  const CommandResult r =
+      run("--generate rooms:200x200:1 --planner TWPS --sensor neighbours --progress-interval 0.001");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto progress = progressLines(r.err);
   ASSERT_GE(progress.size(), 2u) << r.err;
@@ -482,8 +490,9 @@ TEST_F(BenchCli, ProgressLinesDuringARun)
   EXPECT_NE(final_line.find("100.00% of " + std::to_string(reachable) + " tiles"), std::string::npos) << r.err;
   EXPECT_NE(final_line.find("s CPU)"), std::string::npos) << r.err;
 
-  const CommandResult quiet = run("--generate rooms:200x200:1 --planner TWPS --sensor neighbours --progress-interval 0.001 "
-                           "--quiet");
+  const CommandResult quiet =
+      run("--generate rooms:200x200:1 --planner TWPS --sensor neighbours --progress-interval 0.001 "
+          "--quiet");
   ASSERT_EQ(quiet.exit_code, 0) << quiet.err;
   EXPECT_EQ(quiet.err, "");
 }
@@ -491,8 +500,9 @@ TEST_F(BenchCli, ProgressLinesDuringARun)
 TEST_F(BenchCli, RepetitionsGiveOneRunAndTheSpreadOfItsTimes)
 {
   const std::string json_path = dir_.file("repeat.json");
-  const CommandResult r = run("--map " + room() + " --planner AStarSPT --planner TWPS --sensor neighbours --repeat 3 --json " +
-                       shellQuote(json_path));
+  const CommandResult r =
+      run("--map " + room() + " --planner AStarSPT --planner TWPS --sensor neighbours --repeat 3 --json " +
+          shellQuote(json_path));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // The JSON and the run table hold each configuration once; stderr has a line per repetition.
   EXPECT_EQ(nlohmann::json::parse(readText(json_path)).size(), 2u);

@@ -60,13 +60,12 @@ class Robot
 {
 public:
   explicit Robot(oc::GroundTruth truth, oc::CoverageOptions options = {}, const std::string& planner = "TWPS")
-    : truth_(std::move(truth))
-    , model_(oc::makeModel(truth_))
-    , sensor_(truth_)
-    , planner_(oc::makePlanner(planner))
-    , engine_(model_, *planner_, options)
-  {
-  }
+    : truth_(std::move(truth)),
+      model_(oc::makeModel(truth_)),
+      sensor_(truth_),
+      planner_(oc::makePlanner(planner)),
+      engine_(model_, *planner_, options)
+  {}
 
   void start(const Tile& s)
   {
@@ -121,8 +120,7 @@ struct Corner
 };
 
 class EmptyRoomCorner : public testing::TestWithParam<Corner>
-{
-};
+{};
 
 TEST_P(EmptyRoomCorner, OneRegionOfNorthSouthLanes)
 {
@@ -384,10 +382,10 @@ oc::CoverageModel handModel(const std::vector<std::string>& rows)
     for (int c = 0; c < w; ++c)
     {
       const char ch = rows[r][c];
-      const TileState s = ch == '#' ? TileState::kObstacle :
-                          ch == 'c' ? TileState::kCovered :
-                          ch == '?' ? TileState::kUnknown :
-                                      TileState::kFree;
+      const TileState s = ch == '#'   ? TileState::kObstacle
+                          : ch == 'c' ? TileState::kCovered
+                          : ch == '?' ? TileState::kUnknown
+                                      : TileState::kFree;
       m.setState({ c, h - 1 - r }, s);
     }
   return m;
@@ -488,8 +486,7 @@ TEST_P(Fallback, Eq5FindsWhatEq2LeavesToTheFallback)
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(BothSelections, Fallback,
-                         testing::Values(oc::Selection::kEuclidean, oc::Selection::kGeodesic),
+INSTANTIATE_TEST_SUITE_P(BothSelections, Fallback, testing::Values(oc::Selection::kEuclidean, oc::Selection::kGeodesic),
                          [](const testing::TestParamInfo<oc::Selection>& info) {
                            return std::string(oc::toString(info.param));
                          });

@@ -250,8 +250,7 @@ void checkRun(const World& w, const CheckedRun& run, const std::string& label)
 using Param = std::tuple<std::string, oc::Criterion, oc::Selection>;
 
 class FullCoverage : public testing::TestWithParam<Param>
-{
-};
+{};
 
 TEST_P(FullCoverage, EveryPlannerCoversEverythingTheSameWay)
 {
@@ -425,8 +424,8 @@ TEST(SmallWorlds, BadStartThrows)
 TEST(SmallWorlds, PackageTestMapsAreCoveredCompletely)
 {
   int ran = 0;
-  for (const char* name : { "empty_room", "u_trap", "corridor_1tile", "diagonal_gap", "two_rooms_closed",
-                            "rgb_room", "grey_alpha_room" })
+  for (const char* name :
+       { "empty_room", "u_trap", "corridor_1tile", "diagonal_gap", "two_rooms_closed", "rgb_room", "grey_alpha_room" })
   {
     const std::string path = std::string(MAPS_DIR) + "/test/" + name + ".yaml";
     if (!fs::exists(path))

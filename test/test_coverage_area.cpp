@@ -62,13 +62,18 @@ TEST(CoverageArea, ContainsTheInsideAndTheBoundaryInEitherOrientation)
 TEST(CoverageArea, BadPolygonsAreOneClearErrorNamingTheirSource)
 {
   const std::string name = "parameter ~coverage_polygon";
-  EXPECT_NE(errorOf([&] { oc::CoverageArea({}, name); }).find(name + ": a coverage polygon needs at least 3 vertices, not 0"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf([&] { oc::CoverageArea({}, name); }).find(name + ": a coverage polygon needs at least 3 vertices, not 0"),
+      std::string::npos);
   EXPECT_NE(errorOf([&] { oc::CoverageArea({ { 0, 0 }, { 1, 0 } }, name); }).find("not 2"), std::string::npos);
-  EXPECT_NE(errorOf([&] { oc::CoverageArea({ { 0, 0 }, { 1, 1 }, { 2, 2 } }, name); }).find("no area"),
+  EXPECT_NE(errorOf([&] {
+              oc::CoverageArea({ { 0, 0 }, { 1, 1 }, { 2, 2 } }, name);
+            }).find("no area"),
             std::string::npos);
   const double inf = std::numeric_limits<double>::infinity();
-  EXPECT_NE(errorOf([&] { oc::CoverageArea({ { 0, 0 }, { inf, 0 }, { 1, 1 } }, name); }).find("vertex 1 is not finite"),
+  EXPECT_NE(errorOf([&] {
+              oc::CoverageArea({ { 0, 0 }, { inf, 0 }, { 1, 1 } }, name);
+            }).find("vertex 1 is not finite"),
             std::string::npos);
   // A bow tie: its edges cross.
   const std::string bow = errorOf([&] { oc::CoverageArea({ { 0, 0 }, { 1, 1 }, { 1, 0 }, { 0, 1 } }, name); });
@@ -81,7 +86,7 @@ TEST(CoverageArea, ApplyMakesTheKnownTilesOutsideObstaclesAndKeepsCoveredOnes)
   for (int j = 0; j < 10; ++j)
     for (int i = 0; i < 10; ++i)
       model.observe({ i, j }, oc::Observation::kFree);
-  model.markCovered({ 9, 9 });  // outside, but covered before the area came
+  model.markCovered({ 9, 9 });                                  // outside, but covered before the area came
   const oc::CoverageArea area(square(0, 0, 1.0, 2.0), "test");  // the left half: tile columns 0-4
   EXPECT_EQ(area.apply(model), 49u);
   EXPECT_EQ(model.state({ 4, 3 }), TileState::kFree);

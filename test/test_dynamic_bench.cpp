@@ -1,8 +1,8 @@
 // coverage_bench --dynamic: the same scenario and seed give the same JSON; bad scenarios fail clearly.
 #include <gtest/gtest.h>
 
-#include "test_support.h"
 #include <nlohmann/json.hpp>
+#include "test_support.h"
 
 #include <cstdio>
 #include <cstdlib>
@@ -61,7 +61,8 @@ TEST(DynamicBench, BadScenariosGiveOneClearError)
     return p;
   };
   std::string err;
-  const std::string missing = write("missing.yaml", "obstacles:\n  - {name: p, type: disc, speed: 1, waypoints: [[1, 1]]}\n");
+  const std::string missing =
+      write("missing.yaml", "obstacles:\n  - {name: p, type: disc, speed: 1, waypoints: [[1, 1]]}\n");
   EXPECT_EQ(run("--dynamic " + missing + " --planner TWPS", err), 2);
   EXPECT_NE(err.find(missing + ": obstacles[0] (p): field 'radius': missing"), std::string::npos) << err;
   const std::string wall =

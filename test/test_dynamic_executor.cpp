@@ -409,7 +409,10 @@ TEST(DynamicExecutor, ABacktrackBlockedAgainAfterEveryReplanIsGivenUpNotReplanne
 {
   // A corridor two tiles wide; the coverage starts in its middle, covers the east half, then backtracks west.
   const std::vector<std::string> kWide = {
-    "##################", "#................#", "#................#", "##################",
+    "##################",
+    "#................#",
+    "#................#",
+    "##################",
   };
   oc::ExecutorOptions o;
   o.wait_for_clear = 0.5;
@@ -471,11 +474,11 @@ int main(int argc, char** argv)
   return RUN_ALL_TESTS();
 }
 
-// The rostest's endless lane (person_crossing.test): a robot stopped for a person, then moved (braking, pushed, a retreat), may
-// stand on its lane's line past the loop's next tile when the way clears. The lane then ran from there to its end:
-// the robot's disc never swept the next tile, so the lane never went on; the robot stood at the lane's end, and each
-// stop for the passing person gave the goal a fresh progress clock, so it stood there for good. It must join the lane
-// at the loop's tile first.
+// The rostest's endless lane (person_crossing.test): a robot stopped for a person, then moved (braking, pushed, a
+// retreat), may stand on its lane's line past the loop's next tile when the way clears. The lane then ran from there to
+// its end: the robot's disc never swept the next tile, so the lane never went on; the robot stood at the lane's end,
+// and each stop for the passing person gave the goal a fresh progress clock, so it stood there for good. It must join
+// the lane at the loop's tile first.
 TEST(DynamicExecutor, ARobotPastTheNextTileOfItsLaneJoinsTheLaneFirst)
 {
   oc::ExecutorOptions o;
@@ -513,7 +516,8 @@ TEST(DynamicExecutor, ARobotPastTheNextTileOfItsLaneJoinsTheLaneFirst)
   ASSERT_TRUE(rig.exec->goal());
   EXPECT_EQ(rig.exec->goal()->kind, oc::MotionGoal::Kind::kJoin)
       << "a " << oc::toString(rig.exec->goal()->kind) << " goal to (" << rig.exec->goal()->position.x() << ", "
-      << rig.exec->goal()->position.y() << ") from (" << rig.p.x() << ", " << rig.p.y() << "), past the lane's next tile";
+      << rig.exec->goal()->position.y() << ") from (" << rig.p.x() << ", " << rig.p.y()
+      << "), past the lane's next tile";
   rig.speed = 0.5;
   rig.runToEnd(20000);
   ASSERT_EQ(rig.exec->state(), ExecutionState::kComplete);

@@ -1,4 +1,5 @@
-// A changing world: the simulated laser sees the scenario's moving obstacles and furniture; the static path is unchanged.
+// A changing world: the simulated laser sees the scenario's moving obstacles and furniture; the static path is
+// unchanged.
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/core/scenario.h>
 #include <online_coverage/core/sensor.h>

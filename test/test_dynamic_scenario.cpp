@@ -61,7 +61,8 @@ obstacles:
     speed: 0.5
     start_time: 2
     waypoints: [[0.5, 0.5], [1.0, 0.5], [1.0, 1.0]]
-)", truth);
+)",
+                               truth);
   ASSERT_EQ(s.discs.size(), 1u);
   const oc::MovingDisc& d = s.discs[0];
   EXPECT_NEAR(d.loopLength(), 0.5 + 0.5 + std::sqrt(0.5), 1e-12);
@@ -87,7 +88,8 @@ TEST(Scenario, FurnitureAppearsAndDisappearsAtItsTimes)
 obstacles:
   - {name: chair, type: box, min: [0.4, 0.4], max: [0.6, 0.6], appear_at: 10, disappear_at: 20}
   - {name: door, type: box, min: [1.4, 0.2], max: [1.6, 1.2], disappear_at: 300}
-)", truth);
+)",
+                               truth);
   ASSERT_EQ(s.furniture.size(), 2u);
   EXPECT_EQ(s.snapshot(0).boxes.size(), 1u);  // only the door
   EXPECT_EQ(s.snapshot(10).boxes.size(), 2u);
@@ -127,7 +129,8 @@ TEST(Scenario, BadInputNamesTheFileTheEntryAndTheField)
 obstacles:
   - {name: ok, type: box, min: [0.4, 0.4], max: [0.6, 0.6]}
   - {name: person, type: disc, speed: 0.5, waypoints: [[0.5, 0.5]]}
-)", truth);
+)",
+                          truth);
   EXPECT_NE(e.find("test.yaml"), std::string::npos) << e;
   EXPECT_NE(e.find("obstacles[1] (person)"), std::string::npos) << e;
   EXPECT_NE(e.find("field 'radius'"), std::string::npos) << e;
@@ -156,9 +159,10 @@ obstacles:
                     truth),
             "");
   // The closing leg counts too.
-  e = errorOf("obstacles:\n  - {type: disc, radius: 0.05, speed: 1, waypoints: [[0.5, 0.6], [0.5, 1.3], "
-              "[2.2, 1.3], [2.2, 0.6]]}\n",
-              truth);
+  e = errorOf(
+      "obstacles:\n  - {type: disc, radius: 0.05, speed: 1, waypoints: [[0.5, 0.6], [0.5, 1.3], "
+      "[2.2, 1.3], [2.2, 0.6]]}\n",
+      truth);
   EXPECT_NE(e.find("closing the loop"), std::string::npos) << e;
   // Other bad values.
   EXPECT_NE(errorOf("obstacles:\n  - {type: disc, radius: 0.1, speed: x, waypoints: [[0.5, 0.5]]}\n", truth)
@@ -167,10 +171,10 @@ obstacles:
   EXPECT_NE(errorOf("obstacles:\n  - {type: table}\n", truth).find("field 'type'"), std::string::npos);
   EXPECT_NE(errorOf("obstacles:\n  - {type: box, min: [0.6, 0.6], max: [0.4, 0.8]}\n", truth).find("field 'max'"),
             std::string::npos);
-  EXPECT_NE(errorOf("obstacles:\n  - {type: box, min: [0.4, 0.4], max: [0.6, 0.6], appear_at: 5, disappear_at: 5}\n",
-                    truth)
-                .find("field 'disappear_at'"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf("obstacles:\n  - {type: box, min: [0.4, 0.4], max: [0.6, 0.6], appear_at: 5, disappear_at: 5}\n", truth)
+          .find("field 'disappear_at'"),
+      std::string::npos);
   EXPECT_NE(errorOf("obstacles:\n  - {type: disc, radius: 0.1, speed: 1, waypoints: [[50, 0.5]]}\n", truth)
                 .find("outside the map"),
             std::string::npos);

@@ -104,11 +104,11 @@ struct ScriptedRobot
 struct Rig
 {
   Rig(const std::vector<std::string>& ascii, oc::ExecutorOptions options = {}, int sensor_radius = 3)
-    : truth(oc::groundTruthFromAscii(ascii))
-    , model(oc::makeModel(truth))
-    , sensor(truth, sensor_radius)
-    , planner(oc::makePlanner("TWPS"))
-    , engine(model, *planner)
+    : truth(oc::groundTruthFromAscii(ascii)),
+      model(oc::makeModel(truth)),
+      sensor(truth, sensor_radius),
+      planner(oc::makePlanner("TWPS")),
+      engine(model, *planner)
   {
     options.wait_for_scan = false;
     exec = std::make_unique<oc::CoverageExecutor>(model, engine, *planner, options);
@@ -516,8 +516,8 @@ TEST(Executor, UnreachableTileIsOfferedAgainWhenSensingChangesItsNeighbourhood)
 TEST(Executor, BacktrackFollowedWaypointByWaypointAndAbandonedWhenUnreachable)
 {
   // A room above a corridor that leaves the start eastwards: the lanes go north first and end at a
-  // critical point in the room; a backtrack to the start follows. With the robot frozen during the backtrack, the target is given up and its tiles
-  // reported unreachable; the run still ends.
+  // critical point in the room; a backtrack to the start follows. With the robot frozen during the backtrack, the
+  // target is given up and its tiles reported unreachable; the run still ends.
   const std::vector<std::string> map = {
     "#######", "#.....#", "#.....#", "#.#####", "#.....#", "#######",
   };

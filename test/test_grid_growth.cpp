@@ -269,7 +269,7 @@ namespace
 {
 struct RunResult
 {
-  std::vector<Eigen::Vector2d> path;  //!< fullPath() in the map frame
+  std::vector<Eigen::Vector2d> path;                   //!< fullPath() in the map frame
   std::vector<std::pair<int, Eigen::Vector2d>> steps;  //!< each step's type and target in the map frame
   std::size_t regions = 0;
   std::size_t covered = 0;
@@ -367,8 +367,7 @@ RunResult run(const oc::GroundTruth& truth, const Tile& start_tile, const std::s
 }  // namespace
 
 class GrowingCoverage : public testing::TestWithParam<std::string>
-{
-};
+{};
 
 TEST_P(GrowingCoverage, SameRunAsOnAGridLargeFromTheStart)
 {
@@ -435,9 +434,10 @@ TEST(GrowingCoverage, SaveAndResumeOnAGrownGridAndTheRunJsonDescribesTheFinalGri
       senseAt(model, s.to);
     }
     ASSERT_GT(model.layoutEpoch(), 0u);
-    const oc::CoverageMetrics m = oc::computeMetrics(engine, model, oc::knownReachable(model, engine.regions().front().start), 0.0);
-    saved = oc::runStateToJson(oc::captureRunState(engine, model, "rooms", "map", sensor.name(), 0.1,
-                                                   engine.regions().front().start, m));
+    const oc::CoverageMetrics m =
+        oc::computeMetrics(engine, model, oc::knownReachable(model, engine.regions().front().start), 0.0);
+    saved = oc::runStateToJson(
+        oc::captureRunState(engine, model, "rooms", "map", sensor.name(), 0.1, engine.regions().front().start, m));
   }
   // The restart: the saved (grown) grid, growing on.
   const oc::RunState state = oc::runStateFromJson(saved, "saved");

@@ -288,8 +288,8 @@ TEST(HostileCoordinates, WorldToTileChecksTheRangeBeforeTheCast)
 {
   const oc::CoverageModel model(10, 10, Eigen::Vector2d(0, 0), 0.2);
   const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
-  for (const Eigen::Vector2d& p : { Eigen::Vector2d(1e10, 0.5), Eigen::Vector2d(-1e300, 0.5),
-                                    Eigen::Vector2d(0.5, inf), Eigen::Vector2d(nan, 0.5), Eigen::Vector2d(2.0, 0.5) })
+  for (const Eigen::Vector2d& p : { Eigen::Vector2d(1e10, 0.5), Eigen::Vector2d(-1e300, 0.5), Eigen::Vector2d(0.5, inf),
+                                    Eigen::Vector2d(nan, 0.5), Eigen::Vector2d(2.0, 0.5) })
     EXPECT_FALSE(model.worldToTile(p).has_value()) << p.transpose();
   EXPECT_EQ(*model.worldToTile(Eigen::Vector2d(1.99, 0.0)), (oc::Tile{ 9, 0 }));
   EXPECT_EQ(*model.worldToTile(Eigen::Vector2d(0.0, 0.0)), (oc::Tile{ 0, 0 }));
@@ -342,10 +342,12 @@ TEST(HostileCli, CoverageBenchFailsWithOneLineOnEachFixture)
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << "\n" << r.out;
   }
   // The padded OctoMap slice is a world the benchmark covers...
-  const CommandResult ok = runTool(bench + "--sensor neighbours --robot-radius 0.075 --map " + kHostile + "keys_below_zero.bt");
+  const CommandResult ok =
+      runTool(bench + "--sensor neighbours --robot-radius 0.075 --map " + kHostile + "keys_below_zero.bt");
   EXPECT_EQ(ok.exit_code, 0) << ok.out;
   // ...where the laser, mounted above the 0.1 m voxel layer, does not see the start free: one line, exit 2.
-  const CommandResult laser = runTool(bench + "--sensor laser --robot-radius 0.075 --map " + kHostile + "keys_below_zero.bt");
+  const CommandResult laser =
+      runTool(bench + "--sensor laser --robot-radius 0.075 --map " + kHostile + "keys_below_zero.bt");
   EXPECT_EQ(laser.exit_code, 2) << laser.out;
   EXPECT_NE(laser.out.find("keys_below_zero.bt (TWPS): "), std::string::npos) << laser.out;
 }

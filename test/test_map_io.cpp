@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
-#include "test_support.h"
 #include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
+#include "test_support.h"
 
 #include <cctype>
 #include <cmath>
@@ -22,7 +22,6 @@
 
 namespace oc = online_coverage;
 namespace fs = std::filesystem;
-
 
 namespace
 {
@@ -130,12 +129,12 @@ std::string thrownMessage(F&& f)
   return "NO EXCEPTION";
 }
 
-#define EXPECT_MAP_LOAD_ERROR_MENTIONING(statement, needle)                                        \
-  do                                                                                               \
-  {                                                                                                \
-    const std::string _msg = thrownMessage([&] { statement; });                                    \
-    EXPECT_NE(_msg, "NO EXCEPTION") << #statement;                                                 \
-    EXPECT_EQ(_msg.find("WRONG EXCEPTION TYPE"), std::string::npos) << _msg;                       \
+#define EXPECT_MAP_LOAD_ERROR_MENTIONING(statement, needle)                                                   \
+  do                                                                                                          \
+  {                                                                                                           \
+    const std::string _msg = thrownMessage([&] { statement; });                                               \
+    EXPECT_NE(_msg, "NO EXCEPTION") << #statement;                                                            \
+    EXPECT_EQ(_msg.find("WRONG EXCEPTION TYPE"), std::string::npos) << _msg;                                  \
     EXPECT_NE(_msg.find(needle), std::string::npos) << "message '" << _msg << "' lacks '" << (needle) << "'"; \
   } while (0)
 
@@ -404,8 +403,9 @@ TEST(Tiling, GridOriginAndTileSizeComeFromMetadata)
 TEST(Tiling, TileWithoutPixelCentreThrows)
 {
   // 0.02 m pixels, 0.015 m tiles: pixel centres 0.01, 0.03, 0.05 fall in tiles 0, 2, 3; tile 1 has none.
-  const std::string msg = thrownMessage(
-      [] { oc::tileMap(metadata(0.02, "tiny.yaml"), imageFromAscii({ "...", "...", "..." }), 0.015); });
+  const std::string msg = thrownMessage([] {
+    oc::tileMap(metadata(0.02, "tiny.yaml"), imageFromAscii({ "...", "...", "..." }), 0.015);
+  });
   EXPECT_NE(msg.find("tiny.yaml"), std::string::npos) << msg;
   EXPECT_NE(msg.find("0.015"), std::string::npos) << msg;
 }
@@ -530,8 +530,7 @@ std::vector<std::string> referenceTiling(const std::string& yaml, double tile)
 }
 
 class FixtureMap : public testing::TestWithParam<std::string>
-{
-};
+{};
 
 TEST_P(FixtureMap, TilingMatchesAnIndependentComputation)
 {
@@ -552,9 +551,8 @@ TEST_P(FixtureMap, TilingMatchesAnIndependentComputation)
 
 INSTANTIATE_TEST_SUITE_P(PackageMaps, FixtureMap,
                          testing::Values("test/empty_room.yaml", "test/u_trap.yaml", "test/corridor_1tile.yaml",
-                                         "test/diagonal_gap.yaml", "test/two_rooms_closed.yaml",
-                                         "test/rgb_room.yaml", "test/grey_alpha_room.yaml", "map1.yaml",
-                                         "map8.yaml"),
+                                         "test/diagonal_gap.yaml", "test/two_rooms_closed.yaml", "test/rgb_room.yaml",
+                                         "test/grey_alpha_room.yaml", "map1.yaml", "map8.yaml"),
                          [](const testing::TestParamInfo<std::string>& info) {
                            std::string n = fs::path(info.param).stem().string();
                            for (char& c : n)
@@ -714,8 +712,9 @@ TEST_F(MapIoTest, MalformedYaml)
 TEST_F(MapIoTest, MissingKeyIsNamed)
 {
   writePgm(dir_.file("ok.pgm"), 20, 20, std::vector<unsigned char>(400, 254));
-  const std::string base = "image: ok.pgm\nresolution: 0.02\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
-                           "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  const std::string base =
+      "image: ok.pgm\nresolution: 0.02\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+      "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
   for (const std::string key : { "image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh" })
   {
     std::string text;
@@ -779,8 +778,7 @@ TEST_F(MapIoTest, NonPositiveRobotRadius)
   EXPECT_MAP_LOAD_ERROR_MENTIONING(oc::loadGroundTruth(yaml, 0.0), "robot radius");
   EXPECT_MAP_LOAD_ERROR_MENTIONING(oc::loadGroundTruth(yaml, -1.0), "-1");
   EXPECT_MAP_LOAD_ERROR_MENTIONING(oc::loadGroundTruth(yaml, std::nan("")), "robot radius");
-  EXPECT_MAP_LOAD_ERROR_MENTIONING(oc::loadGroundTruth(yaml, std::numeric_limits<double>::infinity()),
-                                   "robot radius");
+  EXPECT_MAP_LOAD_ERROR_MENTIONING(oc::loadGroundTruth(yaml, std::numeric_limits<double>::infinity()), "robot radius");
 }
 
 TEST_F(MapIoTest, RobotRadiusTooSmallForThePixels)

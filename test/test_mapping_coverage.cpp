@@ -13,8 +13,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <mutex>
 #include <limits>
+#include <mutex>
 #include <sstream>
 #include <thread>
 
@@ -108,8 +108,8 @@ void expectAll(const std::vector<Outcome>& outcomes, double min_rate)
   {
     EXPECT_TRUE(o.error.empty()) << o.name << ": " << o.error;
     EXPECT_GE(o.rate, min_rate) << o.name;
-    EXPECT_TRUE(o.collisions.empty()) << o.name << ": " << o.collisions.size() << " collisions, first: "
-                                      << (o.collisions.empty() ? "" : o.collisions.front());
+    EXPECT_TRUE(o.collisions.empty()) << o.name << ": " << o.collisions.size()
+                                      << " collisions, first: " << (o.collisions.empty() ? "" : o.collisions.front());
   }
 }
 }  // namespace
@@ -133,7 +133,8 @@ double clearance(const oc::GroundTruth& gt, const Eigen::Vector2d& p, const Eige
   const Eigen::Vector2d o = gt.metadata.origin.head<2>();
   const int h = gt.image.height;
   const int c0 = std::max(0, static_cast<int>(std::floor((std::min(p.x(), q.x()) - reach - o.x()) / res)));
-  const int c1 = std::min(gt.image.width - 1, static_cast<int>(std::floor((std::max(p.x(), q.x()) + reach - o.x()) / res)));
+  const int c1 =
+      std::min(gt.image.width - 1, static_cast<int>(std::floor((std::max(p.x(), q.x()) + reach - o.x()) / res)));
   const int y0 = static_cast<int>(std::floor((std::min(p.y(), q.y()) - reach - o.y()) / res));
   const int y1 = static_cast<int>(std::floor((std::max(p.y(), q.y()) + reach - o.y()) / res));
   const int samples = 1 + static_cast<int>(std::ceil((q - p).norm() / (res / 4)));
@@ -178,8 +179,8 @@ Outcome sweepOne(const std::string& map, double radius)
       {
         const Eigen::Vector2d c = gt.tileCenter(t);
         if (!gt.isFree(t) && clearance(gt, c, c, radius) < radius - tol)
-          out.collisions.push_back("region " + std::to_string(r.index) + " covers tile (" + std::to_string(t.i) +
-                                   ", " + std::to_string(t.j) + "): an obstacle within the disc");
+          out.collisions.push_back("region " + std::to_string(r.index) + " covers tile (" + std::to_string(t.i) + ", " +
+                                   std::to_string(t.j) + "): an obstacle within the disc");
       }
     for (std::size_t b = 0; b < run.backtracks.size(); ++b)
     {

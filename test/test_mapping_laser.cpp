@@ -22,8 +22,8 @@ ocm::RayCastGrid room(std::initializer_list<int> wall_cols = {})
   std::vector<std::uint8_t> b(n * n, 0);
   for (int k = 0; k < n; ++k)
   {
-    b[k] = b[(n - 1) * n + k] = 1;         // south and north rows
-    b[k * n] = b[k * n + n - 1] = 1;       // west and east columns
+    b[k] = b[(n - 1) * n + k] = 1;    // south and north rows
+    b[k * n] = b[k * n + n - 1] = 1;  // west and east columns
   }
   for (const int c : wall_cols)
     for (int r = 0; r < n; ++r)

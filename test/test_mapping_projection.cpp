@@ -59,10 +59,10 @@ protected:
 
 TEST_F(ProjectionLayout, ObstacleFreeAndUnknown)
 {
-  fillTileFree(tree, 0, 0, 0.175);                   // all 16 cells free: free
-  fillTileFree(tree, 1, 0, 0.175);                   // free, and one occupied voxel: obstacle
+  fillTileFree(tree, 0, 0, 0.175);  // all 16 cells free: free
+  fillTileFree(tree, 1, 0, 0.175);  // free, and one occupied voxel: obstacle
   occupy(tree, 0.2 + 0.125, 0.075, 0.175);
-  fillTileFree(tree, 2, 0, 0.175, { { 3, 3 } });     // one cell never seen: unknown at fraction 1
+  fillTileFree(tree, 2, 0, 0.175, { { 3, 3 } });  // one cell never seen: unknown at fraction 1
   const auto p = projection();
   EXPECT_EQ(p.classify(tree, 0, 0), TileClass::kFree);
   EXPECT_EQ(p.classify(tree, 1, 0), TileClass::kObstacle);
@@ -77,15 +77,15 @@ TEST_F(ProjectionLayout, HeightBandBoundaries)
 {
   // Band [0, 0.5]: voxel centres 0.025 and 0.475 are inside, -0.025 and 0.525 outside.
   fillTileFree(tree, 0, 1, 0.175);
-  occupy(tree, 0.025, 0.225, 0.525);   // just above the band: ignored
+  occupy(tree, 0.025, 0.225, 0.525);  // just above the band: ignored
   fillTileFree(tree, 1, 1, 0.175);
-  occupy(tree, 0.225, 0.225, 0.475);   // top layer of the band: obstacle
+  occupy(tree, 0.225, 0.225, 0.475);  // top layer of the band: obstacle
   fillTileFree(tree, 2, 1, 0.175);
   occupy(tree, 0.425, 0.225, -0.025);  // just below the band: ignored
   fillTileFree(tree, 3, 1, 0.175);
-  occupy(tree, 0.625, 0.225, 0.025);   // bottom layer of the band: obstacle
-  fillTileFree(tree, 0, 2, 0.525);     // free, but only above the band: unknown
-  fillTileFree(tree, 1, 2, 0.025);     // free in the bottom layer only: free
+  occupy(tree, 0.625, 0.225, 0.025);  // bottom layer of the band: obstacle
+  fillTileFree(tree, 0, 2, 0.525);    // free, but only above the band: unknown
+  fillTileFree(tree, 1, 2, 0.025);    // free in the bottom layer only: free
   const auto p = projection();
   EXPECT_EQ(p.classify(tree, 0, 1), TileClass::kFree);
   EXPECT_EQ(p.classify(tree, 1, 1), TileClass::kObstacle);
@@ -224,8 +224,7 @@ TEST(Projection, InvalidConfigThrows)
 /// Random noisy scans from random free tiles: after every scan the incremental projection equals a full
 /// re-projection of the tree, for aligned and for unaligned voxels.
 class IncrementalEqualsFull : public ::testing::TestWithParam<std::tuple<double, ocm::ObstacleRule>>
-{
-};
+{};
 
 TEST_P(IncrementalEqualsFull, AfterARandomSequenceOfScans)
 {
@@ -264,7 +263,8 @@ TEST_P(IncrementalEqualsFull, AfterARandomSequenceOfScans)
 
 INSTANTIATE_TEST_SUITE_P(Voxels, IncrementalEqualsFull,
                          ::testing::Combine(::testing::Values(0.05, 0.07),
-                                            ::testing::Values(ocm::ObstacleRule::kCentre, ocm::ObstacleRule::kOverlap)));
+                                            ::testing::Values(ocm::ObstacleRule::kCentre,
+                                                              ocm::ObstacleRule::kOverlap)));
 
 int main(int argc, char** argv)
 {

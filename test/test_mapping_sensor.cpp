@@ -37,11 +37,10 @@ class LaserSensorTest : public ::testing::Test
 {
 protected:
   LaserSensorTest()
-    : truth(oc::loadGroundTruth(std::string(MAPS_DIR) + "/test/empty_room.yaml", 0.1))
-    , sensor(truth, config())
-    , model(oc::makeModel(truth))
-  {
-  }
+    : truth(oc::loadGroundTruth(std::string(MAPS_DIR) + "/test/empty_room.yaml", 0.1)),
+      sensor(truth, config()),
+      model(oc::makeModel(truth))
+  {}
   static ocm::LaserSensorConfig config()
   {
     ocm::LaserSensorConfig c;

@@ -53,7 +53,8 @@ TEST(ParamReader, IntegersBooleansAndStringsAreStrict)
   EXPECT_EQ(ocp::convert<int>(XmlRpcValue(360), "x"), 360);
   EXPECT_EQ(errorOf<int>(XmlRpcValue(360.5)), "parameter /coverage/p: expected an integer, found the double 360.5");
   EXPECT_TRUE(ocp::convert<bool>(XmlRpcValue(true), "x"));
-  EXPECT_EQ(errorOf<bool>(XmlRpcValue(1)), "parameter /coverage/p: expected a boolean (true or false), found the integer 1");
+  EXPECT_EQ(errorOf<bool>(XmlRpcValue(1)),
+            "parameter /coverage/p: expected a boolean (true or false), found the integer 1");
   EXPECT_EQ(ocp::convert<std::string>(XmlRpcValue(std::string("eq5")), "x"), "eq5");
   EXPECT_EQ(errorOf<std::string>(XmlRpcValue(5)), "parameter /coverage/p: expected a string, found the integer 5");
 }
@@ -79,8 +80,9 @@ TEST(ParamReader, AScalarWhereAListIsExpectedIsAnError)
 TEST(ParamReader, ListsOfListsSuchAsAPolygon)
 {
   using Polygon = std::vector<std::vector<double>>;
-  const XmlRpcValue square = list({ list({ XmlRpcValue(0), XmlRpcValue(0) }), list({ XmlRpcValue(2.5), XmlRpcValue(0) }),
-                                    list({ XmlRpcValue(2.5), XmlRpcValue(1) }) });
+  const XmlRpcValue square =
+      list({ list({ XmlRpcValue(0), XmlRpcValue(0) }), list({ XmlRpcValue(2.5), XmlRpcValue(0) }),
+             list({ XmlRpcValue(2.5), XmlRpcValue(1) }) });
   EXPECT_EQ(ocp::convert<Polygon>(square, "x", 2), (Polygon{ { 0, 0 }, { 2.5, 0 }, { 2.5, 1 } }));
   EXPECT_EQ(ocp::convert<Polygon>(list({}), "x", 2).size(), 0u);
   // A flat list, a vertex of 3 numbers, a string vertex: one error naming the vertex.
@@ -104,8 +106,9 @@ TEST(ParamReader, NamespacesAndLongStringsAreDescribed)
 
 TEST(ParamReader, UnknownParametersOfTheNamespace)
 {
-  const std::vector<std::string> server{ "/coverage/robot_radius", "/coverage/robt_radius", "/coverage/TWPS/weight",
-                                         "/coverage/TWPS/other",   "/coverage_other/x",     "/simulated_robot/map",
+  const std::vector<std::string> server{ "/coverage/robot_radius", "/coverage/robt_radius",
+                                         "/coverage/TWPS/weight",  "/coverage/TWPS/other",
+                                         "/coverage_other/x",      "/simulated_robot/map",
                                          "/coverage/gird_size",    "/coverage" };
   const std::vector<std::string> known{ "robot_radius", "TWPS", "grid_size" };
   EXPECT_EQ(ocp::unknownParams(server, "/coverage", known),

@@ -141,8 +141,8 @@ void expectValidPath(const oc::CoverageModel& m, const oc::PlanResult& r, const 
         << "segment " << k << " (" << a.i << ", " << a.j << ") -> (" << b.i << ", " << b.j << ") is not clear";
     if (raw)
     {
-      EXPECT_TRUE(legalStep(m, a, b)) << "step " << k << " (" << a.i << ", " << a.j << ") -> (" << b.i << ", "
-                                      << b.j << ") is not a legal 8-neighbour move";
+      EXPECT_TRUE(legalStep(m, a, b)) << "step " << k << " (" << a.i << ", " << a.j << ") -> (" << b.i << ", " << b.j
+                                      << ") is not a legal 8-neighbour move";
     }
     length += std::hypot(b.i - a.i, b.j - a.j);
   }
@@ -409,8 +409,8 @@ TEST_P(PlannerConformance, RandomMapsAgreeWithBruteForce)
       const Tile s = open_tiles[pick(rng)], g = open_tiles[pick(rng)];
       const double best = dijkstra(m, s, g);
       const std::string what = "map " + std::to_string(map) + " query " + std::to_string(q) + " (" +
-                               std::to_string(s.i) + "," + std::to_string(s.j) + ") -> (" + std::to_string(g.i) +
-                               "," + std::to_string(g.j) + ")";
+                               std::to_string(s.i) + "," + std::to_string(s.j) + ") -> (" + std::to_string(g.i) + "," +
+                               std::to_string(g.j) + ")";
       if (best == kInf)
       {
         expectStatus(m, s, g, PlanStatus::kNoPath, what);
@@ -792,8 +792,7 @@ TEST(Factory, EveryNameAndThePluginPrefix)
   }
   EXPECT_EQ(oc::makePlanner("online_coverage/TWPS")->name(), "TWPS");
   for (const std::string& name : oc::plannerNames())
-    EXPECT_NE(std::find(oc::allPlannerNames().begin(), oc::allPlannerNames().end(), name),
-              oc::allPlannerNames().end());
+    EXPECT_NE(std::find(oc::allPlannerNames().begin(), oc::allPlannerNames().end(), name), oc::allPlannerNames().end());
   EXPECT_EQ(oc::plannerNames(), (std::vector<std::string>{ "AStar", "AStarSPT", "DStarLite", "TWPS" }));
 }
 

@@ -61,8 +61,8 @@ Loader* Plugins::loader_ = nullptr;
 TEST_F(Plugins, EveryPlannerIsDeclared)
 {
   const std::vector<std::string> declared = loader_->getDeclaredClasses();
-  for (const std::string name : { "online_coverage/AStar", "online_coverage/AStarSPT", "online_coverage/DStarLite",
-                                   "online_coverage/TWPS" })
+  for (const std::string name :
+       { "online_coverage/AStar", "online_coverage/AStarSPT", "online_coverage/DStarLite", "online_coverage/TWPS" })
     EXPECT_NE(std::find(declared.begin(), declared.end(), name), declared.end()) << name << " is not declared";
   for (const std::string& name : expectedClasses())
   {

@@ -25,13 +25,12 @@ namespace
 struct Stepper
 {
   explicit Stepper(const std::vector<std::string>& ascii, const char* planner = "AStarSPT")
-    : truth(oc::groundTruthFromAscii(ascii))
-    , model(oc::makeModel(truth))
-    , sensor(truth)
-    , planner_(oc::makePlanner(planner))
-    , engine(model, *planner_)
-  {
-  }
+    : truth(oc::groundTruthFromAscii(ascii)),
+      model(oc::makeModel(truth)),
+      sensor(truth),
+      planner_(oc::makePlanner(planner)),
+      engine(model, *planner_)
+  {}
   void sense(const Tile& t)
   {
     const Eigen::Vector2d c = model.tileCenter(t);
@@ -59,13 +58,7 @@ struct Stepper
 
 // Two rooms joined at the top and at the bottom; the robot starts in the left room.
 const std::vector<std::string> kTwoRooms = {
-  "#########",
-  "#.......#",
-  "#...#...#",
-  "#...#...#",
-  "#...#...#",
-  "#.......#",
-  "#########",
+  "#########", "#.......#", "#...#...#", "#...#...#", "#...#...#", "#.......#", "#########",
 };
 
 }  // namespace

@@ -403,8 +403,7 @@ TEST_F(SnapshotCliTest, BadInputExitsWithOneClearError)
     { "--json " + json_ + " --out /nonexistent_folder_oc/x.png", "/nonexistent_folder_oc does not exist" },
     { "--json " + json_ + " --out " + out + " --run 5", "--run 5" },
     { "--json " + json_ + " --out " + out + " --width 5", "--width: '5'" },
-    { "--json " + json_ + " --out " + out + " --map " + std::string(MAPS_DIR) + "/test/empty_room.yaml",
-      "tile grid" },
+    { "--json " + json_ + " --out " + out + " --map " + std::string(MAPS_DIR) + "/test/empty_room.yaml", "tile grid" },
     { "--json " + json_ + " --out " + out + " --map /nonexistent/map.yaml", "/nonexistent/map.yaml" },
     { "--json " + json_, "--out FILE.png is required" },
     { "--out " + out, "exactly one of --json" },
@@ -448,11 +447,11 @@ TEST_F(SnapshotCliTest, MalformedOrEmptyJson)
   oc::writeRunsJson(empty_json, { empty });
   const std::string none_json = (dir_ / "none.json").string();
   std::ofstream(none_json) << "[]";
-  for (const auto& [json, fragment] : std::vector<std::pair<std::string, std::string>>{
-           { malformed.string(), "malformed.json" },
-           { schema.string(), "schema.json" },
-           { empty_json, "no regions" },
-           { none_json, "holds no runs" } })
+  for (const auto& [json, fragment] :
+       std::vector<std::pair<std::string, std::string>>{ { malformed.string(), "malformed.json" },
+                                                         { schema.string(), "schema.json" },
+                                                         { empty_json, "no regions" },
+                                                         { none_json, "holds no runs" } })
   {
     const CommandResult r = runCli("--json " + json + " --out " + out);
     EXPECT_EQ(r.exit_code, 2) << json << "\n" << r.out;

@@ -62,7 +62,7 @@ double lengthOf(const oc::OnlineCoverage& engine, const oc::CoverageModel& model
 /// One interruption: what the restart cost.
 struct ResumeResult
 {
-  double coverage_rate = 0.0;      //!< covered reachable tiles after the resume / reachable tiles
+  double coverage_rate = 0.0;  //!< covered reachable tiles after the resume / reachable tiles
   std::size_t reachable = 0;
   std::size_t lost_tiles = 0;      //!< covered after the last save, before the kill
   std::size_t double_covered = 0;  //!< of those, covered again after the resume
@@ -108,8 +108,8 @@ ResumeResult interruptAndResume(const std::string& map, double share, std::size_
     sense(sensor, model, s.to, s.heading);
   }
   const oc::CoverageMetrics at_save = oc::computeMetrics(engine, model, reach, 0.0);
-  const std::string saved = oc::runStateToJson(
-      oc::captureRunState(engine, model, map, "map", sensor.name(), 0.1, start, at_save));
+  const std::string saved =
+      oc::runStateToJson(oc::captureRunState(engine, model, map, "map", sensor.name(), 0.1, start, at_save));
   std::vector<std::uint8_t> covered_at_save(model.size());
   for (std::size_t k = 0; k < model.size(); ++k)
     covered_at_save[k] = model.stateAt(static_cast<int>(k)) == TileState::kCovered;
@@ -166,8 +166,7 @@ ResumeResult interruptAndResume(const std::string& map, double share, std::size_
 }
 
 class ResumeOnMaps : public ::testing::TestWithParam<std::tuple<std::string, double>>
-{
-};
+{};
 
 }  // namespace
 
@@ -184,11 +183,12 @@ TEST_P(ResumeOnMaps, ResumedCoverageCompletesWithBoundedDoubleCoverage)
   EXPECT_LT(static_cast<double>(r.double_covered), 0.01 * r.reachable);
   EXPECT_GE(r.resumed_regions, 1u);
   const double extra = r.length - r.baseline_length;
-  std::printf("[ measure  ] %s interrupted at %2.0f %%: coverage %.2f %%, %zu lost tiles, %zu covered twice "
-              "(%.2f %% of %zu reachable), length %.1f vs %.1f uninterrupted (%+.1f tiles, %+.2f %%)\n",
-              map.c_str(), 100.0 * share, 100.0 * r.coverage_rate, r.lost_tiles, r.double_covered,
-              100.0 * r.double_covered / r.reachable, r.reachable, r.length, r.baseline_length, extra,
-              100.0 * extra / r.baseline_length);
+  std::printf(
+      "[ measure  ] %s interrupted at %2.0f %%: coverage %.2f %%, %zu lost tiles, %zu covered twice "
+      "(%.2f %% of %zu reachable), length %.1f vs %.1f uninterrupted (%+.1f tiles, %+.2f %%)\n",
+      map.c_str(), 100.0 * share, 100.0 * r.coverage_rate, r.lost_tiles, r.double_covered,
+      100.0 * r.double_covered / r.reachable, r.reachable, r.length, r.baseline_length, extra,
+      100.0 * extra / r.baseline_length);
   RecordProperty("double_covered", static_cast<int>(r.double_covered));
   RecordProperty("extra_length_tiles", std::to_string(extra));
 }

@@ -9,8 +9,8 @@
 
 #include <gtest/gtest.h>
 
-#include "test_support.h"
 #include <nlohmann/json.hpp>
+#include "test_support.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -24,7 +24,6 @@ namespace oc = online_coverage;
 namespace fs = std::filesystem;
 using nlohmann::json;
 using oc::Tile;
-
 
 namespace
 {
@@ -356,8 +355,8 @@ TEST_F(RunJson, InvalidJsonNamesTheFile)
 
 TEST_F(RunJson, MissingFieldIsNamed)
 {
-  for (const std::string key : { "map", "planner", "criterion", "robot_radius", "tile_size", "grid_origin",
-                                  "grid_size", "start", "regions", "backtracks", "metrics" })
+  for (const std::string key : { "map", "planner", "criterion", "robot_radius", "tile_size", "grid_origin", "grid_size",
+                                 "start", "regions", "backtracks", "metrics" })
   {
     const std::string msg = errorAfter([&](json& j) { j.erase(key); });
     EXPECT_NE(msg.find(dir_.file("edited.json")), std::string::npos) << key << ": " << msg;
@@ -383,8 +382,7 @@ TEST_F(RunJson, WrongValuesAreRejected)
   EXPECT_NE(errorAfter([](json& j) { j["criterion"] = "eq7"; }).find("criterion"), std::string::npos);
   EXPECT_NE(errorAfter([](json& j) { j["start"] = json::array({ 1 }); }).find("start"), std::string::npos);
   EXPECT_NE(errorAfter([](json& j) { j["grid_size"] = json::array({ 0, 5 }); }), "NO EXCEPTION");
-  EXPECT_NE(errorAfter([](json& j) { j["backtracks"][0]["waypoints"][1] = json::array({ 1.0 }); }),
-            "NO EXCEPTION");
+  EXPECT_NE(errorAfter([](json& j) { j["backtracks"][0]["waypoints"][1] = json::array({ 1.0 }); }), "NO EXCEPTION");
   EXPECT_NE(errorAfter([](json& j) { j = json::array({ 1, 2 }); }), "NO EXCEPTION");
 }
 
@@ -403,14 +401,14 @@ TEST(CountTurns, HandMadePolylines)
   EXPECT_EQ(oc::countTurns(P{}), 0u);
   EXPECT_EQ(oc::countTurns(P{ { 3, 3 } }), 0u);
   EXPECT_EQ(oc::countTurns(P{ { 0, 0 }, { 1, 0 } }), 0u);
-  EXPECT_EQ(oc::countTurns(P{ { 0, 0 }, { 1, 0 }, { 2, 0 }, { 3, 0 } }), 0u);  // straight
-  EXPECT_EQ(oc::countTurns(P{ { 0, 0 }, { 2, 0 }, { 3, 0 } }), 0u);            // collinear, uneven steps
-  EXPECT_EQ(oc::countTurns(P{ { 0, 0 }, { 1, 1 }, { 3, 3 } }), 0u);            // diagonal, collinear
-  EXPECT_EQ(oc::countTurns(P{ { 0, 0 }, { 1, 0 }, { 1, 1 } }), 1u);            // L
-  EXPECT_EQ(oc::countTurns(P{ { 0, 0 }, { 1, 0 }, { 0, 0 } }), 1u);            // U-turn on the spot
-  EXPECT_EQ(oc::countTurns(P{ { 0, 0 }, { 1, 1 }, { 2, 1 } }), 1u);            // diagonal then east
+  EXPECT_EQ(oc::countTurns(P{ { 0, 0 }, { 1, 0 }, { 2, 0 }, { 3, 0 } }), 0u);            // straight
+  EXPECT_EQ(oc::countTurns(P{ { 0, 0 }, { 2, 0 }, { 3, 0 } }), 0u);                      // collinear, uneven steps
+  EXPECT_EQ(oc::countTurns(P{ { 0, 0 }, { 1, 1 }, { 3, 3 } }), 0u);                      // diagonal, collinear
+  EXPECT_EQ(oc::countTurns(P{ { 0, 0 }, { 1, 0 }, { 1, 1 } }), 1u);                      // L
+  EXPECT_EQ(oc::countTurns(P{ { 0, 0 }, { 1, 0 }, { 0, 0 } }), 1u);                      // U-turn on the spot
+  EXPECT_EQ(oc::countTurns(P{ { 0, 0 }, { 1, 1 }, { 2, 1 } }), 1u);                      // diagonal then east
   EXPECT_EQ(oc::countTurns(P{ { 0, 0 }, { 0, 0 }, { 1, 0 }, { 1, 0 }, { 2, 0 } }), 0u);  // repeats ignored
-  EXPECT_EQ(oc::countTurns(P{ { 0, 0 }, { 1, 0 }, { 1, 0 }, { 1, 1 } }), 1u);  // a repeat at the corner
+  EXPECT_EQ(oc::countTurns(P{ { 0, 0 }, { 1, 0 }, { 1, 0 }, { 1, 1 } }), 1u);            // a repeat at the corner
   // Boustrophedon lanes: up, right, down, right, up: four turns.
   EXPECT_EQ(oc::countTurns(P{ { 0, 0 }, { 0, 1 }, { 0, 2 }, { 1, 2 }, { 1, 1 }, { 1, 0 }, { 2, 0 }, { 2, 1 } }), 4u);
   // A square loop: three corners, back at the start.

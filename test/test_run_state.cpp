@@ -18,7 +18,6 @@
 #include <string>
 #include <vector>
 
-
 namespace oc = online_coverage;
 namespace fs = std::filesystem;
 using oc::RunState;
@@ -246,7 +245,8 @@ TEST_F(Map1Run, TheManifestNamesItsFormatVersionAndOctomap)
 {
   oc::saveRunState(dir_.path().string(), capture(), &octomap_);
   const std::string text = readText(dir_.file("state.json"));
-  EXPECT_EQ(text.rfind("{\n\"format\": \"online_coverage/run_state\",\n\"version\": 1,\n\"checksum\": \"fnv1a64:", 0), 0u)
+  EXPECT_EQ(text.rfind("{\n\"format\": \"online_coverage/run_state\",\n\"version\": 1,\n\"checksum\": \"fnv1a64:", 0),
+            0u)
       << text.substr(0, 200);
   const std::string bt = "octomap-" + oc::contentChecksum(octomap_).substr(8) + ".bt";
   EXPECT_NE(text.find("\"file\":\"" + bt + "\""), std::string::npos);

@@ -176,8 +176,8 @@ void insertAsPointCloud(octomap::OcTree& ref, const ocm::LaserScan& scan)
   {
     const double d = scan.ranges[k] == scan.max_range ? 1.5 * scan.max_range : scan.ranges[k];
     const double a = scan.pose.yaw + scan.angles[k];
-    cloud.push_back(static_cast<float>(scan.pose.x + d * std::cos(a)), static_cast<float>(scan.pose.y + d * std::sin(a)),
-                    0.15f);
+    cloud.push_back(static_cast<float>(scan.pose.x + d * std::cos(a)),
+                    static_cast<float>(scan.pose.y + d * std::sin(a)), 0.15f);
   }
   ref.insertPointCloud(cloud, octomap::point3d(static_cast<float>(scan.pose.x), static_cast<float>(scan.pose.y), 0.15f),
                        scan.max_range, false, false);
@@ -207,7 +207,8 @@ TEST(RangeLimit, SkippedClampedUpdatesLeaveOctoMapsTree)
 {
   // 40 scans from a robot that moves and turns in a room where an obstacle stands for scans 10-24: free space and
   // walls reach their clamping bounds (the ClampIndex then skips their updates), the obstacle hits voxels that
-  // were clamped free, and they are free again at the end. The tree must be insertPointCloud's, voxel for voxel, all the way.
+  // were clamped free, and they are free again at the end. The tree must be insertPointCloud's, voxel for voxel, all
+  // the way.
   ocm::OnlineMap map;
   octomap::OcTree ref(0.05);
   for (int s = 0; s < 40; ++s)

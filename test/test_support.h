@@ -3,13 +3,13 @@
 
 #include <online_coverage/core/types.h>
 
+#include <sys/wait.h>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <ostream>
 #include <stdexcept>
-#include <sys/wait.h>
 #include <string>
 #include <vector>
 
@@ -88,8 +88,8 @@ inline CommandResult runCommand(const std::string& command, Stderr stderr_mode =
 {
   const TempDir dir("oc_command");
   const std::string out = dir.file("stdout"), err = dir.file("stderr");
-  const std::string redirect =
-      stderr_mode == Stderr::kMerge ? " >" + shellQuote(out) + " 2>&1" : " >" + shellQuote(out) + " 2>" + shellQuote(err);
+  const std::string redirect = stderr_mode == Stderr::kMerge ? " >" + shellQuote(out) + " 2>&1"
+                                                             : " >" + shellQuote(out) + " 2>" + shellQuote(err);
   const int status = std::system((command + redirect + " </dev/null").c_str());
   CommandResult r;
   if (status != -1 && WIFEXITED(status))

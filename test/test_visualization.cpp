@@ -100,7 +100,8 @@ std::vector<oc::LabelPlacement> labelBoxes(const visualization_msgs::MarkerArray
   for (const auto& m : a.markers)
     if (m.ns == "labels")
       out.push_back({ { m.pose.position.x, m.pose.position.y },
-                      oc::kLabelCharWidth * m.scale.z * static_cast<double>(m.text.size()), m.scale.z });
+                      oc::kLabelCharWidth * m.scale.z * static_cast<double>(m.text.size()),
+                      m.scale.z });
   return out;
 }
 
@@ -233,7 +234,8 @@ TEST(Labels, EndAndNextStartInNeighbouringTilesDoNotOverlap)
       {
         const Eigen::Vector2d e(0.1, 0.1);
         const Eigen::Vector2d st = e + s * Eigen::Vector2d(di, dj);
-        const auto p = oc::placeLabels({ { e, std::string("E") + k, true }, { st, std::string("S") + k + "1", false } }, s);
+        const auto p =
+            oc::placeLabels({ { e, std::string("E") + k, true }, { st, std::string("S") + k + "1", false } }, s);
         EXPECT_FALSE(oc::labelsOverlap(p[0], p[1])) << "E" << k << " and S" << k << "1 at offset " << di << ", " << dj;
       }
 }
@@ -461,7 +463,7 @@ TEST(Conversions, LaserScanTakesThePoseAnglesAndNoReturns)
   sensor_msgs::LaserScan msg = makeScan(5);
   msg.ranges[1] = std::numeric_limits<float>::infinity();   // REP 117: no return
   msg.ranges[2] = std::numeric_limits<float>::quiet_NaN();  // invalid: left to the mapper, which skips it
-  msg.ranges[3] = 0.05f;                                     // below range_min
+  msg.ranges[3] = 0.05f;                                    // below range_min
   std::string why;
   const auto scan = oc::toLaserScan(msg, makeTf(1.0, -2.0, 0.25, M_PI), &why);
   ASSERT_TRUE(scan) << why;
@@ -550,9 +552,9 @@ TEST(Conversions, PriorGridSetsTilesByTheirCells)
   grid.info.height = 4;
   grid.info.origin.orientation.w = 1.0;
   grid.data.assign(16, 0);
-  grid.data[0] = 100;              // cell (0, 0): tile (0, 0) is an obstacle
-  grid.data[1 * 4 + 2] = -1;       // cell (2, 1): tile (1, 0) has an unknown cell: stays unknown
-  grid.data[3 * 4 + 3] = 50;       // cell (3, 3): tile (1, 1) has a cell neither free nor occupied: unknown
+  grid.data[0] = 100;         // cell (0, 0): tile (0, 0) is an obstacle
+  grid.data[1 * 4 + 2] = -1;  // cell (2, 1): tile (1, 0) has an unknown cell: stays unknown
+  grid.data[3 * 4 + 3] = 50;  // cell (3, 3): tile (1, 1) has a cell neither free nor occupied: unknown
   EXPECT_TRUE(oc::priorConsistent(grid));
   EXPECT_EQ(oc::applyPrior(grid, model), 2u);
   EXPECT_EQ(model.state({ 0, 0 }), TileState::kObstacle);

@@ -44,15 +44,14 @@ bool bordersFreeTile(const CoverageModel& model, const Tile& v)
 }
 
 TileSet::TileSet(int cols, int rows, int bucket_side)
-  : cols_(cols)
-  , rows_(rows)
-  , side_(std::max(1, bucket_side))
-  , bucket_cols_((cols + side_ - 1) / side_)
-  , bucket_rows_((rows + side_ - 1) / side_)
-  , buckets_(static_cast<std::size_t>(bucket_cols_) * bucket_rows_)
-  , slot_(static_cast<std::size_t>(cols) * rows, -1)
-{
-}
+  : cols_(cols),
+    rows_(rows),
+    side_(std::max(1, bucket_side)),
+    bucket_cols_((cols + side_ - 1) / side_),
+    bucket_rows_((rows + side_ - 1) / side_),
+    buckets_(static_cast<std::size_t>(bucket_cols_) * bucket_rows_),
+    slot_(static_cast<std::size_t>(cols) * rows, -1)
+{}
 
 bool TileSet::insert(int index)
 {
@@ -165,10 +164,7 @@ void TileSet::gridShifted(const GridShift& shift)
 }
 
 BacktrackingList::BacktrackingList(const CoverageModel& model, Criterion criterion)
-  : model_(model)
-  , criterion_(criterion)
-  , corners_(model.cols(), model.rows())
-  , fallback_(model.cols(), model.rows())
+  : model_(model), criterion_(criterion), corners_(model.cols(), model.rows()), fallback_(model.cols(), model.rows())
 {
   model_.addListener(this);
 }

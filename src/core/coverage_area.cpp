@@ -57,8 +57,7 @@ CoverageArea::~CoverageArea() = default;
 
 CoverageArea::CoverageArea(const CoverageArea& other)
   : vertices_(other.vertices_), impl_(std::make_unique<Impl>(*other.impl_))
-{
-}
+{}
 
 CoverageArea& CoverageArea::operator=(const CoverageArea& other)
 {

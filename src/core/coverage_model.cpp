@@ -231,8 +231,10 @@ std::optional<GridShift> CoverageModel::growToInclude(const Tile& box_lo, const 
   if (pristine && !(contains(lo) && contains(hi)))
   {
     // Move to a grid of whole chunks around the box, centred on it (the robot's first tile, or its first scan).
-    const long long w = std::max<long long>(chunk, (static_cast<long long>(hi.i) - lo.i + 1 + chunk - 1) / chunk * chunk);
-    const long long h = std::max<long long>(chunk, (static_cast<long long>(hi.j) - lo.j + 1 + chunk - 1) / chunk * chunk);
+    const long long w =
+        std::max<long long>(chunk, (static_cast<long long>(hi.i) - lo.i + 1 + chunk - 1) / chunk * chunk);
+    const long long h =
+        std::max<long long>(chunk, (static_cast<long long>(hi.j) - lo.j + 1 + chunk - 1) / chunk * chunk);
     const long long i0 = lo.i - (w - (static_cast<long long>(hi.i) - lo.i + 1)) / 2;
     const long long j0 = lo.j - (h - (static_cast<long long>(hi.j) - lo.j + 1)) / 2;
     if (static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h) > budget || w > kTileSaturation ||

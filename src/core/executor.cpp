@@ -76,8 +76,9 @@ void ExecutorOptions::validate(double tile_size) const
     bad("robot_radius", robot_radius, "must be a positive number");
   if (!(goal_tolerance > 0.0) || !(goal_tolerance <= tile_size + 1e-12))
     bad("goal_tolerance", goal_tolerance,
-        "must be > 0 and at most one tile (" + std::to_string(tile_size) + " m); use <= robot_radius so that "
-        "arriving at a tile means having swept its centre");
+        "must be > 0 and at most one tile (" + std::to_string(tile_size) +
+            " m); use <= robot_radius so that "
+            "arriving at a tile means having swept its centre");
   if (!(progress_timeout > 0.0) || !std::isfinite(progress_timeout))
     bad("progress_timeout", progress_timeout, "must be a positive number of seconds");
   if (attempts < 1)

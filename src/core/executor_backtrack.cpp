@@ -48,7 +48,10 @@ bool CoverageExecutor::remainingBacktrackClear() const
 {
   if (waypoints_.empty() || traveled_.empty())
     return true;
-  auto units = [&](const Eigen::Vector2d& p) { Eigen::Vector2d q = (p - model_.origin()) / model_.tileSize(); return q; };
+  auto units = [&](const Eigen::Vector2d& p) {
+    Eigen::Vector2d q = (p - model_.origin()) / model_.tileSize();
+    return q;
+  };
   Eigen::Vector2d a = units(model_.tileCenter(traveled_.back()));
   for (std::size_t k = waypoint_; k < waypoints_.size(); ++k)
   {

@@ -22,15 +22,15 @@ inline double pointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector
 }
 
 using WallClock = std::chrono::steady_clock;
-inline double secondsSince(WallClock::time_point t0) { return std::chrono::duration<double>(WallClock::now() - t0).count(); }
+inline double secondsSince(WallClock::time_point t0)
+{
+  return std::chrono::duration<double>(WallClock::now() - t0).count();
+}
 
 /// How long a "succeeded" may wait for the poses that show the last tile swept [s].
 constexpr double kSuccessGrace = 0.5;
 
-inline std::string tileText(const Tile& t)
-{
-  return "(" + std::to_string(t.i) + ", " + std::to_string(t.j) + ")";
-}
+inline std::string tileText(const Tile& t) { return "(" + std::to_string(t.i) + ", " + std::to_string(t.j) + ")"; }
 
 }  // namespace executor_detail
 }  // namespace online_coverage

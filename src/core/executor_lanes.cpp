@@ -36,7 +36,8 @@ CoverageExecutor::Lane CoverageExecutor::computeLane(const Tile& from, const Til
   return lane;
 }
 
-bool CoverageExecutor::needsJoin(const Eigen::Vector2d& robot, const Tile& from, const Tile& next, const Tile& end) const
+bool CoverageExecutor::needsJoin(const Eigen::Vector2d& robot, const Tile& from, const Tile& next,
+                                 const Tile& end) const
 {
   // The robot may drive straight to the lane's end if it is on the lane's line (close enough for its
   // disc to sweep the lane's centres) and the straight segment is clear for its disc.

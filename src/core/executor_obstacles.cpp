@@ -90,8 +90,8 @@ std::vector<Eigen::Vector2d> CoverageExecutor::corridorHits(const Eigen::Vector2
       const Eigen::Vector2d ab = b - a;
       const double along = (p - a).dot(ab) / ab.squaredNorm();
       // Past the end of the path the robot stops: only its disc there counts, not the clearance.
-      const double limit =
-          s + 1 == segments.size() && along > 1.0 ? std::min(options_.robot_radius, half) : options_.robot_radius + widen;
+      const double limit = s + 1 == segments.size() && along > 1.0 ? std::min(options_.robot_radius, half)
+                                                                   : options_.robot_radius + widen;
       if (pointSegmentDistance(p, a, b) < limit)
       {
         found.push_back(p);
@@ -255,8 +255,8 @@ bool CoverageExecutor::waitAtCut(const std::optional<Tile>& next, double now)
   }
   const Tile ahead = engine_.robot() + *lane_direction_;
   const bool cut = model_.contains(ahead) && model_.state(ahead) == TileState::kObstacle &&
-                   appeared_.count(model_.index(ahead)) && !waited_.count(model_.index(ahead)) &&
-                   !bordersWall(ahead) && (!next || *next != ahead);
+                   appeared_.count(model_.index(ahead)) && !waited_.count(model_.index(ahead)) && !bordersWall(ahead) &&
+                   (!next || *next != ahead);
   if (!cut)
   {
     if (lane_wait_since_)

@@ -23,7 +23,8 @@ GroundTruth groundTruthFromTiles(int cols, int rows, std::vector<std::uint8_t> f
   if (cols <= 0 || rows <= 0 || free.size() != static_cast<std::size_t>(cols) * rows)
     throw MapLoadError("tile pattern: size does not match " + std::to_string(cols) + " x " + std::to_string(rows));
   if (!(tile_size > 0.0) || !std::isfinite(tile_size) || !origin.allFinite())
-    throw MapLoadError("tile pattern: tile size " + std::to_string(tile_size) + " m and origin must be finite, the size positive");
+    throw MapLoadError("tile pattern: tile size " + std::to_string(tile_size) +
+                       " m and origin must be finite, the size positive");
   GroundTruth gt;
   gt.cols = cols;
   gt.rows = rows;
@@ -39,7 +40,8 @@ GroundTruth groundTruthFromTiles(int cols, int rows, std::vector<std::uint8_t> f
   gt.image.cells.resize(gt.free.size());
   for (int j = 0; j < rows; ++j)
     for (int i = 0; i < cols; ++i)
-      gt.image.cells[static_cast<std::size_t>(rows - 1 - j) * cols + i] = gt.free[static_cast<std::size_t>(j) * cols + i] ? 0 : 100;
+      gt.image.cells[static_cast<std::size_t>(rows - 1 - j) * cols + i] =
+          gt.free[static_cast<std::size_t>(j) * cols + i] ? 0 : 100;
   return gt;
 }
 

@@ -69,7 +69,8 @@ GroundTruth generateRooms(int cols, int rows, std::uint32_t seed, int room_side,
       }
     }
   GroundTruth gt = groundTruthFromTiles(cols, rows, std::move(free), tile_size);
-  gt.metadata.yaml_path = "generated:rooms:" + std::to_string(cols) + "x" + std::to_string(rows) + ":" + std::to_string(seed);
+  gt.metadata.yaml_path =
+      "generated:rooms:" + std::to_string(cols) + "x" + std::to_string(rows) + ":" + std::to_string(seed);
   return gt;
 }
 

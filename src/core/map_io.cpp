@@ -12,8 +12,8 @@
 #include <fstream>
 #include <iomanip>
 #include <limits>
-#include <sstream>
 #include <memory>
+#include <sstream>
 
 namespace online_coverage
 {
@@ -130,8 +130,8 @@ bool pngDataWithin(std::istream& in, std::uint64_t limit)
     unsigned char head[8];
     if (!in.read(reinterpret_cast<char*>(head), 8))
       break;  // stb reports the missing end itself
-    const std::uint32_t length = (std::uint32_t{ head[0] } << 24) | (std::uint32_t{ head[1] } << 16) |
-                                 (std::uint32_t{ head[2] } << 8) | head[3];
+    const std::uint32_t length =
+        (std::uint32_t{ head[0] } << 24) | (std::uint32_t{ head[1] } << 16) | (std::uint32_t{ head[2] } << 8) | head[3];
     const bool idat = std::equal(head + 4, head + 8, "IDAT");
     if (std::equal(head + 4, head + 8, "IEND"))
       break;
@@ -311,8 +311,8 @@ OccupancyImage loadOccupancyImage(const MapMetadata& m)
                        std::to_string(n) + ")");
   const std::uint64_t pixels = static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h);
   if (pixels > loadLimits().max_pixels)
-    throw MapLoadError(path + ": " + std::to_string(w) + " x " + std::to_string(h) + " pixels is more than the limit of " +
-                       count(loadLimits().max_pixels));
+    throw MapLoadError(path + ": " + std::to_string(w) + " x " + std::to_string(h) +
+                       " pixels is more than the limit of " + count(loadLimits().max_pixels));
   if (pnm)
   {
     in.clear();
@@ -321,8 +321,8 @@ OccupancyImage loadOccupancyImage(const MapMetadata& m)
     const std::uint64_t need = pixels * static_cast<std::uint64_t>(n) * layout->bytes_per_sample;
     const std::uint64_t have = *file_bytes > layout->data_offset ? *file_bytes - layout->data_offset : 0;
     if (have < need)
-      throw MapLoadError(path + ": truncated: " + count(have) + " bytes of pixel data, the header's " + std::to_string(w) +
-                         " x " + std::to_string(h) + " needs " + count(need));
+      throw MapLoadError(path + ": truncated: " + count(have) + " bytes of pixel data, the header's " +
+                         std::to_string(w) + " x " + std::to_string(h) + " needs " + count(need));
   }
   if (png)
   {
@@ -455,8 +455,8 @@ GroundTruth tileMap(const MapMetadata& m, OccupancyImage image, double tile_size
         gt.free[t] = 0;
       else if (!col_has_centre[i] || !row_has_centre[j])
         throw MapLoadError(m.yaml_path + ": tile size " + std::to_string(tile_size) + " m is smaller than a pixel (" +
-                           std::to_string(m.resolution) + " m): tile (" + std::to_string(i) + ", " +
-                           std::to_string(j) + ") holds no pixel centre; use a larger robot radius");
+                           std::to_string(m.resolution) + " m): tile (" + std::to_string(i) + ", " + std::to_string(j) +
+                           ") holds no pixel centre; use a larger robot radius");
     }
   }
   gt.image = std::move(image);

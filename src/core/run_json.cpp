@@ -28,24 +28,20 @@ json regionJson(const Region& g)
   json tiles = json::array();
   for (const Tile& t : g.tiles)
     tiles.push_back(tileJson(t));
-  return { { "index", g.index }, { "start", tileJson(g.start) }, { "end", tileJson(g.end) },
-           { "tiles", std::move(tiles) } };
+  return {
+    { "index", g.index }, { "start", tileJson(g.start) }, { "end", tileJson(g.end) }, { "tiles", std::move(tiles) }
+  };
 }
 
 json backtrackJson(const Backtrack& b, const RunRecord& r)
 {
   json wps = json::array();
   for (const Tile& t : b.waypoints)
-    wps.push_back(json::array({ r.grid_origin.x() + (t.i + 0.5) * r.tile_size,
-                                r.grid_origin.y() + (t.j + 0.5) * r.tile_size }));
-  return { { "from", tileJson(b.from) },
-           { "to", tileJson(b.to) },
-           { "waypoints", std::move(wps) },
-           { "length", b.length },
-           { "expanded", b.stats.expanded },
-           { "peak_held", b.stats.peak_held },
-           { "seconds", b.stats.seconds },
-           { "fallback", b.fallback } };
+    wps.push_back(
+        json::array({ r.grid_origin.x() + (t.i + 0.5) * r.tile_size, r.grid_origin.y() + (t.j + 0.5) * r.tile_size }));
+  return { { "from", tileJson(b.from) },   { "to", tileJson(b.to) },         { "waypoints", std::move(wps) },
+           { "length", b.length },         { "expanded", b.stats.expanded }, { "peak_held", b.stats.peak_held },
+           { "seconds", b.stats.seconds }, { "fallback", b.fallback } };
 }
 
 /// The run's JSON object without "regions" and "backtracks" (writeRunJson streams those).
@@ -72,16 +68,16 @@ json runJson(const RunRecord& r)
                    { "selection_expanded", m.selection_expanded },
                    { "skipped_readings", m.skipped_readings } };
   json out = { { "map", r.map },
-           { "planner", r.planner },
-           { "sensor", r.sensor },
-           { "criterion", toString(r.criterion) },
-           { "selection", toString(r.selection) },
-           { "robot_radius", r.robot_radius },
-           { "tile_size", r.tile_size },
-           { "grid_origin", json::array({ r.grid_origin.x(), r.grid_origin.y() }) },
-           { "grid_size", json::array({ r.cols, r.rows }) },
-           { "start", tileJson(r.start) },
-           { "metrics", std::move(metrics) } };
+               { "planner", r.planner },
+               { "sensor", r.sensor },
+               { "criterion", toString(r.criterion) },
+               { "selection", toString(r.selection) },
+               { "robot_radius", r.robot_radius },
+               { "tile_size", r.tile_size },
+               { "grid_origin", json::array({ r.grid_origin.x(), r.grid_origin.y() }) },
+               { "grid_size", json::array({ r.cols, r.rows }) },
+               { "start", tileJson(r.start) },
+               { "metrics", std::move(metrics) } };
   if (r.strategy != Strategy::kPaper)
     out["strategy"] = toString(r.strategy);
   if (!r.tile_states.empty())
@@ -279,8 +275,10 @@ RunRecord runFrom(const json& j, const std::string& where)
       if (!p.is_array() || p.size() != 2)
         throw std::runtime_error(where + ": a waypoint must be [x, y]");
       // Tile of the waypoint, range-checked on the doubles before the cast.
-      const auto i = floorToInt((finiteAt(p, 0, where + ": waypoint") - r.grid_origin.x()) / r.tile_size, 0, r.cols - 1);
-      const auto k = floorToInt((finiteAt(p, 1, where + ": waypoint") - r.grid_origin.y()) / r.tile_size, 0, r.rows - 1);
+      const auto i =
+          floorToInt((finiteAt(p, 0, where + ": waypoint") - r.grid_origin.x()) / r.tile_size, 0, r.cols - 1);
+      const auto k =
+          floorToInt((finiteAt(p, 1, where + ": waypoint") - r.grid_origin.y()) / r.tile_size, 0, r.rows - 1);
       if (!i || !k)
         throw std::runtime_error(where + ": waypoint " + shortDump(p) + " lies outside the grid");
       bt.waypoints.push_back({ *i, *k });

@@ -43,10 +43,7 @@ std::string readAll(const std::string& path)
   return text;
 }
 
-bool isTempName(const std::string& name, const std::string& base)
-{
-  return name.rfind(base + kTempInfix, 0) == 0;
-}
+bool isTempName(const std::string& name, const std::string& base) { return name.rfind(base + kTempInfix, 0) == 0; }
 
 }  // namespace
 
@@ -189,8 +186,8 @@ void writeFileAtomic(const std::string& path, const std::string& bytes)
   name.push_back('\0');
   const int fd = mkstemp(name.data());
   if (fd < 0)
-    throw RunStateError(path + ": cannot create a temporary file in " + folder.string() + " (" +
-                        std::strerror(errno) + ")");
+    throw RunStateError(path + ": cannot create a temporary file in " + folder.string() + " (" + std::strerror(errno) +
+                        ")");
   const std::string temp(name.data());
   auto fail = [&](const std::string& what) {
     const int err = errno;
@@ -224,7 +221,8 @@ void writeFileAtomic(const std::string& path, const std::string& bytes)
   {
     const int err = errno;
     ::unlink(temp.c_str());
-    throw RunStateError(path + ": rename failed (" + std::string(std::strerror(err)) + "); the previous file is intact");
+    throw RunStateError(path + ": rename failed (" + std::string(std::strerror(err)) +
+                        "); the previous file is intact");
   }
   // The rename itself is durable only once the folder is synced.
   const int dfd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY);
@@ -246,7 +244,8 @@ RunStateFiles saveRunState(const std::string& folder, const RunState& state, con
   {
     const std::string name = e.path().filename().string();
     if (isTempName(name, kRunStateManifest) ||
-        (name.rfind(kOctomapPrefix, 0) == 0 && name.find(std::string(kOctomapSuffix) + kTempInfix) != std::string::npos))
+        (name.rfind(kOctomapPrefix, 0) == 0 &&
+         name.find(std::string(kOctomapSuffix) + kTempInfix) != std::string::npos))
       fs::remove(e.path(), ec);
   }
   RunState s = state;

@@ -25,10 +25,16 @@ inline std::string num(double v)
 }
 
 /// Whether a byte is the value of a TileState.
-inline bool isValidState(unsigned value) { return std::strcmp(toString(static_cast<TileState>(value)), "invalid") != 0; }
+inline bool isValidState(unsigned value)
+{
+  return std::strcmp(toString(static_cast<TileState>(value)), "invalid") != 0;
+}
 
 /// Throws the RunStateError "<where>: <what>".
-[[noreturn]] inline void bad(const std::string& where, const std::string& what) { throw RunStateError(where + ": " + what); }
+[[noreturn]] inline void bad(const std::string& where, const std::string& what)
+{
+  throw RunStateError(where + ": " + what);
+}
 
 }  // namespace run_state_detail
 }  // namespace online_coverage

@@ -24,7 +24,6 @@ namespace
 {
 std::string tileText(const Tile& t) { return "(" + std::to_string(t.i) + ", " + std::to_string(t.j) + ")"; }
 
-
 json tileJson(const Tile& t) { return json::array({ t.i, t.j }); }
 
 // Region tiles are consecutive 4-neighbours (boustrophedon moves): one letter per move.
@@ -147,7 +146,6 @@ json payloadJson(const RunState& s)
 }
 
 // ---- reading, with one clear error per mismatch ----
-
 
 const json& member(const json& j, const char* key, const std::string& where)
 {
@@ -401,8 +399,9 @@ void backtracksFrom(const json& j, const std::string& where, RunState& s)
     p.backtracks.push_back(std::move(bt));
   }
   if (p.backtracks.size() + 1 < p.regions.size() || p.backtracks.size() > p.regions.size())
-    bad(where, std::to_string(p.regions.size()) + " regions and " + std::to_string(p.backtracks.size()) +
-                   " backtracks do not alternate (a run has one backtrack fewer than regions, or as many when complete)");
+    bad(where,
+        std::to_string(p.regions.size()) + " regions and " + std::to_string(p.backtracks.size()) +
+            " backtracks do not alternate (a run has one backtrack fewer than regions, or as many when complete)");
 }
 
 /// The optional "robot_pose" and "octomap".
@@ -448,9 +447,9 @@ std::string runStateToJson(const RunState& s)
 {
   const std::string payload = payloadJson(s).dump();
   // One line per top-level field; the payload stays compact (a 1000 x 1000 grid would be mostly whitespace).
-  return std::string("{\n\"format\": ") + json(kRunStateFormat).dump() + ",\n\"version\": " +
-         std::to_string(kRunStateVersion) + ",\n\"checksum\": " + json(contentChecksum(payload)).dump() +
-         ",\n\"state\": " + payload + "\n}\n";
+  return std::string("{\n\"format\": ") + json(kRunStateFormat).dump() +
+         ",\n\"version\": " + std::to_string(kRunStateVersion) +
+         ",\n\"checksum\": " + json(contentChecksum(payload)).dump() + ",\n\"state\": " + payload + "\n}\n";
 }
 
 RunState runStateFromJson(const std::string& text, const std::string& where)

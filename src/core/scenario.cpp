@@ -90,8 +90,8 @@ public:
       fail(entry, "start_time", "must not be negative");
     const bool has_wp = static_cast<bool>(n["waypoints"]), has_rw = static_cast<bool>(n["random_walk"]);
     if (has_wp == has_rw)
-      fail(entry, "waypoints", has_wp ? "give either waypoints or random_walk, not both"
-                                      : "missing (or give random_walk instead)");
+      fail(entry, "waypoints",
+           has_wp ? "give either waypoints or random_walk, not both" : "missing (or give random_walk instead)");
     if (has_wp)
     {
       const YAML::Node w = n["waypoints"];
@@ -103,17 +103,18 @@ public:
         d.waypoints.push_back(point(w[k], entry, field));
         checkInMap(d.waypoints.back(), entry, field);
         if (!discClearOfWalls(truth_, d.waypoints.back(), d.radius))
-          fail(entry, field, describe(d.waypoints.back()) + ": a disc of radius " + std::to_string(d.radius) +
-                                 " m there is inside (or touches) a wall");
+          fail(entry, field,
+               describe(d.waypoints.back()) + ": a disc of radius " + std::to_string(d.radius) +
+                   " m there is inside (or touches) a wall");
       }
       for (std::size_t k = 0; d.waypoints.size() > 1 && k < d.waypoints.size(); ++k)
       {
         const Eigen::Vector2d& a = d.waypoints[k];
         const Eigen::Vector2d& b = d.waypoints[(k + 1) % d.waypoints.size()];
         if (!sweepClearOfWalls(truth_, a, b, d.radius))
-          fail(entry, "waypoints", "the leg from " + describe(a) + " to " + describe(b) +
-                                       (k + 1 == d.waypoints.size() ? " (closing the loop)" : "") +
-                                       " crosses a wall");
+          fail(entry, "waypoints",
+               "the leg from " + describe(a) + " to " + describe(b) +
+                   (k + 1 == d.waypoints.size() ? " (closing the loop)" : "") + " crosses a wall");
       }
       return d;
     }
@@ -151,7 +152,8 @@ public:
         const double heading = 2.0 * M_PI * uniform(rng);
         const double len = lo + (hi - lo) * uniform(rng);
         const Eigen::Vector2d b = forth.back() + len * Eigen::Vector2d(std::cos(heading), std::sin(heading));
-        if (truth_.tileAt(b) && discClearOfWalls(truth_, b, d.radius) && sweepClearOfWalls(truth_, forth.back(), b, d.radius))
+        if (truth_.tileAt(b) && discClearOfWalls(truth_, b, d.radius) &&
+            sweepClearOfWalls(truth_, forth.back(), b, d.radius))
         {
           forth.push_back(b);
           length += len;
@@ -183,8 +185,8 @@ public:
     if (f.appear_at < 0.0)
       fail(entry, "appear_at", std::to_string(f.appear_at) + " s must not be negative");
     if (!(f.disappear_at > f.appear_at))
-      fail(entry, "disappear_at", std::to_string(f.disappear_at) + " s must be after appear_at (" +
-                                      std::to_string(f.appear_at) + " s)");
+      fail(entry, "disappear_at",
+           std::to_string(f.disappear_at) + " s must be after appear_at (" + std::to_string(f.appear_at) + " s)");
     return f;
   }
 

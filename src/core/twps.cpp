@@ -140,7 +140,8 @@ void TWPSPlanner::search(const CoverageModel& m, const Tile& start, const Tile& 
     {
       PlanResult exact = astar_.plan(m, start, goal);
       result.stats.expanded += exact.stats.expanded;
-      result.stats.peak_held = std::max(result.stats.peak_held, forward.size() + reverse.size() + exact.stats.peak_held);
+      result.stats.peak_held =
+          std::max(result.stats.peak_held, forward.size() + reverse.size() + exact.stats.peak_held);
       if (!exact.solved())
       {
         result.status = PlanStatus::kNoPath;

@@ -59,10 +59,10 @@ Eigen::Vector3d LaserScan::pointInMap(std::size_t k) const
 }
 
 RayCastGrid::RayCastGrid(const GroundTruth& truth)
-  : width_(truth.image.width)
-  , height_(truth.image.height)
-  , resolution_(truth.metadata.resolution)
-  , origin_(truth.metadata.origin.head<2>())
+  : width_(truth.image.width),
+    height_(truth.image.height),
+    resolution_(truth.metadata.resolution),
+    origin_(truth.metadata.origin.head<2>())
 {
   if (width_ <= 0 || height_ <= 0 || !(resolution_ > 0.0))
     throw std::invalid_argument("laser: the ground truth has no occupancy image to cast rays against");
@@ -138,8 +138,7 @@ double RayCastGrid::castRay(double x, double y, double angle, double max_range) 
 
 SimulatedLaser::SimulatedLaser(const GroundTruth& truth, const LaserConfig& config)
   : SimulatedLaser(RayCastGrid(truth), config)
-{
-}
+{}
 
 SimulatedLaser::SimulatedLaser(RayCastGrid grid, const LaserConfig& config)
   : grid_(std::move(grid)), config_(config), rng_(config.seed)

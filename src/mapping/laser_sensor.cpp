@@ -42,16 +42,14 @@ ScanMapperConfig mapperConfig(const LaserSensorConfig& c)
 }  // namespace
 
 LaserSensor::LaserSensor(const GroundTruth& truth, const LaserSensorConfig& config)
-  : config_((config.validate(), config))
-  , laser_(truth, config.laser)
-  , mapper_(truth.cols, truth.rows, truth.origin, truth.tile_size, mapperConfig(config))
-{
-}
+  : config_((config.validate(), config)),
+    laser_(truth, config.laser),
+    mapper_(truth.cols, truth.rows, truth.origin, truth.tile_size, mapperConfig(config))
+{}
 
 LaserSensor::LaserSensor(const GroundTruth& truth, const CoverageModel& grid, const LaserSensorConfig& config)
   : config_((config.validate(), config)), laser_(truth, config.laser), mapper_(grid, mapperConfig(config))
-{
-}
+{}
 
 SenseResult LaserSensor::sense(const Pose2D& pose, CoverageModel& model)
 {

@@ -68,8 +68,7 @@ class StreamCheck
 public:
   StreamCheck(const std::string& data, std::size_t pos, std::size_t max_nodes)
     : data_(data), pos_(pos), max_nodes_(max_nodes)
-  {
-  }
+  {}
 
   /// .bt: per node two bytes of 2-bit child codes (11 = has children).
   bool binaryNode(unsigned depth)
@@ -190,8 +189,8 @@ std::unique_ptr<octomap::OcTree> readOcTree(const std::string& path)
     if (!ok)
       throw MapLoadError(path + ": the OctoMap data ends early or nests deeper than 16 levels (truncated or corrupt)");
     if (check.nodes() != static_cast<std::size_t>(size))
-      throw MapLoadError(path + ": the OctoMap data holds " + std::to_string(check.nodes()) + " nodes, the header says " +
-                         std::to_string(size) + " (truncated or corrupt)");
+      throw MapLoadError(path + ": the OctoMap data holds " + std::to_string(check.nodes()) +
+                         " nodes, the header says " + std::to_string(size) + " (truncated or corrupt)");
   }
   std::istringstream in(bytes);
   bytes.clear();
@@ -212,8 +211,8 @@ std::unique_ptr<octomap::OcTree> readOcTree(const std::string& path)
   return std::unique_ptr<octomap::OcTree>(tree);
 }
 
-void sliceOcTree(const octomap::OcTree& tree, double z_min, double z_max, const std::string& name, MapMetadata& metadata,
-                 OccupancyImage& image, double align)
+void sliceOcTree(const octomap::OcTree& tree, double z_min, double z_max, const std::string& name,
+                 MapMetadata& metadata, OccupancyImage& image, double align)
 {
   if (!tree.getRoot() || tree.size() == 0)
     throw MapLoadError(name + ": the OctoMap is empty");

@@ -22,7 +22,7 @@ void ClampIndex::set(const octomap::OcTreeKey& k, State s)
   if (!page)
   {
     if (s == kUnknown)
-      return;  // an absent page already says kUnknown
+      return;                                                      // an absent page already says kUnknown
     auto fresh = std::make_unique<std::uint8_t[]>(kSide * kSide);  // value-initialised: kUnknown
     page = fresh.get();
     pages_.emplace(key, std::move(fresh));

@@ -29,12 +29,11 @@ void ScanMapperConfig::validate() const
 
 ScanMapper::ScanMapper(int cols, int rows, const Eigen::Vector2d& origin, double tile_size,
                        const ScanMapperConfig& config)
-  : config_((config.validate(), config))
-  , map_(config.map)
-  , projection_(cols, rows, origin, tile_size, config.map.resolution, config.projection)
-  , pending_(static_cast<std::size_t>(cols) * rows, 0)
-{
-}
+  : config_((config.validate(), config)),
+    map_(config.map),
+    projection_(cols, rows, origin, tile_size, config.map.resolution, config.projection),
+    pending_(static_cast<std::size_t>(cols) * rows, 0)
+{}
 
 ScanMapper::ScanMapper(const CoverageModel& grid, const ScanMapperConfig& config)
   : ScanMapper(grid.cols(), grid.rows(), grid.origin(), grid.tileSize(), config)
@@ -48,8 +47,8 @@ void ScanMapper::followGrid(const CoverageModel& model)
   const Eigen::Vector2d offset = (projection_.origin() - model.origin()) / model.tileSize();
   const double di = std::round(offset.x()), dj = std::round(offset.y());
   const bool same_tiles = std::abs(model.tileSize() - projection_.tileSize()) <= 1e-9 * model.tileSize() &&
-                          std::abs(offset.x() - di) < 1e-6 && std::abs(offset.y() - dj) < 1e-6 &&
-                          std::abs(di) < 1e9 && std::abs(dj) < 1e9;
+                          std::abs(offset.x() - di) < 1e-6 && std::abs(offset.y() - dj) < 1e-6 && std::abs(di) < 1e9 &&
+                          std::abs(dj) < 1e9;
   if (same_tiles && di == 0 && dj == 0 && model.cols() == projection_.cols() && model.rows() == projection_.rows())
   {
     followed_model_ = model.instanceId();

@@ -172,8 +172,8 @@ TileProjection::TileProjection(int cols, int rows, const Eigen::Vector2d& origin
   : cols_(cols), rows_(rows), origin_(origin), tile_size_(tile_size), resolution_(resolution), config_(config)
 {
   if (cols <= 0 || rows <= 0 || !(tile_size > 0.0) || !(resolution > 0.0) || !origin.allFinite())
-    throw std::invalid_argument("projection: grid " + std::to_string(cols) + " x " + std::to_string(rows) +
-                                ", tile " + std::to_string(tile_size) + " m, voxel " + std::to_string(resolution) +
+    throw std::invalid_argument("projection: grid " + std::to_string(cols) + " x " + std::to_string(rows) + ", tile " +
+                                std::to_string(tile_size) + " m, voxel " + std::to_string(resolution) +
                                 " m is invalid");
   config_.validate();
   layOut();

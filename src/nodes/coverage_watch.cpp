@@ -37,10 +37,11 @@ int main(int argc, char** argv)
     if (have && ros::WallTime::now() >= next_print)
     {
       next_print += ros::WallDuration(period);
-      std::printf("[%6.1f s] %-12s covered %5u tiles (%.1f %% of %u known reachable), %u regions, length %.1f tiles, "
-                  "%u scans\n",
-                  elapsed, last.state.c_str(), last.covered_tiles, 100.0 * last.coverage_rate,
-                  last.known_reachable_tiles, last.regions, last.coverage_length, last.scans_inserted);
+      std::printf(
+          "[%6.1f s] %-12s covered %5u tiles (%.1f %% of %u known reachable), %u regions, length %.1f tiles, "
+          "%u scans\n",
+          elapsed, last.state.c_str(), last.covered_tiles, 100.0 * last.coverage_rate, last.known_reachable_tiles,
+          last.regions, last.coverage_length, last.scans_inserted);
       std::fflush(stdout);
     }
     if (have && last.state == online_coverage::CoverageStatus::COMPLETE)
@@ -51,14 +52,15 @@ int main(int argc, char** argv)
       else
         std::fprintf(stderr, "coverage_watch: %s failed%s%s\n", save_service.c_str(),
                      save.response.message.empty() ? "" : ": ", save.response.message.c_str());
-      std::printf("coverage complete after %.1f s wall: %u tiles covered (%.1f %% of %u known reachable), %u regions, "
-                  "%u backtracks, length %.2f tiles (boustrophedon %.2f, backtracking %.2f), %u fallback points, "
-                  "planner %s: %.4f s, %lu tiles expanded; %u scans (%u rejected), last scan %.2f ms\n",
-                  elapsed, last.covered_tiles, 100.0 * last.coverage_rate, last.known_reachable_tiles, last.regions,
-                  last.backtracks, last.coverage_length, last.boustrophedon_length, last.backtracking_length,
-                  last.fallback_points, last.planner.c_str(), last.planner_seconds,
-                  static_cast<unsigned long>(last.planner_expanded), last.scans_inserted, last.scans_rejected,
-                  1e3 * last.last_scan_seconds);
+      std::printf(
+          "coverage complete after %.1f s wall: %u tiles covered (%.1f %% of %u known reachable), %u regions, "
+          "%u backtracks, length %.2f tiles (boustrophedon %.2f, backtracking %.2f), %u fallback points, "
+          "planner %s: %.4f s, %lu tiles expanded; %u scans (%u rejected), last scan %.2f ms\n",
+          elapsed, last.covered_tiles, 100.0 * last.coverage_rate, last.known_reachable_tiles, last.regions,
+          last.backtracks, last.coverage_length, last.boustrophedon_length, last.backtracking_length,
+          last.fallback_points, last.planner.c_str(), last.planner_seconds,
+          static_cast<unsigned long>(last.planner_expanded), last.scans_inserted, last.scans_rejected,
+          1e3 * last.last_scan_seconds);
       return save.response.success ? 0 : 1;
     }
     if (elapsed > timeout)

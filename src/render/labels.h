@@ -15,8 +15,8 @@ namespace render
 struct Label
 {
   std::string text;
-  Vec anchor;     //!< the marker centre [px]
-  double gap;     //!< distance from the anchor to the text box corner [px]
+  Vec anchor;  //!< the marker centre [px]
+  double gap;  //!< distance from the anchor to the text box corner [px]
   bool prefer_below;
   double x = 0.0, baseline = 0.0;
 };

@@ -17,10 +17,7 @@ namespace render
 namespace
 {
 /// Gallium drivers that work without a display; Mesa 22 segfaults in OSMesaCreateContextExt on others.
-bool softwareDriver(const std::string& d)
-{
-  return d == "llvmpipe" || d == "softpipe" || d == "swr" || d == "zink";
-}
+bool softwareDriver(const std::string& d) { return d == "llvmpipe" || d == "softpipe" || d == "swr" || d == "zink"; }
 
 struct Loaded
 {

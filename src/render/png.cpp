@@ -86,8 +86,7 @@ void writePng(const std::string& path, const Image& image)
   }
 }
 
-void writeSnapshot(const std::string& path, const RunRecord& run, const TileGrid& grid,
-                   const SnapshotOptions& options)
+void writeSnapshot(const std::string& path, const RunRecord& run, const TileGrid& grid, const SnapshotOptions& options)
 {
   checkWritable(path);  // before spending time on the rendering
   writePng(path, renderSnapshot(run, grid, options));

@@ -84,7 +84,7 @@ TileGrid gridFromModel(const CoverageModel& model)
   for (std::size_t k = 0; k < model.size(); ++k)
   {
     const TileState s = model.stateAt(static_cast<int>(k));
-    g.tiles[k] = s == TileState::kObstacle ? GridTile::kObstacle
+    g.tiles[k] = s == TileState::kObstacle  ? GridTile::kObstacle
                  : s == TileState::kUnknown ? GridTile::kUnknown
                                             : GridTile::kFree;
   }
@@ -97,8 +97,7 @@ SnapshotLayout computeLayout(int cols, int rows, const SnapshotOptions& options)
     throw SnapshotError("snapshot width " + std::to_string(options.width) + " px is outside " +
                         std::to_string(kMinWidth) + ".." + std::to_string(kMaxWidth));
   if (cols <= 0 || rows <= 0)
-    throw SnapshotError("snapshot of an empty grid (" + std::to_string(cols) + "x" + std::to_string(rows) +
-                        " tiles)");
+    throw SnapshotError("snapshot of an empty grid (" + std::to_string(cols) + "x" + std::to_string(rows) + " tiles)");
   SnapshotLayout l;
   l.cols = cols;
   l.rows = rows;
@@ -221,9 +220,9 @@ void validateRun(const RunRecord& run, const TileGrid& grid)
     throw SnapshotError("the run on " + run.map + " has tiles of " + fmt("%g", run.tile_size) + " m, the map " +
                         fmt("%g", grid.tile_size) + " m");
   if ((run.grid_origin - grid.origin).cwiseAbs().maxCoeff() > 1e-3 * grid.tile_size)
-    throw SnapshotError("the run on " + run.map + " has its grid origin at (" + fmt("%g", run.grid_origin.x()) +
-                        ", " + fmt("%g", run.grid_origin.y()) + ") m, the map at (" + fmt("%g", grid.origin.x()) +
-                        ", " + fmt("%g", grid.origin.y()) + ") m");
+    throw SnapshotError("the run on " + run.map + " has its grid origin at (" + fmt("%g", run.grid_origin.x()) + ", " +
+                        fmt("%g", run.grid_origin.y()) + ") m, the map at (" + fmt("%g", grid.origin.x()) + ", " +
+                        fmt("%g", grid.origin.y()) + ") m");
   for (const Region& r : run.regions)
   {
     const std::string name = "region " + std::to_string(r.index);
@@ -232,8 +231,7 @@ void validateRun(const RunRecord& run, const TileGrid& grid)
     for (const Tile& t : r.tiles)
     {
       if (!grid.contains(t))
-        throw SnapshotError("the run on " + run.map + ": " + name + " has tile " + tileText(t) +
-                            " outside the map");
+        throw SnapshotError("the run on " + run.map + ": " + name + " has tile " + tileText(t) + " outside the map");
       if (grid.at(t) == GridTile::kObstacle)
         throw SnapshotError("the run on " + run.map + ": " + name + " covers tile " + tileText(t) +
                             ", an obstacle of the map (wrong map?)");

@@ -7,9 +7,9 @@
 // without relying on multisampling (OSMesa has none). Text is composited afterwards with FreeType.
 #include <online_coverage/render/snapshot.h>
 
+#include "labels.h"
 #include "mesh.h"
 #include "osmesa_api.h"
-#include "labels.h"
 #include "raster.h"
 #include "text.h"
 
@@ -60,7 +60,7 @@ std::vector<std::uint8_t> tileTexels(const RunRecord& run, const TileGrid& grid,
   std::vector<std::uint8_t> texels(static_cast<std::size_t>(grid.cols) * grid.rows * 3);
   for (std::size_t k = 0; k < grid.tiles.size(); ++k)
   {
-    const Rgb c = grid.tiles[k] == GridTile::kObstacle ? kObstacleColour
+    const Rgb c = grid.tiles[k] == GridTile::kObstacle  ? kObstacleColour
                   : grid.tiles[k] == GridTile::kUnknown ? kUnknownColour
                                                         : kFreeColour;
     texels[3 * k] = c.r;
@@ -107,8 +107,9 @@ Fonts loadFonts(const SnapshotOptions& options)
   const std::string font = findFont(options.font_path);
   if (font.empty())
   {
-    warnDefault(options, "no font found (set ONLINE_COVERAGE_FONT or install fonts-dejavu-core); the snapshot "
-                         "has no text");
+    warnDefault(options,
+                "no font found (set ONLINE_COVERAGE_FONT or install fonts-dejavu-core); the snapshot "
+                "has no text");
     return fonts;
   }
   try
@@ -137,8 +138,7 @@ struct Strokes
       s_r(tp >= kMarkerMinTilePx ? std::clamp(tp * 0.32, 2.5, 9.0) : 5.0),
       e_h(tp >= kMarkerMinTilePx ? std::clamp(tp * 0.34, 2.5, 9.0) : 5.0),
       e_t(std::max(1.2, e_h * 0.38))
-  {
-  }
+  {}
   double tp;      //!< tile side [px]
   int ss;         //!< supersampling factor
   double lane_w;  //!< lane width [px]
@@ -239,8 +239,7 @@ struct Band
 {
   explicit Band(const SnapshotLayout& L)
     : px(L.label_px), centre(L.bottom_top + std::round(px * 1.5)), baseline(centre + px * 0.36)
-  {
-  }
+  {}
   double px;
   double centre;
   double baseline;
@@ -397,8 +396,8 @@ void drawText(Image& image, const Fonts& fonts, const std::string& title, const 
   if (w > avail)
     title_px = std::max(8.0, title_px * avail / w);
   const double tw = fonts.bold->measure(title, title_px).width;
-  fonts.bold->draw(image, title, std::max(0.0, (L.width - tw) / 2), L.map_top - std::round(L.title_px * 0.55),
-                   title_px, kTextColour);
+  fonts.bold->draw(image, title, std::max(0.0, (L.width - tw) / 2), L.map_top - std::round(L.title_px * 0.55), title_px,
+                   kTextColour);
   for (const LegendText& t : legend_text)
     fonts.text->draw(image, t.text, t.x, t.baseline, L.label_px, kTextColour);
   for (const Label& l : labels)
@@ -416,8 +415,7 @@ Image renderSnapshot(const RunRecord& run, const TileGrid& grid, const SnapshotO
     throw SnapshotError("supersampling " + std::to_string(options.supersampling) + " is outside 1..4");
   const Strokes st(L.tile_px, std::max(1, std::min(options.supersampling, kMaxGlSize / std::max(L.width, L.height))));
   const std::vector<Rgb> tints = regionColours(run);
-  const bool with_unknown =
-      std::find(grid.tiles.begin(), grid.tiles.end(), GridTile::kUnknown) != grid.tiles.end();
+  const bool with_unknown = std::find(grid.tiles.begin(), grid.tiles.end(), GridTile::kUnknown) != grid.tiles.end();
   const Fonts fonts = loadFonts(options);
 
   // The layers, in final image pixels.

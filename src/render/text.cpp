@@ -132,8 +132,8 @@ bool TextRenderer::hasGlyphs(const std::string& text) const
   return true;
 }
 
-void TextRenderer::draw(Image& image, const std::string& text, double x, double baseline, double px,
-                        const Rgb& colour, bool halo, const Rgb& halo_colour)
+void TextRenderer::draw(Image& image, const std::string& text, double x, double baseline, double px, const Rgb& colour,
+                        bool halo, const Rgb& halo_colour)
 {
   impl_->setSize(px);
   FT_Face face = impl_->face;

@@ -93,8 +93,7 @@ CloudPoints toCloudPoints(const sensor_msgs::PointCloud2& msg, const Eigen::Isom
 {
   CloudPoints out;
   out.points.reserve(static_cast<std::size_t>(msg.width) * msg.height);
-  for (sensor_msgs::PointCloud2ConstIterator<float> x(msg, "x"), y(msg, "y"), z(msg, "z"); x != x.end();
-       ++x, ++y, ++z)
+  for (sensor_msgs::PointCloud2ConstIterator<float> x(msg, "x"), y(msg, "y"), z(msg, "z"); x != x.end(); ++x, ++y, ++z)
   {
     const Eigen::Vector3d p(*x, *y, *z);
     if (!p.allFinite())
@@ -126,8 +125,7 @@ std::vector<Eigen::Vector2d> transformPolygon(const geometry_msgs::Polygon& poly
 
 bool priorConsistent(const nav_msgs::OccupancyGrid& grid)
 {
-  return grid.info.resolution > 0 &&
-         grid.data.size() == static_cast<std::size_t>(grid.info.width) * grid.info.height;
+  return grid.info.resolution > 0 && grid.data.size() == static_cast<std::size_t>(grid.info.width) * grid.info.height;
 }
 
 std::size_t applyPrior(const nav_msgs::OccupancyGrid& grid, CoverageModel& model)

@@ -17,13 +17,13 @@ using coverage_ros_detail::joined;
 using coverage_ros_detail::kLogger;
 
 CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
-  : nh_(nh)
-  , pnh_(pnh)
-  , params_(CoverageRosParams::load(pnh))
-  , loader_("online_coverage", "online_coverage::BacktrackingPlanner")
-  , tf_buffer_(ros::Duration(std::max(1.0, std::isfinite(params_.tf_cache) ? params_.tf_cache : 1.0)))
-  , tf_listener_(tf_buffer_)
-  , scan_nh_(nh)
+  : nh_(nh),
+    pnh_(pnh),
+    params_(CoverageRosParams::load(pnh)),
+    loader_("online_coverage", "online_coverage::BacktrackingPlanner"),
+    tf_buffer_(ros::Duration(std::max(1.0, std::isfinite(params_.tf_cache) ? params_.tf_cache : 1.0))),
+    tf_listener_(tf_buffer_),
+    scan_nh_(nh)
 {
   scan_nh_.setCallbackQueue(&scan_queue_);
   params_.validate();
@@ -43,8 +43,9 @@ CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
                              joined(loader_.getDeclaredClasses()) + ". pluginlib said: " + e.what());
   }
   ROS_INFO_STREAM_NAMED(kLogger, "backtracking planner " << params_.backtracking_planner << ", criterion "
-                                                         << params_.criterion << ", selection " << params_.selection << ", strategy " << params_.strategy
-                                                         << ", robot radius " << params_.robot_radius << " m, "
+                                                         << params_.criterion << ", selection " << params_.selection
+                                                         << ", strategy " << params_.strategy << ", robot radius "
+                                                         << params_.robot_radius << " m, "
                                                          << (params_.drive ? "driving" : "passive (no goals)"));
   resetState();
   if (!params_.resume_from.empty())
@@ -80,7 +81,7 @@ CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   {
     scan_sub_.subscribe(scan_nh_, params_.scan_topic, 50);
     scan_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::LaserScan>>(scan_sub_, tf_buffer_,
-                                                                                  params_.map_frame, 100, scan_nh_);
+                                                                                    params_.map_frame, 100, scan_nh_);
     scan_filter_->setTolerance(ros::Duration(0.0));
     scan_filter_->registerCallback(&CoverageRos::onScan, this);
     scan_filter_->registerFailureCallback(
@@ -92,7 +93,7 @@ CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   {
     cloud_sub_.subscribe(scan_nh_, params_.cloud_topic, 10);
     cloud_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>>(cloud_sub_, tf_buffer_,
-                                                                                     params_.map_frame, 20, scan_nh_);
+                                                                                       params_.map_frame, 20, scan_nh_);
     cloud_filter_->registerCallback(&CoverageRos::onCloud, this);
     cloud_filter_->registerFailureCallback(
         [this](const sensor_msgs::PointCloud2::ConstPtr& msg, tf2_ros::filter_failure_reasons::FilterFailureReason r) {
@@ -157,8 +158,9 @@ void CoverageRos::resetState()
   engine_.reset();
   preview_.reset();
   const double tile = 2.0 * params_.robot_radius;
-  const Eigen::Vector2d anchor =
-      params_.grid_origin.empty() ? Eigen::Vector2d::Zero() : Eigen::Vector2d(params_.grid_origin[0], params_.grid_origin[1]);
+  const Eigen::Vector2d anchor = params_.grid_origin.empty()
+                                     ? Eigen::Vector2d::Zero()
+                                     : Eigen::Vector2d(params_.grid_origin[0], params_.grid_origin[1]);
   if (params_.growing())
   {
     // No ~grid_size: one chunk around the anchor, which moves to the first scan and grows with the map.
@@ -182,9 +184,10 @@ void CoverageRos::resetState()
     const mapping::VoxelChoice v = mapping::alignedVoxelSize(tile, origin);
     mapper.map.resolution = v.resolution;
     if (!v.origin_aligned)
-      ROS_WARN_STREAM_NAMED(kLogger, "~grid_origin (" << origin.x() << ", " << origin.y() << ") is not on an edge of the "
-                                         << v.resolution << " m voxels that tile the " << tile
-                                         << " m tiles: tiles beside walls may be lost; put it on a multiple of the tile");
+      ROS_WARN_STREAM_NAMED(
+          kLogger, "~grid_origin (" << origin.x() << ", " << origin.y() << ") is not on an edge of the " << v.resolution
+                                    << " m voxels that tile the " << tile
+                                    << " m tiles: tiles beside walls may be lost; put it on a multiple of the tile");
   }
   mapper.projection.obstacle_rule = mapping::parseObstacleRule(params_.obstacle_rule);
   mapper.area = area_;
@@ -275,8 +278,7 @@ void CoverageRos::updatePassivePlan()
   preview_->start(*tile);
   const std::size_t limit = 2 * preview_model_->size() + 2;
   for (std::size_t k = 0; k < limit && preview_->step().type != StepType::kComplete; ++k)
-  {
-  }
+  {}
   start_point_ = model_->tileCenter(*tile);
   state_ = online_coverage::CoverageStatus::PASSIVE;
 }
@@ -304,7 +306,8 @@ void CoverageRos::onVisualization(const ros::TimerEvent&)
         regions_pub_.publish(makeRegionGrid(*shown, *model, params_.map_frame, stamp));
       if (backtracking_path_pub_.getNumSubscribers() > 0)
       {
-        const std::vector<Tile> last = shown->backtracks().empty() ? std::vector<Tile>{} : shown->backtracks().back().waypoints;
+        const std::vector<Tile> last =
+            shown->backtracks().empty() ? std::vector<Tile>{} : shown->backtracks().back().waypoints;
         backtracking_path_pub_.publish(makePath(last, *model, params_.map_frame, stamp));
       }
     }
@@ -377,8 +380,8 @@ void CoverageRos::publishStatus()
     s.obstacle_stops = static_cast<uint32_t>(x.obstacle_stops + x.lane_waits);
     s.obstacle_replans = static_cast<uint32_t>(x.obstacle_replans);
     if (engine_->started())
-      s.execution_seconds = (executor_->state() == ExecutionState::kComplete ? x.completed_at : ros::Time::now().toSec()) -
-                            x.started_at;
+      s.execution_seconds =
+          (executor_->state() == ExecutionState::kComplete ? x.completed_at : ros::Time::now().toSec()) - x.started_at;
   }
   s.scans_inserted = static_cast<uint32_t>(scans_inserted_);
   s.scans_rejected = static_cast<uint32_t>(scans_rejected_.load());
@@ -406,28 +409,25 @@ void CoverageRos::logSummary()
   summary_logged_ = true;
   const auto reach = knownReachable(*model_, startTile(*model_));
   const CoverageMetrics m = computeMetrics(*engine_, *model_, reach, (ros::WallTime::now() - started_wall_).toSec());
-  ROS_INFO_STREAM_NAMED(kLogger, "coverage complete: " << m.covered_tiles << " tiles covered ("
-                                                       << 100.0 * m.coverage_rate << " % of " << m.reachable_tiles
-                                                       << " known reachable), " << m.regions << " regions, length "
-                                                       << m.coverage_length << " tiles (boustrophedon "
-                                                       << m.boustrophedon_length << ", backtracking "
-                                                       << m.backtracking_length << "), " << m.fallback_points
-                                                       << " fallback points, planner " << params_.backtracking_planner
-                                                       << " " << m.planner_seconds << " s / " << m.expanded
-                                                       << " expanded, " << scans_inserted_ << " scans, wall "
-                                                       << m.total_seconds << " s");
+  ROS_INFO_STREAM_NAMED(
+      kLogger, "coverage complete: " << m.covered_tiles << " tiles covered (" << 100.0 * m.coverage_rate << " % of "
+                                     << m.reachable_tiles << " known reachable), " << m.regions << " regions, length "
+                                     << m.coverage_length << " tiles (boustrophedon " << m.boustrophedon_length
+                                     << ", backtracking " << m.backtracking_length << "), " << m.fallback_points
+                                     << " fallback points, planner " << params_.backtracking_planner << " "
+                                     << m.planner_seconds << " s / " << m.expanded << " expanded, " << scans_inserted_
+                                     << " scans, wall " << m.total_seconds << " s");
   if (executor_)
   {
     const ExecutorStats& x = executor_->stats();
     const double end = x.completed_at > 0.0 ? x.completed_at : ros::Time::now().toSec();
-    ROS_INFO_STREAM_NAMED(kLogger, "execution: " << toString(executor_->state()) << " after " << end - x.started_at
-                                                 << " s of ROS time, " << x.travelled << " m driven, "
-                                                 << m.unreachable_tiles << " tiles unreachable, " << x.goals_sent
-                                                 << " goals (" << x.succeeded << " succeeded, " << x.aborted
-                                                 << " aborted, " << x.rejected << " rejected, " << x.preempted
-                                                 << " preempted), " << x.timeouts << " progress timeouts, "
-                                                 << x.retries << " retries, " << x.stopped_short
-                                                 << " stopped short, " << x.redirects << " redirects");
+    ROS_INFO_STREAM_NAMED(
+        kLogger, "execution: " << toString(executor_->state()) << " after " << end - x.started_at << " s of ROS time, "
+                               << x.travelled << " m driven, " << m.unreachable_tiles << " tiles unreachable, "
+                               << x.goals_sent << " goals (" << x.succeeded << " succeeded, " << x.aborted
+                               << " aborted, " << x.rejected << " rejected, " << x.preempted << " preempted), "
+                               << x.timeouts << " progress timeouts, " << x.retries << " retries, " << x.stopped_short
+                               << " stopped short, " << x.redirects << " redirects");
   }
 }
 

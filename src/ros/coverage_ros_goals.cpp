@@ -30,8 +30,8 @@ std::optional<Eigen::Vector3d> CoverageRos::robotPose()
   }
   catch (const tf2::TransformException& e)
   {
-    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "no robot pose " << params_.map_frame << " <- " << params_.base_frame
-                                                                  << ": " << e.what());
+    ROS_WARN_STREAM_THROTTLE_NAMED(
+        5.0, kLogger, "no robot pose " << params_.map_frame << " <- " << params_.base_frame << ": " << e.what());
     return std::nullopt;
   }
 }
@@ -73,18 +73,17 @@ void CoverageRos::sendActionGoal()
         nh_, params_.move_base_action, false);
   if (!move_base_->isServerConnected())
   {
-    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "waiting for the move_base action server '"
-                                                     << params_.move_base_action << "' to send the goal");
+    ROS_WARN_STREAM_THROTTLE_NAMED(
+        5.0, kLogger, "waiting for the move_base action server '" << params_.move_base_action << "' to send the goal");
     return;  // sent again from the control loop once the server is there
   }
   move_base_msgs::MoveBaseGoal action_goal;
   action_goal.target_pose = last_goal_;
   const std::uint64_t id = sent_goal_id_;
   // The done callback comes from the action client's callback queue (another thread): it takes mutex_.
-  move_base_->sendGoal(action_goal, [this, id](const actionlib::SimpleClientGoalState& state,
-                                               const move_base_msgs::MoveBaseResultConstPtr&) {
-    onMoveBaseDone(id, state);
-  });
+  move_base_->sendGoal(action_goal,
+                       [this, id](const actionlib::SimpleClientGoalState& state,
+                                  const move_base_msgs::MoveBaseResultConstPtr&) { onMoveBaseDone(id, state); });
   action_goal_sent_ = true;
   action_goal_active_ = true;
 }
@@ -116,8 +115,9 @@ void CoverageRos::onMoveBaseDone(std::uint64_t id, const actionlib::SimpleClient
         outcome = MotionOutcome::kAborted;
     }
     if (*outcome != MotionOutcome::kSucceeded)
-      ROS_WARN_STREAM_NAMED(kLogger, "move_base: goal " << id << " " << toString(*outcome)
-                                                        << (state.getText().empty() ? "" : " (" + state.getText() + ")"));
+      ROS_WARN_STREAM_NAMED(kLogger, "move_base: goal "
+                                         << id << " " << toString(*outcome)
+                                         << (state.getText().empty() ? "" : " (" + state.getText() + ")"));
     std::lock_guard<std::mutex> lock(outcome_mutex_);
     outcomes_.emplace_back(id, *outcome);
   });
@@ -192,21 +192,23 @@ void CoverageRos::onControl(const ros::TimerEvent&)
     if (!model_->worldToTile(robot))
     {
       if (params_.growing())
-        ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "the robot at (" << robot.x() << ", " << robot.y()
-                                                                      << ") is outside the tile grid, which cannot grow "
-                                                                         "any more (~max_grid_tiles)");
+        ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger,
+                                       "the robot at (" << robot.x() << ", " << robot.y()
+                                                        << ") is outside the tile grid, which cannot grow "
+                                                           "any more (~max_grid_tiles)");
       else
-        ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "the robot at (" << robot.x() << ", " << robot.y()
-                                                                      << ") is outside the tile grid (~grid_origin, ~grid_size)");
+        ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger,
+                                       "the robot at (" << robot.x() << ", " << robot.y()
+                                                        << ") is outside the tile grid (~grid_origin, ~grid_size)");
       return;
     }
     if (area_ && !engine_->started() && !area_->contains(robot))
     {
       if (!std::exchange(area_start_warned_, true))
         ROS_ERROR_STREAM_NAMED(kLogger, "the robot at (" << robot.x() << ", " << robot.y()
-                                                                     << ") is outside the coverage area (~coverage_polygon "
-                                                                        "or ~coverage_area): the coverage does not start "
-                                                                        "until it is inside");
+                                                         << ") is outside the coverage area (~coverage_polygon "
+                                                            "or ~coverage_area): the coverage does not start "
+                                                            "until it is inside");
       return;
     }
     const bool was_started = engine_->started();
@@ -266,7 +268,8 @@ bool CoverageRos::executionService(const char* name, const std::function<bool(st
 
 bool CoverageRos::onPause(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
 {
-  return executionService("pause", [this](std::string& why) { return executor_->pause(why); }, res);
+  return executionService(
+      "pause", [this](std::string& why) { return executor_->pause(why); }, res);
 }
 
 bool CoverageRos::onResume(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
@@ -277,7 +280,8 @@ bool CoverageRos::onResume(std_srvs::Trigger::Request&, std_srvs::Trigger::Respo
 
 bool CoverageRos::onStop(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res)
 {
-  return executionService("stop", [this](std::string& why) { return executor_->stop(why); }, res);
+  return executionService(
+      "stop", [this](std::string& why) { return executor_->stop(why); }, res);
 }
 
 }  // namespace online_coverage

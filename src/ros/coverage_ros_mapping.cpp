@@ -33,24 +33,26 @@ void CoverageRos::afterInsert(const SenseResult& result, const ros::Time& stamp,
   max_scan_seconds_ = std::max(max_scan_seconds_, cpu_seconds);
   last_latency_ = (ros::Time::now() - stamp).toSec();
   if (result.skipped_readings > 0)
-    ROS_WARN_STREAM_THROTTLE_NAMED(10.0, kLogger, result.skipped_readings
-                                                      << " invalid readings (NaN, infinite or out of range) skipped "
-                                                         "in the last scan; "
-                                                      << readings_skipped_ << " in all");
+    ROS_WARN_STREAM_THROTTLE_NAMED(10.0, kLogger,
+                                   result.skipped_readings
+                                       << " invalid readings (NaN, infinite or out of range) skipped "
+                                          "in the last scan; "
+                                       << readings_skipped_ << " in all");
   if (mapper_->map().memoryFull() && !memory_warned_)
   {
     memory_warned_ = true;
-    ROS_ERROR_STREAM_NAMED(kLogger, "the OctoMap reached " << mapper_->map().memoryBytes() / (1024.0 * 1024.0)
-                                                           << " MiB, the bound ~max_octree_mb = " << params_.max_octree_mb
-                                                           << ": later scans are dropped (counted in ~status "
-                                                              "scans_dropped), the map so far is kept. Raise "
-                                                              "~max_octree_mb, or lower ~grid_size or raise "
-                                                              "~octomap_resolution.");
+    ROS_ERROR_STREAM_NAMED(kLogger, "the OctoMap reached "
+                                        << mapper_->map().memoryBytes() / (1024.0 * 1024.0)
+                                        << " MiB, the bound ~max_octree_mb = " << params_.max_octree_mb
+                                        << ": later scans are dropped (counted in ~status "
+                                           "scans_dropped), the map so far is kept. Raise "
+                                           "~max_octree_mb, or lower ~grid_size or raise "
+                                           "~octomap_resolution.");
   }
 }
 
 std::optional<geometry_msgs::TransformStamped> CoverageRos::sensorTransform(const std_msgs::Header& header,
-                                                                          const char* what)
+                                                                            const char* what)
 {
   try
   {
@@ -74,9 +76,10 @@ void CoverageRos::onFilterFailure(const std_msgs::Header& header, const char* wh
       why = "it is older than the tf buffer holds";
     else if (reason == tf2_ros::filter_failure_reasons::EmptyFrameID)
       why = "its frame_id is empty";
-    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, what << " at " << header.stamp << " in frame '" << header.frame_id
-                                                      << "' rejected (no transform to " << params_.map_frame
-                                                      << "): " << why << "; " << scans_rejected_.load() << " rejected in all");
+    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger,
+                                   what << " at " << header.stamp << " in frame '" << header.frame_id
+                                        << "' rejected (no transform to " << params_.map_frame << "): " << why << "; "
+                                        << scans_rejected_.load() << " rejected in all");
   });
 }
 
@@ -117,13 +120,15 @@ void CoverageRos::enqueue(PendingScan item)
   }
   queue_cv_.notify_one();
   if (dropped == 1)
-    ROS_WARN_STREAM_NAMED(kLogger, "the mapping cannot keep up with the range data: the oldest waiting message was "
-                                   "dropped (~scan_queue_size = "
-                                       << params_.scan_queue_size
-                                       << " full). Dropped messages are counted in ~status scans_dropped; lower "
-                                          "~max_range or raise ~octomap_resolution to map faster.");
+    ROS_WARN_STREAM_NAMED(kLogger,
+                          "the mapping cannot keep up with the range data: the oldest waiting message was "
+                          "dropped (~scan_queue_size = "
+                              << params_.scan_queue_size
+                              << " full). Dropped messages are counted in ~status scans_dropped; lower "
+                                 "~max_range or raise ~octomap_resolution to map faster.");
   else if (dropped > 1)
-    ROS_WARN_STREAM_THROTTLE_NAMED(10.0, kLogger, dropped << " range messages dropped so far: the mapping cannot keep up");
+    ROS_WARN_STREAM_THROTTLE_NAMED(10.0, kLogger,
+                                   dropped << " range messages dropped so far: the mapping cannot keep up");
 }
 
 void CoverageRos::mappingLoop()
@@ -268,7 +273,8 @@ void CoverageRos::onArea(const geometry_msgs::PolygonStamped::ConstPtr& msg)
     }
     std::lock_guard<std::mutex> lock(mutex_);
     if (engine_ && engine_->started() && !area->contains(last_robot_))
-      ROS_WARN_STREAM_NAMED(kLogger, "topic ~coverage_area: the robot at (" << last_robot_.x() << ", " << last_robot_.y()
+      ROS_WARN_STREAM_NAMED(kLogger, "topic ~coverage_area: the robot at (" << last_robot_.x() << ", "
+                                                                            << last_robot_.y()
                                                                             << ") is outside the new area; it will not "
                                                                                "start (or go on) until it is inside");
     area_ = area;
@@ -277,7 +283,7 @@ void CoverageRos::onArea(const geometry_msgs::PolygonStamped::ConstPtr& msg)
     if (executor_)
       executor_->scanInserted();
     ROS_INFO_STREAM_NAMED(kLogger, "coverage area of " << vertices.size() << " vertices, " << area_->area()
-                                                        << " m^2: " << changed << " known tiles outside it excluded");
+                                                       << " m^2: " << changed << " known tiles outside it excluded");
   });
 }
 

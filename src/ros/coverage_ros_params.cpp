@@ -10,8 +10,8 @@
 
 #include <cmath>
 #include <stdexcept>
-#include <type_traits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace online_coverage
@@ -37,7 +37,8 @@ std::vector<std::vector<double>> parsePolygonString(const std::string& text, con
   }
   catch (const std::exception& e)  // YAML::Exception and the above
   {
-    throw std::invalid_argument("parameter " + name + " = '" + text + "': expected a list of [x, y] lists (" + e.what() + ")");
+    throw std::invalid_argument("parameter " + name + " = '" + text + "': expected a list of [x, y] lists (" +
+                                e.what() + ")");
   }
   return out;
 }
@@ -84,7 +85,8 @@ void CoverageRosParams::validate() const
   };
   positive("robot_radius", robot_radius);
   if (!(octomap_resolution >= 0.0) || !std::isfinite(octomap_resolution))
-    bad("octomap_resolution", std::to_string(octomap_resolution), "must be a voxel side > 0 in metres, or 0 for the automatic choice");
+    bad("octomap_resolution", std::to_string(octomap_resolution),
+        "must be a voxel side > 0 in metres, or 0 for the automatic choice");
   try
   {
     mapping::parseObstacleRule(obstacle_rule);
@@ -102,7 +104,8 @@ void CoverageRosParams::validate() const
   if (max_reoffers < 0)
     bad("max_reoffers", std::to_string(max_reoffers), "must be >= 0");
   if (!(wait_for_clear >= 0.0) || !std::isfinite(wait_for_clear))
-    bad("wait_for_clear", std::to_string(wait_for_clear), "must be a finite number of seconds >= 0 (0: replan at once)");
+    bad("wait_for_clear", std::to_string(wait_for_clear),
+        "must be a finite number of seconds >= 0 (0: replan at once)");
   positive("lookahead", lookahead);
   if (!(clearance >= 0.0) || !std::isfinite(clearance))
     bad("clearance", std::to_string(clearance), "must be a finite number of metres >= 0");
@@ -150,7 +153,8 @@ void CoverageRosParams::validate() const
   if (!(tf_cache >= 1.0) || !std::isfinite(tf_cache))
     bad("tf_cache", std::to_string(tf_cache), "must be at least 1 s");
   if (!(reopen_probability > 0.0 && reopen_probability < 0.5))
-    bad("reopen_probability", std::to_string(reopen_probability), "must lie in (0, 0.5), below the occupancy threshold");
+    bad("reopen_probability", std::to_string(reopen_probability),
+        "must lie in (0, 0.5), below the occupancy threshold");
   if (!(linear_update >= 0.0) || !std::isfinite(linear_update))
     bad("linear_update", std::to_string(linear_update), "must be finite and >= 0 m (0: every scan)");
   if (!(angular_update >= 0.0) || !std::isfinite(angular_update))

@@ -97,7 +97,8 @@ bool CoverageRos::onConfigure(online_coverage::Configure::Request& req, online_c
 {
   std::lock_guard<std::mutex> lock(mutex_);
   res.available_planners = loader_.getDeclaredClasses();
-  const std::string planner = req.backtracking_planner.empty() ? params_.backtracking_planner : req.backtracking_planner;
+  const std::string planner =
+      req.backtracking_planner.empty() ? params_.backtracking_planner : req.backtracking_planner;
   const std::string criterion = req.criterion.empty() ? params_.criterion : req.criterion;
   const auto parsed = parseCriterion(criterion);
   if (!parsed)
@@ -115,8 +116,8 @@ bool CoverageRos::onConfigure(online_coverage::Configure::Request& req, online_c
   catch (const pluginlib::PluginlibException& e)
   {
     res.success = false;
-    res.message = "cannot load backtracking planner '" + planner + "'. Available plugins: " +
-                  joined(res.available_planners);
+    res.message =
+        "cannot load backtracking planner '" + planner + "'. Available plugins: " + joined(res.available_planners);
     return true;
   }
   // The map and the covered tiles stay; only the rest is planned anew (~reset is the full restart). The engine
@@ -190,7 +191,7 @@ std::string CoverageRos::mapName() const
 {
   if (!params_.map_name.empty())
     return params_.map_name;
-  const std::string topic = !params_.prior_topic.empty() ? params_.prior_topic
+  const std::string topic = !params_.prior_topic.empty()  ? params_.prior_topic
                             : !params_.scan_topic.empty() ? params_.scan_topic
                                                           : params_.cloud_topic;
   return "ros:" + nh_.resolveName(topic);
@@ -219,12 +220,11 @@ CoverageRos::SaveJob CoverageRos::captureSave(bool full)
     try
     {
       const auto tf = tf_buffer_.lookupTransform(params_.map_frame, params_.base_frame, ros::Time(0));
-      state.robot_pose = Pose2D{ tf.transform.translation.x, tf.transform.translation.y,
-                                 tf2::getYaw(tf.transform.rotation) };
+      state.robot_pose =
+          Pose2D{ tf.transform.translation.x, tf.transform.translation.y, tf2::getYaw(tf.transform.rotation) };
     }
     catch (const tf2::TransformException&)
-    {
-    }
+    {}
     if (full)
     {
       RunRecord r = runRecordFromState(state);  // with the tile states: coverage_snapshot draws it without a map
@@ -262,7 +262,8 @@ std::string CoverageRos::saveNow(bool full)
   if (job.state)
   {
     const RunStateFiles files = saveRunState(job.folder, *job.state, &job.octomap);
-    written = files.manifest + " (" + std::to_string(files.bytes) + " bytes with " + fs::path(files.octomap).filename().string() + ")";
+    written = files.manifest + " (" + std::to_string(files.bytes) + " bytes with " +
+              fs::path(files.octomap).filename().string() + ")";
   }
   if (job.full)
   {
@@ -289,7 +290,8 @@ std::string CoverageRos::saveNow(bool full)
   out << (written.empty() ? std::string("nothing") : written);
   if (!job.state)
     out << " (no run state: the coverage has not started)";
-  out << " in " << std::fixed << std::setprecision(1) << total_ms << " ms (" << capture_ms << " ms of it holding the map)";
+  out << " in " << std::fixed << std::setprecision(1) << total_ms << " ms (" << capture_ms
+      << " ms of it holding the map)";
   return out.str();
 }
 

@@ -144,10 +144,11 @@ std::vector<std::string> convert<std::vector<std::string>>(const XmlRpcValue& v,
 }
 
 template <>
-std::vector<std::vector<double>> convert<std::vector<std::vector<double>>>(const XmlRpcValue& v, const std::string& name,
-                                                                           std::size_t size)
+std::vector<std::vector<double>> convert<std::vector<std::vector<double>>>(const XmlRpcValue& v,
+                                                                           const std::string& name, std::size_t size)
 {
-  const std::string expected = size > 0 ? "a list of lists of " + std::to_string(size) + " numbers" : "a list of lists of numbers";
+  const std::string expected =
+      size > 0 ? "a list of lists of " + std::to_string(size) + " numbers" : "a list of lists of numbers";
   checkList(v, name, expected, 0);
   std::vector<std::vector<double>> out;
   for (int k = 0; k < v.size(); ++k)
@@ -170,8 +171,8 @@ template void readParam<bool>(const ros::NodeHandle&, const std::string&, bool&,
 template void readParam<std::string>(const ros::NodeHandle&, const std::string&, std::string&, std::size_t);
 template void readParam<std::vector<double>>(const ros::NodeHandle&, const std::string&, std::vector<double>&,
                                              std::size_t);
-template void readParam<std::vector<std::string>>(const ros::NodeHandle&, const std::string&,
-                                                  std::vector<std::string>&, std::size_t);
+template void readParam<std::vector<std::string>>(const ros::NodeHandle&, const std::string&, std::vector<std::string>&,
+                                                  std::size_t);
 template void readParam<std::vector<std::vector<double>>>(const ros::NodeHandle&, const std::string&,
                                                           std::vector<std::vector<double>>&, std::size_t);
 

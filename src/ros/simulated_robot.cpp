@@ -7,15 +7,15 @@
 #include <online_coverage/ros/callback_guard.h>
 #include <online_coverage/ros/conversions.h>
 
-#include <rosgraph_msgs/Clock.h>
 #include <nav_msgs/OccupancyGrid.h>
+#include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_msgs/UInt32.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <cmath>
-#include <sstream>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 namespace online_coverage
@@ -25,7 +25,6 @@ namespace
 constexpr const char* kLogger = "simulated_robot";
 
 double wrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
-
 
 }  // namespace
 
@@ -103,8 +102,9 @@ SimulatedRobot::SimulatedRobot(ros::NodeHandle nh, ros::NodeHandle pnh)
 
   sim_time_ = params_.publish_clock ? ros::Time(1.0) : ros::Time::now();
   const ros::Time t0 = simNow();
-  static_tf_pub_.sendTransform({ makeTransform(params_.map_frame, params_.odom_frame, t0, 0, 0, 0, 0),
-                                 makeTransform(params_.base_frame, params_.laser_frame, t0, 0, 0, params_.mount_height, 0) });
+  static_tf_pub_.sendTransform(
+      { makeTransform(params_.map_frame, params_.odom_frame, t0, 0, 0, 0, 0),
+        makeTransform(params_.base_frame, params_.laser_frame, t0, 0, 0, params_.mount_height, 0) });
   ROS_INFO_STREAM_NAMED(kLogger, "simulated robot on " << params_.map << " at (" << pose_.x() << ", " << pose_.y()
                                                        << "), laser " << params_.beams << " beams, "
                                                        << params_.range_max << " m, speed x" << params_.speed);
@@ -300,7 +300,8 @@ void SimulatedRobot::countCollisions(double dt)
   if (!scenario_.empty())
   {
     int which = 0;
-    const bool touch = scenario_.snapshot(scenario_time_).overlapsDisc(pose_.head<2>(), params_.robot_radius, 0.005, &which);
+    const bool touch =
+        scenario_.snapshot(scenario_time_).overlapsDisc(pose_.head<2>(), params_.robot_radius, 0.005, &which);
     if (touch && !in_obstacle_)
     {
       ++obstacle_collisions_;
@@ -318,11 +319,11 @@ void SimulatedRobot::countCollisions(double dt)
       }
       const bool robot_fault = robot_towards > 0.01 && robot_towards >= towards_robot;
       robot_obstacle_collisions_ += robot_fault ? 1 : 0;
-      ROS_WARN_STREAM_NAMED(kLogger, "collision with obstacle '" << name << "' at (" << pose_.x() << ", " << pose_.y()
-                                                                 << "), robot speed " << v_ << " m/s: "
-                                                                 << (robot_fault ? "the robot drove into it" : "it walked into the robot")
-                                                                 << ", " << obstacle_collisions_ << " so far ("
-                                                                 << robot_obstacle_collisions_ << " by the robot)");
+      ROS_WARN_STREAM_NAMED(
+          kLogger, "collision with obstacle '"
+                       << name << "' at (" << pose_.x() << ", " << pose_.y() << "), robot speed " << v_
+                       << " m/s: " << (robot_fault ? "the robot drove into it" : "it walked into the robot") << ", "
+                       << obstacle_collisions_ << " so far (" << robot_obstacle_collisions_ << " by the robot)");
       std_msgs::UInt32 msg;
       msg.data = obstacle_collisions_;
       obstacle_collisions_pub_.publish(msg);

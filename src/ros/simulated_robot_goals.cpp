@@ -21,8 +21,9 @@ void SimulatedRobot::onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg)
     std::lock_guard<std::mutex> lock(mutex_);
     if (!msg->header.frame_id.empty() && msg->header.frame_id != params_.map_frame)
     {
-      ROS_WARN_STREAM_THROTTLE_NAMED(5.0, kLogger, "goal in frame '" << msg->header.frame_id << "' ignored: goals must be in '"
-                                                                     << params_.map_frame << "'");
+      ROS_WARN_STREAM_THROTTLE_NAMED(
+          5.0, kLogger,
+          "goal in frame '" << msg->header.frame_id << "' ignored: goals must be in '" << params_.map_frame << "'");
       return;
     }
     goal_ = Eigen::Vector2d(msg->pose.position.x, msg->pose.position.y);
@@ -82,9 +83,9 @@ void SimulatedRobot::onActionGoal()
     {
       // As move_base: a global plan around what is known (here the ground truth), then the local motion.
       route_ = planRoute(*goal_);
-      ROS_DEBUG_STREAM_NAMED(kLogger, "goal from (" << pose_.x() << ", " << pose_.y() << ") at " << v_ << " m/s: route of "
-                                                    << route_.size() << " points to (" << goal_->x() << ", "
-                                                    << goal_->y() << ")");
+      ROS_DEBUG_STREAM_NAMED(kLogger, "goal from (" << pose_.x() << ", " << pose_.y() << ") at " << v_
+                                                    << " m/s: route of " << route_.size() << " points to ("
+                                                    << goal_->x() << ", " << goal_->y() << ")");
       if (route_.empty())
       {
         abort_in_ = params_.abort_delay;

@@ -29,10 +29,7 @@ std_msgs::ColorRGBA rgba(float r, float g, float b, float a)
   return c;
 }
 
-std_msgs::ColorRGBA rgba(const Rgba8& c)
-{
-  return rgba(c.r / 255.0f, c.g / 255.0f, c.b / 255.0f, c.a / 255.0f);
-}
+std_msgs::ColorRGBA rgba(const Rgba8& c) { return rgba(c.r / 255.0f, c.g / 255.0f, c.b / 255.0f, c.a / 255.0f); }
 
 visualization_msgs::Marker marker(const std::string& ns, int id, int type, const std::string& frame,
                                   const ros::Time& stamp)
@@ -188,7 +185,8 @@ std::vector<LabelPlacement> placeLabels(const std::vector<LabelRequest>& request
     const double w = kLabelCharWidth * h * static_cast<double>(std::max<std::size_t>(1, r.text.size()));
     // Preferred corner (sx, sy): S_i above-left, E_i below-right; then the sides next to it, then the rest.
     const int sx = r.is_end ? 1 : -1, sy = r.is_end ? -1 : 1;
-    const int order[8][2] = { { sx, sy }, { 0, sy }, { sx, 0 }, { -sx, sy }, { sx, -sy }, { 0, -sy }, { -sx, 0 }, { -sx, -sy } };
+    const int order[8][2] = { { sx, sy },  { 0, sy },  { sx, 0 },  { -sx, sy },
+                              { sx, -sy }, { 0, -sy }, { -sx, 0 }, { -sx, -sy } };
     auto at = [&](int dx, int dy, double gap) {
       return LabelPlacement{ r.anchor + Eigen::Vector2d(dx * (0.5 * w + gap), dy * (0.5 * h + gap)), w, h };
     };
@@ -393,7 +391,7 @@ std::vector<visualization_msgs::Marker> makeFootprintMarkers(double robot_radius
   disc.color = rgba(kFootprintColour);
   auto heading = marker("footprint", 1, visualization_msgs::Marker::ARROW, base_frame, ros::Time());
   heading.frame_locked = true;
-  heading.scale.x = robot_radius;        // length
+  heading.scale.x = robot_radius;         // length
   heading.scale.y = 0.25 * robot_radius;  // shaft width
   heading.scale.z = 0.1 * robot_radius;
   heading.pose.position.z = 0.14;

@@ -7,9 +7,9 @@
 #include <online_coverage/core/backtracking_planner.h>
 #include <online_coverage/ros/tile_colours.h>
 
+#include <std_srvs/Trigger.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <pluginlib/class_loader.hpp>
-#include <std_srvs/Trigger.h>
 
 #include <QComboBox>
 #include <QFormLayout>
@@ -43,14 +43,11 @@ namespace online_coverage
 {
 namespace
 {
-constexpr double kStaleSeconds = 5.0;         //!< wall time after which the status is shown as old
+constexpr double kStaleSeconds = 5.0;  //!< wall time after which the status is shown as old
 const char* const kTopicKey = "Status Topic";
 const char* const kTabKey = "Tab";  //!< the tab shown: "Status" or "Legend"
 
-QString num(double v, int decimals)
-{
-  return QString::number(v, 'f', decimals);
-}
+QString num(double v, int decimals) { return QString::number(v, 'f', decimals); }
 
 QLabel* valueLabel()
 {
@@ -213,10 +210,7 @@ CoveragePanel::~CoveragePanel()
     worker_.join();  // a call waits at most kServiceWaitSeconds for its service, then as long as the nodelet takes
 }
 
-void CoveragePanel::onInitialize()
-{
-  subscribe(topic_);
-}
+void CoveragePanel::onInitialize() { subscribe(topic_); }
 
 void CoveragePanel::load(const rviz::Config& config)
 {
@@ -275,9 +269,8 @@ void CoveragePanel::subscribe(const QString& topic)
   try
   {
     status_sub_ = nh_.subscribe(topic_.toStdString(), 5, &CoveragePanel::onStatus, this);
-    ROS_INFO_STREAM("CoveragePanel: status from " << topic_.toStdString() << ", services "
-                                                  << serviceName("configure") << ", " << serviceName("reset") << ", "
-                                                  << serviceName("snapshot"));
+    ROS_INFO_STREAM("CoveragePanel: status from " << topic_.toStdString() << ", services " << serviceName("configure")
+                                                  << ", " << serviceName("reset") << ", " << serviceName("snapshot"));
     showMessage("", false);
   }
   catch (const ros::Exception& e)  // an invalid topic name
@@ -320,8 +313,8 @@ void CoveragePanel::refresh()
   if (!status)
   {
     state_label_->setText(QString("<i>no status on %1 yet</i>").arg(topic_.toHtmlEscaped()));
-    for (QLabel* l : { coverage_label_, tiles_label_, regions_label_, backtracks_label_, length_label_,
-                       planner_label_, expanded_label_, scans_label_ })
+    for (QLabel* l : { coverage_label_, tiles_label_, regions_label_, backtracks_label_, length_label_, planner_label_,
+                       expanded_label_, scans_label_ })
       l->setText("-");
     return;
   }
@@ -330,7 +323,7 @@ void CoveragePanel::refresh()
   {
     first_status_logged_ = true;
     ROS_INFO_STREAM("CoveragePanel: first status on " << topic_.toStdString() << ": " << s.state << ", "
-                                                     << s.covered_tiles << " tiles covered");
+                                                      << s.covered_tiles << " tiles covered");
   }
   const double age = (ros::WallTime::now() - when).toSec();
   QString colour = "#2a7ab0";
@@ -340,7 +333,8 @@ void CoveragePanel::refresh()
     colour = "#c0392b";
   else if (s.state == online_coverage::CoverageStatus::WAITING)
     colour = "#7f7f7f";
-  QString state = QString("<b><font color='%1'>%2</font></b>").arg(colour, QString::fromStdString(s.state).toHtmlEscaped());
+  QString state =
+      QString("<b><font color='%1'>%2</font></b>").arg(colour, QString::fromStdString(s.state).toHtmlEscaped());
   if (age > kStaleSeconds)
     state += QString(" <font color='#c0392b'>(no status for %1 s)</font>").arg(num(age, 0));
   // Passive mode (bag.launch): the counts are a plan on what was sensed; nothing was driven or covered.
@@ -349,7 +343,8 @@ void CoveragePanel::refresh()
   {
     state += " <i>(plan preview: nothing is driven)</i>";
     coverage_title_->setText("Preview:");
-    coverage_label_->setText(QString("would cover %1 of %2 known reachable tiles").arg(s.covered_tiles).arg(s.known_reachable_tiles));
+    coverage_label_->setText(
+        QString("would cover %1 of %2 known reachable tiles").arg(s.covered_tiles).arg(s.known_reachable_tiles));
     tiles_title_->setText("Tiles planned:");
     tiles_label_->setText(QString("%1 / %2 reachable").arg(s.covered_tiles).arg(s.known_reachable_tiles));
   }
@@ -370,9 +365,9 @@ void CoveragePanel::refresh()
   planner_label_->setToolTip(planner);
   if (planner.startsWith("online_coverage/"))
     planner = planner.mid(16);
-  planner_label_->setText(QString("<b>%1</b>, %2, %3")
-                              .arg(planner.toHtmlEscaped(), QString::fromStdString(s.criterion),
-                                   QString::fromStdString(s.selection)));
+  planner_label_->setText(
+      QString("<b>%1</b>, %2, %3")
+          .arg(planner.toHtmlEscaped(), QString::fromStdString(s.criterion), QString::fromStdString(s.selection)));
   expanded_label_->setText(QString("%1 expanded (peak held %2), %3 s")
                                .arg(static_cast<qulonglong>(s.planner_expanded))
                                .arg(static_cast<qulonglong>(s.planner_peak_held))
@@ -415,9 +410,9 @@ void CoveragePanel::reportLayout()
   const QScreen* screen = win->windowHandle() ? win->windowHandle()->screen() : QGuiApplication::primaryScreen();
   const QRect screen_rect = screen ? screen->geometry() : QRect();
   const bool fits = screen_rect.contains(win->frameGeometry());
-  const std::string summary = "CoveragePanel: Apply button " + text(apply_rect) + " in a " + text(win->frameGeometry()) +
-                              " window on a " + text(screen_rect) + " screen: " +
-                              (apply_whole ? "fully visible" : "cut off") + ", window " +
+  const std::string summary = "CoveragePanel: Apply button " + text(apply_rect) + " in a " +
+                              text(win->frameGeometry()) + " window on a " + text(screen_rect) +
+                              " screen: " + (apply_whole ? "fully visible" : "cut off") + ", window " +
                               (fits ? "fits the screen" : "larger than the screen");
   if (apply_whole && fits)
     ROS_INFO_STREAM(summary);

@@ -31,7 +31,8 @@ bool callService(const std::string& name, Srv& srv, QString* error)
   }
   if (!ros::service::waitForService(name, ros::Duration(kServiceWaitSeconds)))
   {
-    *error = QString("service %1 is not available (is the coverage nodelet running?)").arg(QString::fromStdString(name));
+    *error =
+        QString("service %1 is not available (is the coverage nodelet running?)").arg(QString::fromStdString(name));
     return false;
   }
   if (!ros::service::call(name, srv))
@@ -64,8 +65,8 @@ void CoveragePanel::setPlanners(const QStringList& planners, const QString& curr
 
 void CoveragePanel::showMessage(const QString& text, bool error)
 {
-  message_label_->setText(error ? QString("<font color='#c0392b'>%1</font>").arg(text.toHtmlEscaped()) :
-                                  text.toHtmlEscaped());
+  message_label_->setText(error ? QString("<font color='#c0392b'>%1</font>").arg(text.toHtmlEscaped())
+                                : text.toHtmlEscaped());
   message_label_->setVisible(!text.isEmpty());
 }
 
@@ -94,7 +95,8 @@ bool CoveragePanel::runInWorker(const QString& what, std::function<PanelCallResu
       result.text = e.what();
     }
     // Queued to the GUI thread; the destructor joins this thread first, and Qt drops events of a deleted object.
-    QMetaObject::invokeMethod(this, [this, result] { onCallDone(result); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        this, [this, result] { onCallDone(result); }, Qt::QueuedConnection);
     busy_ = false;
   });
   return true;

@@ -62,7 +62,8 @@ QWidget* makeLegend(std::vector<std::pair<QString, std::vector<QWidget*>>>* rows
   add(0, swatch(Rgba8{ 120, 170, 230, 255 }), "<i>tint: region</i>",
       "covered tiles are tinted by their region (the Regions display, one shade per region)");
   add(1, swatch(kStartColour, true), "S<sub>i</sub> start", "start of region i; its label sits above-left");
-  add(1, swatch(kEndColour, true), "E<sub>i</sub> end", "end of region i, a critical point; its label sits below-right");
+  add(1, swatch(kEndColour, true), "E<sub>i</sub> end",
+      "end of region i, a critical point; its label sits below-right");
   add(1, swatch(kBacktrackColour), "backtrack", "the path from E_i to S_(i+1)");
   add(1, swatch(kBacktrackingPointColour, true), "BL points", "the backtracking points");
   add(1, swatch(kCriticalPointColour, true), "critical", "where the last backtrack started");

@@ -213,8 +213,10 @@ int runDynamic(const DynamicOptions& options, const SensorOptions& sensor, std::
     cli::fail("--dynamic needs the laser sensor (the moving obstacles are seen by its beams)");
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
   out << "## Dynamic scenarios\n\n"
-      << "| scenario | planner | complete | covered / static-free | blocked static-free (explained) | unseen | unreachable | "
-         "collisions: robot into obstacle / obstacle into robot / wall | stops | cleared | lane waits | replans | extra length [m] | "
+      << "| scenario | planner | complete | covered / static-free | blocked static-free (explained) | unseen | "
+         "unreachable | "
+         "collisions: robot into obstacle / obstacle into robot / wall | stops | cleared | lane waits | replans | "
+         "extra length [m] | "
          "extra time [s] | replan median / max [ms] |\n"
       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   int status = 0;
@@ -255,18 +257,20 @@ int runDynamic(const DynamicOptions& options, const SensorOptions& sensor, std::
       const double med = 1e3 * median(rt), max = rt.empty() ? 0.0 : 1e3 * *std::max_element(rt.begin(), rt.end());
       const std::string name = std::filesystem::path(path).stem().string();
       char line[1024];
-      std::snprintf(line, sizeof line,
-                    "| %s | %s | %s | %zu / %zu (%.2f %%) | %zu (%zu) | %zu | %zu | %zu / %zu / %zu | %zu | %zu | %zu | "
-                    "%zu | %+.1f | %+.1f | %.3f / %.3f |\n",
-                    name.c_str(), planner.c_str(), dyn.complete ? "yes" : "NO", dyn.covered, dyn.free_tiles,
-                    dyn.free_tiles ? 100.0 * dyn.covered / dyn.free_tiles : 0.0, dyn.blocked, dyn.blocked_explained,
-                    dyn.unseen, dyn.unreachable, dyn.obstacle_collisions, dyn.struck_while_stopped,
-                    dyn.wall_collisions, dyn.stats.obstacle_stops, dyn.stats.cleared_waits, dyn.stats.lane_waits,
-                    dyn.stats.obstacle_replans, dyn.length - base.length, dyn.seconds - base.seconds, med, max);
+      std::snprintf(
+          line, sizeof line,
+          "| %s | %s | %s | %zu / %zu (%.2f %%) | %zu (%zu) | %zu | %zu | %zu / %zu / %zu | %zu | %zu | %zu | "
+          "%zu | %+.1f | %+.1f | %.3f / %.3f |\n",
+          name.c_str(), planner.c_str(), dyn.complete ? "yes" : "NO", dyn.covered, dyn.free_tiles,
+          dyn.free_tiles ? 100.0 * dyn.covered / dyn.free_tiles : 0.0, dyn.blocked, dyn.blocked_explained, dyn.unseen,
+          dyn.unreachable, dyn.obstacle_collisions, dyn.struck_while_stopped, dyn.wall_collisions,
+          dyn.stats.obstacle_stops, dyn.stats.cleared_waits, dyn.stats.lane_waits, dyn.stats.obstacle_replans,
+          dyn.length - base.length, dyn.seconds - base.seconds, med, max);
       out << line << std::flush;
       if (!options.quiet)
-        std::fprintf(stderr, "%s %s: static %.1f s %.1f m %zu/%zu covered; dynamic %.1f s %.1f m %zu/%zu covered, "
-                             "%zu blocked, %zu obstacle collisions\n",
+        std::fprintf(stderr,
+                     "%s %s: static %.1f s %.1f m %zu/%zu covered; dynamic %.1f s %.1f m %zu/%zu covered, "
+                     "%zu blocked, %zu obstacle collisions\n",
                      name.c_str(), planner.c_str(), base.seconds, base.length, base.covered, base.free_tiles,
                      dyn.seconds, dyn.length, dyn.covered, dyn.free_tiles, dyn.blocked, dyn.obstacle_collisions);
       auto record = [](const Result& r) {

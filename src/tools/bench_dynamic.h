@@ -21,7 +21,7 @@ struct DynamicOptions
   std::string map;               //!< a map for scenarios without `map`
   std::string json;              //!< write the runs here (deterministic: no wall-clock fields)
   bool quiet = false;
-  bool verbose = false;           //!< the executor's events and every collision on stderr (--verbose)
+  bool verbose = false;  //!< the executor's events and every collision on stderr (--verbose)
 };
 
 /**

@@ -31,11 +31,11 @@ struct BenchOptions
   SensorOptions sensor;
   bool fallback = true;
   std::string json;
-  std::string snapshots;  //!< folder for one PNG per run; empty: none
+  std::string snapshots;   //!< folder for one PNG per run; empty: none
   std::string save_state;  //!< folder for one run state per run; empty: none
   bool quiet = false;
-  int repeat = 1;                 //!< repetitions of each configuration
-  double progress_interval = 4.0;  //!< [s] between progress lines during a run
+  int repeat = 1;                    //!< repetitions of each configuration
+  double progress_interval = 4.0;    //!< [s] between progress lines during a run
   std::vector<std::string> dynamic;  //!< --dynamic scenario files
   double wait_for_clear = 10.0;
   bool verbose = false;

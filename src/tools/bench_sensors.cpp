@@ -31,12 +31,12 @@ std::string replaceAll(std::string s, const std::string& from, const std::string
 bool parseSensorFlag(cli::Args& args, SensorOptions& options)
 {
   const std::string a = args.flag();
-  static const std::set<std::string> kFlags = { "--sensor",        "--beams",       "--fov",          "--range",
-                                                "--min-range",     "--noise",       "--angular-noise", "--seed",
-                                                "--voxel",         "--mount-height", "--height-band", "--free-fraction",
-                                                "--save-octomap", "--clear-obstacles", "--obstacle-rule",
-                                                "--prob-hit",      "--prob-miss",   "--hit-offset",
-                                                "--linear-update", "--angular-update" };
+  static const std::set<std::string> kFlags = {
+    "--sensor",      "--beams",         "--fov",          "--range",           "--min-range",
+    "--noise",       "--angular-noise", "--seed",         "--voxel",           "--mount-height",
+    "--height-band", "--free-fraction", "--save-octomap", "--clear-obstacles", "--obstacle-rule",
+    "--prob-hit",    "--prob-miss",     "--hit-offset",   "--linear-update",   "--angular-update"
+  };
   if (!kFlags.count(a))
     return false;
   const std::string v = args.value();
@@ -199,8 +199,8 @@ std::string afterRun(const SensorOptions& options, const Sensor& sensor, const s
   const mapping::LaserSensorStats& s = laser->stats();
   const octomap::OcTree& tree = laser->map().tree();
   log << "  laser: " << s.scans << " scans, " << s.rays << " rays, " << s.skipped_readings << " skipped readings, "
-      << s.rejected_scans << " rejected scans, " << s.suppressed_obstacles << " obstacle readings on covered tiles, " << s.kept_obstacles
-      << " kept obstacles, " << s.filtered_scans << " scans left out by the motion filter; voxel "
+      << s.rejected_scans << " rejected scans, " << s.suppressed_obstacles << " obstacle readings on covered tiles, "
+      << s.kept_obstacles << " kept obstacles, " << s.filtered_scans << " scans left out by the motion filter; voxel "
       << tree.getResolution() << " m; OcTree " << tree.size() << " nodes, " << tree.memoryUsage() / 1024 << " KiB\n";
   // Wall time moves with the machine's load; CPU time (the process's, all threads) is the cost.
   char times[512];

@@ -22,11 +22,11 @@ namespace bench
 /// Sensor selection and its parameters, from the command line.
 struct SensorOptions
 {
-  std::string name = "laser";          //!< laser (default) or neighbours
-  mapping::LaserSensorConfig laser;    //!< the laser, its OcTree and the projection (used by `laser`)
-  std::string save_octomap;            //!< write each run's online OcTree here (.bt); empty: don't
-  bool voxel_given = false;            //!< --voxel was given; otherwise each run's voxel is
-                                       //!< mapping::alignedVoxelSize(tile, grid origin) (at most 0.05 m)
+  std::string name = "laser";        //!< laser (default) or neighbours
+  mapping::LaserSensorConfig laser;  //!< the laser, its OcTree and the projection (used by `laser`)
+  std::string save_octomap;          //!< write each run's online OcTree here (.bt); empty: don't
+  bool voxel_given = false;          //!< --voxel was given; otherwise each run's voxel is
+                                     //!< mapping::alignedVoxelSize(tile, grid origin) (at most 0.05 m)
 };
 
 /// If the current argument is a sensor flag, consumes it and its value and returns true; a bad value is one

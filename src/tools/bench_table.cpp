@@ -68,10 +68,10 @@ void printRunTable(std::ostream& out, const std::vector<RunRecord>& runs)
     out << "| " << mapStem(r.map) << " | " << r.sensor << " | " << toString(r.criterion) << " | "
         << (r.strategy == Strategy::kPaper ? toString(r.selection) : "-") << " | " << toString(r.strategy) << " | "
         << r.planner << " | " << fmt("%.2f", m.coverage_length) << " | " << fmt("%.4f", m.lowerBoundRatio()) << " | "
-        << m.turns << " | " << fmt("%.1f", m.estimatedSeconds(r.tile_size)) << " | "
-        << fmt("%.4f", m.planner_seconds) << " | " << fmt("%.4f", m.total_seconds) << " | " << m.expanded << " | "
-        << m.peak_held << " | " << m.regions << " | " << m.backtracks << " | "
-        << fmt("%.2f %%", 100.0 * m.coverage_rate) << " | " << m.fallback_points << " |\n";
+        << m.turns << " | " << fmt("%.1f", m.estimatedSeconds(r.tile_size)) << " | " << fmt("%.4f", m.planner_seconds)
+        << " | " << fmt("%.4f", m.total_seconds) << " | " << m.expanded << " | " << m.peak_held << " | " << m.regions
+        << " | " << m.backtracks << " | " << fmt("%.2f %%", 100.0 * m.coverage_rate) << " | " << m.fallback_points
+        << " |\n";
   }
   out << "\nest. time = length x tile / " << fmt("%.1f", CoverageMetrics::kEstimateSpeed) << " m/s + turns x (pi/2) / "
       << fmt("%.1f", CoverageMetrics::kEstimateTurnRate)
@@ -116,9 +116,9 @@ void printStrategyComparison(std::ostream& out, const std::vector<RunRecord>& ru
     auto ratio = [](double x, double y) { return y > 0 ? x / y : std::nan(""); };
     out << "| " << mapStem(p->map) << " | " << p->sensor << " | " << toString(p->criterion) << " | " << p->planner
         << " | " << fmt("%.4f", mp.lowerBoundRatio()) << " | " << fmt("%.4f", ma.lowerBoundRatio()) << " | "
-        << fmt("%.3f", ratio(ma.coverage_length, mp.coverage_length)) << " | " << mp.turns << " | " << ma.turns
-        << " | " << fmt("%.3f", ratio(static_cast<double>(ma.turns), static_cast<double>(mp.turns))) << " | "
-        << fmt("%.1f", tp) << " | " << fmt("%.1f", ta) << " | " << fmt("%.3f", ratio(ta, tp)) << " | "
+        << fmt("%.3f", ratio(ma.coverage_length, mp.coverage_length)) << " | " << mp.turns << " | " << ma.turns << " | "
+        << fmt("%.3f", ratio(static_cast<double>(ma.turns), static_cast<double>(mp.turns))) << " | " << fmt("%.1f", tp)
+        << " | " << fmt("%.1f", ta) << " | " << fmt("%.3f", ratio(ta, tp)) << " | "
         << fmt("%.2f %%", 100.0 * ma.coverage_rate) << " |\n";
     lb_p += mp.lowerBoundRatio();
     lb_a += ma.lowerBoundRatio();
@@ -236,8 +236,8 @@ void printPaperComparison(std::ostream& out, const std::vector<RunRecord>& runs,
     const RunRecord& r = runs[k];
     if (r.strategy != Strategy::kPaper)  // Tables 1-3 are the paper's strategy
       continue;
-    by_map[{ mapStem(r.map), std::string(toString(r.criterion)) + (r.selection == Selection::kGeodesic ? "+geodesic" : "") }]
-          [r.planner] = &r;
+    by_map[{ mapStem(r.map), std::string(toString(r.criterion)) +
+                                 (r.selection == Selection::kGeodesic ? "+geodesic" : "") }][r.planner] = &r;
     if (k < times.size())
       times_of[&r] = &times[k];
   }
@@ -275,9 +275,8 @@ void printPaperComparison(std::ostream& out, const std::vector<RunRecord>& runs,
         << (a != planners.end() ? fmt("%.2f", a->second->metrics.coverage_length) : "-") << " | "
         << fmt("%.2f", ms.coverage_length) << " | " << fmt("%.2f", mt.coverage_length) << " | "
         << (paper ? fmt("%.2f", paper->length_astar) : "-") << " | " << (paper ? fmt("%.2f", paper->length_aspt) : "-")
-        << " | " << (paper ? fmt("%.2f", paper->length_twps) : "-") << " | "
-        << spread("%.2f", planner_ratio) << " | " << spread("%.2f", total_ratio) << " | "
-        << spread("%.2f", ratios(ts.cpu_seconds, tt.cpu_seconds)) << " | "
+        << " | " << (paper ? fmt("%.2f", paper->length_twps) : "-") << " | " << spread("%.2f", planner_ratio) << " | "
+        << spread("%.2f", total_ratio) << " | " << spread("%.2f", ratios(ts.cpu_seconds, tt.cpu_seconds)) << " | "
         << (paper ? fmt("%.2f", paper->time_aspt / paper->time_twps) : "-") << " | "
         << fmt("%.2f", div(static_cast<double>(ms.expanded), static_cast<double>(mt.expanded))) << " | "
         << fmt("%.2f", div(static_cast<double>(ms.peak_held), static_cast<double>(mt.peak_held))) << " | "
@@ -300,8 +299,8 @@ void printPaperComparison(std::ostream& out, const std::vector<RunRecord>& runs,
   out << "\nThe paper's claims on these " << maps << " map/criterion pairs:\n"
       << "1. TWPS shorter than A*SPT: held on " << claim1 << " of " << maps << "; A*SPT shorter than A*: held on "
       << claim1b << " of " << maps << ".\n"
-      << "2. TWPS an order of magnitude (10x) faster than A*SPT in total time (median ratio): held on " << claim2 << " of " << maps
-      << ".\n"
+      << "2. TWPS an order of magnitude (10x) faster than A*SPT in total time (median ratio): held on " << claim2
+      << " of " << maps << ".\n"
       << "3. TWPS holds fewer tiles (peak) than A*SPT: held on " << claim3 << " of " << maps << ".\n";
 }
 
@@ -362,8 +361,8 @@ void printImprovements(std::ostream& out, const std::vector<RunRecord>& runs)
     }
     out << "| " << mapStem(r.map) << " | " << toString(r.criterion) << " | " << r.planner << " | "
         << fmt("%.2f", r.metrics.coverage_length) << " | " << fmt("%.2f", geo->metrics.coverage_length) << " | "
-        << fmt("%.2f", r.metrics.backtracking_length) << " | " << fmt("%.2f", geo->metrics.backtracking_length)
-        << " | " << r.metrics.regions << " | " << geo->metrics.regions << " |\n";
+        << fmt("%.2f", r.metrics.backtracking_length) << " | " << fmt("%.2f", geo->metrics.backtracking_length) << " | "
+        << r.metrics.regions << " | " << geo->metrics.regions << " |\n";
     by_planner[r.planner].first += r.metrics.coverage_length;
     by_planner[r.planner].second += geo->metrics.coverage_length;
   }
@@ -376,8 +375,7 @@ void printImprovements(std::ostream& out, const std::vector<RunRecord>& runs)
   }
 }
 
-void printSelectionComparison(std::ostream& out, const std::vector<RunRecord>& runs,
-                              const std::vector<RunTimes>& times)
+void printSelectionComparison(std::ostream& out, const std::vector<RunRecord>& runs, const std::vector<RunTimes>& times)
 {
   // (map, criterion, planner) -> the Eq. 4 and the geodesic run (with their times)
   struct Pair
@@ -422,8 +420,7 @@ void printSelectionComparison(std::ostream& out, const std::vector<RunRecord>& r
     const std::string where = mapStem(p.eq4->map) + " " + p.eq4->planner;
     out << "| " << mapStem(p.eq4->map) << " | " << toString(std::get<1>(key)) << " | " << p.eq4->planner << " | "
         << fmt("%.2f", a) << " | " << fmt("%.2f", b) << " | " << fmt("%+.2f %%", 100.0 * change) << " | "
-        << spread("%.2f", cpu) << " | " << spread("%.2f", wall) << " | " << p.geo->metrics.selection_expanded
-        << " |\n";
+        << spread("%.2f", cpu) << " | " << spread("%.2f", wall) << " | " << p.geo->metrics.selection_expanded << " |\n";
     ++compared;
     if (change > 1e-12)
     {

@@ -52,8 +52,7 @@ double number(const std::string& flag, const std::string& value)
       return v;
   }
   catch (const std::exception&)
-  {
-  }
+  {}
   fail(flag + ": '" + value + "' is not a number");
 }
 

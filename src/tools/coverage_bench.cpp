@@ -178,12 +178,11 @@ struct Configuration
 std::string runLabel(const Configuration& c, int rep, int repeat)
 {
   char label[512];
-  std::snprintf(label, sizeof label, "[%zu/%zu] %s %s %s %s%s%s%s", c.number, c.total,
-                oc::bench::mapStem(c.job.name).c_str(), oc::toString(c.criterion), oc::toString(c.selection),
-                c.planner.c_str(), c.strategy == oc::Strategy::kPaper ? "" : " ",
-                c.strategy == oc::Strategy::kPaper ? "" : oc::toString(c.strategy),
-                repeat > 1 ? (" (repetition " + std::to_string(rep + 1) + "/" + std::to_string(repeat) + ")").c_str()
-                           : "");
+  std::snprintf(
+      label, sizeof label, "[%zu/%zu] %s %s %s %s%s%s%s", c.number, c.total, oc::bench::mapStem(c.job.name).c_str(),
+      oc::toString(c.criterion), oc::toString(c.selection), c.planner.c_str(),
+      c.strategy == oc::Strategy::kPaper ? "" : " ", c.strategy == oc::Strategy::kPaper ? "" : oc::toString(c.strategy),
+      repeat > 1 ? (" (repetition " + std::to_string(rep + 1) + "/" + std::to_string(repeat) + ")").c_str() : "");
   return label;
 }
 
@@ -217,7 +216,7 @@ void publish(oc::RunRecord& run, const Job& job, const Options& opt, std::option
 
 /// Runs one configuration opt.repeat times. @return the first repetition's run (slimmed) and every one's times
 std::pair<oc::RunRecord, oc::bench::RunTimes> runConfiguration(const Configuration& c, const Options& opt,
-                                                                std::optional<oc::bench::RunJsonStream>& json)
+                                                               std::optional<oc::bench::RunJsonStream>& json)
 {
   oc::bench::SensorOptions repeated_sensor = opt.sensor;  // a repetition writes no OctoMap
   repeated_sensor.save_octomap.clear();
@@ -294,8 +293,8 @@ std::pair<oc::RunRecord, oc::bench::RunTimes> runConfiguration(const Configurati
     // A repetition is the same run again: only its times may differ.
     if (this_run.metrics.coverage_length != run.metrics.coverage_length ||
         this_run.metrics.covered_tiles != run.metrics.covered_tiles)
-      std::fprintf(stderr, "%s: warning: differs from the first repetition (length %.2f against %.2f)\n",
-                   label.c_str(), this_run.metrics.coverage_length, run.metrics.coverage_length);
+      std::fprintf(stderr, "%s: warning: differs from the first repetition (length %.2f against %.2f)\n", label.c_str(),
+                   this_run.metrics.coverage_length, run.metrics.coverage_length);
   }
   return { std::move(run), std::move(run_times) };
 }
@@ -361,7 +360,7 @@ int main(int argc, char** argv)
     }
   }
 
-  std::vector<oc::RunRecord> runs;        // without their tiles and waypoints once written (see slim)
+  std::vector<oc::RunRecord> runs;         // without their tiles and waypoints once written (see slim)
   std::vector<oc::bench::RunTimes> times;  // times[k]: runs[k]'s over the repetitions
   const std::size_t total =
       jobs.size() * opt.criteria.size() * opt.selections.size() * opt.planners.size() * opt.strategies.size();

@@ -79,7 +79,8 @@ void BM_Backtracks(benchmark::State& state, std::size_t workload, std::string pl
     }
   }
   state.counters["queries"] = static_cast<double>(w.queries.size());
-  state.counters["expanded/iter"] = benchmark::Counter(static_cast<double>(expanded), benchmark::Counter::kAvgIterations);
+  state.counters["expanded/iter"] =
+      benchmark::Counter(static_cast<double>(expanded), benchmark::Counter::kAvgIterations);
 }
 
 void BM_Coverage(benchmark::State& state, std::size_t workload, std::string planner_name)
@@ -119,7 +120,8 @@ void BM_GridGrowth(benchmark::State& state)
     {
       const int sign = (k % 2 == 0) ? 1 : -1;
       const Eigen::Vector2d p = o0 + Eigen::Vector2d(16.5 + sign * k / 2.0, 16.5 + sign * k / 2.0) * 0.2;
-      m.growToInclude(Eigen::Vector2d(p - Eigen::Vector2d::Constant(0.2)), Eigen::Vector2d(p + Eigen::Vector2d::Constant(0.2)));
+      m.growToInclude(Eigen::Vector2d(p - Eigen::Vector2d::Constant(0.2)),
+                      Eigen::Vector2d(p + Eigen::Vector2d::Constant(0.2)));
       const oc::Tile c = m.worldToTileUnchecked(p);
       for (int dj = -1; dj <= 1; ++dj)
         for (int di = -1; di <= 1; ++di)
@@ -133,8 +135,8 @@ void BM_GridGrowth(benchmark::State& state)
   state.counters["tiles"] = static_cast<double>(size);
   state.counters["copied_per_tile"] = static_cast<double>(copied) / static_cast<double>(size);
   state.counters["growths"] = static_cast<double>(epochs);
-  state.counters["time_per_tile"] =
-      benchmark::Counter(static_cast<double>(size), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["time_per_tile"] = benchmark::Counter(
+      static_cast<double>(size), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 }  // namespace
@@ -162,7 +164,10 @@ int main(int argc, char** argv)
       benchmark::RegisterBenchmark(("BM_Coverage/" + p + "/" + workloads()[w].name).c_str(), BM_Coverage, w, p)
           ->Unit(benchmark::kMillisecond);
     }
-  benchmark::RegisterBenchmark("BM_GridGrowth", BM_GridGrowth)->RangeMultiplier(4)->Range(256, 4096)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_GridGrowth", BM_GridGrowth)
+      ->RangeMultiplier(4)
+      ->Range(256, 4096)
+      ->Unit(benchmark::kMillisecond);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv))
     return 2;

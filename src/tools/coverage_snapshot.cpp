@@ -280,8 +280,8 @@ int main(int argc, char** argv)
       std::fprintf(stderr,
                    "coverage_snapshot: %s: %dx%d tiles, %zu regions, %zu backtracks -> %dx%d px, %ju bytes; render "
                    "median %.1f ms (min %.1f, max %.1f, %zu runs), PNG write %.1f ms\n",
-                   opt.out.c_str(), cols, rows, run.regions.size(), run.backtracks.size(), image.width,
-                   image.height, static_cast<std::uintmax_t>(fs::file_size(opt.out)), render_ms[render_ms.size() / 2],
+                   opt.out.c_str(), cols, rows, run.regions.size(), run.backtracks.size(), image.width, image.height,
+                   static_cast<std::uintmax_t>(fs::file_size(opt.out)), render_ms[render_ms.size() / 2],
                    render_ms.front(), render_ms.back(), render_ms.size(), write_ms);
     }
   }

@@ -170,8 +170,9 @@ int main(int argc, char** argv)
       radius = value("--radius");
     else if (a == "-h" || a == "--help")
     {
-      std::printf("usage: execution_bench [--max-speed 0.5] [--max-turn-rate 2] [--max-accel 1] [--radius 0.1] "
-                  "MAP.yaml...\n");
+      std::printf(
+          "usage: execution_bench [--max-speed 0.5] [--max-turn-rate 2] [--max-accel 1] [--radius 0.1] "
+          "MAP.yaml...\n");
       return 0;
     }
     else if (!a.empty() && a[0] == '-')
@@ -207,8 +208,9 @@ int main(int argc, char** argv)
     for (const Mode mode : { Mode::kStopAndGo, Mode::kPerTile, Mode::kPerLane })
     {
       const Result r = run(truth, radius, motion, mode);
-      std::printf("%-10s %-10s %9.1f %9.1f %6.3f %6.2f%% %6zu %6zu %5zu %5zu%s\n", name.c_str(), modeName(mode), r.seconds, r.ideal, r.ideal > 0 ? r.seconds / r.ideal : 0.0,
-                  100.0 * r.rate, r.unreachable, r.goals, r.turns, r.collisions, r.complete ? "" : "  NOT COMPLETE");
+      std::printf("%-10s %-10s %9.1f %9.1f %6.3f %6.2f%% %6zu %6zu %5zu %5zu%s\n", name.c_str(), modeName(mode),
+                  r.seconds, r.ideal, r.ideal > 0 ? r.seconds / r.ideal : 0.0, 100.0 * r.rate, r.unreachable, r.goals,
+                  r.turns, r.collisions, r.complete ? "" : "  NOT COMPLETE");
       std::fflush(stdout);
       status |= r.complete ? 0 : 1;
     }

@@ -107,7 +107,8 @@ void BM_InsertScan(benchmark::State& state)
     map.insertScan(scans[k++ % scans.size()]);
     map.takeChangedKeys();
   }
-  state.counters["scans_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["scans_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["octree_KiB"] = static_cast<double>(map.tree().memoryUsage()) / 1024.0;
 }
 BENCHMARK(BM_InsertScan)->Unit(benchmark::kMillisecond);

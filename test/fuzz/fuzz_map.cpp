@@ -28,8 +28,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 {
   const bool image = (size >= 2 && data[0] == 'P' && (data[1] == '5' || data[1] == '6')) ||
                      (size >= 4 && std::memcmp(data, "\x89PNG", 4) == 0);
-  const std::string yaml = image ? (oc::fuzzing::workDir() / "image.yaml").string()
-                                 : oc::fuzzing::writeInput("input.yaml", data, size);
+  const std::string yaml =
+      image ? (oc::fuzzing::workDir() / "image.yaml").string() : oc::fuzzing::writeInput("input.yaml", data, size);
   if (image)
     oc::fuzzing::writeInput("input.img", data, size);
   try
@@ -37,7 +37,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     oc::loadGroundTruth(yaml, 0.1);
   }
   catch (const oc::MapLoadError&)
-  {
-  }
+  {}
   return 0;
 }

@@ -19,7 +19,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     oc::generateFromSpec(std::string(reinterpret_cast<const char*>(data), size), 0.2);
   }
   catch (const oc::MapLoadError&)
-  {
-  }
+  {}
   return 0;
 }

@@ -21,7 +21,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     oc::mapping::loadOctomapGroundTruth(path, 0.075, 0.0, 0.5);
   }
   catch (const oc::MapLoadError&)
-  {
-  }
+  {}
   return 0;
 }

@@ -20,7 +20,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     oc::readRunsJson(path);
   }
   catch (const std::runtime_error&)
-  {
-  }
+  {}
   return 0;
 }

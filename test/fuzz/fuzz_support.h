@@ -3,12 +3,12 @@
 
 #include <online_coverage/core/limits.h>
 
+#include <unistd.h>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 namespace online_coverage
 {
@@ -33,8 +33,8 @@ inline const std::filesystem::path& workDir()
 inline std::string writeInput(const std::string& name, const std::uint8_t* data, std::size_t size)
 {
   const std::string path = (workDir() / name).string();
-  std::ofstream(path, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data),
-                                                                static_cast<std::streamsize>(size));
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return path;
 }
 

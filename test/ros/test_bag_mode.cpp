@@ -2,10 +2,10 @@
 // Parameters: ~timeout (wall seconds, 60), ~min_free (tiles), ~min_obstacles (tiles).
 #include <online_coverage/CoverageStatus.h>
 
+#include <geometry_msgs/PoseStamped.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
-#include <geometry_msgs/PoseStamped.h>
 
 TEST(BagMode, BuildsTilesAndAPlanWithoutGoals)
 {
@@ -33,8 +33,8 @@ TEST(BagMode, BuildsTilesAndAPlanWithoutGoals)
   while (ros::ok() && ros::WallTime::now() < end)
   {
     ros::spinOnce();
-    if (status && status->state == online_coverage::CoverageStatus::PASSIVE && status->regions >= 1 && counts(0) + counts(30) >= min_free &&
-        counts(100) >= min_obstacles)
+    if (status && status->state == online_coverage::CoverageStatus::PASSIVE && status->regions >= 1 &&
+        counts(0) + counts(30) >= min_free && counts(100) >= min_obstacles)
       break;
     ros::WallDuration(0.05).sleep();
   }

@@ -1,9 +1,9 @@
 // rostest node: follows a simulated coverage (demo.launch) to completion and checks its topics.
 // Parameters: ~map (the simulated world), ~expected_planner, ~robot_radius (0.1), ~min_rate (0.97),
 // ~timeout (wall seconds, 240), ~max_unreachable (tiles reported unreachable allowed at the end; -1: any),
-// ~scenario: "area" (with ~coverage_polygon: no covered tile outside it), "" (none), "push" (someone else publishes goals to /coverage/goal for ~push_seconds of ROS
-// time, from ~push_at of the ground truth's reachable tiles covered), "pause" (~pause for ~pause_seconds
-// of ROS time at ~push_at, then ~resume, checking the services' answers).
+// ~scenario: "area" (with ~coverage_polygon: no covered tile outside it), "" (none), "push" (someone else publishes
+// goals to /coverage/goal for ~push_seconds of ROS time, from ~push_at of the ground truth's reachable tiles covered),
+// "pause" (~pause for ~pause_seconds of ROS time at ~push_at, then ~resume, checking the services' answers).
 #include <online_coverage/CoverageStatus.h>
 #include <online_coverage/core/coverage_area.h>
 #include <online_coverage/core/map_io.h>
@@ -11,11 +11,11 @@
 #include <online_coverage/ros/tile_colours.h>
 #include <online_coverage/ros/visualization.h>
 
+#include <geometry_msgs/PoseStamped.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
-#include <geometry_msgs/PoseStamped.h>
 #include <std_msgs/UInt32.h>
 #include <std_srvs/Trigger.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -44,7 +44,7 @@ protected:
     {
       const auto number = [](XmlRpc::XmlRpcValue& x) {
         return x.getType() == XmlRpc::XmlRpcValue::TypeInt ? static_cast<double>(static_cast<int>(x))
-                                                            : static_cast<double>(x);
+                                                           : static_cast<double>(x);
       };
       std::vector<Eigen::Vector2d> v;
       for (int k = 0; k < polygon.size(); ++k)
@@ -59,14 +59,14 @@ protected:
                                                     [this](const oc::CoverageStatus::ConstPtr& s) { status_ = s; });
     markers_sub_ = nh_.subscribe<visualization_msgs::MarkerArray>(
         "/coverage/markers", 1, [this](const visualization_msgs::MarkerArray::ConstPtr& m) { markers_ = m; });
-    tiles_sub_ = nh_.subscribe<nav_msgs::OccupancyGrid>("/coverage/tiles", 1,
-                                                        [this](const nav_msgs::OccupancyGrid::ConstPtr& g) { tiles_ = g; });
+    tiles_sub_ = nh_.subscribe<nav_msgs::OccupancyGrid>(
+        "/coverage/tiles", 1, [this](const nav_msgs::OccupancyGrid::ConstPtr& g) { tiles_ = g; });
     path_sub_ = nh_.subscribe<nav_msgs::Path>("/coverage/coverage_path", 1,
                                               [this](const nav_msgs::Path::ConstPtr& p) { coverage_path_ = p; });
     bt_sub_ = nh_.subscribe<nav_msgs::Path>("/coverage/backtracking_path", 1,
                                             [this](const nav_msgs::Path::ConstPtr& p) { backtracking_path_ = p; });
-    collisions_sub_ = nh_.subscribe<std_msgs::UInt32>("/simulated_robot/collisions", 1,
-                                                      [this](const std_msgs::UInt32::ConstPtr& c) { collisions_ = c->data; });
+    collisions_sub_ = nh_.subscribe<std_msgs::UInt32>(
+        "/simulated_robot/collisions", 1, [this](const std_msgs::UInt32::ConstPtr& c) { collisions_ = c->data; });
   }
 
   /// Spins until pred() or the wall timeout.

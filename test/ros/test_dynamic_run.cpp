@@ -8,6 +8,7 @@
 // cannot pass with a scenario that never meets the robot), ~max_blocked (0: tiles reported blocked at the end).
 #include <online_coverage/CoverageStatus.h>
 #include <online_coverage/core/map_io.h>
+#include <online_coverage/core/reachability.h>
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -29,21 +30,22 @@ protected:
     pnh.param("min_stops", min_stops_, 1);
     pnh.param("max_blocked", max_blocked_, 0);
     pnh.param("max_struck", max_struck_, -1);
-    status_sub_ = nh_.subscribe<oc::CoverageStatus>("/coverage/status", 10, [this](const oc::CoverageStatus::ConstPtr& s) {
-      status_ = s;
-      if (s->state != last_state_)
-        ROS_INFO_STREAM("t = " << ros::Time::now().toSec() << " s: " << s->state << ", covered " << s->covered_tiles
-                               << ", blocked " << s->blocked_tiles << ", stops " << s->obstacle_stops << ", replans "
-                               << s->obstacle_replans);
-      last_state_ = s->state;
-    });
-    walls_sub_ = nh_.subscribe<std_msgs::UInt32>("/simulated_robot/collisions", 1,
-                                                 [this](const std_msgs::UInt32::ConstPtr& c) { wall_collisions_ = c->data; });
-    obstacles_sub_ = nh_.subscribe<std_msgs::UInt32>(
-        "/simulated_robot/obstacle_collisions", 1, [this](const std_msgs::UInt32::ConstPtr& c) {
-          obstacle_collisions_ = c->data;
-          obstacle_collisions_seen_ = true;
+    status_sub_ =
+        nh_.subscribe<oc::CoverageStatus>("/coverage/status", 10, [this](const oc::CoverageStatus::ConstPtr& s) {
+          status_ = s;
+          if (s->state != last_state_)
+            ROS_INFO_STREAM("t = " << ros::Time::now().toSec() << " s: " << s->state << ", covered " << s->covered_tiles
+                                   << ", blocked " << s->blocked_tiles << ", stops " << s->obstacle_stops
+                                   << ", replans " << s->obstacle_replans);
+          last_state_ = s->state;
         });
+    walls_sub_ = nh_.subscribe<std_msgs::UInt32>(
+        "/simulated_robot/collisions", 1, [this](const std_msgs::UInt32::ConstPtr& c) { wall_collisions_ = c->data; });
+    obstacles_sub_ = nh_.subscribe<std_msgs::UInt32>("/simulated_robot/obstacle_collisions", 1,
+                                                     [this](const std_msgs::UInt32::ConstPtr& c) {
+                                                       obstacle_collisions_ = c->data;
+                                                       obstacle_collisions_seen_ = true;
+                                                     });
     robot_fault_sub_ = nh_.subscribe<std_msgs::UInt32>(
         "/simulated_robot/robot_obstacle_collisions", 1,
         [this](const std_msgs::UInt32::ConstPtr& c) { robot_fault_collisions_ = c->data; });
@@ -80,10 +82,11 @@ TEST_F(DynamicRunTest, CompletesWithoutCollisionAndCoversEveryFreeTile)
       << "no /simulated_robot/obstacle_collisions: the simulated robot runs without ~obstacles";
   ASSERT_TRUE(waitFor([&] { return status_ && status_->state == "complete"; }, timeout_))
       << "coverage not complete within " << timeout_ << " s; last state "
-      << (status_ ? status_->state + ", covered " + std::to_string(status_->covered_tiles) + " of " +
-                        std::to_string(status_->known_reachable_tiles) + ", stops " +
-                        std::to_string(status_->obstacle_stops) + ", replans " + std::to_string(status_->obstacle_replans)
-                  : std::string("none"));
+      << (status_
+              ? status_->state + ", covered " + std::to_string(status_->covered_tiles) + " of " +
+                    std::to_string(status_->known_reachable_tiles) + ", stops " +
+                    std::to_string(status_->obstacle_stops) + ", replans " + std::to_string(status_->obstacle_replans)
+              : std::string("none"));
   waitFor([] { return false; }, 1.0);  // the collision counters latched last
   const oc::GroundTruth truth = oc::loadGroundTruth(map_, robot_radius_);
   std::size_t reachable = 0;
@@ -93,12 +96,14 @@ TEST_F(DynamicRunTest, CompletesWithoutCollisionAndCoversEveryFreeTile)
                                     << reachable << " free, " << status_->blocked_tiles << " blocked, "
                                     << status_->unreachable_tiles << " unreachable, " << status_->obstacle_stops
                                     << " stops, " << status_->obstacle_replans << " replans, " << obstacle_collisions_
-                                    << " obstacle collisions (" << robot_fault_collisions_ << " driven into by the robot), "
-                                    << wall_collisions_ << " wall collisions");
+                                    << " obstacle collisions (" << robot_fault_collisions_
+                                    << " driven into by the robot), " << wall_collisions_ << " wall collisions");
   EXPECT_EQ(robot_fault_collisions_, 0u) << "the robot drove into a moving obstacle";
   if (max_struck_ >= 0)
+  {
     EXPECT_LE(obstacle_collisions_ - robot_fault_collisions_, static_cast<std::uint32_t>(max_struck_))
         << "a moving obstacle walked into the standing robot";
+  }
   EXPECT_EQ(wall_collisions_, 0u) << "the robot collided with a wall";
   EXPECT_GE(status_->obstacle_stops, static_cast<std::uint32_t>(min_stops_))
       << "the obstacles never stood in the robot's way: the scenario does not test the adaptation";

@@ -7,11 +7,11 @@
 
 #include <gtest/gtest.h>
 
+#include <ros/ros.h>
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <unistd.h>
-#include <ros/ros.h>
 
 #include <cstdio>
 #include <memory>
@@ -37,12 +37,13 @@ Output run(const std::string& cmd)
 
 TEST(RosErrors, UnknownPlannerListsTheAvailableOnes)
 {
-  const Output o = run(std::string("timeout 60 ") + COVERAGE_NODE + " __name:=bad_planner "
+  const Output o = run(std::string("timeout 60 ") + COVERAGE_NODE +
+                       " __name:=bad_planner "
                        "_backtracking_planner:=online_coverage/NoSuchPlanner");
   EXPECT_EQ(o.status, 1) << o.text;
   EXPECT_NE(o.text.find("online_coverage/NoSuchPlanner"), std::string::npos) << o.text;
-  for (const char* name : { "online_coverage/AStar", "online_coverage/AStarSPT", "online_coverage/DStarLite",
-                            "online_coverage/TWPS" })
+  for (const char* name :
+       { "online_coverage/AStar", "online_coverage/AStarSPT", "online_coverage/DStarLite", "online_coverage/TWPS" })
     EXPECT_NE(o.text.find(name), std::string::npos) << name << " not listed in: " << o.text;
 }
 

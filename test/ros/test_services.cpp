@@ -204,7 +204,8 @@ TEST_F(ServicesTest, ACloudMarksWhatItHitsAndIsCounted)
   cloud_pub_.publish(cloud);
   ASSERT_TRUE(waitFor([&] { return status()->scans_inserted > before; }, 30.0)) << "the cloud was not inserted";
   EXPECT_GE(status()->readings_skipped, 1u);  // the NaN point
-  EXPECT_TRUE(waitFor([] { return tileAt(5.1, kRobotY) == 100; }, 10.0)) << "tile at (5.1, 1): " << tileAt(5.1, kRobotY);
+  EXPECT_TRUE(waitFor([] { return tileAt(5.1, kRobotY) == 100; }, 10.0))
+      << "tile at (5.1, 1): " << tileAt(5.1, kRobotY);
 }
 
 TEST_F(ServicesTest, ConfigureRefusesUnknownNamesAndSwitchesThePlanner)
@@ -228,7 +229,8 @@ TEST_F(ServicesTest, ConfigureRefusesUnknownNamesAndSwitchesThePlanner)
   srv.request.criterion = "eq2";
   ASSERT_TRUE(client<oc::Configure>("configure").call(srv));
   EXPECT_TRUE(srv.response.success) << srv.response.message;
-  EXPECT_TRUE(waitFor([] { return status()->planner == "online_coverage/AStar" && status()->criterion == "eq2"; }, 10.0))
+  EXPECT_TRUE(
+      waitFor([] { return status()->planner == "online_coverage/AStar" && status()->criterion == "eq2"; }, 10.0))
       << status()->planner << " " << status()->criterion;
   EXPECT_GT(status()->obstacle_tiles, 0u) << "~configure keeps the map";
 }

@@ -28,7 +28,7 @@ int main(int argc, char** argv)
   if (cols < 10 || rows < 10 || cols > 5000 || rows > 5000 || !(rate > 0.0))
   {
     ROS_FATAL_STREAM("publish_large_run: COLS and ROWS must be 10..5000 and RATE_HZ > 0 (got " << cols << " " << rows
-                                                                                           << " " << rate << ")");
+                                                                                               << " " << rate << ")");
     return 2;
   }
   ros::NodeHandle nh;

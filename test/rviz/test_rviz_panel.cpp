@@ -31,10 +31,7 @@ std::string readFile(const std::filesystem::path& p)
   return ss.str();
 }
 
-bool contains(const std::string& s, const std::string& what)
-{
-  return s.find(what) != std::string::npos;
-}
+bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
 
 std::string lower(std::string s)
 {
@@ -87,9 +84,9 @@ TEST(RvizPanel, LoadsUnderXvfb)
   // The fake publisher (rostopic) needs the generated Python messages: in a fresh workspace catkin's cached
   // test environment sets PYTHONPATH from before they existed.
   const char* pythonpath = std::getenv("PYTHONPATH");
-  const std::string cmd = std::string("PYTHONPATH='") + DEVEL_PYTHONPATH + (pythonpath ? std::string(":") + pythonpath : "") +
-                          "' bash '" + RUN_RVIZ_SCRIPT + "' '" + RVIZ_CONFIG + "' '" + out.string() +
-                          "' 12 >'" + (out / "run.log").string() + "' 2>&1";
+  const std::string cmd = std::string("PYTHONPATH='") + DEVEL_PYTHONPATH +
+                          (pythonpath ? std::string(":") + pythonpath : "") + "' bash '" + RUN_RVIZ_SCRIPT + "' '" +
+                          RVIZ_CONFIG + "' '" + out.string() + "' 12 >'" + (out / "run.log").string() + "' 2>&1";
   std::filesystem::create_directories(out);
   const int rc = std::system(cmd.c_str());
   const std::string run_log = readFile(out / "run.log");

@@ -64,8 +64,8 @@ std::optional<Selection> parseSelection(const std::string& s);
 
 struct CoverageOptions
 {
-  Criterion criterion = Criterion::kEq5;     //!< backtracking-point detection (Eq. 2 or Eq. 5)
-  bool fallback = true;                      //!< use the completeness fallback when Eq. 2/5 find nothing
+  Criterion criterion = Criterion::kEq5;        //!< backtracking-point detection (Eq. 2 or Eq. 5)
+  bool fallback = true;                         //!< use the completeness fallback when Eq. 2/5 find nothing
   Selection selection = Selection::kEuclidean;  //!< Eq. 4 (the paper) or the nearest by path
   /// kPaper: Algorithm 1 with `selection` (Tables 1-3). kAdaptive: strategy.h (ignores `selection`).
   Strategy strategy = Strategy::kPaper;
@@ -175,8 +175,8 @@ public:
   {
     std::vector<Region> regions;
     std::vector<Backtrack> backtracks;
-    Tile robot;                         //!< the engine's robot tile (the last step's target)
-    double heading = 0.0;               //!< [rad], map frame
+    Tile robot;            //!< the engine's robot tile (the last step's target)
+    double heading = 0.0;  //!< [rad], map frame
     bool complete = false;
     std::size_t boustrophedon_steps = 0;
     std::size_t fallback_points = 0;

@@ -188,7 +188,6 @@ private:
   bool apply(int index, TileState s);
   GridShift relayout(int west, int south, int east, int north, bool keep_states);
 
-
   int cols_;
   int rows_;
   Eigen::Vector2d origin_;

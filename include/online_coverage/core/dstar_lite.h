@@ -55,7 +55,7 @@ private:
   void startSearch(const CoverageModel& model, const Tile& goal);
 
   const CoverageModel* model_ = nullptr;
-  std::uint64_t model_id_ = 0;  //!< CoverageModel::instanceId() of the model searched
+  std::uint64_t model_id_ = 0;     //!< CoverageModel::instanceId() of the model searched
   std::uint64_t model_epoch_ = 0;  //!< CoverageModel::layoutEpoch() of the grid searched
   int goal_ = -1;
   int start_ = -1;

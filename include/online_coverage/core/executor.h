@@ -46,13 +46,13 @@ const char* toString(ExecutionState s);
 
 struct ExecutorOptions
 {
-  double robot_radius = 0.1;       //!< [m] the disc whose sweep over a tile centre covers the tile
-  double goal_tolerance = 0.1;     //!< [m] arrival at a goal by distance; in (0, tile side]
-  double progress_timeout = 20.0;  //!< [s] no progress towards the goal for this long fails it
-  bool continuous_lanes = true;    //!< one goal per lane; false: one goal per tile (stop and go)
-  bool wait_for_scan = true;       //!< decide a backtrack only after a scan taken at the critical point
-  int attempts = 2;                //!< tries of one target: the first and one retry
-  int max_reoffers = 2;            //!< how often one unreachable tile is offered again
+  double robot_radius = 0.1;            //!< [m] the disc whose sweep over a tile centre covers the tile
+  double goal_tolerance = 0.1;          //!< [m] arrival at a goal by distance; in (0, tile side]
+  double progress_timeout = 20.0;       //!< [s] no progress towards the goal for this long fails it
+  bool continuous_lanes = true;         //!< one goal per lane; false: one goal per tile (stop and go)
+  bool wait_for_scan = true;            //!< decide a backtrack only after a scan taken at the critical point
+  int attempts = 2;                     //!< tries of one target: the first and one retry
+  int max_reoffers = 2;                 //!< how often one unreachable tile is offered again
   std::size_t max_lane_tiles = 100000;  //!< look-ahead bound along a lane
   /// [s] how long to wait, stopped, for an obstacle that appeared in the way (a person, moved furniture) to
   /// leave before replanning around it; 0: replan at once
@@ -109,12 +109,12 @@ struct ExecutorStats
   double started_at = 0.0;             //!< [s] clock of the first update after the start
   double completed_at = 0.0;           //!< [s] clock of completion (0 while running)
   // A changing world.
-  std::size_t obstacle_stops = 0;    //!< stops because a scan showed an obstacle in the corridor ahead
-  std::size_t cleared_waits = 0;     //!< waits that ended with the way clear again (the goal went on)
-  std::size_t lane_waits = 0;        //!< lanes cut by an obstacle that appeared, waited at
-  std::size_t obstacle_replans = 0;  //!< waits that ran out: the lane or backtrack replanned around the obstacle
+  std::size_t obstacle_stops = 0;     //!< stops because a scan showed an obstacle in the corridor ahead
+  std::size_t cleared_waits = 0;      //!< waits that ended with the way clear again (the goal went on)
+  std::size_t lane_waits = 0;         //!< lanes cut by an obstacle that appeared, waited at
+  std::size_t obstacle_replans = 0;   //!< waits that ran out: the lane or backtrack replanned around the obstacle
   std::size_t redirect_give_ups = 0;  //!< backtrack targets given up after max_redirects replans
-  std::size_t borrowed_tiles = 0;    //!< traversable tiles marked obstacle for a replanning (given back once seen clear)
+  std::size_t borrowed_tiles = 0;  //!< traversable tiles marked obstacle for a replanning (given back once seen clear)
   std::vector<double> replan_seconds;  //!< [s] computing time of each replanning after a wait (wall clock)
 };
 
@@ -206,9 +206,9 @@ private:
   };
   struct Lane
   {
-    Tile next;        //!< the tile the loop moves to next
-    Tile end;         //!< the farthest tile of the lane
-    Tile direction;   //!< unit step
+    Tile next;       //!< the tile the loop moves to next
+    Tile end;        //!< the farthest tile of the lane
+    Tile direction;  //!< unit step
   };
 
   void begin(const Pose2D& pose, double now);
@@ -264,7 +264,7 @@ private:
   bool cancel_pending_ = false;
   bool resume_pending_ = false;
   std::optional<MotionGoal> goal_;
-  std::optional<MotionGoal> held_;  //!< the goal withdrawn by pause()
+  std::optional<MotionGoal> held_;                                  //!< the goal withdrawn by pause()
   std::optional<std::pair<std::uint64_t, MotionOutcome>> pending_;  //!< an outcome of goal_ not yet handled
   std::optional<double> success_since_;  //!< when a "succeeded" of a lane whose next tile is unswept came
   std::uint64_t next_id_ = 1;
@@ -305,14 +305,14 @@ private:
     int clear_scans = 0;  //!< consecutive scans that passed through the tile without a hit in it
   };
   std::optional<LiveScan> live_;
-  std::optional<double> blocked_since_;    //!< stopped for a hit in the corridor since then
-  std::optional<MotionGoal> blocked_goal_;  //!< the goal withdrawn for it
+  std::optional<double> blocked_since_;                     //!< stopped for a hit in the corridor since then
+  std::optional<MotionGoal> blocked_goal_;                  //!< the goal withdrawn for it
   std::pair<double, double> blocked_progress_{ 0.0, 0.0 };  //!< its last_progress_ and best_distance_ then
-  std::optional<double> lane_wait_since_;  //!< waiting at a lane cut by an appeared obstacle since then
-  std::optional<Tile> lane_direction_;     //!< direction of the last lane goal
+  std::optional<double> lane_wait_since_;   //!< waiting at a lane cut by an appeared obstacle since then
+  std::optional<Tile> lane_direction_;      //!< direction of the last lane goal
   std::optional<double> final_wait_since_;  //!< waiting before completion for appeared obstacles to leave
   bool final_waited_ = false;
-  bool replan_timing_ = false;  //!< time the next lane update: it replans after a wait at a cut
+  bool replan_timing_ = false;                //!< time the next lane update: it replans after a wait at a cut
   std::unordered_map<int, double> appeared_;  //!< tile index -> when it turned from free/covered to obstacle
   std::unordered_map<int, int> waited_;       //!< tile index -> lane waits spent on it while blocked
   std::unordered_map<int, Borrowed> borrowed_;

@@ -31,9 +31,9 @@ enum class MapMode
 /// The map_server YAML.
 struct MapMetadata
 {
-  std::string yaml_path;            //!< the YAML file as given
-  std::string image_path;           //!< the image, resolved relative to the YAML's folder
-  double resolution = 0.0;          //!< [m/pixel]
+  std::string yaml_path;              //!< the YAML file as given
+  std::string image_path;             //!< the image, resolved relative to the YAML's folder
+  double resolution = 0.0;            //!< [m/pixel]
   Eigen::Vector3d origin{ 0, 0, 0 };  //!< map-frame pose of the lower-left pixel [m, m, rad]
   bool negate = false;
   double occupied_thresh = 0.65;

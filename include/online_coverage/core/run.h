@@ -20,20 +20,20 @@ namespace online_coverage
 /// The metrics of a run (lengths in tiles, times in seconds); the JSON `metrics` object.
 struct CoverageMetrics
 {
-  double coverage_length = 0.0;      //!< boustrophedon + backtracking [tiles]
+  double coverage_length = 0.0;       //!< boustrophedon + backtracking [tiles]
   double boustrophedon_length = 0.0;  //!< boustrophedon steps [tiles]
-  double backtracking_length = 0.0;  //!< sum of backtrack polylines [tiles]
+  double backtracking_length = 0.0;   //!< sum of backtrack polylines [tiles]
   std::size_t regions = 0;
   std::size_t backtracks = 0;
   std::size_t covered_tiles = 0;
-  std::size_t reachable_tiles = 0;  //!< ground-truth free tiles 4-connected to the start
-  double coverage_rate = 0.0;       //!< covered reachable tiles / reachable tiles
-  std::size_t expanded = 0;         //!< tiles expanded by the planner, summed over backtracks
-  std::size_t peak_held = 0;        //!< the planner's peak tiles held, the largest over backtracks
-  double planner_seconds = 0.0;     //!< planner time, summed
-  double total_seconds = 0.0;       //!< wall time of the whole run
-  std::size_t turns = 0;            //!< heading changes of the whole path
-  std::size_t fallback_points = 0;  //!< backtracks whose target only the completeness fallback found
+  std::size_t reachable_tiles = 0;     //!< ground-truth free tiles 4-connected to the start
+  double coverage_rate = 0.0;          //!< covered reachable tiles / reachable tiles
+  std::size_t expanded = 0;            //!< tiles expanded by the planner, summed over backtracks
+  std::size_t peak_held = 0;           //!< the planner's peak tiles held, the largest over backtracks
+  double planner_seconds = 0.0;        //!< planner time, summed
+  double total_seconds = 0.0;          //!< wall time of the whole run
+  std::size_t turns = 0;               //!< heading changes of the whole path
+  std::size_t fallback_points = 0;     //!< backtracks whose target only the completeness fallback found
   std::size_t unreachable_points = 0;  //!< candidates dropped because no path reached them
   std::size_t unreachable_tiles = 0;   //!< reachable tiles the robot failed to reach (executor), not covered
   std::size_t selection_expanded = 0;  //!< tiles the geodesic selection expanded (0 for Eq. 4)

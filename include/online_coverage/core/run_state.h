@@ -40,29 +40,29 @@ public:
 /// Everything needed to continue a run.
 struct RunState
 {
-  std::string map;              //!< the map file or topic the run came from ("ros:/map", a YAML, "generated:...")
-  std::string frame = "map";    //!< the map frame of the grid and the robot pose
-  std::string planner;          //!< planner name (short or pluginlib)
+  std::string map;            //!< the map file or topic the run came from ("ros:/map", a YAML, "generated:...")
+  std::string frame = "map";  //!< the map frame of the grid and the robot pose
+  std::string planner;        //!< planner name (short or pluginlib)
   std::string sensor = "neighbours";
   Criterion criterion = Criterion::kEq5;
   Selection selection = Selection::kEuclidean;
-  bool fallback = true;         //!< the completeness fallback
-  double robot_radius = 0.1;    //!< [m]
+  bool fallback = true;       //!< the completeness fallback
+  double robot_radius = 0.1;  //!< [m]
 
-  int cols = 0;                            //!< grid size [tiles]
-  int rows = 0;                            //!< grid size [tiles]
-  Eigen::Vector2d origin{ 0, 0 };          //!< map-frame corner of tile (0, 0) [m]
-  double tile_size = 0.2;                  //!< tile side [m]
-  std::vector<TileState> tiles;            //!< cols * rows states, tile (i, j) at j * cols + i
+  int cols = 0;                    //!< grid size [tiles]
+  int rows = 0;                    //!< grid size [tiles]
+  Eigen::Vector2d origin{ 0, 0 };  //!< map-frame corner of tile (0, 0) [m]
+  double tile_size = 0.2;          //!< tile side [m]
+  std::vector<TileState> tiles;    //!< cols * rows states, tile (i, j) at j * cols + i
 
-  Tile start;                              //!< S_1
-  OnlineCoverage::Progress progress;       //!< regions, backtracks, robot tile, counters
-  CoverageMetrics metrics;                 //!< at the time of the save
-  std::optional<Pose2D> robot_pose;        //!< the robot's last known pose [m, m, rad], if any
+  Tile start;                         //!< S_1
+  OnlineCoverage::Progress progress;  //!< regions, backtracks, robot tile, counters
+  CoverageMetrics metrics;            //!< at the time of the save
+  std::optional<Pose2D> robot_pose;   //!< the robot's last known pose [m, m, rad], if any
 
-  std::string octomap;                     //!< file name of the .bt beside the manifest; empty: none
-  std::uint64_t octomap_bytes = 0;         //!< its size [bytes]
-  std::string octomap_checksum;            //!< its checksum ("fnv1a64:<16 hex digits>")
+  std::string octomap;              //!< file name of the .bt beside the manifest; empty: none
+  std::uint64_t octomap_bytes = 0;  //!< its size [bytes]
+  std::string octomap_checksum;     //!< its checksum ("fnv1a64:<16 hex digits>")
 };
 
 /// The grid a state must fit when it is resumed (from the nodelet's parameters).
@@ -104,9 +104,9 @@ RunState runStateFromJson(const std::string& text, const std::string& where);
 /// What saveRunState wrote.
 struct RunStateFiles
 {
-  std::string manifest;      //!< path of state.json
-  std::string octomap;       //!< path of the .bt (empty: none)
-  std::uint64_t bytes = 0;   //!< manifest + .bt [bytes]
+  std::string manifest;     //!< path of state.json
+  std::string octomap;      //!< path of the .bt (empty: none)
+  std::uint64_t bytes = 0;  //!< manifest + .bt [bytes]
 };
 
 /**

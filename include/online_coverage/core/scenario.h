@@ -31,8 +31,8 @@ public:
 struct MovingDisc
 {
   std::string name;
-  double radius = 0.25;  //!< [m], > 0
-  double speed = 0.5;    //!< [m/s], >= 0 (0: stands at the first waypoint)
+  double radius = 0.25;     //!< [m], > 0
+  double speed = 0.5;       //!< [m/s], >= 0 (0: stands at the first waypoint)
   double start_time = 0.0;  //!< [s] stands at the first waypoint until then
   /// The polyline walked, closed: after the last vertex it walks back to the first. A random walk is stored
   /// here too (generated at load time from its seed, then walked forth and back: still closed).
@@ -50,8 +50,8 @@ struct MovingDisc
 struct Furniture
 {
   std::string name;
-  Eigen::Vector2d min{ 0, 0 }, max{ 0, 0 };  //!< [m], map frame
-  double appear_at = 0.0;                    //!< [s]
+  Eigen::Vector2d min{ 0, 0 }, max{ 0, 0 };                       //!< [m], map frame
+  double appear_at = 0.0;                                         //!< [s]
   double disappear_at = std::numeric_limits<double>::infinity();  //!< [s]
 
   bool present(double t) const { return t >= appear_at && t < disappear_at; }
@@ -114,8 +114,8 @@ struct ObstacleSnapshot
  */
 struct Scenario
 {
-  std::string file;      //!< where it was loaded from
-  std::string map;       //!< the map path (resolved against the file's folder), empty if not given
+  std::string file;  //!< where it was loaded from
+  std::string map;   //!< the map path (resolved against the file's folder), empty if not given
   double duration = 3600.0;
   std::vector<MovingDisc> discs;
   std::vector<Furniture> furniture;

@@ -62,13 +62,13 @@ constexpr bool isBlockedForTau(TileState s)
 ///   v5 v  v1
 ///   v6 v7 v8
 /// kNeighbourOffsets[k - 1] is the offset of v_k.
-constexpr std::array<Tile, 8> kNeighbourOffsets = { { { 1, 0 },     // v1 E
-                                                      { 1, 1 },     // v2 NE
-                                                      { 0, 1 },     // v3 N
-                                                      { -1, 1 },    // v4 NW
-                                                      { -1, 0 },    // v5 W
-                                                      { -1, -1 },   // v6 SW
-                                                      { 0, -1 },    // v7 S
+constexpr std::array<Tile, 8> kNeighbourOffsets = { { { 1, 0 },       // v1 E
+                                                      { 1, 1 },       // v2 NE
+                                                      { 0, 1 },       // v3 N
+                                                      { -1, 1 },      // v4 NW
+                                                      { -1, 0 },      // v5 W
+                                                      { -1, -1 },     // v6 SW
+                                                      { 0, -1 },      // v7 S
                                                       { 1, -1 } } };  // v8 SE
 
 /// Boustrophedon motion priority (Algorithm 1): north, south, east, west.

@@ -19,14 +19,14 @@ namespace mapping
 /// Parameters of the simulated scanner; defaults are the benchmark's (`coverage_bench --sensor laser`).
 struct LaserConfig
 {
-  int beams = 360;                         //!< beams per scan, >= 1
+  int beams = 360;                            //!< beams per scan, >= 1
   double fov = 2.0 * 3.14159265358979323846;  //!< field of view [rad], (0, 2 pi], centred on the heading
-  double min_range = 0.05;                 //!< shortest valid range [m], >= 0
-  double max_range = 8.0;                  //!< longest range [m], > min_range; no return reads exactly max_range
-  double angular_noise = 0.0;              //!< standard deviation of the beam direction error [rad], >= 0
-  double range_noise = 0.0;                //!< standard deviation of the range error of a hit [m], >= 0
-  std::uint32_t seed = 1;                  //!< seed of the noise generator
-  double mount_height = 0.15;              //!< height of the scan plane above the floor [m]
+  double min_range = 0.05;                    //!< shortest valid range [m], >= 0
+  double max_range = 8.0;                     //!< longest range [m], > min_range; no return reads exactly max_range
+  double angular_noise = 0.0;                 //!< standard deviation of the beam direction error [rad], >= 0
+  double range_noise = 0.0;                   //!< standard deviation of the range error of a hit [m], >= 0
+  std::uint32_t seed = 1;                     //!< seed of the noise generator
+  double mount_height = 0.15;                 //!< height of the scan plane above the floor [m]
 
   /// @throws std::invalid_argument naming the field at fault
   void validate() const;
@@ -43,12 +43,12 @@ struct LaserConfig
  */
 struct LaserScan
 {
-  Pose2D pose;                  //!< robot pose in the map frame [m, m, rad]
-  double mount_height = 0.15;   //!< [m]
-  double min_range = 0.05;      //!< [m]
-  double max_range = 8.0;       //!< [m]
-  std::vector<double> angles;   //!< beam angles in the sensor frame [rad]
-  std::vector<double> ranges;   //!< measured ranges [m], one per angle
+  Pose2D pose;                 //!< robot pose in the map frame [m, m, rad]
+  double mount_height = 0.15;  //!< [m]
+  double min_range = 0.05;     //!< [m]
+  double max_range = 8.0;      //!< [m]
+  std::vector<double> angles;  //!< beam angles in the sensor frame [rad]
+  std::vector<double> ranges;  //!< measured ranges [m], one per angle
 
   std::size_t size() const { return ranges.size(); }
   /// End point of beam k in the sensor frame [m].
@@ -70,7 +70,8 @@ public:
   /// From a ground truth's occupancy image and metadata (resolution, origin).
   explicit RayCastGrid(const GroundTruth& truth);
   /// From an explicit bitmap, blocked[row * width + col] with row 0 south (tests).
-  RayCastGrid(int width, int height, double resolution, const Eigen::Vector2d& origin, std::vector<std::uint8_t> blocked);
+  RayCastGrid(int width, int height, double resolution, const Eigen::Vector2d& origin,
+              std::vector<std::uint8_t> blocked);
 
   /// Whether the map-frame point lies on the grid.
   bool inside(double x, double y) const;

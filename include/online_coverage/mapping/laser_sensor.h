@@ -50,9 +50,9 @@ struct LaserSensorStats
   double projection_seconds = 0.0;       //!< incremental projection and model update [s]
   // CPU time beside the wall times above, which move with the machine's load: the process's CPU time (all
   // its threads) over each call, so that work handed to other threads counts too.
-  double raycast_cpu_seconds = 0.0;      //!< simulating the scans, CPU [s]
-  double mapping_seconds = 0.0;          //!< insertScan() whole: insertion + projection + model update [s]
-  double mapping_cpu_seconds = 0.0;      //!< the same, CPU [s]
+  double raycast_cpu_seconds = 0.0;  //!< simulating the scans, CPU [s]
+  double mapping_seconds = 0.0;      //!< insertScan() whole: insertion + projection + model update [s]
+  double mapping_cpu_seconds = 0.0;  //!< the same, CPU [s]
 };
 
 /**

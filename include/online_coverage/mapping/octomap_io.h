@@ -35,8 +35,8 @@ bool isOctomapPath(const std::string& path);
  * yaml_path and image_path. @throws MapLoadError for an empty tree, an empty band, or a slice of more than
  * LoadLimits::max_pixels pixels (checked before allocating)
  */
-void sliceOcTree(const octomap::OcTree& tree, double z_min, double z_max, const std::string& name, MapMetadata& metadata,
-                 OccupancyImage& image, double align = 0.0);
+void sliceOcTree(const octomap::OcTree& tree, double z_min, double z_max, const std::string& name,
+                 MapMetadata& metadata, OccupancyImage& image, double align = 0.0);
 
 /**
  * An OctoMap file as a ground-truth world: readOcTree, sliceOcTree at the band, then the core's tiling

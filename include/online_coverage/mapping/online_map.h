@@ -55,13 +55,13 @@ struct OnlineMapConfig
 /// What one insertion did.
 struct InsertStats
 {
-  std::size_t hits = 0;             //!< beams inserted with an occupied end point
-  std::size_t no_returns = 0;       //!< max-range beams inserted as free space only
-  std::size_t skipped = 0;          //!< invalid readings skipped (NaN, inf, out of [min, max] range, bad scan)
-  bool scan_rejected = false;       //!< the whole scan was rejected (zero beams, non-finite pose, size mismatch)
-  std::size_t changed_voxels = 0;   //!< voxels created or flipped between free and occupied
-  std::size_t clipped = 0;          //!< beams cut short by max_range or the extent (free space only)
-  bool memory_full = false;         //!< not inserted: the tree had reached max_memory_mb
+  std::size_t hits = 0;            //!< beams inserted with an occupied end point
+  std::size_t no_returns = 0;      //!< max-range beams inserted as free space only
+  std::size_t skipped = 0;         //!< invalid readings skipped (NaN, inf, out of [min, max] range, bad scan)
+  bool scan_rejected = false;      //!< the whole scan was rejected (zero beams, non-finite pose, size mismatch)
+  std::size_t changed_voxels = 0;  //!< voxels created or flipped between free and occupied
+  std::size_t clipped = 0;         //!< beams cut short by max_range or the extent (free space only)
+  bool memory_full = false;        //!< not inserted: the tree had reached max_memory_mb
 };
 
 /**
@@ -201,7 +201,7 @@ private:
   bool clipToExtent(const octomap::point3d& origin, octomap::point3d& start, octomap::point3d& end, bool& hit) const;
   void refreshMemory(bool force);
 
-  std::vector<Beam> beams_;     //!< scratch: the valid beams of a scan
+  std::vector<Beam> beams_;  //!< scratch: the valid beams of a scan
   /// Marks a key of this scan in marks_ (the window) or the key sets; @return false when it was marked before.
   bool markFree(const octomap::OcTreeKey& k);
   bool markHit(const octomap::OcTreeKey& k);
@@ -222,7 +222,7 @@ private:
   std::size_t skipped_updates_ = 0;
   octomap::KeyRay ray_;
   std::size_t memory_bytes_ = 0;
-  std::size_t counted_size_ = 0;  //!< tree size at the last memory count
+  std::size_t counted_size_ = 0;   //!< tree size at the last memory count
   std::size_t counted_bytes_ = 0;  //!< memoryUsage() at the last count
   bool memory_full_ = false;
   std::size_t scans_ = 0;

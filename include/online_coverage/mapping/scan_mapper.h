@@ -45,8 +45,8 @@ struct ScanMapperConfig
   /// when a tile of the 3 x 3 tiles around the robot is neither covered nor an obstacle: the filter acts only
   /// where the robot has been (backtracks through covered space). A free tile not covered yet is where the
   /// robot may step next, and a nearer scan may still find an obstacle in it (filtering everywhere let the
-  /// robot into three ground-truth obstacle tiles of map3). Both 0 (the default): every scan is inserted. A scan filtered out is
-  /// counted (ScanMapperStats::filtered_scans) and changes nothing. Point clouds are never filtered.
+  /// robot into three ground-truth obstacle tiles of map3). Both 0 (the default): every scan is inserted. A scan
+  /// filtered out is counted (ScanMapperStats::filtered_scans) and changes nothing. Point clouds are never filtered.
   double linear_update = 0.0;
   double angular_update = 0.0;
 
@@ -137,10 +137,10 @@ private:
   ScanMapperStats stats_;
   std::vector<std::uint8_t> pending_;  //!< per tile: an obstacle of M the projection calls free
   std::size_t pending_count_ = 0;
-  std::vector<int> touched_;           //!< scratch
+  std::vector<int> touched_;             //!< scratch
   std::optional<Pose2D> last_inserted_;  //!< the pose of the last planar scan inserted (motion filter)
-  std::uint64_t followed_model_ = 0;   //!< CoverageModel::instanceId() of the model the projection follows
-  std::uint64_t followed_epoch_ = 0;   //!< its layoutEpoch() when the projection last matched its grid
+  std::uint64_t followed_model_ = 0;     //!< CoverageModel::instanceId() of the model the projection follows
+  std::uint64_t followed_epoch_ = 0;     //!< its layoutEpoch() when the projection last matched its grid
 };
 
 }  // namespace mapping

@@ -39,8 +39,8 @@ ObstacleRule parseObstacleRule(const std::string& name);
 /// A voxel size for a tile grid, see alignedVoxelSize().
 struct VoxelChoice
 {
-  double resolution = 0.0;  //!< voxel side [m]
-  int per_tile = 0;         //!< voxels per tile side (tile_size = per_tile x resolution when they divide it)
+  double resolution = 0.0;      //!< voxel side [m]
+  int per_tile = 0;             //!< voxels per tile side (tile_size = per_tile x resolution when they divide it)
   bool origin_aligned = false;  //!< the grid origin lies on a voxel boundary of the OcTree (keys from 0)
 };
 
@@ -59,9 +59,9 @@ VoxelChoice alignedVoxelSize(double tile_size, const Eigen::Vector2d& origin, do
 /// The rule of the projection.
 struct ProjectionConfig
 {
-  double z_min = 0.0;           //!< bottom of the robot's height band [m]
-  double z_max = 0.5;           //!< top of the robot's height band [m], >= z_min
-  double free_fraction = 1.0;   //!< share of a tile's cells that must be known free, in (0, 1]
+  double z_min = 0.0;                                  //!< bottom of the robot's height band [m]
+  double z_max = 0.5;                                  //!< top of the robot's height band [m], >= z_min
+  double free_fraction = 1.0;                          //!< share of a tile's cells that must be known free, in (0, 1]
   ObstacleRule obstacle_rule = ObstacleRule::kCentre;  //!< see TileProjection
 
   /// @throws std::invalid_argument naming the field at fault
@@ -108,7 +108,7 @@ public:
   /// A tile whose class changed in update().
   struct Change
   {
-    int index;           //!< linear tile index j * cols + i
+    int index;  //!< linear tile index j * cols + i
     TileClass before;
     TileClass after;
   };
@@ -173,7 +173,8 @@ private:
   ProjectionConfig config_;
   unsigned kz_lo_ = 1;  //!< band keys [kz_lo_, kz_hi_]; empty when lo > hi
   unsigned kz_hi_ = 0;
-  std::vector<unsigned> kx_lo_, kx_hi_;  //!< keys of the cells centred in each tile column (inclusive; empty when lo > hi)
+  std::vector<unsigned> kx_lo_,
+      kx_hi_;  //!< keys of the cells centred in each tile column (inclusive; empty when lo > hi)
   std::vector<unsigned> ky_lo_, ky_hi_;
   std::vector<unsigned> ox_lo_, ox_hi_;  //!< keys of the cells overlapping each tile column (inclusive)
   std::vector<unsigned> oy_lo_, oy_hi_;

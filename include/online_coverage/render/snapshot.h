@@ -99,14 +99,14 @@ TileGrid gridFromModel(const CoverageModel& model);
 /// What a snapshot shows, and how large it is.
 struct SnapshotOptions
 {
-  int width = 1200;          //!< image width [px], 200..16000; the height follows the map's aspect
-  std::string title;         //!< title line; empty: "<map> | <planner> | <criterion> | length, regions, coverage"
-  bool show_labels = true;   //!< "S1", "E1", ... next to the markers (when tiles are at least 4 px)
-  bool show_lanes = true;    //!< the boustrophedon lanes (when tiles are at least 2.5 px)
+  int width = 1200;             //!< image width [px], 200..16000; the height follows the map's aspect
+  std::string title;            //!< title line; empty: "<map> | <planner> | <criterion> | length, regions, coverage"
+  bool show_labels = true;      //!< "S1", "E1", ... next to the markers (when tiles are at least 4 px)
+  bool show_lanes = true;       //!< the boustrophedon lanes (when tiles are at least 2.5 px)
   bool show_backtracks = true;  //!< backtracking paths and their waypoints
-  bool show_grid = true;     //!< faint tile borders (when tiles are at least 8 px)
-  bool show_legend = true;   //!< scale bar and legend under the map (the scale bar is always drawn)
-  int supersampling = 2;     //!< render at this factor and box-filter down (1 = off), 1..4
+  bool show_grid = true;        //!< faint tile borders (when tiles are at least 8 px)
+  bool show_legend = true;      //!< scale bar and legend under the map (the scale bar is always drawn)
+  int supersampling = 2;        //!< render at this factor and box-filter down (1 = off), 1..4
   /// A TrueType font; empty: $ONLINE_COVERAGE_FONT, then the search path of findFont().
   std::string font_path;
   /// Receives warnings (no font found: the snapshot is drawn without text). Empty: written to stderr.
@@ -132,9 +132,9 @@ struct SnapshotLayout
 {
   int width = 0;
   int height = 0;
-  double map_left = 0.0;    //!< left edge of tile column 0
-  double map_top = 0.0;     //!< top edge of tile row rows-1
-  double tile_px = 0.0;     //!< side of a tile
+  double map_left = 0.0;  //!< left edge of tile column 0
+  double map_top = 0.0;   //!< top edge of tile row rows-1
+  double tile_px = 0.0;   //!< side of a tile
   int cols = 0;
   int rows = 0;
   double title_px = 0.0;    //!< title font size

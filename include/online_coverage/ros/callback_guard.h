@@ -33,9 +33,9 @@ bool guardCallback(const char* name, const char* what, Body&& body) noexcept
     error = "an unknown exception";
   }
   static std::atomic<long long> last_ms{ -1000000 };  // one per callback (each body is its own type)
-  const long long now_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
-                               std::chrono::steady_clock::now().time_since_epoch())
-                               .count();
+  const long long now_ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now().time_since_epoch())
+          .count();
   if (now_ms - last_ms.load() >= 5000)
   {
     last_ms = now_ms;

@@ -7,12 +7,12 @@
 #include <online_coverage/core/executor.h>
 #include <online_coverage/mapping/laser_scanner.h>
 
-#include <Eigen/Geometry>
 #include <geometry_msgs/Polygon.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <Eigen/Geometry>
 
 #include <cstddef>
 #include <optional>

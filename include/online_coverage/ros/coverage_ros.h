@@ -14,12 +14,11 @@
 #include <online_coverage/mapping/scan_mapper.h>
 
 #include <actionlib/client/simple_action_client.h>
-#include <message_filters/subscriber.h>
 #include <geometry_msgs/PolygonStamped.h>
 #include <geometry_msgs/PoseStamped.h>
+#include <message_filters/subscriber.h>
 #include <move_base_msgs/MoveBaseAction.h>
 #include <nav_msgs/OccupancyGrid.h>
-#include <pluginlib/class_loader.hpp>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
@@ -28,6 +27,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/message_filter.h>
 #include <tf2_ros/transform_listener.h>
+#include <pluginlib/class_loader.hpp>
 
 #include <Eigen/Core>
 
@@ -37,9 +37,9 @@
 #include <functional>
 #include <memory>
 #include <mutex>
-#include <thread>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace online_coverage
@@ -48,10 +48,10 @@ namespace online_coverage
 struct CoverageRosParams
 {
   std::string backtracking_planner = "online_coverage/TWPS";  //!< pluginlib name of the planner
-  double robot_radius = 0.1;          //!< [m]; tiles are 2 x robot_radius
-  std::string criterion = "eq5";      //!< eq2 | eq5
-  std::string selection = "euclidean";  //!< euclidean (Eq. 4) | geodesic
-  std::string strategy = "adaptive";    //!< adaptive (the default) | paper (Algorithm 1 + Eq. 4/5, Tables 1-3)
+  double robot_radius = 0.1;                                  //!< [m]; tiles are 2 x robot_radius
+  std::string criterion = "eq5";                              //!< eq2 | eq5
+  std::string selection = "euclidean";                        //!< euclidean (Eq. 4) | geodesic
+  std::string strategy = "adaptive";  //!< adaptive (the default) | paper (Algorithm 1 + Eq. 4/5, Tables 1-3)
   bool fallback = true;               //!< completeness fallback
   /// Map-frame point on a tile corner [m]: tile boundaries lie on multiples of the tile size from it ([]: the
   /// map frame's origin). With ~grid_size, the corner of tile (0, 0).
@@ -64,45 +64,45 @@ struct CoverageRosParams
   bool growing() const { return grid_size.empty(); }
   std::string map_frame = "map";
   std::string base_frame = "base_link";
-  std::string scan_topic = "scan";    //!< sensor_msgs/LaserScan (empty: none)
-  std::string cloud_topic = "";       //!< sensor_msgs/PointCloud2 (empty: none)
-  std::string prior_topic = "";       //!< nav_msgs/OccupancyGrid prior (empty: none), e.g. "map"
+  std::string scan_topic = "scan";  //!< sensor_msgs/LaserScan (empty: none)
+  std::string cloud_topic = "";     //!< sensor_msgs/PointCloud2 (empty: none)
+  std::string prior_topic = "";     //!< nav_msgs/OccupancyGrid prior (empty: none), e.g. "map"
   /// [m]; 0: the largest voxel of at most 0.05 m that divides the tile and puts ~grid_origin on a voxel
   /// edge (mapping::alignedVoxelSize): 0.05 m for 0.2 m tiles, 0.34 / 7 m for 0.34 m tiles
   double octomap_resolution = 0.0;
   std::string obstacle_rule = "centre";  //!< centre | overlap (mapping::ObstacleRule)
-  double z_min = 0.0;                 //!< robot height band [m]
-  double z_max = 0.5;                 //!< [m]
-  double free_fraction = 1.0;         //!< share of a tile's cells that must be seen free
-  double max_range = 8.0;             //!< clearing and insertion limit of scans and clouds [m] (see below)
-  bool drive = true;                  //!< false: passive (bag) mode, no goals
-  bool use_move_base = false;         //!< also send goals to a move_base action server
+  double z_min = 0.0;                    //!< robot height band [m]
+  double z_max = 0.5;                    //!< [m]
+  double free_fraction = 1.0;            //!< share of a tile's cells that must be seen free
+  double max_range = 8.0;                //!< clearing and insertion limit of scans and clouds [m] (see below)
+  bool drive = true;                     //!< false: passive (bag) mode, no goals
+  bool use_move_base = false;            //!< also send goals to a move_base action server
   std::string move_base_action = "move_base";
-  double goal_tolerance = 0.1;        //!< arrival at a waypoint [m], in (0, tile]; <= robot_radius sweeps its centre
-  double progress_timeout = 20.0;     //!< [s] without progress towards the goal: the try failed
-  bool continuous_lanes = true;       //!< one goal per lane (false: one per tile, stop and go)
-  int max_reoffers = 2;               //!< how often an unreachable tile is offered again
+  double goal_tolerance = 0.1;     //!< arrival at a waypoint [m], in (0, tile]; <= robot_radius sweeps its centre
+  double progress_timeout = 20.0;  //!< [s] without progress towards the goal: the try failed
+  bool continuous_lanes = true;    //!< one goal per lane (false: one per tile, stop and go)
+  int max_reoffers = 2;            //!< how often an unreachable tile is offered again
   // A changing world: the scans' end points watch the corridor ahead (ExecutorOptions).
-  double wait_for_clear = 10.0;       //!< [s] stopped for an obstacle in the way: wait this long, then replan
-  double lookahead = 0.6;             //!< [m] how far ahead along the goal's path the corridor is watched
-  double clearance = 0.1;             //!< [m] the watched corridor: the disc's sweep widened by this each side
-  int max_redirects = 8;              //!< replans of one backtrack target before it is given up (reported blocked)
-  double control_rate = 20.0;         //!< [Hz]
-  double visualization_rate = 2.0;    //!< markers, tiles, paths [Hz]
-  double plan_rate = 1.0;             //!< passive mode: plan preview [Hz]
-  double tf_timeout = 0.2;            //!< [s]
-  std::string output_dir = ".";       //!< ~save writes octomap.bt and run.json here, ~snapshot snapshot.png
-  double snapshot_period = 0.0;       //!< [s]: write ~snapshot's PNG this often (0: only on request)
-  int snapshot_width = 1200;          //!< [px]
-  double autosave_period = 30.0;      //!< [s]: write the run state into output_dir this often (0: off)
-  std::string resume_from = "";       //!< a run state (folder or state.json) to continue from (empty: a new run)
-  std::string map_name = "";          //!< the map's name in the saved run (empty: "ros:" + the prior or scan topic)
+  double wait_for_clear = 10.0;     //!< [s] stopped for an obstacle in the way: wait this long, then replan
+  double lookahead = 0.6;           //!< [m] how far ahead along the goal's path the corridor is watched
+  double clearance = 0.1;           //!< [m] the watched corridor: the disc's sweep widened by this each side
+  int max_redirects = 8;            //!< replans of one backtrack target before it is given up (reported blocked)
+  double control_rate = 20.0;       //!< [Hz]
+  double visualization_rate = 2.0;  //!< markers, tiles, paths [Hz]
+  double plan_rate = 1.0;           //!< passive mode: plan preview [Hz]
+  double tf_timeout = 0.2;          //!< [s]
+  std::string output_dir = ".";     //!< ~save writes octomap.bt and run.json here, ~snapshot snapshot.png
+  double snapshot_period = 0.0;     //!< [s]: write ~snapshot's PNG this often (0: only on request)
+  int snapshot_width = 1200;        //!< [px]
+  double autosave_period = 30.0;    //!< [s]: write the run state into output_dir this often (0: off)
+  std::string resume_from = "";     //!< a run state (folder or state.json) to continue from (empty: a new run)
+  std::string map_name = "";        //!< the map's name in the saved run (empty: "ros:" + the prior or scan topic)
 
   // Scan budget: how much the mapping may hold and wait for. ~max_range (above) caps every beam: a hit
   // farther away and a no-return beam (+inf, or a LaserScan's range_max) clear space up to it and mark
   // nothing; the OctoMap holds only the tile grid's extent (plus one tile).
-  double max_octree_mb = 512.0;       //!< memory bound of the OctoMap [MiB]; once reached, scans are dropped
-  int scan_queue_size = 10;           //!< scans and clouds waiting for the mapping; when full the oldest is dropped
+  double max_octree_mb = 512.0;  //!< memory bound of the OctoMap [MiB]; once reached, scans are dropped
+  int scan_queue_size = 10;      //!< scans and clouds waiting for the mapping; when full the oldest is dropped
   /// How long the tf buffer keeps transforms [s] of ROS time (tf2's default is 10 s): a scan older than
   /// the newest transform by more is rejected, so a bag played at 20x leaves only 10 / 20 s of wall time.
   double tf_cache = 30.0;
@@ -219,7 +219,7 @@ private:
   /// A message that passed the tf filter, with the transform map_frame <- its frame at its stamp.
   struct PendingScan
   {
-    sensor_msgs::LaserScan::ConstPtr scan;    //!< either a scan
+    sensor_msgs::LaserScan::ConstPtr scan;     //!< either a scan
     sensor_msgs::PointCloud2::ConstPtr cloud;  //!< or a cloud
     geometry_msgs::TransformStamped tf;
     ros::Time stamp;
@@ -310,8 +310,8 @@ private:
 
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
-  ros::CallbackQueue scan_queue_;    //!< the range data's subscribers and tf filters
-  ros::NodeHandle scan_nh_;          //!< nh_ on scan_queue_
+  ros::CallbackQueue scan_queue_;                    //!< the range data's subscribers and tf filters
+  ros::NodeHandle scan_nh_;                          //!< nh_ on scan_queue_
   std::unique_ptr<ros::AsyncSpinner> scan_spinner_;  //!< one thread for scan_queue_, started last in the constructor
   message_filters::Subscriber<sensor_msgs::LaserScan> scan_sub_;
   std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::LaserScan>> scan_filter_;
@@ -324,12 +324,12 @@ private:
   void onArea(const geometry_msgs::PolygonStamped::ConstPtr& msg);
   std::unique_ptr<actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction>> move_base_;
 
-  ros::Publisher goal_pub_, tiles_pub_, coverage_path_pub_, backtracking_path_pub_, markers_pub_,
-      octomap_markers_pub_, status_pub_, plan_pub_;
+  ros::Publisher goal_pub_, tiles_pub_, coverage_path_pub_, backtracking_path_pub_, markers_pub_, octomap_markers_pub_,
+      status_pub_, plan_pub_;
   ros::Publisher regions_pub_;  //!< ~regions: the region tints as one OccupancyGrid (visualization.h)
   ros::ServiceServer reset_srv_, save_srv_, snapshot_srv_, configure_srv_, pause_srv_, resume_srv_, stop_srv_;
   ros::Timer control_timer_, visualization_timer_, snapshot_timer_, autosave_timer_;
-  std::mutex save_mutex_;  //!< serialises saves (~save and autosave); taken before mutex_, never while holding it
+  std::mutex save_mutex_;      //!< serialises saves (~save and autosave); taken before mutex_, never while holding it
   std::mutex snapshot_mutex_;  //!< serialises snapshots (~snapshot and the timer); taken before mutex_, as save_mutex_
 
   std::mutex outcome_mutex_;  //!< protects outcomes_ only (taken by actionlib's done callback)
@@ -338,7 +338,7 @@ private:
   std::unique_ptr<CoverageModel> model_;
   std::unique_ptr<mapping::ScanMapper> mapper_;
   std::unique_ptr<OnlineCoverage> engine_;
-  std::unique_ptr<CoverageExecutor> executor_;  //!< goals out, poses and outcomes in (driving mode)
+  std::unique_ptr<CoverageExecutor> executor_;    //!< goals out, poses and outcomes in (driving mode)
   std::unique_ptr<CoverageModel> preview_model_;  //!< passive mode: the model the preview ran on
   std::unique_ptr<OnlineCoverage> preview_;       //!< passive mode: the plan on what has been seen
   std::size_t preview_journal_size_ = 0;
@@ -347,10 +347,10 @@ private:
   Eigen::Vector2d start_point_{ 0.0, 0.0 };
   Tile startTile(const CoverageModel& model) const { return model.worldToTileUnchecked(start_point_); }
   std::string state_ = online_coverage::CoverageStatus::WAITING;  //!< CoverageStatus.state
-  geometry_msgs::PoseStamped last_goal_;  //!< the goal last published
-  std::uint64_t sent_goal_id_ = 0;        //!< the executor's id of last_goal_ (0: none)
-  bool action_goal_sent_ = false;         //!< last_goal_ went to move_base
-  bool action_goal_active_ = false;       //!< move_base has a goal of ours that has not ended
+  geometry_msgs::PoseStamped last_goal_;                          //!< the goal last published
+  std::uint64_t sent_goal_id_ = 0;                                //!< the executor's id of last_goal_ (0: none)
+  bool action_goal_sent_ = false;                                 //!< last_goal_ went to move_base
+  bool action_goal_active_ = false;                               //!< move_base has a goal of ours that has not ended
   std::size_t scans_inserted_ = 0, readings_skipped_ = 0;
   std::atomic<std::size_t> scans_rejected_{ 0 };  //!< also counted by the range data's thread
   double last_scan_seconds_ = 0.0, last_latency_ = 0.0;
@@ -358,9 +358,9 @@ private:
   ros::WallTime started_wall_;
   ros::Time started_ros_;
   Eigen::Vector2d last_robot_{ 0, 0 };
-  double resumed_seconds_ = 0.0;         //!< run time before the restart [s], from the saved metrics
-  std::size_t saved_journal_size_ = 0;   //!< the model's journal at the last save (autosave skips if unchanged)
-  std::size_t saved_path_size_ = 0;      //!< regions + backtracks + steps at the last save
+  double resumed_seconds_ = 0.0;        //!< run time before the restart [s], from the saved metrics
+  std::size_t saved_journal_size_ = 0;  //!< the model's journal at the last save (autosave skips if unchanged)
+  std::size_t saved_path_size_ = 0;     //!< regions + backtracks + steps at the last save
   double last_scan_wall_seconds_ = 0.0;
   double max_scan_seconds_ = 0.0;  //!< the largest CPU time of one scan [s]
   bool memory_warned_ = false;
@@ -373,7 +373,7 @@ private:
   std::size_t queue_peak_ = 0;
   bool stopping_ = false;
   std::atomic<std::size_t> scans_dropped_{ 0 };  //!< by the queue and by the OctoMap's memory bound
-  std::thread mapping_thread_;  //!< started last in the constructor, joined in the destructor
+  std::thread mapping_thread_;                   //!< started last in the constructor, joined in the destructor
 };
 
 }  // namespace online_coverage

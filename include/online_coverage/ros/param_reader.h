@@ -20,9 +20,9 @@ std::string describe(const XmlRpc::XmlRpcValue& value);
 /**
  * A parameter value as T: double (an integer is accepted too; NaN is not), int, bool, std::string,
  * std::vector<double> (a list of numbers), std::vector<std::string>, std::vector<std::vector<double>> (a list of
- * lists of numbers, e.g. a polygon [[x, y], ...]; expected_size then applies to each inner list). No other conversion is made: a string
- * where a number is expected, a number where a list is expected (`grid_size:=0`), a double where an int is
- * expected are errors. `expected_size` > 0 also requires a list of that length.
+ * lists of numbers, e.g. a polygon [[x, y], ...]; expected_size then applies to each inner list). No other conversion
+ * is made: a string where a number is expected, a number where a list is expected (`grid_size:=0`), a double where an
+ * int is expected are errors. `expected_size` > 0 also requires a list of that length.
  * @throws std::invalid_argument "parameter NAME: expected <type>, found <describe(value)>"
  */
 template <typename T>
@@ -38,7 +38,8 @@ void readParam(const ros::NodeHandle& private_nh, const std::string& name, T& va
 
 /// The same, returning the value (or `fallback` when the parameter is not set).
 template <typename T>
-T readParam(const ros::NodeHandle& private_nh, const std::string& name, const T& fallback, std::size_t expected_size = 0)
+T readParam(const ros::NodeHandle& private_nh, const std::string& name, const T& fallback,
+            std::size_t expected_size = 0)
 {
   T value = fallback;
   readParam(private_nh, name, value, expected_size);

@@ -29,34 +29,34 @@ namespace online_coverage
 /// Parameters of the simulated robot (private namespace; README: SimulatedRobotNodelet).
 struct SimulatedRobotParams
 {
-  std::string map;                     //!< map_server YAML of the world (required)
-  double robot_radius = 0.1;           //!< [m], for the default start and collision counting
-  std::vector<double> start;           //!< [x, y] in the map frame; empty: the benchmark's default start
-  double start_yaw = 0.0;              //!< [rad]
+  std::string map;            //!< map_server YAML of the world (required)
+  double robot_radius = 0.1;  //!< [m], for the default start and collision counting
+  std::vector<double> start;  //!< [x, y] in the map frame; empty: the benchmark's default start
+  double start_yaw = 0.0;     //!< [rad]
   std::string map_frame = "map";
   std::string odom_frame = "odom";
   std::string base_frame = "base_link";
   std::string laser_frame = "laser";
   int beams = 360;
-  double fov = 2.0 * M_PI;             //!< [rad]
-  double range_min = 0.05;             //!< [m]
-  double range_max = 8.0;              //!< [m]
-  double angular_noise = 0.0;          //!< [rad], standard deviation
-  double range_noise = 0.0;            //!< [m], standard deviation
+  double fov = 2.0 * M_PI;     //!< [rad]
+  double range_min = 0.05;     //!< [m]
+  double range_max = 8.0;      //!< [m]
+  double angular_noise = 0.0;  //!< [rad], standard deviation
+  double range_noise = 0.0;    //!< [m], standard deviation
   int seed = 1;
-  double mount_height = 0.15;          //!< [m]
-  double scan_rate = 10.0;             //!< [Hz] of simulated time
-  double max_speed = 0.5;              //!< [m/s]
-  double max_turn_rate = 2.0;          //!< [rad/s]
-  double max_accel = 1.0;              //!< [m/s^2]: speeds up and slows down to stop at the goal
-  double xy_goal_tolerance = 0.1;      //!< [m]: an action goal succeeds this close, as move_base's
-  int abort_every = 0;                 //!< abort every n-th action goal (0: never), failure injection
-  double abort_delay = 2.0;            //!< [s] before a goal is aborted (injected, or ending in an obstacle)
-  double speed = 1.0;                  //!< simulated seconds per wall second (with publish_clock)
-  bool publish_clock = false;          //!< publish /clock (run with /use_sim_time true)
-  double step = 0.01;                  //!< integration sub-step [s of simulated time]
-  double update_rate = 200.0;          //!< [Hz of wall time]: /clock, tf and at most one scan per update
-  std::string obstacles;               //!< a scenario file: moving discs and furniture; "": none
+  double mount_height = 0.15;      //!< [m]
+  double scan_rate = 10.0;         //!< [Hz] of simulated time
+  double max_speed = 0.5;          //!< [m/s]
+  double max_turn_rate = 2.0;      //!< [rad/s]
+  double max_accel = 1.0;          //!< [m/s^2]: speeds up and slows down to stop at the goal
+  double xy_goal_tolerance = 0.1;  //!< [m]: an action goal succeeds this close, as move_base's
+  int abort_every = 0;             //!< abort every n-th action goal (0: never), failure injection
+  double abort_delay = 2.0;        //!< [s] before a goal is aborted (injected, or ending in an obstacle)
+  double speed = 1.0;              //!< simulated seconds per wall second (with publish_clock)
+  bool publish_clock = false;      //!< publish /clock (run with /use_sim_time true)
+  double step = 0.01;              //!< integration sub-step [s of simulated time]
+  double update_rate = 200.0;      //!< [Hz of wall time]: /clock, tf and at most one scan per update
+  std::string obstacles;           //!< a scenario file: moving discs and furniture; "": none
 
   /// Calls f(name, field) for every parameter above: the one list of their names (load(), the unknown-parameter
   /// warning, test/test_ros_params.cpp).
@@ -158,16 +158,16 @@ private:
   tf2_ros::StaticTransformBroadcaster static_tf_pub_;
   std::unique_ptr<actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction>> action_;
 
-  std::mutex mutex_;  //!< protects the pose, the goal and the action state
+  std::mutex mutex_;                 //!< protects the pose, the goal and the action state
   Eigen::Vector3d pose_{ 0, 0, 0 };  //!< x, y, yaw
   std::optional<Eigen::Vector2d> goal_;
-  std::vector<Eigen::Vector2d> route_;  //!< points still to drive to; the last is goal_
+  std::vector<Eigen::Vector2d> route_;    //!< points still to drive to; the last is goal_
   std::unique_ptr<CoverageModel> known_;  //!< the ground truth as tiles, for the emulated move_base's plans
   std::unique_ptr<BacktrackingPlanner> route_planner_;
   bool action_active_ = false;
-  double v_ = 0.0;                    //!< forward speed [m/s]
-  std::uint64_t action_goals_ = 0;    //!< action goals received
-  std::optional<double> abort_in_;    //!< [s] until the current action goal is aborted
+  double v_ = 0.0;                  //!< forward speed [m/s]
+  std::uint64_t action_goals_ = 0;  //!< action goals received
+  std::optional<double> abort_in_;  //!< [s] until the current action goal is aborted
   std::string abort_reason_;
   std::uint32_t collisions_ = 0;
   bool in_collision_ = false;

@@ -96,11 +96,11 @@ constexpr const char* tileMeaning(TileState s)
 }
 
 /// Colours of the coverage markers (~markers), shared by the markers and the panel's legend.
-constexpr Rgba8 kStartColour{ 26, 191, 26, 255 };            //!< S_i spheres
-constexpr Rgba8 kEndColour{ 217, 26, 26, 255 };              //!< E_i spheres
-constexpr Rgba8 kBacktrackColour{ 230, 13, 13, 255 };        //!< backtracks
+constexpr Rgba8 kStartColour{ 26, 191, 26, 255 };              //!< S_i spheres
+constexpr Rgba8 kEndColour{ 217, 26, 26, 255 };                //!< E_i spheres
+constexpr Rgba8 kBacktrackColour{ 230, 13, 13, 255 };          //!< backtracks
 constexpr Rgba8 kBacktrackingPointColour{ 255, 140, 0, 255 };  //!< the backtracking list BL
-constexpr Rgba8 kCriticalPointColour{ 153, 0, 204, 230 };    //!< the last critical point
-constexpr Rgba8 kFootprintColour{ 38, 140, 242, 153 };       //!< the robot's disc
+constexpr Rgba8 kCriticalPointColour{ 153, 0, 204, 230 };      //!< the last critical point
+constexpr Rgba8 kFootprintColour{ 38, 140, 242, 153 };         //!< the robot's disc
 
 }  // namespace online_coverage

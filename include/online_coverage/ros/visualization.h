@@ -5,12 +5,12 @@
 #include <online_coverage/core/coverage_model.h>
 #include <online_coverage/ros/tile_colours.h>
 
-#include <Eigen/Core>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Path.h>
 #include <octomap/OcTree.h>
 #include <std_msgs/ColorRGBA.h>
 #include <visualization_msgs/MarkerArray.h>
+#include <Eigen/Core>
 
 #include <optional>
 #include <string>
@@ -58,9 +58,9 @@ nav_msgs::OccupancyGrid makeEmptyRegionGrid(const CoverageModel& model, const st
 /// whole run shows as ~regions). rviz rebuilds every marker of each ~markers message on its GUI thread, so
 /// these bound its frame rate on long runs: on a 1000 x 1000-tile run (13920 regions) the former budgets
 /// (S_i / E_i of every region, 10000 lane and 10000 backtrack segments) held rviz at 1 fps under Xvfb (README).
-constexpr std::size_t kMaxLabelledRegions = 100;   //!< S_i / E_i labels of the newest regions only
-constexpr std::size_t kMaxEndpointRegions = 500;   //!< S_i / E_i spheres of the newest regions only
-constexpr std::size_t kMaxLaneSegments = 2000;     //!< lane segments (straight runs merged), newest regions first
+constexpr std::size_t kMaxLabelledRegions = 100;     //!< S_i / E_i labels of the newest regions only
+constexpr std::size_t kMaxEndpointRegions = 500;     //!< S_i / E_i spheres of the newest regions only
+constexpr std::size_t kMaxLaneSegments = 2000;       //!< lane segments (straight runs merged), newest regions first
 constexpr std::size_t kMaxBacktrackSegments = 1000;  //!< backtrack segments, newest backtracks first
 
 /// Sizes of the coverage markers, in tiles (they scale with the tile, so labels fit a tile at any radius).
@@ -75,7 +75,7 @@ struct LabelRequest
 {
   Eigen::Vector2d anchor;  //!< the tile centre [m]
   std::string text;
-  bool is_end = false;     //!< E_i: prefer below-right; S_i: above-left
+  bool is_end = false;  //!< E_i: prefer below-right; S_i: above-left
 };
 
 /// Where a label went: the centre of its text and the size of its box [m].
@@ -103,10 +103,10 @@ std::vector<LabelPlacement> placeLabels(const std::vector<LabelRequest>& request
  * Markers of a coverage, a fixed handful however large the run (one list marker per namespace; rviz draws
  * each in one batch), plus at most 2 kMaxLabelledRegions labels: `lanes` (one LINE_LIST: the regions'
  * boustrophedon polylines, straight runs merged, newest first up to kMaxLaneSegments), `starts` / `ends`
- * (one SPHERE_LIST each, the newest kMaxEndpointRegions regions; the region still growing has no E_i yet), `labels` (one TEXT_VIEW_FACING per S_i /
- * E_i of the newest kMaxLabelledRegions regions, placed by placeLabels), `backtracks` (one LINE_LIST, newest
- * first up to kMaxBacktrackSegments), `backtracking_points` (the current list BL, a SPHERE_LIST),
- * `critical_point` (a CYLINDER). A DELETEALL comes first, so that nothing stale remains. The region tints
+ * (one SPHERE_LIST each, the newest kMaxEndpointRegions regions; the region still growing has no E_i yet), `labels`
+ * (one TEXT_VIEW_FACING per S_i / E_i of the newest kMaxLabelledRegions regions, placed by placeLabels), `backtracks`
+ * (one LINE_LIST, newest first up to kMaxBacktrackSegments), `backtracking_points` (the current list BL, a
+ * SPHERE_LIST), `critical_point` (a CYLINDER). A DELETEALL comes first, so that nothing stale remains. The region tints
  * are makeRegionGrid's.
  */
 visualization_msgs::MarkerArray makeCoverageMarkers(const OnlineCoverage& engine, const CoverageModel& model,
