@@ -84,6 +84,7 @@ add_library(online_coverage_core
   src/core/run_state.cpp
   src/core/run_state_json.cpp
   src/core/scenario.cpp
+  src/core/scenario_motion.cpp
   src/core/sensor.cpp
   src/core/strategy.cpp
   src/core/twps.cpp

@@ -121,6 +121,65 @@ TEST(Scenario, RaysHitDiscsAndBoxesAtTheirSurface)
   EXPECT_EQ(which, -1);
 }
 
+TEST(Scenario, AYieldingDiscWaitsForTheRobotTurnsBackAndWalksOnWhenItHasPassed)
+{
+  const oc::GroundTruth truth = walledRoom();
+  // A person walking to and fro along y = 0.5 between x = 0.35 and 1.2 m; the robot (radius 0.1 m) stands in
+  // its path at x = 0.9 m for 4 s, then stands aside (y = 1.3 m) for 4 s.
+  struct Seen
+  {
+    double min_distance = 1e9, max_x_before = 0.0, max_x_after = 0.0;
+    int standing_steps = 0;
+    bool same_as_pure = true;
+    double waited = 0.0;
+    int turns = 0;
+  };
+  const auto run = [&](bool yields) {
+    const oc::Scenario s =
+        parse(std::string("obstacles:\n  - {name: p, type: disc, radius: 0.1, speed: 0.5, yields: ") +
+                  (yields ? "true" : "false") + ", waypoints: [[0.35, 0.5], [1.2, 0.5]]}\n",
+              truth);
+    EXPECT_EQ(s.discs[0].yields, yields);
+    oc::ScenarioMotion motion(s);
+    Seen seen;
+    for (int k = 1; k <= 800; ++k)
+    {
+      const double t = 0.01 * k;
+      const Eigen::Vector2d robot = t <= 4.0 ? Eigen::Vector2d(0.9, 0.5) : Eigen::Vector2d(0.9, 1.3);
+      motion.advance(t, robot, 0.1);
+      const Eigen::Vector2d c = motion.snapshot().discs.at(0).center;
+      seen.same_as_pure = seen.same_as_pure && c == s.snapshot(t).discs.at(0).center;
+      if (t <= 4.0)
+      {
+        seen.min_distance = std::min(seen.min_distance, (c - robot).norm());
+        seen.max_x_before = std::max(seen.max_x_before, c.x());
+        seen.standing_steps += motion.velocity(0).norm() == 0.0 ? 1 : 0;
+      }
+      else
+        seen.max_x_after = std::max(seen.max_x_after, c.x());
+    }
+    seen.waited = motion.waited(0);
+    seen.turns = motion.turns(0);
+    return seen;
+  };
+  const Seen yielding = run(true);
+  // It never comes closer than the two radii and the margin: it stops in front of the robot, waits, turns back
+  // (so that neither waits for the other for good), and walks past once the robot has stepped aside.
+  EXPECT_GE(yielding.min_distance, 0.2 + oc::ScenarioMotion::kYieldMargin - 1e-9);
+  EXPECT_LT(yielding.max_x_before, 0.9 - 0.2);
+  EXPECT_GE(yielding.standing_steps, 150);
+  EXPECT_GE(yielding.waited, oc::ScenarioMotion::kTurnBackAfter - 1e-9);
+  EXPECT_GE(yielding.turns, 1);
+  EXPECT_GT(yielding.max_x_after, 1.19);
+  EXPECT_FALSE(yielding.same_as_pure);
+  // The same person walking blindly walks into the robot, and is the pure function of time.
+  const Seen blind = run(false);
+  EXPECT_LT(blind.min_distance, 0.2);
+  EXPECT_EQ(blind.waited, 0.0);
+  EXPECT_EQ(blind.turns, 0);
+  EXPECT_TRUE(blind.same_as_pure);
+}
+
 TEST(Scenario, BadInputNamesTheFileTheEntryAndTheField)
 {
   const oc::GroundTruth truth = walledRoom();
@@ -135,6 +194,13 @@ obstacles:
   EXPECT_NE(e.find("obstacles[1] (person)"), std::string::npos) << e;
   EXPECT_NE(e.find("field 'radius'"), std::string::npos) << e;
   EXPECT_NE(e.find("missing"), std::string::npos) << e;
+  // yields that is not a boolean.
+  e = errorOf(
+      "obstacles:\n  - {name: p, type: disc, radius: 0.1, speed: 0.5, yields: maybe, waypoints: [[0.5, 0.5]]}\n",
+      truth);
+  EXPECT_NE(e.find("obstacles[0] (p)"), std::string::npos) << e;
+  EXPECT_NE(e.find("field 'yields'"), std::string::npos) << e;
+  EXPECT_NE(e.find("true or false"), std::string::npos) << e;
   // A negative speed.
   e = errorOf("obstacles:\n  - {type: disc, radius: 0.1, speed: -1, waypoints: [[0.5, 0.5]]}\n", truth);
   EXPECT_NE(e.find("obstacles[0]"), std::string::npos) << e;

@@ -88,6 +88,12 @@ public:
       d.start_time = number(n["start_time"], entry, "start_time");
     if (d.start_time < 0.0)
       fail(entry, "start_time", "must not be negative");
+    if (n["yields"])
+    {
+      if (!n["yields"].IsScalar() || (n["yields"].Scalar() != "true" && n["yields"].Scalar() != "false"))
+        fail(entry, "yields", "must be true or false");
+      d.yields = n["yields"].Scalar() == "true";
+    }
     const bool has_wp = static_cast<bool>(n["waypoints"]), has_rw = static_cast<bool>(n["random_walk"]);
     if (has_wp == has_rw)
       fail(entry, "waypoints",
@@ -269,10 +275,21 @@ Eigen::Vector2d MovingDisc::position(double t) const
 {
   if (waypoints.empty())
     return { 0, 0 };
-  const double loop = loopLength();
-  if (waypoints.size() < 2 || !(speed > 0.0) || !(t > start_time) || !(loop > 0.0))
+  if (waypoints.size() < 2 || !(speed > 0.0) || !(t > start_time) || !(loopLength() > 0.0))
     return waypoints.front();
-  double s = std::fmod((t - start_time) * speed, loop);
+  return positionAlong((t - start_time) * speed);
+}
+
+Eigen::Vector2d MovingDisc::positionAlong(double along) const
+{
+  if (waypoints.empty())
+    return { 0, 0 };
+  const double loop = loopLength();
+  if (waypoints.size() < 2 || !(loop > 0.0) || !std::isfinite(along))
+    return waypoints.front();
+  double s = std::fmod(along, loop);
+  if (s < 0.0)
+    s += loop;
   for (std::size_t k = 0; k < waypoints.size(); ++k)
   {
     const Eigen::Vector2d& a = waypoints[k];

@@ -66,6 +66,7 @@ SimulatedRobot::SimulatedRobot(ros::NodeHandle nh, ros::NodeHandle pnh)
   if (!params_.obstacles.empty())
   {
     scenario_ = loadScenario(params_.obstacles, truth_);  // ScenarioError names the file, the entry and the field
+    people_ = ScenarioMotion(scenario_);
     obstacle_collisions_pub_ = pnh_.advertise<std_msgs::UInt32>("obstacle_collisions", 1, true);
     obstacle_markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("obstacle_markers", 1, true);
     robot_obstacle_collisions_pub_ = pnh_.advertise<std_msgs::UInt32>("robot_obstacle_collisions", 1, true);
@@ -299,9 +300,9 @@ void SimulatedRobot::countCollisions(double dt)
   scenario_time_ += dt;
   if (!scenario_.empty())
   {
+    people_.advance(scenario_time_, pose_.head<2>(), params_.robot_radius);
     int which = 0;
-    const bool touch =
-        scenario_.snapshot(scenario_time_).overlapsDisc(pose_.head<2>(), params_.robot_radius, 0.005, &which);
+    const bool touch = people_.snapshot().overlapsDisc(pose_.head<2>(), params_.robot_radius, 0.005, &which);
     if (touch && !in_obstacle_)
     {
       ++obstacle_collisions_;
@@ -311,10 +312,9 @@ void SimulatedRobot::countCollisions(double dt)
       double robot_towards = v_, towards_robot = 0.0;
       if (which > 0)
       {
-        const MovingDisc& d = scenario_.discs[which - 1];
-        const Eigen::Vector2d c = d.position(scenario_time_);
-        const Eigen::Vector2d u = (pose_.head<2>() - c).normalized();
-        towards_robot = dt > 0.0 ? ((c - d.position(scenario_time_ - dt)) / dt).dot(u) : 0.0;
+        const std::size_t k = static_cast<std::size_t>(which - 1);
+        const Eigen::Vector2d u = (pose_.head<2>() - people_.snapshot().discs[k].center).normalized();
+        towards_robot = people_.velocity(k).dot(u);
         robot_towards = -(Eigen::Vector2d(std::cos(pose_.z()), std::sin(pose_.z())) * v_).dot(u);
       }
       const bool robot_fault = robot_towards > 0.01 && robot_towards >= towards_robot;
@@ -359,13 +359,12 @@ void SimulatedRobot::publishTf(const ros::Time& now)
 void SimulatedRobot::publishScan(const ros::Time& now)
 {
   Eigen::Vector3d p;
-  double t = 0.0;
+  ObstacleSnapshot obstacles;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     p = pose_;
-    t = scenario_time_;
+    obstacles = people_.snapshot();
   }
-  const ObstacleSnapshot obstacles = scenario_.snapshot(t);
   const mapping::LaserScan scan = laser_->scan({ p.x(), p.y(), p.z() }, obstacles);
   if (!scenario_.empty())
     publishObstacles(obstacles, now);

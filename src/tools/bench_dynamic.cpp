@@ -43,18 +43,18 @@ struct Result
 
 /// A contact with a moving obstacle or furniture at time t: the robot's fault when it moved into it (faster
 /// towards it than the obstacle towards the robot), else it was struck while stopping or stopped.
-void recordContact(Result& res, const Scenario& scenario, const Robot& robot, int which, const Eigen::Vector2d& p,
-                   double t, double sub, bool verbose, ExecutionState state)
+void recordContact(Result& res, const ScenarioMotion& people, const Robot& robot, int which, const Eigen::Vector2d& p,
+                   double t, bool verbose, ExecutionState state)
 {
+  const Scenario& scenario = people.scenario();
   // Who moved into whom: the robot's speed towards the obstacle against the obstacle's towards the robot.
   double towards_robot = 0.0, robot_towards = 0.0;
   const Eigen::Vector2d forward(std::cos(robot.pose.z()), std::sin(robot.pose.z()));
   if (which > 0)
   {
-    const MovingDisc& d = scenario.discs[which - 1];
-    const Eigen::Vector2d c = d.position(t);
-    const Eigen::Vector2d u = (p - c).normalized();
-    towards_robot = ((c - d.position(t - sub)) / sub).dot(u);
+    const std::size_t k = static_cast<std::size_t>(which - 1);
+    const Eigen::Vector2d u = (p - people.snapshot().discs[k].center).normalized();
+    towards_robot = people.velocity(k).dot(u);
     robot_towards = -(forward * robot.v).dot(u);
   }
   else
@@ -137,6 +137,7 @@ Result runOnce(const GroundTruth& truth, const Scenario& scenario, const std::st
   const SimMotion motion;  // the simulated robot's defaults
   robot.pose.head<2>() = model.tileCenter(start);
   const double control = 0.05, sub = 0.01, scan_period = 0.1, r = options.robot_radius;
+  ScenarioMotion people(scenario);  // the scenario's obstacles; the ones that yield wait for the robot
   std::uint64_t sent = 0;
   bool in_wall = false, in_obstacle = false;
   Result res;
@@ -161,10 +162,11 @@ Result runOnce(const GroundTruth& truth, const Scenario& scenario, const std::st
       const bool hit_wall = wall(p);
       res.wall_collisions += hit_wall && !in_wall;
       in_wall = hit_wall;
+      people.advance(t, p, r);
       int which = 0;
-      const bool hit = !scenario.empty() && scenario.snapshot(t).overlapsDisc(p, r, 0.005, &which);
+      const bool hit = !scenario.empty() && people.snapshot().overlapsDisc(p, r, 0.005, &which);
       if (hit && !in_obstacle)
-        recordContact(res, scenario, robot, which, p, t, sub, options.verbose, exec.state());
+        recordContact(res, people, robot, which, p, t, options.verbose, exec.state());
       in_obstacle = hit;
     }
     now += control;
@@ -173,7 +175,7 @@ Result runOnce(const GroundTruth& truth, const Scenario& scenario, const std::st
       next_scan += scan_period;
       const Pose2D pose{ robot.pose.x(), robot.pose.y(), robot.pose.z() };
       if (!scenario.empty())
-        sensor.setDynamicObstacles(scenario.snapshot(now));
+        sensor.setDynamicObstacles(people.snapshot());
       sensor.sense(pose, model);
       exec.scanInserted();
       observeScan(exec, sensor.lastScan(), robot.pose.head<2>(), now);
@@ -193,7 +195,7 @@ Result runOnce(const GroundTruth& truth, const Scenario& scenario, const std::st
   res.stats = exec.stats();
   res.seconds = (res.complete ? exec.stats().completed_at : now) - exec.stats().started_at;
   res.length = exec.stats().travelled;
-  tally(res, truth, model, exec.blockedTiles(), scenario.snapshot(now), start);
+  tally(res, truth, model, exec.blockedTiles(), people.snapshot(), start);
   return res;
 }
 

@@ -39,9 +39,16 @@ struct MovingDisc
   std::vector<Eigen::Vector2d> waypoints;
   bool random_walk = false;
   std::uint32_t seed = 0;  //!< the random walk's seed
+  /// A person who gives way to the robot (ScenarioMotion): it does not step closer to the robot's disc than
+  /// kYieldMargin, and turns back when the robot stays in its way. false: it walks blindly, a pure function
+  /// of time.
+  bool yields = false;
 
   /// Where the disc's centre is at time t [s]: a pure function of t.
   Eigen::Vector2d position(double t) const;
+  /// Where it is after walking `s` metres along its closed polyline from the first waypoint (any s: modulo
+  /// one round).
+  Eigen::Vector2d positionAlong(double s) const;
   /// Length of one round of the closed polyline [m].
   double loopLength() const;
 };
@@ -100,6 +107,7 @@ struct ObstacleSnapshot
  *         radius: 0.25
  *         speed: 0.5
  *         start_time: 0         # optional
+ *         yields: true          # optional (default false): waits for the robot instead of walking into it
  *         waypoints: [[1.0, 2.0], [5.0, 2.0]]   # a closed polyline, or instead:
  *         # random_walk: {start: [1.0, 2.0], seed: 7, leg: [0.5, 2.0]}
  *       - name: chair
@@ -122,6 +130,54 @@ struct Scenario
 
   ObstacleSnapshot snapshot(double t) const;
   bool empty() const { return discs.empty() && furniture.empty(); }
+};
+
+/**
+ * The scenario's obstacles as a run sees them. A disc that `yields` gives way to the robot: it does not take a
+ * step that would bring it within kYieldMargin of the robot's disc (and closer to it); it waits instead, and
+ * after kTurnBackAfter seconds of waiting it turns round and walks its polyline the other way (a person who
+ * finds the robot standing in the corridor goes back). So it never walks into the robot, and robot and person
+ * never wait for each other for good; the robot can still drive into it. The other discs and the furniture
+ * follow the run's time, so without yielding discs snapshot() equals Scenario::snapshot(t). Deterministic: the
+ * same scenario and robot trajectory give the same motion.
+ */
+class ScenarioMotion
+{
+public:
+  /// [m] the gap a yielding disc keeps to the robot's disc (personal space; more than the robot's stopping
+  /// distance at its corridor watch's detection, so that a robot driving towards a waiting person stops short)
+  static constexpr double kYieldMargin = 0.15;
+  static constexpr double kTurnBackAfter = 2.0;  //!< [s] of waiting before a yielding disc turns round
+
+  ScenarioMotion() = default;
+  explicit ScenarioMotion(Scenario scenario);
+
+  /// Moves on to time t [s] (not before the last one) with the robot's disc at `robot`.
+  void advance(double t, const Eigen::Vector2d& robot, double robot_radius);
+  /// The obstacles at the last advance() (at time 0 before the first).
+  ObstacleSnapshot snapshot() const;
+  /// Disc k's velocity over the last advance() [m/s].
+  Eigen::Vector2d velocity(std::size_t k) const;
+  const Scenario& scenario() const { return scenario_; }
+  double time() const { return time_; }
+  /// How long disc k has waited for the robot, in all [s], and how often it turned back.
+  double waited(std::size_t k) const { return people_[k].waited; }
+  int turns(std::size_t k) const { return people_[k].turns; }
+
+private:
+  struct Person
+  {
+    double along = 0.0;      //!< [m] walked along the polyline (yielding discs)
+    double direction = 1.0;  //!< +1 forwards, -1 back
+    double waiting = 0.0;    //!< [s] of the current wait
+    double waited = 0.0;     //!< [s] in all
+    int turns = 0;
+    Eigen::Vector2d position{ 0, 0 }, previous{ 0, 0 };
+  };
+  Scenario scenario_;
+  double time_ = 0.0;
+  double last_dt_ = 0.0;
+  std::vector<Person> people_;
 };
 
 /// Reads only the `map` entry of a scenario file (resolved against its folder; empty when absent).

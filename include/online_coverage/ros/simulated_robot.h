@@ -173,6 +173,7 @@ private:
   bool in_collision_ = false;
   // ~obstacles: the scenario, its clock (simulated seconds since the start), collisions with it.
   Scenario scenario_;
+  ScenarioMotion people_;  //!< the scenario's obstacles now (discs that yield wait for the robot)
   double scenario_time_ = 0.0;
   std::uint32_t obstacle_collisions_ = 0;
   std::uint32_t robot_obstacle_collisions_ = 0;  //!< of those: the robot moved into the obstacle
