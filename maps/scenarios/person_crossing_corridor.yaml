@@ -7,5 +7,6 @@ obstacles:
     type: disc
     radius: 0.2
     speed: 0.5
+    yields: true           # gives way to the robot (waits, then turns back) instead of walking into it
     start_time: 5
     waypoints: [[3.84, 4.9], [3.84, 8.0]]

@@ -5,4 +5,5 @@ obstacles:
     type: disc
     radius: 0.2
     speed: 0.4
+    yields: true           # gives way to the robot (waits, then turns back) instead of walking into it
     waypoints: [[3.0, 4.6], [6.0, 4.6], [6.0, 7.6], [3.0, 7.6]]

@@ -80,7 +80,7 @@ TEST_F(DynamicRunTest, CompletesWithoutCollisionAndCoversEveryFreeTile)
   // The simulated robot latches its obstacle collision count (0) when it has obstacles: it must have them.
   ASSERT_TRUE(waitFor([&] { return obstacle_collisions_seen_; }, 30.0))
       << "no /simulated_robot/obstacle_collisions: the simulated robot runs without ~obstacles";
-  ASSERT_TRUE(waitFor([&] { return status_ && status_->state == "complete"; }, timeout_))
+  ASSERT_TRUE(waitFor([&] { return status_ && status_->state == online_coverage::CoverageStatus::COMPLETE; }, timeout_))
       << "coverage not complete within " << timeout_ << " s; last state "
       << (status_
               ? status_->state + ", covered " + std::to_string(status_->covered_tiles) + " of " +
