@@ -4,6 +4,8 @@
 // ~scenario: "area" (with ~coverage_polygon: no covered tile outside it), "" (none), "push" (someone else publishes
 // goals to /coverage/goal for ~push_seconds of ROS time, from ~push_at of the ground truth's reachable tiles covered),
 // "pause" (~pause for ~pause_seconds of ROS time at ~push_at, then ~resume, checking the services' answers).
+#include "ros_test_support.h"
+
 #include <online_coverage/CoverageStatus.h>
 #include <online_coverage/core/coverage_area.h>
 #include <online_coverage/core/map_io.h>
@@ -25,6 +27,7 @@
 #include <set>
 
 namespace oc = online_coverage;
+using testing_ros::waitFor;
 
 class CoverageRunTest : public ::testing::Test
 {
@@ -67,21 +70,6 @@ protected:
                                             [this](const nav_msgs::Path::ConstPtr& p) { backtracking_path_ = p; });
     collisions_sub_ = nh_.subscribe<std_msgs::UInt32>(
         "/simulated_robot/collisions", 1, [this](const std_msgs::UInt32::ConstPtr& c) { collisions_ = c->data; });
-  }
-
-  /// Spins until pred() or the wall timeout.
-  template <typename Pred>
-  bool waitFor(Pred pred, double seconds)
-  {
-    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(seconds);
-    while (ros::ok() && ros::WallTime::now() < end)
-    {
-      ros::spinOnce();
-      if (pred())
-        return true;
-      ros::WallDuration(0.02).sleep();
-    }
-    return pred();
   }
 
   /// Spins for `seconds` of ROS time (simulated), calling each() every cycle.

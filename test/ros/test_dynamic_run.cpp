@@ -6,6 +6,8 @@
 // Parameters: ~map (the simulated world), ~robot_radius (0.1), ~timeout (wall seconds, 300),
 // ~min_stops (1: the obstacles must have stood in the robot's way at least this often, so that the test
 // cannot pass with a scenario that never meets the robot), ~max_blocked (0: tiles reported blocked at the end).
+#include "ros_test_support.h"
+
 #include <online_coverage/CoverageStatus.h>
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/core/reachability.h>
@@ -17,6 +19,7 @@
 #include <string>
 
 namespace oc = online_coverage;
+using testing_ros::waitFor;
 
 class DynamicRunTest : public ::testing::Test
 {
@@ -49,20 +52,6 @@ protected:
     robot_fault_sub_ = nh_.subscribe<std_msgs::UInt32>(
         "/simulated_robot/robot_obstacle_collisions", 1,
         [this](const std_msgs::UInt32::ConstPtr& c) { robot_fault_collisions_ = c->data; });
-  }
-
-  template <typename Pred>
-  bool waitFor(Pred pred, double seconds)
-  {
-    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(seconds);
-    while (ros::ok() && ros::WallTime::now() < end)
-    {
-      ros::spinOnce();
-      if (pred())
-        return true;
-      ros::WallDuration(0.02).sleep();
-    }
-    return pred();
   }
 
   ros::NodeHandle nh_;
