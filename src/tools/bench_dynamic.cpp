@@ -161,6 +161,9 @@ Result runOnce(const GroundTruth& truth, const Scenario& scenario, const std::st
       const Eigen::Vector2d p = robot.pose.head<2>();
       const bool hit_wall = wall(p);
       res.wall_collisions += hit_wall && !in_wall;
+      if (hit_wall && !in_wall && options.verbose)
+        std::fprintf(stderr, "  t=%.2f s: hit a wall, robot at (%.3f, %.3f) heading %.2f rad at %.2f m/s, %s\n", t,
+                     p.x(), p.y(), robot.pose.z(), robot.v, toString(exec.state()));
       in_wall = hit_wall;
       people.advance(t, p, r);
       int which = 0;
