@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -20,6 +21,7 @@
 #include <optional>
 #include <set>
 #include <stdexcept>
+#include <utility>
 
 namespace oc = online_coverage;
 using oc::ExecutionState;
@@ -104,7 +106,10 @@ struct ScriptedRobot
 struct Rig
 {
   Rig(const std::vector<std::string>& ascii, oc::ExecutorOptions options = {}, int sensor_radius = 3)
-    : truth(oc::groundTruthFromAscii(ascii)),
+    : Rig(oc::groundTruthFromAscii(ascii), options, sensor_radius)
+  {}
+  Rig(oc::GroundTruth ground_truth, oc::ExecutorOptions options, int sensor_radius)
+    : truth(std::move(ground_truth)),
       model(oc::makeModel(truth)),
       sensor(truth, sensor_radius),
       planner(oc::makePlanner("TWPS")),
@@ -179,6 +184,23 @@ const std::vector<std::string> kCorridor = {
 const std::vector<std::string> kRoom = {
   "##########", "#........#", "#........#", "#........#", "#........#", "#........#", "#........#", "##########",
 };
+
+/// The distance [m] from p to the nearest tile the ground truth does not have free (outside the grid counts).
+double wallClearance(const oc::GroundTruth& truth, const Eigen::Vector2d& p)
+{
+  const Eigen::Vector2d u = (p - truth.origin) / truth.tile_size;
+  double best = 2.0;
+  for (int j = static_cast<int>(std::floor(u.y())) - 1; j <= static_cast<int>(std::floor(u.y())) + 1; ++j)
+    for (int i = static_cast<int>(std::floor(u.x())) - 1; i <= static_cast<int>(std::floor(u.x())) + 1; ++i)
+    {
+      if (truth.isFree({ i, j }))
+        continue;
+      const double dx = std::max({ i - u.x(), 0.0, u.x() - (i + 1) });
+      const double dy = std::max({ j - u.y(), 0.0, u.y() - (j + 1) });
+      best = std::min(best, std::hypot(dx, dy));
+    }
+  return best * truth.tile_size;
+}
 
 Tile bottomOfCorridor(const oc::GroundTruth& /*truth*/)
 {
@@ -587,6 +609,37 @@ TEST(Executor, WholeMapsCompleteWithLanes)
     for (const auto& r : engine.regions())
       for (std::size_t k = 1; k < r.tiles.size(); ++k)
         EXPECT_EQ(oc::squaredDistance(r.tiles[k - 1], r.tiles[k]), 1) << spec;
+  }
+}
+
+TEST(Executor, BacktrackWaypointsWithinTheToleranceCutNoCornerIntoAWall)
+{
+  // A backtrack waypoint counts as reached within goal_tolerance (here the whole radius, as the benches set it):
+  // the robot then drives straight from where it stands to the next one. Short of a waypoint that rounds a wall's
+  // corner, that leg cut the corner (a wall contact in the changing-world bench). Every backtrack of these runs
+  // keeps the disc clear of every wall tile, and they still complete.
+  for (const char* spec : { "rooms:30x30:3", "rooms:40x25:7", "rooms:30x20:11" })
+  {
+    oc::GroundTruth truth = oc::generateFromSpec(spec, 0.2);
+    oc::ExecutorOptions o;
+    o.robot_radius = 0.1;
+    o.goal_tolerance = 0.1;
+    Rig rig(truth, o, 4);
+    rig.place(oc::defaultStart(truth));
+    double closest = 1.0;
+    int backtrack_ticks = 0;
+    for (int k = 0; k < 400000 && rig.exec->state() != ExecutionState::kComplete; ++k)
+    {
+      rig.tick();
+      if (rig.exec->state() != ExecutionState::kBacktracking)
+        continue;
+      ++backtrack_ticks;
+      closest = std::min(closest, wallClearance(truth, rig.robot.p));
+    }
+    ASSERT_EQ(rig.exec->state(), ExecutionState::kComplete) << spec;
+    EXPECT_GT(backtrack_ticks, 100) << spec;
+    EXPECT_GE(closest, o.robot_radius - 1e-3)
+        << spec << ": the disc reached " << o.robot_radius - closest << " m into a wall during a backtrack";
   }
 }
 

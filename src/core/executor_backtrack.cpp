@@ -63,6 +63,19 @@ bool CoverageExecutor::remainingBacktrackClear() const
   return true;
 }
 
+bool CoverageExecutor::nextLegClear(const Eigen::Vector2d& robot) const
+{
+  // A waypoint taken as reached within the tolerance, short of it: the robot then drives straight from where it
+  // stands to the next one, which may cut the corner the waypoint was there to go round (a wall contact after a
+  // cleared wait, on person_loop_room). Take it only when that straight leg is clear for the disc; otherwise
+  // drive on to the waypoint itself (the base's own success still counts: it plans its own path).
+  if (waypoint_ + 1 >= waypoints_.size() || (robot - goal_->position).norm() <= kOnWaypoint * model_.tileSize())
+    return true;
+  const Eigen::Vector2d p = (robot - model_.origin()) / model_.tileSize();
+  const Eigen::Vector2d q = (waypoints_[waypoint_ + 1] - model_.origin()) / model_.tileSize();
+  return segmentClear(model_, p, q, kRobotRadiusInTiles);
+}
+
 void CoverageExecutor::updateBacktrack(const Eigen::Vector2d& robot, double now)
 {
   bool arrived = false;
@@ -79,7 +92,7 @@ void CoverageExecutor::updateBacktrack(const Eigen::Vector2d& robot, double now)
   }
   if (!goal_)
     return;
-  if (!arrived && (robot - goal_->position).norm() <= options_.goal_tolerance)
+  if (!arrived && (robot - goal_->position).norm() <= options_.goal_tolerance && nextLegClear(robot))
     arrived = true;
   if (arrived)
   {

@@ -30,6 +30,9 @@ inline double secondsSince(WallClock::time_point t0)
 /// How long a "succeeded" may wait for the poses that show the last tile swept [s].
 constexpr double kSuccessGrace = 0.5;
 
+/// A backtrack waypoint this close [tiles] is reached whatever the next leg: the robot stands on it.
+constexpr double kOnWaypoint = 0.05;
+
 inline std::string tileText(const Tile& t) { return "(" + std::to_string(t.i) + ", " + std::to_string(t.j) + ")"; }
 
 }  // namespace executor_detail

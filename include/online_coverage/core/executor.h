@@ -236,6 +236,9 @@ private:
   void reofferOnSensing();
   Tile planningOrigin(const Eigen::Vector2d& robot) const;
   bool remainingBacktrackClear() const;
+  /// Whether a backtrack waypoint within the goal tolerance may count as reached: the straight leg from the robot
+  /// to the next waypoint is clear for its disc (or the robot stands on the waypoint, or it is the last one).
+  bool nextLegClear(const Eigen::Vector2d& robot) const;
   void event(const std::string& line) const;
   // A changing world: the corridor watch, waits and replanning around obstacles that appear.
   /// @return true when this cycle is spent stopped (waiting, or replanned)
