@@ -317,8 +317,9 @@ int runDynamic(const DynamicOptions& options, const SensorOptions& sensor, std::
     }
   }
   out << "\nCollisions: the robot's disc overlapping a moving obstacle or furniture, counted once per contact: the "
-         "robot drove into it (its speed towards the obstacle the larger), or the obstacle walked into the robot (the "
-         "scenario's people walk blindly and do not avoid it). Replanning times are wall clock and not in the JSON, "
+         "robot drove into it (its speed towards the obstacle the larger), or the obstacle walked into the robot (a "
+         "scenario's person walks blindly unless it has yields: true, and then keeps a gap and waits). Replanning "
+         "times are wall clock and not in the JSON, "
          "which is deterministic.\n";
   if (!options.json.empty())
   {
