@@ -139,8 +139,12 @@ oc_add_demo_test(coverage_run_paused scenario:=pause)
 # world must be covered (a fixed 15 m grid at [-1, -1] would cut it: 227 of 417 tiles).
 oc_add_demo_test(coverage_run_turtlebot3_grow map:=${PROJECT_SOURCE_DIR}/test/data/turtlebot3_world.yaml
   min_rate:=1.0)
-# A coverage polygon on the left two thirds of the map: nothing outside is covered.
-oc_add_demo_test(coverage_run_area scenario:=area min_rate:=1.0)
+# A coverage polygon on the left two thirds of the map: nothing outside is covered, and (almost) every reachable
+# tile inside is. Not all: a beam grazing a wall's corner can put a hit in the free voxel beside it, and with
+# ~clear_obstacles false that tile stays an obstacle. It happened in 1 or 2 of 195 tiles in about half of the runs
+# on a loaded machine (the failure message lists the tiles: all beside a corner), so 0.98 as the other
+# scenarios' 0.97, not 1.0.
+oc_add_demo_test(coverage_run_area scenario:=area min_rate:=0.98)
 
 add_rostest(rostest/bag.test DEPENDENCIES test_bag_mode online_coverage_nodelets)
 # The short real bag replayed twice: the same OctoMap, no scan rejected or dropped, free tiles in range.

@@ -23,8 +23,10 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <set>
+#include <sstream>
 
 namespace oc = online_coverage;
 using testing_ros::waitFor;
@@ -147,6 +149,37 @@ protected:
   }
 
   ros::NodeHandle nh_;
+  /// The ground truth's reachable tiles the nodelet's last tile grid does not show covered or unreachable, each
+  /// with its centre and the grid's value there (-1 unknown, 0 free, 100 obstacle; "none": outside the grid).
+  std::string missedTiles(const oc::GroundTruth& truth, const std::vector<std::uint8_t>& reach) const
+  {
+    std::ostringstream out;
+    for (int j = 0; j < truth.rows; ++j)
+      for (int i = 0; i < truth.cols; ++i)
+      {
+        if (!reach[static_cast<std::size_t>(j) * truth.cols + i])
+          continue;
+        const Eigen::Vector2d c = truth.tileCenter({ i, j });
+        std::string value = "none";
+        if (tiles_)
+        {
+          const double res = tiles_->info.resolution;
+          const long col = std::lround(std::floor((c.x() - tiles_->info.origin.position.x) / res));
+          const long row = std::lround(std::floor((c.y() - tiles_->info.origin.position.y) / res));
+          if (col >= 0 && row >= 0 && col < static_cast<long>(tiles_->info.width) &&
+              row < static_cast<long>(tiles_->info.height))
+          {
+            const int v = tiles_->data[static_cast<std::size_t>(row) * tiles_->info.width + col];
+            if (v == oc::kGridCovered || v == oc::kGridUnreachable)
+              continue;
+            value = std::to_string(v);
+          }
+        }
+        out << "(" << c.x() << ", " << c.y() << "): " << value << "; ";
+      }
+    return out.str();
+  }
+
   std::string map_, expected_planner_, scenario_;
   int max_unreachable_ = 0;
   double push_at_ = 0.3, push_seconds_ = 20.0, pause_seconds_ = 10.0;
@@ -193,9 +226,11 @@ TEST_F(CoverageRunTest, CompletesWithTheNamedPlannerAndReportsItsTopics)
   EXPECT_EQ(status_->covered_tiles + status_->unreachable_tiles, status_->known_reachable_tiles);
   EXPECT_GE(status_->covered_tiles + status_->unreachable_tiles, min_rate_ * reachable)
       << status_->covered_tiles << " covered and " << status_->unreachable_tiles << " unreachable of " << reachable
-      << " reachable in the ground truth";
+      << " reachable in the ground truth; not covered: " << missedTiles(truth, reach);
   if (max_unreachable_ >= 0)
+  {
     EXPECT_LE(status_->unreachable_tiles, static_cast<std::uint32_t>(max_unreachable_));
+  }
   std::string message;
   EXPECT_FALSE(call("/coverage/pause", message)) << "pause when complete: " << message;
   EXPECT_NE(message.find("complete"), std::string::npos) << message;
