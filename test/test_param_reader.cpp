@@ -119,6 +119,23 @@ TEST(ParamReader, UnknownParametersOfTheNamespace)
   EXPECT_EQ(ocp::unknownParams(server, "/simulated_robot", {}), (std::vector<std::string>{ "/simulated_robot/map" }));
 }
 
+TEST(ParamReader, UnknownParametersBesideNestedNames)
+{
+  // octomap_server's names: ~sensor_model/hit is known, a misspelt sibling and octomap_server's own
+  // ~sensor_model/max_range (this nodelet's is ~max_range) are named whole; a known nested name covers nothing else.
+  const std::vector<std::string> server{ "/coverage/sensor_model/hit",       "/coverage/sensor_model/hti",
+                                         "/coverage/sensor_model/max_range", "/coverage/sensor_modelx/hit",
+                                         "/coverage/sensor_model/hit_extra", "/coverage/hit_offset",
+                                         "/coverage/sensor_model/hit/below" };
+  const std::vector<std::string> known{ "sensor_model/hit", "hit_offset" };
+  EXPECT_EQ(ocp::unknownParams(server, "/coverage", known),
+            (std::vector<std::string>{ "/coverage/sensor_model/hit_extra", "/coverage/sensor_model/hti",
+                                       "/coverage/sensor_model/max_range", "/coverage/sensor_modelx" }));
+  // The namespace itself set as a value (`sensor_model: 0.7`) is unknown too.
+  EXPECT_EQ(ocp::unknownParams({ "/coverage/sensor_model" }, "/coverage", known),
+            (std::vector<std::string>{ "/coverage/sensor_model" }));
+}
+
 }  // namespace
 
 int main(int argc, char** argv)

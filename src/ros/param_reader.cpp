@@ -182,14 +182,24 @@ std::vector<std::string> unknownParams(const std::vector<std::string>& server_na
   std::string prefix = ns;
   if (prefix.empty() || prefix.back() != '/')
     prefix += '/';
+  // `name` is `k` or lies below it ("TWPS/weight" below "TWPS").
+  auto covers = [](const std::string& k, const std::string& name) {
+    return name.compare(0, k.size(), k) == 0 && (name.size() == k.size() || name[k.size()] == '/');
+  };
   std::vector<std::string> unknown;
   for (const std::string& n : server_names)
   {
     if (n.size() <= prefix.size() || n.compare(0, prefix.size(), prefix) != 0)
       continue;
-    const std::string first = n.substr(prefix.size(), n.find('/', prefix.size()) - prefix.size());
-    if (std::find(known.begin(), known.end(), first) == known.end())
-      unknown.push_back(prefix + first);
+    const std::string rel = n.substr(prefix.size());
+    if (std::any_of(known.begin(), known.end(), [&](const std::string& k) { return covers(k, rel); }))
+      continue;
+    // In a namespace of known names ("sensor_model/hti" beside "sensor_model/hit") the whole name is at fault;
+    // elsewhere its first component (the rest lies below it).
+    const std::string first = rel.substr(0, rel.find('/'));
+    const bool known_namespace = std::any_of(
+        known.begin(), known.end(), [&](const std::string& k) { return k.size() > first.size() && covers(first, k); });
+    unknown.push_back(prefix + (known_namespace ? rel : first));
   }
   std::sort(unknown.begin(), unknown.end());
   unknown.erase(std::unique(unknown.begin(), unknown.end()), unknown.end());

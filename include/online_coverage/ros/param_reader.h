@@ -48,8 +48,11 @@ T readParam(const ros::NodeHandle& private_nh, const std::string& name, const T&
 
 /**
  * The parameters under namespace `ns` (e.g. "/coverage") among `server_names` (all names on the parameter
- * server) whose first component below `ns` is not one of `known`: e.g. "/coverage/robt_radius". A known name
- * also covers everything below it ("TWPS" covers "/coverage/TWPS/weight"). Sorted, each once.
+ * server) that are none of `known` and lie below none of them: e.g. "/coverage/robt_radius". A known name
+ * also covers everything below it ("TWPS" covers "/coverage/TWPS/weight"); a known name may be nested
+ * ("sensor_model/hit"). An unknown name is given by its first component below `ns` ("/coverage/gird/x" as
+ * "/coverage/gird"), or whole when that component is a namespace of known names ("/coverage/sensor_model/hti").
+ * Sorted, each once.
  */
 std::vector<std::string> unknownParams(const std::vector<std::string>& server_names, const std::string& ns,
                                        const std::vector<std::string>& known);
