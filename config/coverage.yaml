@@ -22,6 +22,13 @@ z_min: 0.0                 # double [m]: bottom of the robot's height band
 z_max: 0.5                 # double [m]: top of the robot's height band
 free_fraction: 1.0         # double (0, 1]: share of a tile's cells that must be seen free
 max_range: 8.0             # double [m]: clearing and insertion limit of every beam (scans and clouds); no-return beams clear to it
+sensor_model:              # the OctoMap's sensor model under octomap_server's names (~sensor_model/hit, ...); OctoMap's defaults
+  hit: 0.7                 # double (0.5, 1): occupancy probability of a hit
+  miss: 0.4                # double (0, 0.5): occupancy probability of a voxel a beam passes through
+  min: 0.1192              # double (0, occupancy_threshold): lower clamping bound (octomap_server's 0.12)
+  max: 0.971               # double (occupancy_threshold, 1): upper clamping bound (octomap_server's 0.97)
+  occupancy_threshold: 0.5 # double (0, 1): a voxel is occupied above this probability
+hit_offset: 0.0            # double [0, 1] [m]: a hit is inserted this far beyond its measured range, so range noise does not mark the free voxel in front of a wall; 0.025 for a laser with 1 cm noise
 drive: true                # bool: false = passive mode (bags): map and preview the plan, no goals
 use_move_base: false       # bool: also send goals to a move_base action server
 move_base_action: move_base  # string: its action namespace
@@ -48,7 +55,7 @@ max_octree_mb: 512.0       # double [MiB]: memory bound of the OctoMap; once rea
 scan_queue_size: 10        # int: scans waiting for the mapping thread; when full the oldest is dropped and counted
 tf_cache: 30.0             # double [s]: tf buffer length; a scan older than the newest transform by more is rejected
 clear_obstacles: false     # bool: obstacle tiles whose voxels are all seen free again become free (covered stays covered); off by default: a wall thinner than a voxel re-opens too and lets the robot into it; on for bags with people walking past
-reopen_probability: 0.2    # double (0, 0.5): ... once every voxel of the tile is at most this occupancy probability
+reopen_probability: 0.2    # double (0, sensor_model/occupancy_threshold), and >= sensor_model/min with clear_obstacles: ... once every voxel of the tile is at most this occupancy probability
 linear_update: 0.0        # double >= 0 [m]: motion filter (gmapping's linearUpdate): insert a scan only after moving this far since the last one (or while a tile around the robot is not covered); 0 with angular_update 0: every scan
 angular_update: 0.0       # double >= 0 [rad]: the same for turning; 0: turning alone inserts no scan (when linear_update is set)
 coverage_polygon: []      # [[x, y], ...] [m] in map_frame: the area to cover (at least 3 vertices); default [] = everywhere

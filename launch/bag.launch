@@ -17,6 +17,7 @@
   <arg name="wait" default="true"
        doc="start playing only when every played topic has a subscriber (the nodelet is up): no scan is lost"/>
   <arg name="max_range" default="8.0" doc="~max_range: clearing and insertion limit of every beam [m]"/>
+  <arg name="hit_offset" default="0.0" doc="~hit_offset [m]: a hit is inserted this far beyond its measured range (0.025 for a laser with 1 cm noise)"/>
 
   <param name="/use_sim_time" value="true"/>
   <node if="$(arg wait)" pkg="rosbag" type="play" name="player" required="false"
@@ -34,6 +35,7 @@
     <param name="criterion" value="$(arg criterion)"/>
     <param name="output_dir" value="$(arg output_dir)"/>
     <param name="max_range" value="$(arg max_range)"/>
+    <param name="hit_offset" value="$(arg hit_offset)"/>
     <param name="robot_radius" value="$(arg robot_radius)"/>
     <rosparam param="grid_origin" subst_value="true">$(arg grid_origin)</rosparam>
     <rosparam param="grid_size" subst_value="true">$(arg grid_size)</rosparam>

@@ -48,6 +48,12 @@ CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
                                                          << params_.robot_radius << " m, "
                                                          << (params_.drive ? "driving" : "passive (no goals)"));
   resetState();
+  const mapping::OnlineMapConfig& m = mapper_->config().map;  // what the OctoMap was made with
+  ROS_INFO_STREAM_NAMED(kLogger, "OctoMap: " << m.resolution << " m voxels, sensor model hit " << m.prob_hit
+                                             << ", miss " << m.prob_miss << ", clamped to [" << m.clamp_min << ", "
+                                             << m.clamp_max << "], occupied above " << m.occupancy_thres
+                                             << ", hit offset " << m.hit_offset << " m, range limit " << m.max_range
+                                             << " m");
   if (!params_.resume_from.empty())
     resumeFromState(params_.resume_from);  // a state that does not fit stops the nodelet here: nothing is written
 
@@ -177,34 +183,13 @@ void CoverageRos::resetState()
   const int cols = model_->cols(), rows = model_->rows();
   const Eigen::Vector2d origin = model_->origin();
   growth_warned_ = false;
-  mapping::ScanMapperConfig mapper;
-  mapper.map.resolution = params_.octomap_resolution;
-  if (!(mapper.map.resolution > 0.0))
-  {
-    const mapping::VoxelChoice v = mapping::alignedVoxelSize(tile, origin);
-    mapper.map.resolution = v.resolution;
-    if (!v.origin_aligned)
-      ROS_WARN_STREAM_NAMED(
-          kLogger, "~grid_origin (" << origin.x() << ", " << origin.y() << ") is not on an edge of the " << v.resolution
-                                    << " m voxels that tile the " << tile
-                                    << " m tiles: tiles beside walls may be lost; put it on a multiple of the tile");
-  }
-  mapper.projection.obstacle_rule = mapping::parseObstacleRule(params_.obstacle_rule);
-  mapper.area = area_;
-  mapper.projection.z_min = params_.z_min;
-  mapper.projection.z_max = params_.z_max;
-  mapper.projection.free_fraction = params_.free_fraction;
-  mapper.map.max_range = params_.max_range;
-  mapper.clear_obstacles = params_.clear_obstacles;
-  mapper.reopen_probability = params_.reopen_probability;
-  mapper.linear_update = params_.linear_update;
-  mapper.angular_update = params_.angular_update;
-  mapper.map.max_memory_mb = params_.max_octree_mb;
-  // A fixed grid: the tree holds the grid and one tile around it, nothing beyond can change a tile. A growing
-  // grid: the tree is bounded by ~max_octree_mb only, and the grid by ~max_grid_tiles.
-  if (!params_.growing())
-    mapper.map.extent = Eigen::AlignedBox2d(origin - Eigen::Vector2d::Constant(tile),
-                                            origin + Eigen::Vector2d(cols + 1, rows + 1) * tile);
+  bool aligned = true;
+  const mapping::ScanMapperConfig mapper = params_.mapperConfig(cols, rows, origin, area_, &aligned);
+  if (!aligned)
+    ROS_WARN_STREAM_NAMED(kLogger, "~grid_origin (" << origin.x() << ", " << origin.y() << ") is not on an edge of the "
+                                                    << mapper.map.resolution << " m voxels that tile the " << tile
+                                                    << " m tiles: tiles beside walls may be lost; put it on a "
+                                                       "multiple of the tile");
   memory_warned_ = false;
   mapper_ = std::make_unique<mapping::ScanMapper>(*model_, mapper);
   planner_->reset();

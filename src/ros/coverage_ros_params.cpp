@@ -42,6 +42,42 @@ std::vector<std::vector<double>> parsePolygonString(const std::string& text, con
   }
   return out;
 }
+
+[[noreturn]] void badParam(const std::string& name, const std::string& value, const std::string& why)
+{
+  throw std::invalid_argument("parameter ~" + name + " = " + value + ": " + why);
+}
+
+/// The OctoMap's sensor model, ~hit_offset and ~reopen_probability, which must lie below the threshold.
+void checkSensorModel(const CoverageRosParams& p)
+{
+  const std::string thres = "~sensor_model/occupancy_threshold (" + std::to_string(p.occupancy_threshold) + ")";
+  if (!(p.sensor_hit > 0.5 && p.sensor_hit < 1.0))
+    badParam("sensor_model/hit", std::to_string(p.sensor_hit),
+             "the occupancy probability of a hit must lie in (0.5, 1) (default 0.7)");
+  if (!(p.sensor_miss > 0.0 && p.sensor_miss < 0.5))
+    badParam("sensor_model/miss", std::to_string(p.sensor_miss),
+             "the occupancy probability of a voxel a beam passes must lie in (0, 0.5) (default 0.4)");
+  if (!(p.occupancy_threshold > 0.0 && p.occupancy_threshold < 1.0))
+    badParam("sensor_model/occupancy_threshold", std::to_string(p.occupancy_threshold),
+             "must lie in (0, 1) (default 0.5)");
+  if (!(p.sensor_min > 0.0 && p.sensor_min < p.occupancy_threshold))
+    badParam("sensor_model/min", std::to_string(p.sensor_min),
+             "the lower clamping bound must lie in (0, " + thres + ")");
+  if (!(p.sensor_max > p.occupancy_threshold && p.sensor_max < 1.0))
+    badParam("sensor_model/max", std::to_string(p.sensor_max),
+             "the upper clamping bound must lie in (" + thres + ", 1)");
+  if (!(p.hit_offset >= 0.0 && p.hit_offset <= 1.0))
+    badParam("hit_offset", std::to_string(p.hit_offset),
+             "must lie in [0, 1] m (0: a hit is inserted at its measured range)");
+  if (!(p.reopen_probability > 0.0 && p.reopen_probability < p.occupancy_threshold))
+    badParam("reopen_probability", std::to_string(p.reopen_probability),
+             "must lie in (0, " + thres + "): obstacle tiles re-open below the occupancy threshold");
+  if (p.clear_obstacles && p.reopen_probability < p.sensor_min)
+    badParam("reopen_probability", std::to_string(p.reopen_probability),
+             "is below ~sensor_model/min (" + std::to_string(p.sensor_min) +
+                 "), which no voxel falls below: with ~clear_obstacles no obstacle tile would ever re-open");
+}
 }  // namespace
 
 std::vector<std::string> CoverageRosParams::names()
@@ -76,9 +112,7 @@ CoverageRosParams CoverageRosParams::load(const ros::NodeHandle& pnh)
 
 void CoverageRosParams::validate() const
 {
-  auto bad = [](const std::string& name, const std::string& value, const std::string& why) {
-    throw std::invalid_argument("parameter ~" + name + " = " + value + ": " + why);
-  };
+  const auto bad = &badParam;
   auto positive = [&](const std::string& name, double v) {
     if (!(v > 0.0) || !std::isfinite(v))
       bad(name, std::to_string(v), "must be a positive number");
@@ -152,9 +186,7 @@ void CoverageRosParams::validate() const
   positive("max_octree_mb", max_octree_mb);
   if (!(tf_cache >= 1.0) || !std::isfinite(tf_cache))
     bad("tf_cache", std::to_string(tf_cache), "must be at least 1 s");
-  if (!(reopen_probability > 0.0 && reopen_probability < 0.5))
-    bad("reopen_probability", std::to_string(reopen_probability),
-        "must lie in (0, 0.5), below the occupancy threshold");
+  checkSensorModel(*this);
   if (!(linear_update >= 0.0) || !std::isfinite(linear_update))
     bad("linear_update", std::to_string(linear_update), "must be finite and >= 0 m (0: every scan)");
   if (!(angular_update >= 0.0) || !std::isfinite(angular_update))
@@ -162,6 +194,47 @@ void CoverageRosParams::validate() const
   if (scan_queue_size < 1 || scan_queue_size > 10000)
     bad("scan_queue_size", std::to_string(scan_queue_size), "must lie in [1, 10000] messages");
   coverageArea();
+}
+
+mapping::ScanMapperConfig CoverageRosParams::mapperConfig(int cols, int rows, const Eigen::Vector2d& origin,
+                                                          const std::optional<CoverageArea>& area,
+                                                          bool* origin_aligned) const
+{
+  const double tile = 2.0 * robot_radius;
+  mapping::ScanMapperConfig mapper;
+  mapper.map.resolution = octomap_resolution;
+  if (origin_aligned)
+    *origin_aligned = true;
+  if (!(mapper.map.resolution > 0.0))
+  {
+    const mapping::VoxelChoice v = mapping::alignedVoxelSize(tile, origin);
+    mapper.map.resolution = v.resolution;
+    if (origin_aligned)
+      *origin_aligned = v.origin_aligned;
+  }
+  mapper.map.prob_hit = sensor_hit;
+  mapper.map.prob_miss = sensor_miss;
+  mapper.map.occupancy_thres = occupancy_threshold;
+  mapper.map.clamp_min = sensor_min;
+  mapper.map.clamp_max = sensor_max;
+  mapper.map.hit_offset = hit_offset;
+  mapper.map.max_range = max_range;
+  mapper.map.max_memory_mb = max_octree_mb;
+  // A fixed grid: the tree holds the grid and one tile around it, nothing beyond can change a tile. A growing
+  // grid: the tree is bounded by ~max_octree_mb only, and the grid by ~max_grid_tiles.
+  if (!growing())
+    mapper.map.extent = Eigen::AlignedBox2d(origin - Eigen::Vector2d::Constant(tile),
+                                            origin + Eigen::Vector2d(cols + 1, rows + 1) * tile);
+  mapper.projection.obstacle_rule = mapping::parseObstacleRule(obstacle_rule);
+  mapper.projection.z_min = z_min;
+  mapper.projection.z_max = z_max;
+  mapper.projection.free_fraction = free_fraction;
+  mapper.area = area;
+  mapper.clear_obstacles = clear_obstacles;
+  mapper.reopen_probability = reopen_probability;
+  mapper.linear_update = linear_update;
+  mapper.angular_update = angular_update;
+  return mapper;
 }
 
 std::optional<CoverageArea> CoverageRosParams::coverageArea() const

@@ -55,6 +55,10 @@ TEST(RosErrors, BadParametersAreNamed)
   o = run(std::string("timeout 60 ") + COVERAGE_NODE + " __name:=bad_criterion _criterion:=eq7");
   EXPECT_EQ(o.status, 1) << o.text;
   EXPECT_NE(o.text.find("eq7"), std::string::npos) << o.text;
+  // A nested name (octomap_server's sensor model) is named whole, with its value.
+  o = run(std::string("timeout 60 ") + COVERAGE_NODE + " __name:=bad_hit _sensor_model/hit:=0.45");
+  EXPECT_EQ(o.status, 1) << o.text;
+  EXPECT_NE(o.text.find("~sensor_model/hit = 0.450000"), std::string::npos) << o.text;
   o = run(std::string("timeout 60 ") + SIMULATED_ROBOT_NODE + " __name:=bad_map _map:=/nonexistent/world.yaml");
   EXPECT_EQ(o.status, 1) << o.text;
   EXPECT_NE(o.text.find("/nonexistent/world.yaml"), std::string::npos) << o.text;

@@ -75,8 +75,21 @@ struct CoverageRosParams
   double z_max = 0.5;                    //!< [m]
   double free_fraction = 1.0;            //!< share of a tile's cells that must be seen free
   double max_range = 8.0;                //!< clearing and insertion limit of scans and clouds [m] (see below)
-  bool drive = true;                     //!< false: passive (bag) mode, no goals
-  bool use_move_base = false;            //!< also send goals to a move_base action server
+  /// The OctoMap's sensor model (mapping::OnlineMapConfig, whose defaults these are: OctoMap's own), under
+  /// octomap_server's names ~sensor_model/hit, miss, min, max; the occupancy threshold is
+  /// ~sensor_model/occupancy_threshold. Checked together: 0 < min < threshold < max < 1, hit in (0.5, 1),
+  /// miss in (0, 0.5), ~reopen_probability below the threshold.
+  double sensor_hit = mapping::OnlineMapConfig().prob_hit;                  //!< occupancy probability of a hit
+  double sensor_miss = mapping::OnlineMapConfig().prob_miss;                //!< ... of a voxel a beam passes
+  double sensor_min = mapping::OnlineMapConfig().clamp_min;                 //!< lower clamping bound
+  double sensor_max = mapping::OnlineMapConfig().clamp_max;                 //!< upper clamping bound
+  double occupancy_threshold = mapping::OnlineMapConfig().occupancy_thres;  //!< occupied above this probability
+  /// [m], in [0, 1]: a hit is inserted this far beyond its measured range (mapping::OnlineMapConfig::hit_offset),
+  /// so that range noise does not mark the free voxel in front of a wall (README: 0.025 for 1 cm noise)
+  double hit_offset = mapping::OnlineMapConfig().hit_offset;
+
+  bool drive = true;           //!< false: passive (bag) mode, no goals
+  bool use_move_base = false;  //!< also send goals to a move_base action server
   std::string move_base_action = "move_base";
   double goal_tolerance = 0.1;     //!< arrival at a waypoint [m], in (0, tile]; <= robot_radius sweeps its centre
   double progress_timeout = 20.0;  //!< [s] without progress towards the goal: the try failed
@@ -109,7 +122,7 @@ struct CoverageRosParams
   /// Obstacle tiles whose voxels are all seen free again (at most ~reopen_probability) become free: people
   /// walking past do not leave obstacles behind. Covered tiles stay covered.
   bool clear_obstacles = false;
-  double reopen_probability = 0.2;  //!< in (0, 0.5): the hysteresis below OctoMap's occupancy threshold
+  double reopen_probability = 0.2;  //!< in (0, ~sensor_model/occupancy_threshold): the hysteresis
   /// The motion filter (as gmapping's linearUpdate / angularUpdate, mapping::ScanMapperConfig): a LaserScan is
   /// inserted only after the robot moved linear_update [m] or turned angular_update [rad] since the last one,
   /// or while a tile around it is not covered. 0 and 0: every scan (octomap_server's behaviour).
@@ -147,6 +160,12 @@ struct CoverageRosParams
     f("z_max", z_max);
     f("free_fraction", free_fraction);
     f("max_range", max_range);
+    f("sensor_model/hit", sensor_hit);
+    f("sensor_model/miss", sensor_miss);
+    f("sensor_model/min", sensor_min);
+    f("sensor_model/max", sensor_max);
+    f("sensor_model/occupancy_threshold", occupancy_threshold);
+    f("hit_offset", hit_offset);
     f("drive", drive);
     f("use_move_base", use_move_base);
     f("move_base_action", move_base_action);
@@ -185,6 +204,14 @@ struct CoverageRosParams
   static CoverageRosParams load(const ros::NodeHandle& pnh);
   /// @throws std::invalid_argument with a message naming the parameter and its value
   void validate() const;
+
+  /// The mapping's configuration for the nodelet's tile grid (cols x rows tiles of 2 x robot_radius from
+  /// `origin`): the voxel size (the automatic one for ~octomap_resolution 0), the sensor model, ~hit_offset,
+  /// ~max_range, ~max_octree_mb, the projection, ~clear_obstacles, the motion filter, `area`, and for a fixed
+  /// grid the extent (the grid plus one tile). `origin_aligned` (optional) is set false when the automatic voxel
+  /// size could not put the origin on a voxel edge.
+  mapping::ScanMapperConfig mapperConfig(int cols, int rows, const Eigen::Vector2d& origin,
+                                         const std::optional<CoverageArea>& area, bool* origin_aligned = nullptr) const;
 };
 
 /**
