@@ -146,9 +146,15 @@ TEST(RosErrors, WronglyTypedParameterIsAnErrorAndAMisspeltOneIsNamed)
   o = run(std::string("timeout 60 ") + COVERAGE_NODE + " __name:=scalar_grid _grid_size:=0");
   EXPECT_EQ(o.status, 1) << o.text;
   EXPECT_NE(o.text.find("grid_size"), std::string::npos) << o.text;
-  // A misspelt name runs with the defaults, but says so (the node runs on: stopped by the timeout).
-  o = run(std::string("timeout 8 ") + COVERAGE_NODE + " __name:=misspelt _robt_radius:=0.2");
+  // A misspelt name runs with the defaults, but says so (the node runs on: stopped by the timeout); so does a
+  // misspelt nested one, named whole. The sensor model set beside them is the OctoMap's (its start line; SIGINT,
+  // a clean shutdown, so that the node's buffered stdout reaches the pipe).
+  o = run(std::string("timeout -s INT 8 ") + COVERAGE_NODE +
+          " __name:=misspelt _robt_radius:=0.2 _sensor_model/hti:=0.6 _sensor_model/hit:=0.6 _hit_offset:=0.025");
   EXPECT_NE(o.text.find("robt_radius"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("unknown parameter /misspelt/sensor_model/hti"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("sensor model hit 0.6, miss 0.4,"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("hit offset 0.025 m"), std::string::npos) << o.text;
 }
 
 TEST(RosErrors, BadExecutionParametersAreNamed)
