@@ -1,5 +1,7 @@
 #include <online_coverage/mapping/online_map.h>
 
+#include <online_coverage/mapping/planar_ray.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -217,12 +219,13 @@ bool OnlineMap::clipToExtent(const octomap::point3d& origin, octomap::point3d& s
   return true;
 }
 
-std::size_t OnlineMap::markIndex(const octomap::OcTreeKey& k) const
+// The per-key marks of a scan, called once per voxel a beam passes (inline: only castBeams calls them).
+inline std::size_t OnlineMap::markIndex(const octomap::OcTreeKey& k) const
 {
   return (static_cast<std::size_t>(k[2] - win_lo_[2]) * win_dy_ + (k[1] - win_lo_[1])) * win_dx_ + (k[0] - win_lo_[0]);
 }
 
-bool OnlineMap::markFree(const octomap::OcTreeKey& k)
+inline bool OnlineMap::markFree(const octomap::OcTreeKey& k)
 {
   if (!windowed_)
     return free_keys_.insert(k).second;
@@ -233,7 +236,7 @@ bool OnlineMap::markFree(const octomap::OcTreeKey& k)
   return true;
 }
 
-bool OnlineMap::markHit(const octomap::OcTreeKey& k)
+inline bool OnlineMap::markHit(const octomap::OcTreeKey& k)
 {
   if (!windowed_)
     return hit_keys_.insert(k).second;
@@ -244,11 +247,40 @@ bool OnlineMap::markHit(const octomap::OcTreeKey& k)
   return true;
 }
 
-bool OnlineMap::isHit(const octomap::OcTreeKey& k) const
+inline bool OnlineMap::isHit(const octomap::OcTreeKey& k) const
 {
   if (!windowed_)
     return hit_keys_.count(k) > 0;
   return marks_[markIndex(k)] == 2 * generation_ + 1;
+}
+
+void OnlineMap::openWindow(unsigned lo[3], unsigned hi[3])
+{
+  constexpr std::size_t kMaxWindow = std::size_t(1) << 24;  // 16 M marks, 64 MiB
+  windowed_ = false;
+  if (!beams_.empty() && lo[0] <= hi[0])
+  {
+    for (int a = 0; a < 3; ++a)  // one key of margin against rounding at a ray's ends
+    {
+      lo[a] = lo[a] > 0 ? lo[a] - 1 : 0;
+      hi[a] = hi[a] < 65535 ? hi[a] + 1 : 65535;
+    }
+    const std::size_t dx = hi[0] - lo[0] + 1, dy = hi[1] - lo[1] + 1, dz = hi[2] - lo[2] + 1;
+    if (dx * dy <= kMaxWindow && dx * dy * dz <= kMaxWindow)
+    {
+      windowed_ = true;
+      win_lo_ = octomap::OcTreeKey(lo[0], lo[1], lo[2]);
+      win_dx_ = dx;
+      win_dy_ = dy;
+      if (marks_.size() < dx * dy * dz)
+        marks_.resize(dx * dy * dz, 0);
+      if (++generation_ >= (1u << 31))  // 2 gen + 1 must fit: start again from a cleared window
+      {
+        std::fill(marks_.begin(), marks_.end(), 0);
+        generation_ = 1;
+      }
+    }
+  }
 }
 
 void OnlineMap::castBeams(const octomap::point3d& origin, InsertStats& st)
@@ -287,38 +319,33 @@ void OnlineMap::castBeams(const octomap::point3d& origin, InsertStats& st)
     }
   }
   beams_.resize(kept);
-  constexpr std::size_t kMaxWindow = std::size_t(1) << 24;  // 16 M marks, 64 MiB
-  windowed_ = false;
-  if (!beams_.empty() && lo[0] <= hi[0])
-  {
-    for (int a = 0; a < 3; ++a)  // one key of margin against rounding at a ray's ends
-    {
-      lo[a] = lo[a] > 0 ? lo[a] - 1 : 0;
-      hi[a] = hi[a] < 65535 ? hi[a] + 1 : 65535;
-    }
-    const std::size_t dx = hi[0] - lo[0] + 1, dy = hi[1] - lo[1] + 1, dz = hi[2] - lo[2] + 1;
-    if (dx * dy <= kMaxWindow && dx * dy * dz <= kMaxWindow)
-    {
-      windowed_ = true;
-      win_lo_ = octomap::OcTreeKey(lo[0], lo[1], lo[2]);
-      win_dx_ = dx;
-      win_dy_ = dy;
-      if (marks_.size() < dx * dy * dz)
-        marks_.resize(dx * dy * dz, 0);
-      if (++generation_ >= (1u << 31))  // 2 gen + 1 must fit: start again from a cleared window
-      {
-        std::fill(marks_.begin(), marks_.end(), 0);
-        generation_ = 1;
-      }
-    }
-  }
+  openWindow(lo, hi);
   free_keys_.clear();
   hit_keys_.clear();
   free_list_.clear();
   hit_list_.clear();
+  // A planar beam's keys are walked and marked in the window in one pass (the same keys as computeRayKeys,
+  // planar_ray.h): no KeyRay, no call per key.
+  const std::uint32_t cleared = 2 * generation_;
+  std::size_t plane = 0;  // the offset of the beam's z level in the window
+  const auto mark_planar = [&](const octomap::OcTreeKey& k) {
+    std::uint32_t& m = marks_[plane + static_cast<std::size_t>(k[1] - win_lo_[1]) * win_dx_ + (k[0] - win_lo_[0])];
+    if (m < cleared)
+    {
+      m = cleared;
+      free_list_.push_back(k);
+    }
+  };
   for (const Beam& b : beams_)
   {
-    if (tree_->computeRayKeys(b.start, b.end, ray_))
+    bool walked = false;
+    if (windowed_)
+    {
+      const octomap::key_type z = tree_->coordToKey(b.start.z());
+      plane = static_cast<std::size_t>(z - win_lo_[2]) * win_dy_ * win_dx_;
+      walked = forEachPlanarRayKey(*tree_, b.start, b.end, mark_planar);
+    }
+    if (!walked && tree_->computeRayKeys(b.start, b.end, ray_))
       for (const octomap::OcTreeKey& k : ray_)
         if (markFree(k))
           free_list_.push_back(k);

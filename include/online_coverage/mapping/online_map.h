@@ -196,6 +196,8 @@ private:
   };
   /// Casts the beams from origin into the tree (free space first, hits win) and counts the memory.
   void castBeams(const octomap::point3d& origin, InsertStats& st);
+  /// Sets up the window of marks over the key box [lo, hi] of a scan's beams (windowed_ false when too large).
+  void openWindow(unsigned lo[3], unsigned hi[3]);
   /// Cuts the segment origin -> end to the extent (start: where it enters, end: where it leaves, then no
   /// hit); false when nothing of it lies inside.
   bool clipToExtent(const octomap::point3d& origin, octomap::point3d& start, octomap::point3d& end, bool& hit) const;
