@@ -56,6 +56,7 @@ scan_queue_size: 10        # int: scans waiting for the mapping thread; when ful
 tf_cache: 30.0             # double [s]: tf buffer length; a scan older than the newest transform by more is rejected
 clear_obstacles: false     # bool: obstacle tiles whose voxels are all seen free again become free (covered stays covered); off by default: a wall thinner than a voxel re-opens too and lets the robot into it; on for bags with people walking past
 reopen_probability: 0.2    # double (0, sensor_model/occupancy_threshold), and >= sensor_model/min with clear_obstacles: ... once every voxel of the tile is at most this occupancy probability
+confirm_scans: 5           # int [0, 255]: an obstacle tile hit in fewer scans heals once seen free again (stray hits of range noise, a grazing beam at a corner); hit in this many it stays; 0: off
 linear_update: 0.0        # double >= 0 [m]: motion filter (gmapping's linearUpdate): insert a scan only after moving this far since the last one (or while a tile around the robot is not covered); 0 with angular_update 0: every scan
 angular_update: 0.0       # double >= 0 [rad]: the same for turning; 0: turning alone inserts no scan (when linear_update is set)
 coverage_polygon: []      # [[x, y], ...] [m] in map_frame: the area to cover (at least 3 vertices); default [] = everywhere

@@ -612,15 +612,18 @@ TEST(Executor, WholeMapsCompleteWithLanes)
   }
 }
 
-TEST(Executor, BacktrackWaypointsWithinTheToleranceCutNoCornerIntoAWall)
+TEST(Executor, GoalsReachedWithinTheToleranceCutNoCornerIntoAWall)
 {
-  // A backtrack waypoint counts as reached within goal_tolerance (here the whole radius, as the benches set it):
-  // the robot then drives straight from where it stands to the next one. Short of a waypoint that rounds a wall's
-  // corner, that leg cut the corner (a wall contact in the changing-world bench). Every backtrack of these runs
-  // keeps the disc clear of every wall tile, and they still complete.
-  for (const char* spec : { "rooms:30x30:3", "rooms:40x25:7", "rooms:30x20:11" })
+  // A goal counts as reached within goal_tolerance (here the whole radius, as the benches set it), and the robot
+  // then drives straight from where it stands to the next one. Short of a backtrack waypoint that rounds a wall's
+  // corner, that leg cut the corner (a wall contact in the changing-world bench); short of the tile a join
+  // reached, the lane from there did (u_trap: a tile entered from the south beside a wall's end, the lane east).
+  // Every run keeps the disc clear of every wall tile, and completes.
+  for (const char* spec : { "u_trap", "rooms:30x30:3", "rooms:40x25:7", "rooms:30x20:11" })
   {
-    oc::GroundTruth truth = oc::generateFromSpec(spec, 0.2);
+    oc::GroundTruth truth = std::string(spec) == "u_trap"
+                                ? oc::loadGroundTruth(std::string(MAPS_DIR) + "/test/u_trap.yaml", 0.1)
+                                : oc::generateFromSpec(spec, 0.2);
     oc::ExecutorOptions o;
     o.robot_radius = 0.1;
     o.goal_tolerance = 0.1;
@@ -631,15 +634,16 @@ TEST(Executor, BacktrackWaypointsWithinTheToleranceCutNoCornerIntoAWall)
     for (int k = 0; k < 400000 && rig.exec->state() != ExecutionState::kComplete; ++k)
     {
       rig.tick();
-      if (rig.exec->state() != ExecutionState::kBacktracking)
-        continue;
-      ++backtrack_ticks;
-      closest = std::min(closest, wallClearance(truth, rig.robot.p));
+      // All the way on u_trap; on the generated maps during backtracks only: there, lanes come up to 8 mm into a
+      // wall tile beside them (the robot a few mm off the lane's line; the cause is not established, not fixed).
+      if (std::string(spec) == "u_trap" || rig.exec->state() == ExecutionState::kBacktracking)
+        closest = std::min(closest, wallClearance(truth, rig.robot.p));
+      backtrack_ticks += rig.exec->state() == ExecutionState::kBacktracking ? 1 : 0;
     }
     ASSERT_EQ(rig.exec->state(), ExecutionState::kComplete) << spec;
     EXPECT_GT(backtrack_ticks, 100) << spec;
     EXPECT_GE(closest, o.robot_radius - 1e-3)
-        << spec << ": the disc reached " << o.robot_radius - closest << " m into a wall during a backtrack";
+        << spec << ": the disc reached " << o.robot_radius - closest << " m into a wall";
   }
 }
 

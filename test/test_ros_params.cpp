@@ -285,6 +285,8 @@ TEST(RosParams, BadSensorModelValuesNameTheParameterAndValue)
     { "hit_offset", [](auto& p) { p.hit_offset = -0.01; }, "-0.010000" },
     { "hit_offset", [](auto& p) { p.hit_offset = 1.5; }, "1.500000" },
     { "hit_offset", [](auto& p) { p.hit_offset = std::nan(""); }, "nan" },
+    { "confirm_scans", [](auto& p) { p.confirm_scans = -1; }, "-1" },
+    { "confirm_scans", [](auto& p) { p.confirm_scans = 256; }, "256" },
     { "reopen_probability", [](auto& p) { p.reopen_probability = 0.5; }, "0.500000" },
     // Below a lowered threshold (0.45 was fine with the default one).
     { "reopen_probability",
@@ -319,8 +321,11 @@ TEST(RosParams, BadSensorModelValuesNameTheParameterAndValue)
 TEST(RosParams, NonDefaultSensorModelsThatHoldTogetherAreAccepted)
 {
   oc::CoverageRosParams p;
-  p.sensor_min = 0.3;  // above ~reopen_probability, but ~clear_obstacles is off
+  p.sensor_min = 0.3;  // above ~reopen_probability, but ~clear_obstacles and ~confirm_scans are off
+  p.confirm_scans = 0;
   EXPECT_EQ(validationError(p), "");
+  p.confirm_scans = 5;  // stray hits could then never heal
+  EXPECT_TRUE(namesParam(validationError(p), "reopen_probability", "0.200000")) << validationError(p);
   p = oc::CoverageRosParams();
   p.occupancy_threshold = 0.6;  // a raised threshold leaves room for a higher re-open probability
   p.reopen_probability = 0.55;
@@ -347,9 +352,11 @@ TEST(RosParams, SensorModelReachesTheOctoMap)
   p.occupancy_threshold = 0.55;
   p.hit_offset = 0.025;
   p.max_range = 5.0;
+  p.confirm_scans = 7;
   p.grid_size = { 2.0, 2.0 };
   ASSERT_EQ(validationError(p), "");
   const oc::mapping::ScanMapperConfig config = p.mapperConfig(10, 10, Eigen::Vector2d::Zero(), std::nullopt);
+  EXPECT_EQ(config.confirm_scans, 7);
   EXPECT_EQ(config.map.resolution, 0.05);  // automatic: 0.2 m tiles
   EXPECT_EQ(config.map.max_range, 5.0);
   ASSERT_TRUE(config.map.extent.has_value());  // a fixed grid: the grid plus one tile

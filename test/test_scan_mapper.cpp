@@ -433,6 +433,34 @@ TEST_F(Reopen, AnObstacleThatIsStillThereIsNotReopened)
   EXPECT_EQ(personTile(), TileState::kObstacle);
 }
 
+TEST_F(Reopen, StrayHitsHealWithConfirmScansAndConfirmedObstaclesStay)
+{
+  // Clearing off, confirm_scans 3. A stray obstacle (hit in 2 scans: a noisy reading in front of the wall) heals
+  // once its voxels are seen free; one hit in 3 scans is confirmed and stays, however often it is seen free after.
+  auto run = [&](int confirm, int person_scans) {
+    oc::CoverageModel m(25, 20, Eigen::Vector2d::Zero(), 0.2);
+    ocm::ScanMapperConfig c = config(false);
+    c.confirm_scans = confirm;
+    ocm::ScanMapper mapper(m, c);
+    for (int k = 0; k < person_scans; ++k)
+      mapper.insertScan(person, m);
+    EXPECT_EQ(m.state({ kPersonTile, 10 }), TileState::kObstacle);
+    for (int k = 0; k < 40; ++k)
+      mapper.insertScan(wall, m);
+    EXPECT_EQ(m.state({ 17, 10 }), TileState::kObstacle);  // the wall, hit in every scan, stays
+    return m.state({ kPersonTile, 10 });
+  };
+  EXPECT_EQ(run(3, 2), TileState::kFree);
+  EXPECT_EQ(run(3, 3), TileState::kObstacle);
+  EXPECT_EQ(run(0, 1), TileState::kObstacle);  // off: obstacle tiles stay obstacles
+  oc::CoverageModel m(25, 20, Eigen::Vector2d::Zero(), 0.2);
+  ocm::ScanMapperConfig c;
+  c.confirm_scans = -1;
+  EXPECT_THROW(ocm::ScanMapper(m, c), std::invalid_argument);
+  c.confirm_scans = 256;
+  EXPECT_THROW(ocm::ScanMapper(m, c), std::invalid_argument);
+}
+
 TEST(ScanMapper, ReopenProbabilityIsChecked)
 {
   oc::CoverageModel model(20, 20, Eigen::Vector2d::Zero(), 0.2);

@@ -54,7 +54,15 @@ bool CoverageExecutor::needsJoin(const Eigen::Vector2d& robot, const Tile& from,
   if (along > (model_.tileCenter(next) - a).dot(u) + options_.robot_radius)
     return true;
   if (joined_ && *joined_ == from)
-    return false;  // just came back to this tile: go on from wherever the base stopped
+  {
+    // Just came back to this tile. A base that said it arrived plans its own way on: go on from where it stopped.
+    // Reached by distance, short of the centre, the robot would drive straight from where it stands, which may cut
+    // the corner the join went round (a lane east from a tile entered from the south, beside a wall's end): only
+    // when that is clear, or from the centre itself.
+    if (joined_by_base_ || (robot - a).norm() <= kOnWaypoint * model_.tileSize())
+      return false;
+    return !segmentClear(model_, p, q, kRobotRadiusInTiles);
+  }
   if (cross > options_.robot_radius + 1e-9 || along < -options_.robot_radius)
     return true;
   return !segmentClear(model_, p, q, kRobotRadiusInTiles);
@@ -74,6 +82,8 @@ Tile CoverageExecutor::planningOrigin(const Eigen::Vector2d& robot) const
 void CoverageExecutor::planJoin(const Eigen::Vector2d& robot, const Tile& to, double now)
 {
   join_.clear();
+  // Back to the tile just joined, short of its centre (needsJoin): this time to the centre itself.
+  precise_join_ = joined_ && *joined_ == to && !joined_by_base_;
   const Eigen::Vector2d target = model_.tileCenter(to);
   const Eigen::Vector2d p = (robot - model_.origin()) / model_.tileSize();
   const Eigen::Vector2d q = (target - model_.origin()) / model_.tileSize();
@@ -97,6 +107,19 @@ void CoverageExecutor::planJoin(const Eigen::Vector2d& robot, const Tile& to, do
   issue(MotionGoal::Kind::kJoin, join_.front(), std::atan2(d.y(), d.x()), path, now);
 }
 
+void CoverageExecutor::joinWaypointReached(bool by_base)
+{
+  if (!join_.empty())
+    join_.erase(join_.begin());
+  goal_.reset();
+  if (join_.empty())
+  {
+    joined_ = engine_.robot();
+    joined_by_base_ = by_base;
+    precise_join_ = false;
+  }
+}
+
 void CoverageExecutor::updateLane(const Eigen::Vector2d& robot, double now)
 {
   // Pending outcomes first: a success is an arrival, anything else a failed try.
@@ -108,13 +131,7 @@ void CoverageExecutor::updateLane(const Eigen::Vector2d& robot, double now)
     {
       learnTolerance(robot);
       if (goal_->kind == MotionGoal::Kind::kJoin)
-      {
-        if (!join_.empty())
-          join_.erase(join_.begin());
-        goal_.reset();
-        if (join_.empty())
-          joined_ = engine_.robot();
-      }
+        joinWaypointReached(true);
       else
       {
         // The base says it arrived. If the lane is still the same and its next tile was not swept, the
@@ -152,13 +169,10 @@ void CoverageExecutor::updateLane(const Eigen::Vector2d& robot, double now)
   // Joining the coverage: reach the join waypoints by distance.
   if (goal_ && goal_->kind == MotionGoal::Kind::kJoin)
   {
-    if ((robot - goal_->position).norm() > options_.goal_tolerance)
+    const double tolerance = precise_join_ ? kOnWaypoint * model_.tileSize() : options_.goal_tolerance;
+    if ((robot - goal_->position).norm() > tolerance)
       return;
-    if (!join_.empty())
-      join_.erase(join_.begin());
-    goal_.reset();
-    if (join_.empty())
-      joined_ = engine_.robot();
+    joinWaypointReached(false);
   }
   if (!join_.empty())
   {

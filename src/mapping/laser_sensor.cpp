@@ -35,6 +35,7 @@ ScanMapperConfig mapperConfig(const LaserSensorConfig& c)
   m.map = c.map;
   m.projection = c.projection;
   m.clear_obstacles = c.clear_obstacles;
+  m.confirm_scans = c.confirm_scans;
   m.linear_update = c.linear_update;
   m.angular_update = c.angular_update;
   return m;

@@ -19,6 +19,9 @@ void ScanMapperConfig::validate() const
     throw std::invalid_argument("mapper: re-open probability " + std::to_string(reopen_probability) +
                                 " must lie in (0, the occupancy threshold " + std::to_string(map.occupancy_thres) +
                                 ")");
+  if (confirm_scans < 0 || confirm_scans > 255)
+    throw std::invalid_argument("mapper: confirm_scans " + std::to_string(confirm_scans) +
+                                " must lie in [0, 255] (0: off)");
   if (!(linear_update >= 0.0) || !std::isfinite(linear_update))
     throw std::invalid_argument("mapper: linear_update " + std::to_string(linear_update) +
                                 " m must be finite and >= 0 (0: no motion filter)");
@@ -32,7 +35,8 @@ ScanMapper::ScanMapper(int cols, int rows, const Eigen::Vector2d& origin, double
   : config_((config.validate(), config)),
     map_(config.map),
     projection_(cols, rows, origin, tile_size, config.map.resolution, config.projection),
-    pending_(static_cast<std::size_t>(cols) * rows, 0)
+    pending_(static_cast<std::size_t>(cols) * rows, 0),
+    hit_scans_(config.confirm_scans > 0 ? static_cast<std::size_t>(cols) * rows : 0, 0)
 {}
 
 ScanMapper::ScanMapper(const CoverageModel& grid, const ScanMapperConfig& config)
@@ -79,6 +83,19 @@ void ScanMapper::followGrid(const CoverageModel& model)
       }
     }
   pending_.swap(pending);
+  if (!hit_scans_.empty())
+  {
+    std::vector<std::uint8_t> hits(model.size(), 0);
+    for (int j = 0; j < old_rows; ++j)
+      for (int i = 0; i < old_cols; ++i)
+      {
+        const int ni = i + si, nj = j + sj;
+        if (ni >= 0 && nj >= 0 && ni < model.cols() && nj < model.rows())
+          hits[static_cast<std::size_t>(nj) * model.cols() + ni] =
+              hit_scans_[static_cast<std::size_t>(j) * old_cols + i];
+      }
+    hit_scans_.swap(hits);
+  }
   followed_epoch_ = model.layoutEpoch();
 }
 
@@ -157,6 +174,8 @@ SenseResult ScanMapper::apply(const InsertStats& ins, double insert_seconds, Cov
   // A growing model grows to hold every tile this scan changed, before they are projected.
   if (model.growthPolicy().enabled && projection_.bandBounds(keys, lo, hi) && model.growToInclude(lo, hi))
     followGrid(model);
+  if (config_.confirm_scans > 0)
+    countHits();
   const auto changes = projection_.update(map_.tree(), keys);
   stats_.tile_changes += changes.size();
   for (const TileProjection::Change& c : changes)
@@ -198,11 +217,36 @@ SenseResult ScanMapper::apply(const InsertStats& ins, double insert_seconds, Cov
   return result;
 }
 
+void ScanMapper::countHits()
+{
+  hit_tiles_.clear();
+  const int cols = projection_.cols();
+  for (const octomap::OcTreeKey& key : map_.lastHitKeys())
+  {
+    int i0, i1, j0, j1;
+    if (!projection_.tilesOf(key, i0, i1, j0, j1))
+      continue;
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i)
+        hit_tiles_.push_back(j * cols + i);
+  }
+  std::sort(hit_tiles_.begin(), hit_tiles_.end());
+  hit_tiles_.erase(std::unique(hit_tiles_.begin(), hit_tiles_.end()), hit_tiles_.end());
+  for (const int index : hit_tiles_)
+    if (hit_scans_[index] < 255)
+      ++hit_scans_[index];
+}
+
+bool ScanMapper::mayReopen(int index) const
+{
+  return config_.clear_obstacles || (config_.confirm_scans > 0 && hit_scans_[index] < config_.confirm_scans);
+}
+
 bool ScanMapper::reopen(int index, CoverageModel& model)
 {
   const int cols = projection_.cols();
   const float max_logodds = octomap::logodds(config_.reopen_probability);
-  if (config_.clear_obstacles && projection_.clearlyFree(map_.tree(), index % cols, index / cols, max_logodds) &&
+  if (mayReopen(index) && projection_.clearlyFree(map_.tree(), index % cols, index / cols, max_logodds) &&
       model.observe(model.tileAt(index), Observation::kFree))
   {
     ++stats_.reopened_obstacles;
@@ -214,7 +258,7 @@ bool ScanMapper::reopen(int index, CoverageModel& model)
     return true;
   }
   ++stats_.kept_obstacles;
-  if (config_.clear_obstacles && !pending_[index])
+  if (mayReopen(index) && !pending_[index])
   {
     pending_[index] = 1;
     ++pending_count_;

@@ -73,10 +73,14 @@ void checkSensorModel(const CoverageRosParams& p)
   if (!(p.reopen_probability > 0.0 && p.reopen_probability < p.occupancy_threshold))
     badParam("reopen_probability", std::to_string(p.reopen_probability),
              "must lie in (0, " + thres + "): obstacle tiles re-open below the occupancy threshold");
-  if (p.clear_obstacles && p.reopen_probability < p.sensor_min)
+  if (p.confirm_scans < 0 || p.confirm_scans > 255)
+    badParam("confirm_scans", std::to_string(p.confirm_scans),
+             "must lie in [0, 255] scans (0: obstacle tiles stay obstacles unless ~clear_obstacles)");
+  if ((p.clear_obstacles || p.confirm_scans > 0) && p.reopen_probability < p.sensor_min)
     badParam("reopen_probability", std::to_string(p.reopen_probability),
              "is below ~sensor_model/min (" + std::to_string(p.sensor_min) +
-                 "), which no voxel falls below: with ~clear_obstacles no obstacle tile would ever re-open");
+                 "), which no voxel falls below: with ~clear_obstacles or ~confirm_scans no obstacle tile would ever "
+                 "re-open");
 }
 }  // namespace
 
@@ -232,6 +236,7 @@ mapping::ScanMapperConfig CoverageRosParams::mapperConfig(int cols, int rows, co
   mapper.area = area;
   mapper.clear_obstacles = clear_obstacles;
   mapper.reopen_probability = reopen_probability;
+  mapper.confirm_scans = confirm_scans;
   mapper.linear_update = linear_update;
   mapper.angular_update = angular_update;
   return mapper;

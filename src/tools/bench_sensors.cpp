@@ -32,10 +32,11 @@ bool parseSensorFlag(cli::Args& args, SensorOptions& options)
 {
   const std::string a = args.flag();
   static const std::set<std::string> kFlags = {
-    "--sensor",      "--beams",         "--fov",          "--range",           "--min-range",
-    "--noise",       "--angular-noise", "--seed",         "--voxel",           "--mount-height",
-    "--height-band", "--free-fraction", "--save-octomap", "--clear-obstacles", "--obstacle-rule",
-    "--prob-hit",    "--prob-miss",     "--hit-offset",   "--linear-update",   "--angular-update"
+    "--sensor",       "--beams",         "--fov",          "--range",           "--min-range",
+    "--noise",        "--angular-noise", "--seed",         "--voxel",           "--mount-height",
+    "--height-band",  "--free-fraction", "--save-octomap", "--clear-obstacles", "--obstacle-rule",
+    "--prob-hit",     "--prob-miss",     "--hit-offset",   "--linear-update",   "--angular-update",
+    "--confirm-scans"
   };
   if (!kFlags.count(a))
     return false;
@@ -107,6 +108,8 @@ bool parseSensorFlag(cli::Args& args, SensorOptions& options)
       cli::fail("--obstacle-rule: '" + v + "' is not centre or overlap");
     }
   }
+  else if (a == "--confirm-scans")
+    c.confirm_scans = static_cast<int>(cli::integerIn(a, v, 0, 255));
   else if (a == "--clear-obstacles")
   {
     if (v != "0" && v != "1")
@@ -153,6 +156,8 @@ const char* sensorUsage()
          "                      (default 0,0.5)\n"
          "  --free-fraction F   share of a tile's voxel columns that must be seen free (default 1)\n"
          "  --clear-obstacles B 1: obstacle tiles whose voxels are cleared again become free (default 0)\n"
+         "  --confirm-scans N   an obstacle tile hit in fewer than N scans heals when seen free again (stray\n"
+         "                      hits of range noise); hit in N scans it stays (default 0: off)\n"
          "  --prob-hit P        OctoMap's occupancy probability of a hit, in (0.5, 1) (default 0.7)\n"
          "  --prob-miss P       OctoMap's occupancy probability of a traversed voxel, in (0, 0.5) (default 0.4)\n"
          "  --hit-offset M      a hit is inserted M beyond its measured range (default 0)\n"

@@ -224,6 +224,8 @@ private:
   /// `next`, or with no straight way to `end`.
   bool needsJoin(const Eigen::Vector2d& robot, const Tile& from, const Tile& next, const Tile& end) const;
   void planJoin(const Eigen::Vector2d& robot, const Tile& to, double now);
+  /// A join waypoint is reached (the base said so, or by distance); the last one joins the coverage.
+  void joinWaypointReached(bool by_base);
   void issue(MotionGoal::Kind kind, const Eigen::Vector2d& position, double yaw, std::vector<Eigen::Vector2d> path,
              double now, bool retry = false);
   /// A lane goal for `end`: past it by the base's observed tolerance when the point there is traversable,
@@ -281,6 +283,8 @@ private:
   // Joining the coverage again (after a push, a failure, a pause).
   std::vector<Eigen::Vector2d> join_;  //!< waypoints still to reach
   std::optional<Tile> joined_;         //!< the loop's tile the last join reached
+  bool joined_by_base_ = false;        //!< ... and the base said so (else: by distance)
+  bool precise_join_ = false;          //!< the join goes to the tile's centre itself (kOnWaypoint)
   // The backtrack being followed.
   std::vector<Eigen::Vector2d> waypoints_;
   std::size_t waypoint_ = 0;

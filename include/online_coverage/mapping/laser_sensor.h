@@ -25,6 +25,7 @@ struct LaserSensorConfig
   /// between occupied and free; clearing would let the robot into that tile. Turn it on for noisy ranges
   /// (false obstacles near walls then heal) at that risk.
   bool clear_obstacles = false;
+  int confirm_scans = 0;  //!< ScanMapperConfig::confirm_scans: stray hits heal unless hit in this many scans
   /// The mapper's motion filter (ScanMapperConfig::linear_update, angular_update): no scan is simulated
   /// while the robot has moved less than this since the last one inserted and its 3 x 3 tiles are covered.
   double linear_update = 0.0;

@@ -162,6 +162,8 @@ public:
   std::size_t memoryBytes() const { return memory_bytes_; }
   /// The voxels the last inserted scan or cloud cleared or hit (finest keys; until the next insertion).
   const std::vector<octomap::OcTreeKey>& lastRayKeys() const { return touched_; }
+  /// The voxels the last scan marked occupied (each once).
+  const std::vector<octomap::OcTreeKey>& lastHitKeys() const { return hit_list_; }
   /// Whether max_memory_mb has been reached (then no scan is inserted any more).
   bool memoryFull() const { return memory_full_; }
   std::size_t scansInserted() const { return scans_; }

@@ -36,6 +36,12 @@ struct ScanMapperConfig
   /// band is at most this occupancy probability, in (0, the tree's occupancy threshold). The default 0.2
   /// takes about 6 clearing beams after one hit and 12 after a clamped wall voxel.
   double reopen_probability = 0.2;
+  /// Stray hits (range noise in front of a wall): an obstacle tile of M whose voxels were hit in fewer than
+  /// confirm_scans scans becomes free again, as with clear_obstacles (the same reopen_probability hysteresis),
+  /// even with clear_obstacles off; once hit in confirm_scans scans it is a confirmed obstacle and stays one.
+  /// A wall is hit in nearly every scan that sees it, a noisy reading lands in front of it now and then.
+  /// 0 (the default): off, obstacle tiles stay obstacles unless clear_obstacles is set.
+  int confirm_scans = 0;
   /// The area to cover (none: everywhere). A tile whose centre lies outside is made an obstacle as soon as the
   /// projection knows it (free or obstacle), so that it is never planned, covered or crossed.
   std::optional<CoverageArea> area;
@@ -128,6 +134,10 @@ private:
   SenseResult apply(const InsertStats& inserted, double insert_seconds, CoverageModel& model);
   /// clear_obstacles: whether an obstacle tile of M may become free now; observes it if so.
   bool reopen(int index, CoverageModel& model);
+  /// Whether an obstacle tile of M may be re-opened at all: clear_obstacles, or an unconfirmed stray hit.
+  bool mayReopen(int index) const;
+  /// Counts the scan's hits per tile (confirm_scans).
+  void countHits();
   /// Re-checks the pending obstacle tiles the last scan passed.
   std::size_t recheckPending(CoverageModel& model);
 
@@ -137,6 +147,8 @@ private:
   ScanMapperStats stats_;
   std::vector<std::uint8_t> pending_;  //!< per tile: an obstacle of M the projection calls free
   std::size_t pending_count_ = 0;
+  std::vector<std::uint8_t> hit_scans_;  //!< per tile: scans that hit it, saturating (confirm_scans)
+  std::vector<int> hit_tiles_;           //!< scratch
   std::vector<int> touched_;             //!< scratch
   std::optional<Pose2D> last_inserted_;  //!< the pose of the last planar scan inserted (motion filter)
   std::uint64_t followed_model_ = 0;     //!< CoverageModel::instanceId() of the model the projection follows

@@ -123,6 +123,10 @@ struct CoverageRosParams
   /// walking past do not leave obstacles behind. Covered tiles stay covered.
   bool clear_obstacles = false;
   double reopen_probability = 0.2;  //!< in (0, ~sensor_model/occupancy_threshold): the hysteresis
+  /// Stray hits heal (mapping::ScanMapperConfig::confirm_scans): an obstacle tile hit in fewer than this many scans
+  /// becomes free again once its voxels are seen free (the ~reopen_probability hysteresis), even with
+  /// ~clear_obstacles off; hit in this many it stays. In [0, 255], 0: off.
+  int confirm_scans = 5;
   /// The motion filter (as gmapping's linearUpdate / angularUpdate, mapping::ScanMapperConfig): a LaserScan is
   /// inserted only after the robot moved linear_update [m] or turned angular_update [rad] since the last one,
   /// or while a tile around it is not covered. 0 and 0: every scan (octomap_server's behaviour).
@@ -192,6 +196,7 @@ struct CoverageRosParams
     f("tf_cache", tf_cache);
     f("clear_obstacles", clear_obstacles);
     f("reopen_probability", reopen_probability);
+    f("confirm_scans", confirm_scans);
     f("linear_update", linear_update);
     f("angular_update", angular_update);
     f("coverage_polygon", coverage_polygon);
