@@ -28,7 +28,7 @@ sensor_model:              # the OctoMap's sensor model under octomap_server's n
   min: 0.1192              # double (0, occupancy_threshold): lower clamping bound (octomap_server's 0.12)
   max: 0.971               # double (occupancy_threshold, 1): upper clamping bound (octomap_server's 0.97)
   occupancy_threshold: 0.5 # double (0, 1): a voxel is occupied above this probability
-hit_offset: 0.0            # double [0, 1] [m]: a hit is inserted this far beyond its measured range, so range noise does not mark the free voxel in front of a wall; 0.025 for a laser with 1 cm noise
+hit_offset: 0.0            # double [0, 1] [m]: a hit is inserted this far beyond its measured range, so range noise does not mark the free voxel in front of a wall; 0.025 only for a laser with 1 cm noise (without noise it lets thin walls vanish)
 drive: true                # bool: false = passive mode (bags): map and preview the plan, no goals
 use_move_base: false       # bool: also send goals to a move_base action server
 move_base_action: move_base  # string: its action namespace

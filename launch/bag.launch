@@ -17,7 +17,7 @@
   <arg name="wait" default="true"
        doc="start playing only when every played topic has a subscriber (the nodelet is up): no scan is lost"/>
   <arg name="max_range" default="8.0" doc="~max_range: clearing and insertion limit of every beam [m]"/>
-  <arg name="hit_offset" default="0.0" doc="~hit_offset [m]: a hit is inserted this far beyond its measured range (0.025 for a laser with 1 cm noise)"/>
+  <arg name="hit_offset" default="0.0" doc="~hit_offset [m]: a hit is inserted this far beyond its measured range (0.025 only for a laser with 1 cm noise: without noise thin walls vanish)"/>
 
   <param name="/use_sim_time" value="true"/>
   <node if="$(arg wait)" pkg="rosbag" type="play" name="player" required="false"

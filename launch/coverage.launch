@@ -17,7 +17,7 @@
   <arg name="grid_size" default="[]" doc="[width, height] [m]: a fixed tile grid from grid_origin ([]: the grid grows with the map)"/>
   <arg name="coverage_polygon" default="[]" doc="the area to cover, [[x, y], ...] in the map frame ([]: everywhere); tiles outside are never planned"/>
   <arg name="max_range" default="8.0" doc="range limit of the laser for mapping [m]"/>
-  <arg name="hit_offset" default="0.0" doc="~hit_offset [m]: a hit is inserted this far beyond its measured range, so range noise does not mark the free tile before a wall (0.025 for a laser with 1 cm noise)"/>
+  <arg name="hit_offset" default="0.0" doc="~hit_offset [m]: a hit is inserted this far beyond its measured range, so range noise does not mark the free tile before a wall (0.025 only for a laser with 1 cm noise: without noise thin walls vanish)"/>
   <arg name="output_dir" default="$(env HOME)/.ros/online_coverage" doc="where ~save and ~snapshot write"/>
   <arg name="manager" default="" doc="an existing nodelet manager to load into (empty: a standalone nodelet)"/>
   <arg name="rviz" default="false" doc="open rviz with rviz/coverage.rviz"/>
