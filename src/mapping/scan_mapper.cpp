@@ -11,6 +11,25 @@ namespace online_coverage
 {
 namespace mapping
 {
+namespace
+{
+/// Calls visit(tile index) for every tile the cell of each key (in the band) overlaps.
+template <typename Visit>
+void forEachTileOf(const TileProjection& projection, const std::vector<octomap::OcTreeKey>& keys, Visit&& visit)
+{
+  const int cols = projection.cols();
+  for (const octomap::OcTreeKey& key : keys)
+  {
+    int i0, i1, j0, j1;
+    if (!projection.tilesOf(key, i0, i1, j0, j1))
+      continue;
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i)
+        visit(j * cols + i);
+  }
+}
+}  // namespace
+
 void ScanMapperConfig::validate() const
 {
   map.validate();
@@ -220,16 +239,7 @@ SenseResult ScanMapper::apply(const InsertStats& ins, double insert_seconds, Cov
 void ScanMapper::countHits()
 {
   hit_tiles_.clear();
-  const int cols = projection_.cols();
-  for (const octomap::OcTreeKey& key : map_.lastHitKeys())
-  {
-    int i0, i1, j0, j1;
-    if (!projection_.tilesOf(key, i0, i1, j0, j1))
-      continue;
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i)
-        hit_tiles_.push_back(j * cols + i);
-  }
+  forEachTileOf(projection_, map_.lastHitKeys(), [&](int index) { hit_tiles_.push_back(index); });
   std::sort(hit_tiles_.begin(), hit_tiles_.end());
   hit_tiles_.erase(std::unique(hit_tiles_.begin(), hit_tiles_.end()), hit_tiles_.end());
   for (const int index : hit_tiles_)
@@ -269,20 +279,13 @@ bool ScanMapper::reopen(int index, CoverageModel& model)
 std::size_t ScanMapper::recheckPending(CoverageModel& model)
 {
   touched_.clear();
-  const int cols = projection_.cols();
-  for (const octomap::OcTreeKey& key : map_.lastRayKeys())
-  {
-    int i0, i1, j0, j1;
-    if (!projection_.tilesOf(key, i0, i1, j0, j1))
-      continue;
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i)
-        if (pending_[j * cols + i] == 1)
-        {
-          pending_[j * cols + i] = 2;  // seen in this scan
-          touched_.push_back(j * cols + i);
-        }
-  }
+  forEachTileOf(projection_, map_.lastRayKeys(), [&](int index) {
+    if (pending_[index] == 1)
+    {
+      pending_[index] = 2;  // seen in this scan
+      touched_.push_back(index);
+    }
+  });
   std::sort(touched_.begin(), touched_.end());  // deterministic order
   std::size_t changed = 0;
   for (const int index : touched_)
