@@ -77,6 +77,7 @@ add_library(online_coverage_core
   src/core/limits.cpp
   src/core/map_generator.cpp
   src/core/map_io.cpp
+  src/core/offline_reference.cpp
   src/core/planners.cpp
   src/core/reachability.cpp
   src/core/run.cpp
@@ -169,6 +170,7 @@ target_include_directories(online_coverage_cli PUBLIC src/tools)
 add_executable(coverage_bench
   src/tools/bench_dynamic.cpp
   src/tools/bench_json_stream.cpp
+  src/tools/bench_offline.cpp
   src/tools/bench_options.cpp
   src/tools/bench_sensors.cpp
   src/tools/bench_table.cpp

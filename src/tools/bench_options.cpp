@@ -35,6 +35,9 @@ run a progress line every --progress-interval seconds (tiles covered, rate, elap
   --strategy S        paper (Algorithm 1 + Eq. 4/5 with --selection: Tables 1-3, the default here),
                       adaptive (the package's default for users, README "Strategies"; ignores --selection)
                       or both (then a table compares them run by run)
+  --offline           also the offline reference of each map: the map known in advance, covered by
+                      boustrophedon cells in greedy nearest order (README "The offline reference"); its
+                      tables compare it with the runs, and --json adds it as a run of planner "offline"
   --robot-radius M    robot radius [m] (default 0.1); tiles are 2 x radius
   --start X,Y         start point in map-frame metres (default: the tile of the largest free
                       component nearest the map centre)
@@ -191,6 +194,8 @@ BenchOptions parseBenchOptions(int argc, char** argv)
       o.generated.push_back(args.value());
     else if (a == "--no-fallback")
       o.fallback = false;
+    else if (a == "--offline")
+      o.offline = true;
     else if (a == "--json")
       o.json = args.value();
     else if (a == "--snapshots")

@@ -30,6 +30,7 @@ struct BenchOptions
   std::optional<Eigen::Vector2d> start;
   SensorOptions sensor;
   bool fallback = true;
+  bool offline = false;  //!< --offline: the offline reference of each map too (bench_offline.h)
   std::string json;
   std::string snapshots;   //!< folder for one PNG per run; empty: none
   std::string save_state;  //!< folder for one run state per run; empty: none

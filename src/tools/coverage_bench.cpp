@@ -2,6 +2,7 @@
 // paper's Tables 1-3 side by side as Markdown. Needs no ROS master.
 #include "bench_dynamic.h"
 #include "bench_json_stream.h"
+#include "bench_offline.h"
 #include "bench_options.h"
 #include "bench_sensors.h"
 #include "bench_table.h"
@@ -9,6 +10,7 @@
 
 #include <online_coverage/core/cpu_time.h>
 #include <online_coverage/core/map_generator.h>
+#include <online_coverage/core/offline_reference.h>
 #include <online_coverage/core/planners.h>
 #include <online_coverage/core/reachability.h>
 #include <online_coverage/core/run.h>
@@ -299,8 +301,49 @@ std::pair<oc::RunRecord, oc::bench::RunTimes> runConfiguration(const Configurati
   return { std::move(run), std::move(run_times) };
 }
 
+/// --offline: the job's offline reference, written to the JSON (planner "offline"), kept without its path.
+oc::bench::OfflineResult offlineReference(const Job& job, const Options& opt,
+                                          std::optional<oc::bench::RunJsonStream>& json)
+{
+  oc::bench::OfflineResult r;
+  r.map = job.name;
+  r.tile_size = job.truth.tile_size;
+  try
+  {
+    r.offline = oc::planOfflineCoverage(job.truth, job.start);
+  }
+  catch (const std::exception& e)
+  {
+    fail(job.name + " (offline reference): " + e.what());
+  }
+  const oc::CoverageMetrics& m = r.offline.metrics;
+  if (!opt.quiet)
+    std::fprintf(stderr,
+                 "%s offline: %.2f%% of %zu tiles, length %.1f (%.4f x LB), %zu turns, %s lanes, %zu cells, "
+                 "%.3f s\n",
+                 oc::bench::mapStem(job.name).c_str(), 100.0 * m.coverage_rate, m.reachable_tiles, m.coverage_length,
+                 m.lowerBoundRatio(), m.turns, oc::toString(r.offline.axis), r.offline.cells, r.offline.seconds);
+  if (json)
+  {
+    try
+    {
+      oc::RunRecord record = oc::offlineRunRecord(r.offline, job.truth, job.name, job.start);
+      record.robot_radius = opt.robot_radius;
+      json->append(record);
+    }
+    catch (const std::exception& e)
+    {
+      fail(std::string("--json: ") + e.what());
+    }
+  }
+  std::vector<oc::Tile>().swap(r.offline.path);
+  std::vector<std::uint8_t>().swap(r.offline.lane);
+  return r;
+}
+
 /// The Markdown tables of the batch on stdout.
-void printTables(const std::vector<oc::RunRecord>& runs, const std::vector<oc::bench::RunTimes>& times)
+void printTables(const std::vector<oc::RunRecord>& runs, const std::vector<oc::bench::RunTimes>& times,
+                 const std::vector<oc::bench::OfflineResult>& offline)
 {
   std::cout << "## Coverage runs (Tables 1-3 side by side)\n\n";
   oc::bench::printRunTable(std::cout, runs);
@@ -309,6 +352,13 @@ void printTables(const std::vector<oc::RunRecord>& runs, const std::vector<oc::b
   if (!strategies.str().empty())
     std::cout << "\n## Strategies: adaptive against paper (the same map, criterion and planner)\n\n"
               << strategies.str();
+  if (!offline.empty())
+  {
+    std::cout << "\n## The offline reference: the map known in advance\n\n";
+    oc::bench::printOfflineTable(std::cout, offline);
+    std::cout << "\n## Online against the offline reference (the same map)\n\n";
+    oc::bench::printOfflineComparison(std::cout, runs, offline);
+  }
   std::cout << "\n## Planner time per backtrack\n\n";
   oc::bench::printPerBacktrackTable(std::cout, runs);
   std::cout << "\n## Times: wall, CPU and planner\n\n";
@@ -362,6 +412,7 @@ int main(int argc, char** argv)
 
   std::vector<oc::RunRecord> runs;         // without their tiles and waypoints once written (see slim)
   std::vector<oc::bench::RunTimes> times;  // times[k]: runs[k]'s over the repetitions
+  std::vector<oc::bench::OfflineResult> offline;
   const std::size_t total =
       jobs.size() * opt.criteria.size() * opt.selections.size() * opt.planners.size() * opt.strategies.size();
   std::size_t done = 0;
@@ -370,6 +421,8 @@ int main(int argc, char** argv)
     std::size_t reachable = 0;
     for (const std::uint8_t r : oc::reachableFrom(job.truth, job.start))
       reachable += r != 0;
+    if (opt.offline)
+      offline.push_back(offlineReference(job, opt, json));
     for (const oc::Criterion criterion : opt.criteria)
       for (const oc::Selection selection : opt.selections)
         for (const std::string& planner : opt.planners)
@@ -381,6 +434,6 @@ int main(int argc, char** argv)
             times.push_back(std::move(run_times));
           }
   }
-  printTables(runs, times);
+  printTables(runs, times, offline);
   return 0;
 }
