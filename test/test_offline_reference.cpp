@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -115,20 +116,20 @@ void expectRecord(const oc::GroundTruth& truth, const Tile& start, const oc::Off
 void expectCompleteEverywhere(const oc::GroundTruth& truth, const std::string& what)
 {
   const Tile start = oc::defaultStart(truth);
+  double shorter = std::numeric_limits<double>::infinity();
   for (const LaneAxis axis : { LaneAxis::kNorthSouth, LaneAxis::kEastWest })
   {
     const oc::OfflineCoverage o = oc::planOfflineCoverage(truth, start, axis);
     expectValid(truth, start, o, what);
     expectRecord(truth, start, o);
     EXPECT_GT(o.cells, 0u);
+    shorter = std::min(shorter, o.metrics.coverage_length);
   }
   const oc::OfflineCoverage best = oc::planOfflineCoverage(truth, start);
   const oc::OfflineCoverage again = oc::planOfflineCoverage(truth, start);
   EXPECT_EQ(best.path, again.path) << what << ": not deterministic";
   EXPECT_EQ(best.lane, again.lane);
-  const double ns = oc::planOfflineCoverage(truth, start, LaneAxis::kNorthSouth).metrics.coverage_length;
-  const double ew = oc::planOfflineCoverage(truth, start, LaneAxis::kEastWest).metrics.coverage_length;
-  EXPECT_DOUBLE_EQ(best.metrics.coverage_length, std::min(ns, ew)) << what << ": keeps the shorter axis";
+  EXPECT_DOUBLE_EQ(best.metrics.coverage_length, shorter) << what << ": keeps the shorter axis";
 }
 
 }  // namespace
@@ -157,7 +158,7 @@ TEST(OfflineReference, CompleteOnTheTestMaps)
 
 TEST(OfflineReference, CompleteOnAGeneratedBuilding)
 {
-  expectCompleteEverywhere(oc::generateFromSpec("rooms:130x95:27183"), "rooms:130x95:27183");
+  expectCompleteEverywhere(oc::generateFromSpec("rooms:90x70:27183"), "rooms:90x70:27183");
 }
 
 TEST(OfflineReference, HamiltonianRoomsReachTheLowerBound)

@@ -1,6 +1,8 @@
 // The offline reference (offline_reference.h): boustrophedon cells of the known map, ordered greedily by path.
 #include <online_coverage/core/offline_reference.h>
 
+#include "offline_tour.h"
+
 #include <online_coverage/core/coverage.h>
 #include <online_coverage/core/grid_search.h>
 #include <online_coverage/core/reachability.h>
@@ -11,6 +13,7 @@
 #include <cstdlib>
 #include <functional>
 #include <limits>
+#include <numeric>
 #include <queue>
 #include <stdexcept>
 #include <utility>
@@ -100,6 +103,11 @@ struct Corner
   bool from_first = true;
   bool up = true;
 };
+/// Tiles times corners up to which the tour of the cells is improved (the distances between all corners).
+constexpr std::size_t kMatrixBudget = 60000000;
+/// Cell evaluations the improvement may spend (improveTour).
+constexpr std::size_t kTourBudget = 20000000;
+
 constexpr std::array<Corner, 4> kCorners = { { { true, true }, { true, false }, { false, true }, { false, false } } };
 
 /// The greedy tour over the cells of one planning model (lanes along its columns).
@@ -119,7 +127,11 @@ public:
       }
   }
 
-  /// The whole path from start: every cell once, each entered at the corner nearest by path.
+  /**
+   * The whole path from start: every cell once. First greedily (the cell whose corner is nearest by path next);
+   * then, when the distances between all corners fit kMatrixBudget, that order improved by improveTour and
+   * followed; the shorter of the two paths is kept.
+   */
   void run(const Tile& start, std::vector<Tile>& path, std::vector<std::uint8_t>& lane)
   {
     path_ = &path;
@@ -127,6 +139,7 @@ public:
     path.assign(1, start);
     lane.assign(1, 0);
     std::vector<std::uint8_t> done(cells_.size(), 0);
+    std::vector<int> order;
     for (std::size_t left = cells_.size(); left > 0; --left)
     {
       int chosen = -1;
@@ -142,8 +155,28 @@ public:
       if (chosen < 0)
         throw std::logic_error("offline reference: a cell is not connected to the start");
       done[entries_[chosen].cell] = 1;
+      order.push_back(entries_[chosen].cell);
       transit(raw);
       sweep(entries_[chosen].cell, kCorners[entries_[chosen].corner]);
+    }
+    if (cells_.size() < 2 || (4 * cells_.size() + 1) * m_.size() > kMatrixBudget)
+      return;
+    const offline_detail::Tour tour = offline_detail::improveTour(problem(start), order, kTourBudget);
+    std::vector<Tile> other_path{ start };
+    std::vector<std::uint8_t> other_lane{ 0 };
+    path_ = &other_path;
+    lane_ = &other_lane;
+    for (std::size_t n = 0; n < tour.order.size(); ++n)
+    {
+      const Tile entry = cornerTile(tour.order[n], tour.way[n]);
+      if (other_path.back() != entry)
+        transit(nearest(other_path.back(), [&](int index) { return index == m_.index(entry); }));
+      sweep(tour.order[n], kCorners[tour.way[n]]);
+    }
+    if (polylineLength(other_path) < polylineLength(path) - 1e-9)
+    {
+      path.swap(other_path);
+      lane.swap(other_lane);
     }
   }
 
@@ -157,6 +190,81 @@ private:
   {
     const Interval& l = iv_[kCorners[k].from_first ? cells_[c].front() : cells_[c].back()];
     return { l.lane, kCorners[k].up ? l.lo : l.hi };
+  }
+
+  /// Corner q of cell c: 0 the first lane's bottom, 1 its top, 2 the last lane's bottom, 3 its top.
+  Tile cornerTile(int c, int q) const
+  {
+    const Interval& l = iv_[q < 2 ? cells_[c].front() : cells_[c].back()];
+    return { l.lane, q % 2 == 0 ? l.lo : l.hi };
+  }
+
+  /// Length of the shortest smoothed transit from a to b.
+  double transitLength(const Tile& a, const Tile& b)
+  {
+    return polylineLength(
+        smoothPath(m_, nearest(a, [&](int index) { return index == m_.index(b); }), kRobotRadiusInTiles));
+  }
+
+  /// The tour problem: grid distances between every two corners and from the start, each cell's own length per way.
+  offline_detail::TourProblem problem(const Tile& start)
+  {
+    offline_detail::TourProblem p;
+    const std::size_t n = cells_.size(), points = 4 * n + 1;
+    p.cells = n;
+    std::vector<Tile> at(points, start);
+    for (std::size_t c = 0; c < n; ++c)
+      for (int q = 0; q < 4; ++q)
+        at[4 * c + q] = cornerTile(static_cast<int>(c), q);
+    p.dist.assign(points * points, 0.0);
+    // One whole Dijkstra per distinct corner tile (a one-lane cell's corners coincide): cost_ holds its distances.
+    std::vector<std::size_t> by_tile(points);
+    std::iota(by_tile.begin(), by_tile.end(), std::size_t{ 0 });
+    std::stable_sort(by_tile.begin(), by_tile.end(),
+                     [&](std::size_t a, std::size_t b) { return m_.index(at[a]) < m_.index(at[b]); });
+    for (std::size_t r = 0; r < points; ++r)
+    {
+      const std::size_t a = by_tile[r];
+      if (r > 0 && at[by_tile[r - 1]] == at[a])
+      {
+        std::copy_n(p.dist.begin() + by_tile[r - 1] * points, points, p.dist.begin() + a * points);
+        continue;
+      }
+      nearest(at[a], [](int) { return false; });
+      for (std::size_t b = 0; b < points; ++b)
+        p.dist[a * points + b] = cost_.get(m_.index(at[b]));
+    }
+    p.sweep.resize(n);
+    p.entry.resize(n);
+    p.exit.resize(n);
+    for (std::size_t c = 0; c < n; ++c)
+    {
+      const Cell& cell = cells_[c];
+      const std::size_t lanes = cell.size();
+      std::vector<double> top(lanes, 0.0), bottom(lanes, 0.0);  // between lane k and k + 1
+      for (std::size_t k = 0; k + 1 < lanes; ++k)
+      {
+        const Interval &x = iv_[cell[k]], &y = iv_[cell[k + 1]];
+        top[k] = transitLength({ x.lane, x.hi }, { y.lane, y.hi });
+        bottom[k] = transitLength({ x.lane, x.lo }, { y.lane, y.lo });
+      }
+      for (int w = 0; w < 4; ++w)
+      {
+        const Corner& k = kCorners[w];
+        const bool up_last = k.up != ((lanes - 1) % 2 == 1);
+        p.entry[c][w] = w;
+        p.exit[c][w] = k.from_first ? (up_last ? 3 : 2) : (up_last ? 1 : 0);
+        double own = 0.0;
+        for (std::size_t m = 0; m + 1 < lanes; ++m)  // the m-th lane change of the sweep
+        {
+          const bool up = k.up != (m % 2 == 1);
+          const std::size_t change = k.from_first ? m : lanes - 2 - m;
+          own += up ? top[change] : bottom[change];
+        }
+        p.sweep[c][w] = own;
+      }
+    }
+    return p;
   }
 
   /// Covers cell c lane by lane from the corner; between two lanes the shortest smoothed transit.

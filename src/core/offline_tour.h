@@ -1,0 +1,48 @@
+// The offline reference's cell order (offline_reference.cpp): a local search over the order of the cells and the
+// corner each is entered at. Internal to the core.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+namespace online_coverage
+{
+namespace offline_detail
+{
+/**
+ * An open tour from a fixed start through every cell once. Points: 4 c + q is corner q of cell c (0: first
+ * lane's bottom, 1: its top, 2: last lane's bottom, 3: its top), 4 n the start.
+ */
+struct TourProblem
+{
+  std::size_t cells = 0;
+  std::vector<double> dist;                  //!< dist[a * (4 n + 1) + b]: path length from point a to point b
+  std::vector<std::array<double, 4>> sweep;  //!< sweep[c][k]: cell c's own length entered at way k
+  std::vector<std::array<int, 4>> entry;     //!< entry[c][k], exit[c][k]: the corner (0-3) cell c is entered
+  std::vector<std::array<int, 4>> exit;      //!< at and left from, the way k
+
+  double d(std::size_t a, std::size_t b) const { return dist[a * (4 * cells + 1) + b]; }
+};
+
+/// An order of the cells and the way each is swept.
+struct Tour
+{
+  std::vector<int> order;
+  std::vector<int> way;  //!< way[n]: how order[n] is swept (0-3)
+  double cost = 0.0;
+};
+
+/// The best ways for a fixed order (exact, a dynamic programme over the 4 ways of each cell); ties to the lower way.
+Tour bestWays(const TourProblem& p, const std::vector<int>& order);
+
+/**
+ * Improves an order by local moves (a stretch reversed, a block of 1-3 cells moved elsewhere), each scored by
+ * bestWays and kept when it saves more than 1e-9, sweep after sweep until a sweep keeps none or `budget` cell
+ * evaluations (a scoring costs one per cell) are spent.
+ * Deterministic.
+ */
+Tour improveTour(const TourProblem& p, std::vector<int> order, std::size_t budget);
+
+}  // namespace offline_detail
+}  // namespace online_coverage
