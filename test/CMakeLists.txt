@@ -40,9 +40,11 @@ endfunction()
 
 foreach(t test_backtracking_points test_boustrophedon test_coverage test_dynamic_executor test_dynamic_scenario
           test_executor test_grid_growth test_map_io test_planners test_redirect test_resume test_run_json
-          test_offline_reference test_run_state)
+          test_run_state)
   oc_add_gtest(${t} LIBS online_coverage_core)
 endforeach()
+# The offline reference, and coverage_bench --offline run as a user runs it.
+oc_add_gtest(test_offline_reference LIBS online_coverage_core DEPENDS coverage_bench)
 oc_add_gtest(test_plugins LIBS online_coverage_core ${catkin_LIBRARIES} DEPENDS online_coverage_planner_plugins)
 if(TARGET test_plugins)
   target_include_directories(test_plugins PRIVATE ${catkin_INCLUDE_DIRS})

@@ -245,6 +245,48 @@ TEST(OfflineReference, StartOutsideTheFreeSpaceIsOneClearError)
   }
 }
 
+TEST(OfflineReference, TheBenchPrintsItAndWritesItToTheJson)
+{
+  const oc::testing_support::TempDir dir("oc_offline");
+  const std::string map = std::string(MAPS_DIR) + "/map1.yaml";
+  const std::string common = oc::testing_support::shellQuote(COVERAGE_BENCH) + " --map " +
+                             oc::testing_support::shellQuote(map) + " --sensor neighbours --planner TWPS --quiet";
+  const auto with = oc::testing_support::runCommand(common + " --strategy both --offline --json " +
+                                                    oc::testing_support::shellQuote(dir.file("with.json")));
+  ASSERT_EQ(with.exit_code, 0) << with.err;
+  EXPECT_NE(with.out.find("## The offline reference: the map known in advance"), std::string::npos) << with.out;
+  EXPECT_NE(with.out.find("## Online against the offline reference"), std::string::npos);
+  EXPECT_NE(with.out.find("| map1 | neighbours | eq5 | TWPS | "), std::string::npos);
+
+  const oc::GroundTruth truth = oc::loadGroundTruth(map, 0.1);
+  const oc::OfflineCoverage expected = oc::planOfflineCoverage(truth, oc::defaultStart(truth));
+  const std::vector<oc::RunRecord> runs = oc::readRunsJson(dir.file("with.json"));
+  ASSERT_EQ(runs.size(), 3u);  // the offline reference, paper, adaptive
+  const oc::RunRecord& o = runs.front();
+  EXPECT_EQ(o.planner, "offline");
+  EXPECT_EQ(o.sensor, "none");
+  EXPECT_NEAR(o.metrics.coverage_length, expected.metrics.coverage_length, 1e-6);
+  EXPECT_EQ(o.metrics.turns, expected.metrics.turns);
+  EXPECT_EQ(o.metrics.coverage_rate, 1.0);
+  std::vector<std::uint8_t> covered(truth.free.size(), 0);
+  for (const oc::Region& g : o.regions)
+    for (const Tile& t : g.tiles)
+      covered[static_cast<std::size_t>(t.j) * truth.cols + t.i] = 1;
+  const std::vector<std::uint8_t> reach = oc::reachableFrom(truth, oc::defaultStart(truth));
+  for (std::size_t k = 0; k < reach.size(); ++k)
+    ASSERT_TRUE(!reach[k] || covered[k]) << "tile " << k << " is in no region of the JSON";
+
+  // The online runs are the same with and without the offline reference.
+  const auto without =
+      oc::testing_support::runCommand(common + " --json " + oc::testing_support::shellQuote(dir.file("without.json")));
+  ASSERT_EQ(without.exit_code, 0) << without.err;
+  const std::vector<oc::RunRecord> paper = oc::readRunsJson(dir.file("without.json"));
+  ASSERT_EQ(paper.size(), 1u);
+  EXPECT_EQ(paper[0].metrics.coverage_length, runs[1].metrics.coverage_length);
+  EXPECT_EQ(paper[0].metrics.turns, runs[1].metrics.turns);
+  EXPECT_EQ(without.out.find("offline reference"), std::string::npos);
+}
+
 int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);
