@@ -77,8 +77,8 @@ add_library(online_coverage_core
   src/core/limits.cpp
   src/core/map_generator.cpp
   src/core/map_io.cpp
+  src/core/offline_detail.cpp
   src/core/offline_reference.cpp
-  src/core/offline_tour.cpp
   src/core/planners.cpp
   src/core/reachability.cpp
   src/core/run.cpp

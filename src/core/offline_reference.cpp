@@ -1,7 +1,7 @@
 // The offline reference (offline_reference.h): boustrophedon cells of the known map, ordered greedily by path.
 #include <online_coverage/core/offline_reference.h>
 
-#include "offline_tour.h"
+#include "offline_detail.h"
 
 #include <online_coverage/core/coverage.h>
 #include <online_coverage/core/grid_search.h>
@@ -357,57 +357,6 @@ private:
 
 Tile swapped(const Tile& t) { return { t.j, t.i }; }
 
-/// The path split as the run JSON holds it: regions of 4-neighbour steps (every lane tile in one), backtracks
-/// between them.
-void splitPath(const OfflineCoverage& o, std::vector<Region>& regions, std::vector<Backtrack>& backtracks)
-{
-  regions.assign(1, Region{});
-  regions.back().index = 1;
-  regions.back().tiles.push_back(o.path.front());
-  bool in_backtrack = false;
-  for (std::size_t k = 1; k < o.path.size(); ++k)
-  {
-    const Tile& a = o.path[k - 1];
-    const Tile& b = o.path[k];
-    const bool four = std::abs(a.i - b.i) + std::abs(a.j - b.j) == 1;
-    if (four && !in_backtrack)
-    {
-      regions.back().tiles.push_back(b);
-      continue;
-    }
-    if (!in_backtrack)
-    {
-      backtracks.push_back(Backtrack{});
-      backtracks.back().waypoints.push_back(a);
-      in_backtrack = true;
-    }
-    if (!four)  // a 4-neighbour step ends the backtrack at a (its last waypoint); the next region starts there
-      backtracks.back().waypoints.push_back(b);
-    if (four || o.lane[k] || k + 1 == o.path.size())
-    {
-      Region next;
-      next.index = static_cast<int>(regions.size()) + 1;
-      next.tiles.push_back(backtracks.back().waypoints.back());
-      if (four)
-        next.tiles.push_back(b);
-      regions.push_back(std::move(next));
-      in_backtrack = false;
-    }
-  }
-  for (Region& r : regions)
-  {
-    r.start = r.tiles.front();
-    r.end = r.tiles.back();
-  }
-  for (std::size_t k = 0; k < backtracks.size(); ++k)
-  {
-    Backtrack& b = backtracks[k];
-    b.from = b.waypoints.front();
-    b.to = b.waypoints.back();
-    b.length = polylineLength(b.waypoints);
-  }
-}
-
 }  // namespace
 
 CoverageModel reachableModel(const GroundTruth& truth, const Tile& start)
@@ -459,7 +408,7 @@ OfflineCoverage planOfflineCoverage(const GroundTruth& truth, const Tile& start,
   mt.coverage_rate = mt.reachable_tiles ? static_cast<double>(mt.covered_tiles) / mt.reachable_tiles : 0.0;
   std::vector<Region> regions;
   std::vector<Backtrack> backtracks;
-  splitPath(out, regions, backtracks);
+  offline_detail::splitPath(out.path, out.lane, regions, backtracks);
   for (const Region& r : regions)
     mt.boustrophedon_length += static_cast<double>(r.tiles.size() - 1);
   for (const Backtrack& b : backtracks)
@@ -496,7 +445,7 @@ RunRecord offlineRunRecord(const OfflineCoverage& offline, const GroundTruth& tr
   r.cols = truth.cols;
   r.rows = truth.rows;
   r.start = start;
-  splitPath(offline, r.regions, r.backtracks);
+  offline_detail::splitPath(offline.path, offline.lane, r.regions, r.backtracks);
   r.metrics = offline.metrics;
   return r;
 }

@@ -1,9 +1,13 @@
-// The offline reference's cell order (offline_reference.cpp): a local search over the order of the cells and the
-// corner each is entered at. Internal to the core.
+// Internal parts of the offline reference (offline_reference.cpp): the local search over the order of the cells and
+// the way each is entered, and the path's split into the run JSON's regions and backtracks.
 #pragma once
+
+#include <online_coverage/core/coverage.h>
+#include <online_coverage/core/types.h>
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace online_coverage
@@ -43,6 +47,11 @@ Tour bestWays(const TourProblem& p, const std::vector<int>& order);
  * Deterministic.
  */
 Tour improveTour(const TourProblem& p, std::vector<int> order, std::size_t budget);
+
+/// The path split as the run JSON holds it: regions of 4-neighbour steps (every lane tile, lane[k] != 0, in one),
+/// and backtracks (the other segments) between them.
+void splitPath(const std::vector<Tile>& path, const std::vector<std::uint8_t>& lane, std::vector<Region>& regions,
+               std::vector<Backtrack>& backtracks);
 
 }  // namespace offline_detail
 }  // namespace online_coverage

@@ -1,6 +1,9 @@
-#include "offline_tour.h"
+#include "offline_detail.h"
+
+#include <online_coverage/core/grid_search.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <limits>
 
 namespace online_coverage
@@ -98,6 +101,56 @@ Tour improveTour(const TourProblem& p, std::vector<int> order, std::size_t budge
         }
   }
   return best;
+}
+
+void splitPath(const std::vector<Tile>& path, const std::vector<std::uint8_t>& lane, std::vector<Region>& regions,
+               std::vector<Backtrack>& backtracks)
+{
+  regions.assign(1, Region{});
+  regions.back().index = 1;
+  regions.back().tiles.push_back(path.front());
+  bool in_backtrack = false;
+  for (std::size_t k = 1; k < path.size(); ++k)
+  {
+    const Tile& a = path[k - 1];
+    const Tile& b = path[k];
+    const bool four = std::abs(a.i - b.i) + std::abs(a.j - b.j) == 1;
+    if (four && !in_backtrack)
+    {
+      regions.back().tiles.push_back(b);
+      continue;
+    }
+    if (!in_backtrack)
+    {
+      backtracks.push_back(Backtrack{});
+      backtracks.back().waypoints.push_back(a);
+      in_backtrack = true;
+    }
+    if (!four)  // a 4-neighbour step ends the backtrack at a (its last waypoint); the next region starts there
+      backtracks.back().waypoints.push_back(b);
+    if (four || lane[k] || k + 1 == path.size())
+    {
+      Region next;
+      next.index = static_cast<int>(regions.size()) + 1;
+      next.tiles.push_back(backtracks.back().waypoints.back());
+      if (four)
+        next.tiles.push_back(b);
+      regions.push_back(std::move(next));
+      in_backtrack = false;
+    }
+  }
+  for (Region& r : regions)
+  {
+    r.start = r.tiles.front();
+    r.end = r.tiles.back();
+  }
+  for (std::size_t k = 0; k < backtracks.size(); ++k)
+  {
+    Backtrack& b = backtracks[k];
+    b.from = b.waypoints.front();
+    b.to = b.waypoints.back();
+    b.length = polylineLength(b.waypoints);
+  }
 }
 
 }  // namespace offline_detail
