@@ -161,6 +161,28 @@ TEST(OfflineReference, CompleteOnAGeneratedBuilding)
   expectCompleteEverywhere(oc::generateFromSpec("rooms:90x70:27183"), "rooms:90x70:27183");
 }
 
+TEST(OfflineReference, TheImprovedOrderIsNeverLongerThanTheGreedyOne)
+{
+  // map5 (corridors, many cells): greedy alone, improved on exact distances, and improved on the near corners only
+  // (what a large map gets): all complete and legal, the improved ones clearly shorter than greedy.
+  const oc::GroundTruth truth = oc::loadGroundTruth(std::string(MAPS_DIR) + "/map5.yaml", 0.1);
+  const Tile start = oc::defaultStart(truth);
+  oc::OfflineOptions greedy;
+  greedy.improve = false;
+  oc::OfflineOptions near;
+  near.matrix_budget = 0;
+  const auto g = oc::planOfflineCoverage(truth, start, LaneAxis::kNorthSouth, greedy);
+  const auto exact = oc::planOfflineCoverage(truth, start, LaneAxis::kNorthSouth);
+  const auto approx = oc::planOfflineCoverage(truth, start, LaneAxis::kNorthSouth, near);
+  expectValid(truth, start, g, "greedy");
+  expectValid(truth, start, exact, "exact");
+  expectValid(truth, start, approx, "near corners");
+  expectRecord(truth, start, approx);
+  EXPECT_LT(exact.metrics.coverage_length, 0.97 * g.metrics.coverage_length);
+  EXPECT_LT(approx.metrics.coverage_length, 0.97 * g.metrics.coverage_length);
+  EXPECT_EQ(approx.path, oc::planOfflineCoverage(truth, start, LaneAxis::kNorthSouth, near).path);
+}
+
 TEST(OfflineReference, HamiltonianRoomsReachTheLowerBound)
 {
   // A 4 x 3 room from a corner: snake lanes, every tile once.

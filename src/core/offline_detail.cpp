@@ -3,6 +3,7 @@
 #include <online_coverage/core/grid_search.h>
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdlib>
 #include <limits>
 
@@ -59,48 +60,128 @@ Tour bestWays(const TourProblem& p, const std::vector<int>& order)
   return t;
 }
 
-Tour improveTour(const TourProblem& p, std::vector<int> order, std::size_t budget)
+namespace
 {
-  Tour best = bestWays(p, order);
-  const std::size_t n = order.size();
-  std::size_t spent = n;
-  auto consider = [&](std::vector<int>&& candidate) {
-    spent += n;
-    Tour t = bestWays(p, candidate);
-    if (t.cost < best.cost - 1e-9)
+constexpr double kInf = std::numeric_limits<double>::infinity();
+using Ways = std::array<double, 4>;
+
+/// Forward and backward costs of an order: f[i][k] up to cell i's sweep entered by way k, g[i][k] from there on.
+struct Costs
+{
+  std::vector<Ways> f, g;
+};
+
+/// The least cost of entering cell c by each way after `before` (the ways' costs up to the previous cell b).
+Ways stepForward(const TourProblem& p, const Ways* before, int b, int c)
+{
+  Ways out;
+  const std::size_t cc = static_cast<std::size_t>(c);
+  for (int k = 0; k < 4; ++k)
+  {
+    const std::size_t in = 4 * cc + p.entry[cc][k];
+    double best = kInf;
+    if (!before)
+      best = p.d(4 * p.cells, in);
+    else
+      for (int q = 0; q < 4; ++q)
+        best = std::min(best, (*before)[q] + p.d(4 * static_cast<std::size_t>(b) + p.exit[b][q], in));
+    out[k] = best + p.sweep[cc][k];
+  }
+  return out;
+}
+
+Costs costsOf(const TourProblem& p, const std::vector<int>& o)
+{
+  const std::size_t n = o.size();
+  Costs c{ std::vector<Ways>(n), std::vector<Ways>(n) };
+  for (std::size_t i = 0; i < n; ++i)
+    c.f[i] = stepForward(p, i ? &c.f[i - 1] : nullptr, i ? o[i - 1] : 0, o[i]);
+  for (std::size_t i = n; i-- > 0;)
+  {
+    const std::size_t cc = static_cast<std::size_t>(o[i]);
+    for (int k = 0; k < 4; ++k)
     {
-      best = std::move(t);
-      return true;
+      double rest = 0.0;
+      if (i + 1 < n)
+      {
+        rest = kInf;
+        const std::size_t next = static_cast<std::size_t>(o[i + 1]);
+        for (int q = 0; q < 4; ++q)
+          rest = std::min(rest, p.d(4 * cc + p.exit[cc][k], 4 * next + p.entry[next][q]) + c.g[i + 1][q]);
+      }
+      c.g[i][k] = p.sweep[cc][k] + rest;
     }
-    return false;
+  }
+  return c;
+}
+
+/// The cost of `o` with positions [lo, lo + span.size()) replaced by span, from the costs of o: O(span).
+double spliced(const TourProblem& p, const std::vector<int>& o, const Costs& c, std::size_t lo,
+               const std::vector<int>& span)
+{
+  Ways w = stepForward(p, lo ? &c.f[lo - 1] : nullptr, lo ? o[lo - 1] : 0, span[0]);
+  for (std::size_t k = 1; k < span.size(); ++k)
+    w = stepForward(p, &w, span[k - 1], span[k]);
+  const std::size_t after = lo + span.size();
+  if (after == o.size())
+    return *std::min_element(w.begin(), w.end());
+  const auto b = static_cast<std::size_t>(span.back()), next = static_cast<std::size_t>(o[after]);
+  double best = kInf;
+  for (int k = 0; k < 4; ++k)
+    for (int q = 0; q < 4; ++q)
+      best = std::min(best, w[k] + p.d(4 * b + p.exit[b][k], 4 * next + p.entry[next][q]) + c.g[after][q]);
+  return best;
+}
+}  // namespace
+
+Tour improveTour(const TourProblem& p, std::vector<int> order, std::size_t budget, std::size_t window)
+{
+  const std::size_t n = order.size();
+  Costs costs = costsOf(p, order);
+  double cost = n ? *std::min_element(costs.f[n - 1].begin(), costs.f[n - 1].end()) : 0.0;
+  std::size_t spent = n;
+  std::vector<int> span;
+  // Keeps order with [lo, lo + span.size()) replaced by span when that saves more than 1e-9.
+  auto consider = [&](std::size_t lo) {
+    spent += span.size();
+    const double c = spliced(p, order, costs, lo, span);
+    if (!(c < cost - 1e-9))
+      return false;
+    std::copy(span.begin(), span.end(), order.begin() + static_cast<std::ptrdiff_t>(lo));
+    costs = costsOf(p, order);
+    cost = c;
+    spent += n;
+    return true;
   };
   bool improved = true;
   while (improved && spent < budget)
   {
     improved = false;
-    // A stretch [i, j] reversed.
+    // A stretch [i, j] reversed, j - i < window.
     for (std::size_t i = 0; i + 1 < n && spent < budget; ++i)
-      for (std::size_t j = i + 1; j < n && spent < budget; ++j)
+      for (std::size_t j = i + 1; j < n && j - i < window && spent < budget; ++j)
       {
-        std::vector<int> c = best.order;
-        std::reverse(c.begin() + i, c.begin() + j + 1);
-        improved |= consider(std::move(c));
+        span.assign(order.begin() + i, order.begin() + j + 1);
+        std::reverse(span.begin(), span.end());
+        improved |= consider(i);
       }
-    // A block of 1-3 cells [i, i + len) moved to before position t of what is left.
+    // A block of 1-3 cells [i, i + len) moved to start at t, |t - i| < window.
     for (std::size_t len = 1; len <= 3 && spent < budget; ++len)
       for (std::size_t i = 0; i + len <= n && spent < budget; ++i)
-        for (std::size_t t = 0; t + len <= n && spent < budget; ++t)
+        for (std::size_t t = i > window ? i - window : 0; t + len <= n && t < i + window && spent < budget; ++t)
         {
           if (t == i)
             continue;
-          std::vector<int> rest = best.order;
-          const std::vector<int> block(rest.begin() + i, rest.begin() + i + len);
-          rest.erase(rest.begin() + i, rest.begin() + i + len);
-          rest.insert(rest.begin() + std::min(t, rest.size()), block.begin(), block.end());
-          improved |= consider(std::move(rest));
+          const std::size_t lo = std::min(i, t), hi = std::max(i, t) + len;  // the span [lo, hi) changes
+          std::vector<int> rest(order.begin() + lo, order.begin() + hi);
+          const std::vector<int> block(rest.begin() + (i - lo), rest.begin() + (i - lo + len));
+          rest.erase(rest.begin() + (i - lo), rest.begin() + (i - lo + len));
+          rest.insert(rest.begin() + (t - lo), block.begin(), block.end());
+          span = std::move(rest);
+          improved |= consider(lo);
         }
   }
-  return best;
+  return bestWays(p, order);
 }
 
 void splitPath(const std::vector<Tile>& path, const std::vector<std::uint8_t>& lane, std::vector<Region>& regions,

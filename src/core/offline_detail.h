@@ -41,12 +41,13 @@ struct Tour
 Tour bestWays(const TourProblem& p, const std::vector<int>& order);
 
 /**
- * Improves an order by local moves (a stretch reversed, a block of 1-3 cells moved elsewhere), each scored by
- * bestWays and kept when it saves more than 1e-9, sweep after sweep until a sweep keeps none or `budget` cell
- * evaluations (a scoring costs one per cell) are spent.
+ * Improves an order by local moves within `window` places (a stretch reversed, a block of 1-3 cells moved), each
+ * scored exactly over the ways (as bestWays, in time of the stretch only, from the order's forward and backward
+ * costs) and kept when it saves more than 1e-9, sweep after sweep until a sweep keeps none or `budget` cell
+ * evaluations are spent; then bestWays of the order.
  * Deterministic.
  */
-Tour improveTour(const TourProblem& p, std::vector<int> order, std::size_t budget);
+Tour improveTour(const TourProblem& p, std::vector<int> order, std::size_t budget, std::size_t window);
 
 /// The path split as the run JSON holds it: regions of 4-neighbour steps (every lane tile, lane[k] != 0, in one),
 /// and backtracks (the other segments) between them.

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdlib>
 #include <functional>
 #include <limits>
@@ -103,19 +104,14 @@ struct Corner
   bool from_first = true;
   bool up = true;
 };
-/// Tiles times corners up to which the tour of the cells is improved (the distances between all corners).
-constexpr std::size_t kMatrixBudget = 60000000;
-/// Cell evaluations the improvement may spend (improveTour).
-constexpr std::size_t kTourBudget = 20000000;
-
 constexpr std::array<Corner, 4> kCorners = { { { true, true }, { true, false }, { false, true }, { false, false } } };
 
 /// The greedy tour over the cells of one planning model (lanes along its columns).
 class CellTour
 {
 public:
-  CellTour(const CoverageModel& m, std::vector<Interval> iv, std::vector<Cell> cells)
-    : m_(m), iv_(std::move(iv)), cells_(std::move(cells)), entry_head_(m.size(), -1)
+  CellTour(const CoverageModel& m, std::vector<Interval> iv, std::vector<Cell> cells, const OfflineOptions& o)
+    : o_(o), m_(m), iv_(std::move(iv)), cells_(std::move(cells)), entry_head_(m.size(), -1)
   {
     // Pushed to the front of each tile's list in reverse, so that a tile's list runs by cell, then corner.
     for (std::size_t c = cells_.size(); c-- > 0;)
@@ -129,8 +125,8 @@ public:
 
   /**
    * The whole path from start: every cell once. First greedily (the cell whose corner is nearest by path next);
-   * then, when the distances between all corners fit kMatrixBudget, that order improved by improveTour and
-   * followed; the shorter of the two paths is kept.
+   * then (OfflineOptions) that order improved by improveTour on the distances between the corners and followed;
+   * the shorter of the two paths is kept.
    */
   void run(const Tile& start, std::vector<Tile>& path, std::vector<std::uint8_t>& lane)
   {
@@ -159,9 +155,10 @@ public:
       transit(raw);
       sweep(entries_[chosen].cell, kCorners[entries_[chosen].corner]);
     }
-    if (cells_.size() < 2 || (4 * cells_.size() + 1) * m_.size() > kMatrixBudget)
+    if (!o_.improve || cells_.size() < 2 || 4 * cells_.size() + 1 > o_.max_corners)
       return;
-    const offline_detail::Tour tour = offline_detail::improveTour(problem(start), order, kTourBudget);
+    const offline_detail::Tour tour =
+        offline_detail::improveTour(problem(start), order, o_.tour_budget, o_.tour_window);
     std::vector<Tile> other_path{ start };
     std::vector<std::uint8_t> other_lane{ 0 };
     path_ = &other_path;
@@ -217,7 +214,11 @@ private:
       for (int q = 0; q < 4; ++q)
         at[4 * c + q] = cornerTile(static_cast<int>(c), q);
     p.dist.assign(points * points, 0.0);
-    // One whole Dijkstra per distinct corner tile (a one-lane cell's corners coincide): cost_ holds its distances.
+    // One Dijkstra per distinct corner tile (a one-lane cell's corners coincide): cost_ holds its distances.
+    const bool whole = points * m_.size() <= o_.matrix_budget;
+    std::vector<std::uint16_t> corners_at(m_.size(), 0);
+    for (const Tile& t : at)
+      ++corners_at[m_.index(t)];
     std::vector<std::size_t> by_tile(points);
     std::iota(by_tile.begin(), by_tile.end(), std::size_t{ 0 });
     std::stable_sort(by_tile.begin(), by_tile.end(),
@@ -230,9 +231,13 @@ private:
         std::copy_n(p.dist.begin() + by_tile[r - 1] * points, points, p.dist.begin() + a * points);
         continue;
       }
-      nearest(at[a], [](int) { return false; });
+      std::size_t settled = 0;
+      nearest(at[a], [&](int index) { return !whole && (settled += corners_at[index]) >= o_.near_corners; });
       for (std::size_t b = 0; b < points; ++b)
-        p.dist[a * points + b] = cost_.get(m_.index(at[b]));
+      {
+        const double d = cost_.get(m_.index(at[b]));  // exact once settled, else the length of a path found
+        p.dist[a * points + b] = std::isfinite(d) ? d : o_.far_factor * octileDistance(at[a], at[b]);
+      }
     }
     p.sweep.resize(n);
     p.entry.resize(n);
@@ -343,6 +348,7 @@ private:
     return {};
   }
 
+  const OfflineOptions& o_;
   const CoverageModel& m_;
   std::vector<Interval> iv_;
   std::vector<Cell> cells_;
@@ -368,7 +374,8 @@ CoverageModel reachableModel(const GroundTruth& truth, const Tile& start)
   return m;
 }
 
-OfflineCoverage planOfflineCoverage(const GroundTruth& truth, const Tile& start, LaneAxis axis)
+OfflineCoverage planOfflineCoverage(const GroundTruth& truth, const Tile& start, LaneAxis axis,
+                                    const OfflineOptions& options)
 {
   if (!truth.isFree(start))
     throw std::invalid_argument("offline reference: start tile (" + std::to_string(start.i) + ", " +
@@ -389,7 +396,7 @@ OfflineCoverage planOfflineCoverage(const GroundTruth& truth, const Tile& start,
   out.axis = axis;
   out.cells = cells.size();
   out.lanes = iv.size();
-  CellTour(m, std::move(iv), std::move(cells)).run(ew ? swapped(start) : start, out.path, out.lane);
+  CellTour(m, std::move(iv), std::move(cells), options).run(ew ? swapped(start) : start, out.path, out.lane);
   if (ew)
     std::transform(out.path.begin(), out.path.end(), out.path.begin(), swapped);
 
@@ -420,10 +427,10 @@ OfflineCoverage planOfflineCoverage(const GroundTruth& truth, const Tile& start,
   return out;
 }
 
-OfflineCoverage planOfflineCoverage(const GroundTruth& truth, const Tile& start)
+OfflineCoverage planOfflineCoverage(const GroundTruth& truth, const Tile& start, const OfflineOptions& options)
 {
-  OfflineCoverage ns = planOfflineCoverage(truth, start, LaneAxis::kNorthSouth);
-  OfflineCoverage ew = planOfflineCoverage(truth, start, LaneAxis::kEastWest);
+  OfflineCoverage ns = planOfflineCoverage(truth, start, LaneAxis::kNorthSouth, options);
+  OfflineCoverage ew = planOfflineCoverage(truth, start, LaneAxis::kEastWest, options);
   const double a = ns.metrics.coverage_length, b = ew.metrics.coverage_length;
   const bool keep_ew = b < a - 1e-9 || (b <= a + 1e-9 && ew.metrics.turns < ns.metrics.turns);
   OfflineCoverage& kept = keep_ew ? ew : ns;

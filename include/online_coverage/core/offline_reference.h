@@ -43,6 +43,24 @@ struct OfflineCoverage
   double seconds = 0.0;   //!< wall time of the planning [s]
 };
 
+/// How hard the offline reference works on the order of its cells (the defaults are what the bench uses).
+struct OfflineOptions
+{
+  /// Improve the greedy order by a local search (offline_detail.h, improveTour) and keep the shorter path.
+  bool improve = true;
+  /// Corner-to-corner distances: exact (one whole Dijkstra per corner) while corners x tiles stay within this;
+  /// beyond, each corner's Dijkstra stops once it has settled near_corners corners, and a distance it did not
+  /// reach is taken as far_factor x the octile distance.
+  std::size_t matrix_budget = 60000000;
+  std::size_t near_corners = 64;
+  double far_factor = 2.0;
+  /// More corners than this (4 per cell and the start): the greedy order is kept.
+  std::size_t max_corners = 4001;
+  /// Cell evaluations the local search may spend, and how far (places in the order) one of its moves reaches.
+  std::size_t tour_budget = 100000000;
+  std::size_t tour_window = 100;
+};
+
 /**
  * Plans the offline coverage of the tiles reachable (4-connected) from `start` with lanes along `axis`:
  * - the reachable tiles of each lane (a column for north-south) form free intervals; a boustrophedon cell is
@@ -51,13 +69,17 @@ struct OfflineCoverage
  * - from the start, the next cell is always the one whose corner is nearest by path length (a Dijkstra over the
  *   reachable tiles, 8-connected, steps 1 and sqrt 2, no corner cutting; ties by settle order, then by the
  *   cell's index and corner), and every transit (to a cell, between two lanes) is that shortest grid path
- *   smoothed with the robot's disc (smoothPath with kRobotRadiusInTiles), as the online backtracks are.
+ *   smoothed with the robot's disc (smoothPath with kRobotRadiusInTiles), as the online backtracks are;
+ * - with options.improve, that greedy order is improved by a local search over the order of the cells and the
+ *   corner each is entered at (scored on grid distances between corners and each cell's own lane changes), the
+ *   improved order followed the same way, and the shorter of the two paths kept.
  * Deterministic. @throws std::invalid_argument when start is not a free tile of the ground truth
  */
-OfflineCoverage planOfflineCoverage(const GroundTruth& truth, const Tile& start, LaneAxis axis);
+OfflineCoverage planOfflineCoverage(const GroundTruth& truth, const Tile& start, LaneAxis axis,
+                                    const OfflineOptions& options = {});
 
 /// Both lane axes; keeps the shorter path (ties: fewer turns, then north-south).
-OfflineCoverage planOfflineCoverage(const GroundTruth& truth, const Tile& start);
+OfflineCoverage planOfflineCoverage(const GroundTruth& truth, const Tile& start, const OfflineOptions& options = {});
 
 /// The model the offline reference plans on: the tiles reachable from start are free, every other tile an obstacle.
 CoverageModel reachableModel(const GroundTruth& truth, const Tile& start);
