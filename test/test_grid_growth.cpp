@@ -533,7 +533,9 @@ ExecutionResult execute(const oc::GroundTruth& truth, const Tile& start, bool gr
     if (active)
     {
       const Eigen::Vector2d d = goal - p;
-      const double step = 0.5 * 0.05;
+      // Not a whole fraction of the tile: from a tile centre the robot never lands exactly on a tile edge, where
+      // the two grids' last bits (their tile centres differ there) would put it on either side.
+      const double step = 0.4937 * 0.05;
       if (d.norm() <= step)
       {
         p = goal;

@@ -69,7 +69,8 @@ bool CoverageExecutor::nextLegClear(const Eigen::Vector2d& robot) const
   // stands to the next one, which may cut the corner the waypoint was there to go round (a wall contact after a
   // cleared wait, on person_loop_room). Take it only when that straight leg is clear for the disc; otherwise
   // drive on to the waypoint itself (the base's own success still counts: it plans its own path).
-  if (waypoint_ + 1 >= waypoints_.size() || (robot - goal_->position).norm() <= kOnWaypoint * model_.tileSize())
+  if (waypoint_ + 1 >= waypoints_.size() ||
+      (robot - goal_->position).norm() <= kOnWaypoint * model_.tileSize() + kArrivalSlack)
     return true;
   const Eigen::Vector2d p = (robot - model_.origin()) / model_.tileSize();
   const Eigen::Vector2d q = (waypoints_[waypoint_ + 1] - model_.origin()) / model_.tileSize();
@@ -92,7 +93,7 @@ void CoverageExecutor::updateBacktrack(const Eigen::Vector2d& robot, double now)
   }
   if (!goal_)
     return;
-  if (!arrived && (robot - goal_->position).norm() <= options_.goal_tolerance && nextLegClear(robot))
+  if (!arrived && (robot - goal_->position).norm() <= options_.goal_tolerance + kArrivalSlack && nextLegClear(robot))
     arrived = true;
   if (arrived)
   {

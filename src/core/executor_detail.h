@@ -33,6 +33,11 @@ constexpr double kSuccessGrace = 0.5;
 /// A backtrack waypoint this close [tiles] is reached whatever the next leg: the robot stands on it.
 constexpr double kOnWaypoint = 0.05;
 
+/// Slack of the arrival distances [m]: a robot that steps onto the tolerance exactly (a simulated base moving
+/// in whole steps from a tile centre) is inside it on every grid, whatever the last bits of the tile centres
+/// (a grown grid's differ: test_grid_growth runs the same coverage on both and expects the same goals).
+constexpr double kArrivalSlack = 1e-9;
+
 inline std::string tileText(const Tile& t) { return "(" + std::to_string(t.i) + ", " + std::to_string(t.j) + ")"; }
 
 }  // namespace executor_detail

@@ -51,7 +51,7 @@ bool CoverageExecutor::needsJoin(const Eigen::Vector2d& robot, const Tile& from,
   const Eigen::Vector2d q = (b - model_.origin()) / model_.tileSize();
   // Past the loop's next tile on the lane's line (the robot came there another way: it stopped for an obstacle, or
   // was pushed): driving on to the end would never sweep that tile, and the lane would wait for it forever.
-  if (along > (model_.tileCenter(next) - a).dot(u) + options_.robot_radius)
+  if (along > (model_.tileCenter(next) - a).dot(u) + options_.robot_radius + kArrivalSlack)
     return true;
   if (joined_ && *joined_ == from)
   {
@@ -59,7 +59,7 @@ bool CoverageExecutor::needsJoin(const Eigen::Vector2d& robot, const Tile& from,
     // Reached by distance, short of the centre, the robot would drive straight from where it stands, which may cut
     // the corner the join went round (a lane east from a tile entered from the south, beside a wall's end): only
     // when that is clear, or from the centre itself.
-    if (joined_by_base_ || (robot - a).norm() <= kOnWaypoint * model_.tileSize())
+    if (joined_by_base_ || (robot - a).norm() <= kOnWaypoint * model_.tileSize() + kArrivalSlack)
       return false;
     return !segmentClear(model_, p, q, kRobotRadiusInTiles);
   }
@@ -169,7 +169,8 @@ void CoverageExecutor::updateLane(const Eigen::Vector2d& robot, double now)
   // Joining the coverage: reach the join waypoints by distance.
   if (goal_ && goal_->kind == MotionGoal::Kind::kJoin)
   {
-    const double tolerance = precise_join_ ? kOnWaypoint * model_.tileSize() : options_.goal_tolerance;
+    const double tolerance =
+        (precise_join_ ? kOnWaypoint * model_.tileSize() : options_.goal_tolerance) + kArrivalSlack;
     if ((robot - goal_->position).norm() > tolerance)
       return;
     joinWaypointReached(false);
