@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <tuple>
 
 namespace online_coverage
 {
@@ -48,20 +47,9 @@ void printOfflineComparison(std::ostream& out, const std::vector<RunRecord>& run
   std::map<std::string, const OfflineResult*> by_map;
   for (const OfflineResult& o : offline)
     by_map[o.map] = &o;
-  using Key = std::tuple<std::string, std::string, Criterion, std::string>;
-  std::map<Key, std::pair<const RunRecord*, const RunRecord*>> pairs;  // (paper Eq. 4, adaptive)
-  std::vector<Key> order;
-  for (const RunRecord& r : runs)
-  {
-    if ((r.strategy == Strategy::kPaper && r.selection != Selection::kEuclidean) || !by_map.count(r.map))
-      continue;
-    const Key key{ r.map, r.sensor, r.criterion, r.planner };
-    auto [it, added] = pairs.try_emplace(key, nullptr, nullptr);
-    if (added)
-      order.push_back(key);
-    (r.strategy == Strategy::kPaper ? it->second.first : it->second.second) = &r;
-  }
-  if (order.empty())
+  const std::vector<StrategyPair> pairs =
+      strategyPairs(runs, [&](const RunRecord& r) { return by_map.count(r.map) > 0; });
+  if (pairs.empty())
     return;
   out << "| map | sensor | criterion | planner | length/LB offline | paper | adaptive | turns offline | paper | "
          "adaptive | est. time offline [s] | paper [s] | adaptive [s] | length paper/offline | adaptive/offline |\n"
@@ -69,22 +57,24 @@ void printOfflineComparison(std::ostream& out, const std::vector<RunRecord>& run
   double sum_o = 0, sum_p = 0, sum_a = 0;
   std::size_t n_p = 0, n_a = 0, rows = 0;
   double sum_o_p = 0, sum_o_a = 0;  // the offline ratio over the rows that have each strategy
-  for (const Key& key : order)
+  for (const StrategyPair& pair : pairs)
   {
-    const auto [p, a] = pairs[key];
-    const OfflineResult& o = *by_map[std::get<0>(key)];
+    const RunRecord* p = pair.paper;
+    const RunRecord* a = pair.adaptive;
+    const RunRecord& any = p ? *p : *a;  // the pair's map, sensor, criterion and planner
+    const OfflineResult& o = *by_map[any.map];
     const CoverageMetrics& mo = o.offline.metrics;
     const double lo = mo.lowerBoundRatio();
     auto lb = [](const RunRecord* r) { return r ? r->metrics.lowerBoundRatio() : 0.0; };
     auto turns = [](const RunRecord* r) { return r ? static_cast<double>(r->metrics.turns) : 0.0; };
     auto time = [](const RunRecord* r) { return r ? r->metrics.estimatedSeconds(r->tile_size) : 0.0; };
     auto over = [&](const RunRecord* r) { return r ? r->metrics.coverage_length / mo.coverage_length : 0.0; };
-    out << "| " << mapStem(std::get<0>(key)) << " | " << std::get<1>(key) << " | " << toString(std::get<2>(key))
-        << " | " << std::get<3>(key) << " | " << fmt("%.4f", lo) << " | " << orDash("%.4f", p, lb(p)) << " | "
-        << orDash("%.4f", a, lb(a)) << " | " << mo.turns << " | " << orDash("%.0f", p, turns(p)) << " | "
-        << orDash("%.0f", a, turns(a)) << " | " << fmt("%.1f", mo.estimatedSeconds(o.tile_size)) << " | "
-        << orDash("%.1f", p, time(p)) << " | " << orDash("%.1f", a, time(a)) << " | " << orDash("%.3f", p, over(p))
-        << " | " << orDash("%.3f", a, over(a)) << " |\n";
+    out << "| " << mapStem(any.map) << " | " << any.sensor << " | " << toString(any.criterion) << " | " << any.planner
+        << " | " << fmt("%.4f", lo) << " | " << orDash("%.4f", p, lb(p)) << " | " << orDash("%.4f", a, lb(a)) << " | "
+        << mo.turns << " | " << orDash("%.0f", p, turns(p)) << " | " << orDash("%.0f", a, turns(a)) << " | "
+        << fmt("%.1f", mo.estimatedSeconds(o.tile_size)) << " | " << orDash("%.1f", p, time(p)) << " | "
+        << orDash("%.1f", a, time(a)) << " | " << orDash("%.3f", p, over(p)) << " | " << orDash("%.3f", a, over(a))
+        << " |\n";
     ++rows;
     sum_o += lo;
     if (p)

@@ -78,29 +78,36 @@ void printRunTable(std::ostream& out, const std::vector<RunRecord>& runs)
       << " rad/s (the simulated robot's default max_speed and max_turn_rate); lower bound = reachable tiles - 1.\n";
 }
 
-void printStrategyComparison(std::ostream& out, const std::vector<RunRecord>& runs)
+std::vector<StrategyPair> strategyPairs(const std::vector<RunRecord>& runs,
+                                        const std::function<bool(const RunRecord&)>& keep)
 {
   // (map, sensor, criterion, planner) -> paper run (Eq. 4) and adaptive run, in the order of the runs.
   using Key = std::tuple<std::string, std::string, Criterion, std::string>;
-  std::map<Key, std::pair<const RunRecord*, const RunRecord*>> pairs;
-  std::vector<Key> order;
+  std::map<Key, std::size_t> place;
+  std::vector<StrategyPair> pairs;
   for (const RunRecord& r : runs)
   {
-    if (r.strategy == Strategy::kPaper && r.selection != Selection::kEuclidean)
+    if ((r.strategy == Strategy::kPaper && r.selection != Selection::kEuclidean) || (keep && !keep(r)))
       continue;
-    const Key key{ r.map, r.sensor, r.criterion, r.planner };
-    auto [it, added] = pairs.try_emplace(key, nullptr, nullptr);
+    const auto [it, added] = place.try_emplace(Key{ r.map, r.sensor, r.criterion, r.planner }, pairs.size());
     if (added)
-      order.push_back(key);
-    (r.strategy == Strategy::kPaper ? it->second.first : it->second.second) = &r;
+      pairs.emplace_back();
+    (r.strategy == Strategy::kPaper ? pairs[it->second].paper : pairs[it->second].adaptive) = &r;
   }
+  return pairs;
+}
+
+void printStrategyComparison(std::ostream& out, const std::vector<RunRecord>& runs)
+{
+  const std::vector<StrategyPair> pairs = strategyPairs(runs);
   bool header = false;
   double lb_p = 0, lb_a = 0, turns_p = 0, turns_a = 0, time_p = 0, time_a = 0;
   double worst_lb = 0;
   std::size_t n = 0, incomplete = 0;
-  for (const Key& key : order)
+  for (const StrategyPair& pair : pairs)
   {
-    const auto [p, a] = pairs[key];
+    const RunRecord* p = pair.paper;
+    const RunRecord* a = pair.adaptive;
     if (!p || !a)
       continue;
     if (!header)

@@ -3,6 +3,7 @@
 
 #include <online_coverage/core/run.h>
 
+#include <functional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -18,6 +19,17 @@ void printRunTable(std::ostream& out, const std::vector<RunRecord>& runs);
 
 /// Where the runs hold both strategies for a map, criterion, planner and sensor: length / lower bound, turns
 /// and estimated time of `paper` (Eq. 4) and `adaptive`, with their ratios, and totals over all such pairs.
+/// The runs of one (map, sensor, criterion, planner): the paper strategy's (Eq. 4, the Euclidean selection) and
+/// adaptive's, either null when absent; in the order the runs first name them.
+struct StrategyPair
+{
+  const RunRecord* paper = nullptr;
+  const RunRecord* adaptive = nullptr;
+};
+/// `runs` grouped into StrategyPairs; only the runs `keep` accepts (all by default).
+std::vector<StrategyPair> strategyPairs(const std::vector<RunRecord>& runs,
+                                        const std::function<bool(const RunRecord&)>& keep = {});
+
 void printStrategyComparison(std::ostream& out, const std::vector<RunRecord>& runs);
 
 /// Per planner: median and 99th percentile planner time per backtrack, over all runs.
