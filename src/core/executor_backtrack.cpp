@@ -33,9 +33,7 @@ void CoverageExecutor::beginBacktrack(const CoverageStep& step, const Eigen::Vec
   // Skip the first vertex (where the robot is) when the way to the second is clear from here.
   if (waypoints_.size() >= 2)
   {
-    const Eigen::Vector2d p = (robot - model_.origin()) / model_.tileSize();
-    const Eigen::Vector2d q = (waypoints_[1] - model_.origin()) / model_.tileSize();
-    if ((robot - waypoints_[0]).norm() <= model_.tileSize() && segmentClear(model_, p, q, kRobotRadiusInTiles))
+    if ((robot - waypoints_[0]).norm() <= model_.tileSize() && discClear(model_, robot, waypoints_[1]))
       waypoint_ = 1;
   }
   std::vector<Eigen::Vector2d> path{ robot };
@@ -48,17 +46,12 @@ bool CoverageExecutor::remainingBacktrackClear() const
 {
   if (waypoints_.empty() || traveled_.empty())
     return true;
-  auto units = [&](const Eigen::Vector2d& p) {
-    Eigen::Vector2d q = (p - model_.origin()) / model_.tileSize();
-    return q;
-  };
-  Eigen::Vector2d a = units(model_.tileCenter(traveled_.back()));
+  Eigen::Vector2d a = model_.tileCenter(traveled_.back());
   for (std::size_t k = waypoint_; k < waypoints_.size(); ++k)
   {
-    const Eigen::Vector2d b = units(waypoints_[k]);
-    if (!segmentClear(model_, a, b, kRobotRadiusInTiles))
+    if (!discClear(model_, a, waypoints_[k]))
       return false;
-    a = b;
+    a = waypoints_[k];
   }
   return true;
 }
@@ -72,9 +65,7 @@ bool CoverageExecutor::nextLegClear(const Eigen::Vector2d& robot) const
   if (waypoint_ + 1 >= waypoints_.size() ||
       (robot - goal_->position).norm() <= kOnWaypoint * model_.tileSize() + kArrivalSlack)
     return true;
-  const Eigen::Vector2d p = (robot - model_.origin()) / model_.tileSize();
-  const Eigen::Vector2d q = (waypoints_[waypoint_ + 1] - model_.origin()) / model_.tileSize();
-  return segmentClear(model_, p, q, kRobotRadiusInTiles);
+  return discClear(model_, robot, waypoints_[waypoint_ + 1]);
 }
 
 void CoverageExecutor::updateBacktrack(const Eigen::Vector2d& robot, double now)

@@ -1,6 +1,8 @@
 // Helpers shared by the executor's translation units (executor.cpp, executor_obstacles.cpp); not installed.
 #pragma once
 
+#include <online_coverage/core/coverage_model.h>
+#include <online_coverage/core/grid_search.h>
 #include <online_coverage/core/types.h>
 
 #include <Eigen/Core>
@@ -37,6 +39,13 @@ constexpr double kOnWaypoint = 0.05;
 /// in whole steps from a tile centre) is inside it on every grid, whatever the last bits of the tile centres
 /// (a grown grid's differ: test_grid_growth runs the same coverage on both and expects the same goals).
 constexpr double kArrivalSlack = 1e-9;
+
+/// Whether the robot's disc (kRobotRadiusInTiles) can drive the straight leg a -> b (map frame) clear of every
+/// tile that is not traversable (segmentClear, in tile units).
+inline bool discClear(const CoverageModel& m, const Eigen::Vector2d& a, const Eigen::Vector2d& b)
+{
+  return segmentClear(m, (a - m.origin()) / m.tileSize(), (b - m.origin()) / m.tileSize(), kRobotRadiusInTiles);
+}
 
 inline std::string tileText(const Tile& t) { return "(" + std::to_string(t.i) + ", " + std::to_string(t.j) + ")"; }
 

@@ -47,8 +47,6 @@ bool CoverageExecutor::needsJoin(const Eigen::Vector2d& robot, const Tile& from,
   const Eigen::Vector2d v = robot - a;
   const double along = v.dot(u);
   const double cross = std::abs(v.x() * u.y() - v.y() * u.x());
-  const Eigen::Vector2d p = (robot - model_.origin()) / model_.tileSize();
-  const Eigen::Vector2d q = (b - model_.origin()) / model_.tileSize();
   // Past the loop's next tile on the lane's line (the robot came there another way: it stopped for an obstacle, or
   // was pushed): driving on to the end would never sweep that tile, and the lane would wait for it forever.
   if (along > (model_.tileCenter(next) - a).dot(u) + options_.robot_radius + kArrivalSlack)
@@ -61,11 +59,11 @@ bool CoverageExecutor::needsJoin(const Eigen::Vector2d& robot, const Tile& from,
     // when that is clear, or from the centre itself.
     if (joined_by_base_ || (robot - a).norm() <= kOnWaypoint * model_.tileSize() + kArrivalSlack)
       return false;
-    return !segmentClear(model_, p, q, kRobotRadiusInTiles);
+    return !discClear(model_, robot, b);
   }
   if (cross > options_.robot_radius + 1e-9 || along < -options_.robot_radius)
     return true;
-  return !segmentClear(model_, p, q, kRobotRadiusInTiles);
+  return !discClear(model_, robot, b);
 }
 
 Tile CoverageExecutor::planningOrigin(const Eigen::Vector2d& robot) const
@@ -85,9 +83,7 @@ void CoverageExecutor::planJoin(const Eigen::Vector2d& robot, const Tile& to, do
   // Back to the tile just joined, short of its centre (needsJoin): this time to the centre itself.
   precise_join_ = joined_ && *joined_ == to && !joined_by_base_;
   const Eigen::Vector2d target = model_.tileCenter(to);
-  const Eigen::Vector2d p = (robot - model_.origin()) / model_.tileSize();
-  const Eigen::Vector2d q = (target - model_.origin()) / model_.tileSize();
-  if ((robot - target).norm() > 1.5 * model_.tileSize() || !segmentClear(model_, p, q, kRobotRadiusInTiles))
+  if ((robot - target).norm() > 1.5 * model_.tileSize() || !discClear(model_, robot, target))
   {
     const Tile origin = planningOrigin(robot);
     const PlanResult plan = planner_.plan(model_, origin, to);

@@ -28,6 +28,22 @@ void forEachTileOf(const TileProjection& projection, const std::vector<octomap::
         visit(j * cols + i);
   }
 }
+
+/// A per-tile array of an old_cols x old_rows grid moved into a cols x rows grid by (si, sj) tiles; what falls
+/// outside is dropped, new tiles are 0.
+std::vector<std::uint8_t> shiftedTiles(const std::vector<std::uint8_t>& old, int old_cols, int old_rows, int si, int sj,
+                                       int cols, int rows)
+{
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(cols) * rows, 0);
+  for (int j = 0; j < old_rows; ++j)
+    for (int i = 0; i < old_cols; ++i)
+    {
+      const int ni = i + si, nj = j + sj;
+      if (ni >= 0 && nj >= 0 && ni < cols && nj < rows)
+        out[static_cast<std::size_t>(nj) * cols + ni] = old[static_cast<std::size_t>(j) * old_cols + i];
+    }
+  return out;
+}
 }  // namespace
 
 void ScanMapperConfig::validate() const
@@ -88,33 +104,11 @@ void ScanMapper::followGrid(const CoverageModel& model)
   const int old_cols = projection_.cols(), old_rows = projection_.rows();
   const int si = static_cast<int>(di), sj = static_cast<int>(dj);
   projection_.gridShifted(si, sj, model.cols(), model.rows(), model.origin());
-  std::vector<std::uint8_t> pending(model.size(), 0);
-  pending_count_ = 0;
-  for (int j = 0; j < old_rows; ++j)
-    for (int i = 0; i < old_cols; ++i)
-    {
-      const int ni = i + si, nj = j + sj;
-      const std::uint8_t p = pending_[static_cast<std::size_t>(j) * old_cols + i];
-      if (p && ni >= 0 && nj >= 0 && ni < model.cols() && nj < model.rows())
-      {
-        pending[static_cast<std::size_t>(nj) * model.cols() + ni] = p;
-        ++pending_count_;
-      }
-    }
-  pending_.swap(pending);
+  pending_ = shiftedTiles(pending_, old_cols, old_rows, si, sj, model.cols(), model.rows());
+  pending_count_ =
+      static_cast<std::size_t>(std::count_if(pending_.begin(), pending_.end(), [](std::uint8_t p) { return p != 0; }));
   if (!hit_scans_.empty())
-  {
-    std::vector<std::uint8_t> hits(model.size(), 0);
-    for (int j = 0; j < old_rows; ++j)
-      for (int i = 0; i < old_cols; ++i)
-      {
-        const int ni = i + si, nj = j + sj;
-        if (ni >= 0 && nj >= 0 && ni < model.cols() && nj < model.rows())
-          hits[static_cast<std::size_t>(nj) * model.cols() + ni] =
-              hit_scans_[static_cast<std::size_t>(j) * old_cols + i];
-      }
-    hit_scans_.swap(hits);
-  }
+    hit_scans_ = shiftedTiles(hit_scans_, old_cols, old_rows, si, sj, model.cols(), model.rows());
   followed_epoch_ = model.layoutEpoch();
 }
 
