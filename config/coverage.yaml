@@ -16,7 +16,7 @@ base_frame: base_link      # string: the robot
 scan_topic: scan           # string: sensor_msgs/LaserScan input ('' for none)
 cloud_topic: ''            # string: sensor_msgs/PointCloud2 input ('' for none)
 prior_topic: ''            # string: nav_msgs/OccupancyGrid prior knowledge ('' for none)
-octomap_resolution: 0.0    # double [m]: voxel side of the online OcTree; 0: the largest voxel <= 0.05 m that divides the tile and puts grid_origin on a voxel edge (0.05 for 0.2 m tiles)
+octomap_resolution: 0.0    # double [m]: voxel side of the online OcTree; 0: the largest voxel <= 0.05 m (<= 0.025 m for tiles of 0.4 m and more) that divides the tile and puts grid_origin on a voxel edge (0.05 for 0.2 m tiles)
 obstacle_rule: centre      # string: centre (an occupied voxel column marks the tile holding its centre) or overlap (every tile it overlaps)
 z_min: 0.0                 # double [m]: bottom of the robot's height band
 z_max: 0.5                 # double [m]: top of the robot's height band
@@ -28,7 +28,8 @@ sensor_model:              # the OctoMap's sensor model under octomap_server's n
   min: 0.1192              # double (0, occupancy_threshold): lower clamping bound (octomap_server's 0.12)
   max: 0.971               # double (occupancy_threshold, 1): upper clamping bound (octomap_server's 0.97)
   occupancy_threshold: 0.5 # double (0, 1): a voxel is occupied above this probability
-hit_offset: 0.0            # double [0, 1] [m]: a hit is inserted this far beyond its measured range, so range noise does not mark the free voxel in front of a wall; 0.025 only for a laser with 1 cm noise (without noise it lets thin walls vanish)
+hit_offset: 0.0            # double [0, 1] [m]: a fixed offset, a hit is inserted this far beyond its measured range (on top of noise_offset's); without range noise any offset lets thin walls vanish
+noise_offset: 2.0          # double [0, 10]: hits are moved on by this many deviations of the range noise the nodelet estimates from the scans (at most half a voxel); a noise-free laser gets no offset; 0: off
 drive: true                # bool: false = passive mode (bags): map and preview the plan, no goals
 use_move_base: false       # bool: also send goals to a move_base action server
 move_base_action: move_base  # string: its action namespace

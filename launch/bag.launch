@@ -18,6 +18,7 @@
        doc="start playing only when every played topic has a subscriber (the nodelet is up): no scan is lost"/>
   <arg name="max_range" default="8.0" doc="~max_range: clearing and insertion limit of every beam [m]"/>
   <arg name="hit_offset" default="0.0" doc="~hit_offset [m]: a hit is inserted this far beyond its measured range (0.025 only for a laser with 1 cm noise: without noise thin walls vanish)"/>
+  <arg name="noise_offset" default="2.0" doc="~noise_offset: hits are moved on by this many deviations of the range noise estimated from the scans (at most half a voxel; a noise-free laser gets none; 0: off)"/>
 
   <param name="/use_sim_time" value="true"/>
   <node if="$(arg wait)" pkg="rosbag" type="play" name="player" required="false"
@@ -36,6 +37,7 @@
     <param name="output_dir" value="$(arg output_dir)"/>
     <param name="max_range" value="$(arg max_range)"/>
     <param name="hit_offset" value="$(arg hit_offset)"/>
+    <param name="noise_offset" value="$(arg noise_offset)"/>
     <param name="robot_radius" value="$(arg robot_radius)"/>
     <rosparam param="grid_origin" subst_value="true">$(arg grid_origin)</rosparam>
     <rosparam param="grid_size" subst_value="true">$(arg grid_size)</rosparam>

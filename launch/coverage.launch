@@ -18,6 +18,7 @@
   <arg name="coverage_polygon" default="[]" doc="the area to cover, [[x, y], ...] in the map frame ([]: everywhere); tiles outside are never planned"/>
   <arg name="max_range" default="8.0" doc="range limit of the laser for mapping [m]"/>
   <arg name="hit_offset" default="0.0" doc="~hit_offset [m]: a hit is inserted this far beyond its measured range, so range noise does not mark the free tile before a wall (0.025 only for a laser with 1 cm noise: without noise thin walls vanish)"/>
+  <arg name="noise_offset" default="2.0" doc="~noise_offset: hits are moved on by this many deviations of the range noise estimated from the scans (at most half a voxel; a noise-free laser gets none; 0: off)"/>
   <arg name="output_dir" default="$(env HOME)/.ros/online_coverage" doc="where ~save and ~snapshot write"/>
   <arg name="manager" default="" doc="an existing nodelet manager to load into (empty: a standalone nodelet)"/>
   <arg name="rviz" default="false" doc="open rviz with rviz/coverage.rviz"/>
@@ -37,6 +38,7 @@
     <param name="progress_timeout" value="$(arg progress_timeout)"/>
     <param name="max_range" value="$(arg max_range)"/>
     <param name="hit_offset" value="$(arg hit_offset)"/>
+    <param name="noise_offset" value="$(arg noise_offset)"/>
     <param name="output_dir" value="$(arg output_dir)"/>
     <rosparam param="grid_origin" subst_value="true">$(arg grid_origin)</rosparam>
     <rosparam param="grid_size" subst_value="true">$(arg grid_size)</rosparam>

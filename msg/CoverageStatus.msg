@@ -75,3 +75,7 @@ uint32 blocked_tiles           # tiles seen free that an obstacle that appeared 
                                # tiles that stayed blocked, not covered; run.json's "blocked_tiles")
 uint32 obstacle_stops          # stops for an obstacle in the corridor ahead or at a lane it cut
 uint32 obstacle_replans        # waits that ran out (~wait_for_clear): the lane or backtrack replanned around it
+# range noise (appended)
+float64 range_noise            # the laser's range noise estimated from the scans so far (~noise_offset > 0) [m]
+float64 hit_offset             # the offset hits are inserted with now: ~hit_offset + ~noise_offset x range_noise
+                               # (that share at most half a voxel) [m]

@@ -53,7 +53,7 @@ endif()
 ## Mapping
 
 foreach(t test_coverage_area test_dynamic_laser test_mapping_laser test_mapping_projection test_mapping_sensor
-          test_planar_ray test_scan_mapper test_strategy)
+          test_planar_ray test_range_noise test_scan_mapper test_strategy)
   oc_add_gtest(${t} LIBS online_coverage_mapping)
 endforeach()
 oc_add_gtest(test_mapping_coverage LIBS online_coverage_mapping Threads::Threads)

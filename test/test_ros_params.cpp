@@ -212,7 +212,7 @@ TEST(RosParams, NamesAreTheFieldsOnce)
   const auto names = oc::CoverageRosParams::names();
   for (const char* n :
        { "robot_radius", "coverage_polygon", "max_redirects", "tf_cache", "sensor_model/hit", "sensor_model/miss",
-         "sensor_model/min", "sensor_model/max", "sensor_model/occupancy_threshold", "hit_offset" })
+         "sensor_model/min", "sensor_model/max", "sensor_model/occupancy_threshold", "hit_offset", "noise_offset" })
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
 }
 
@@ -255,6 +255,8 @@ TEST(RosParams, SensorModelDefaultsAreTheMappingsDefaults)
   EXPECT_EQ(m.clamp_min, d.clamp_min);
   EXPECT_EQ(m.clamp_max, d.clamp_max);
   EXPECT_EQ(m.hit_offset, d.hit_offset);
+  EXPECT_EQ(m.noise_offset, d.noise_offset);
+  EXPECT_EQ(p.noise_offset, 2.0);
   EXPECT_EQ(p.sensor_hit, 0.7);  // OctoMap's values, as octomap_server's (which rounds the bounds to 0.12, 0.97)
   EXPECT_EQ(p.sensor_min, 0.1192);
   EXPECT_EQ(p.hit_offset, 0.0);
@@ -285,6 +287,9 @@ TEST(RosParams, BadSensorModelValuesNameTheParameterAndValue)
     { "hit_offset", [](auto& p) { p.hit_offset = -0.01; }, "-0.010000" },
     { "hit_offset", [](auto& p) { p.hit_offset = 1.5; }, "1.500000" },
     { "hit_offset", [](auto& p) { p.hit_offset = std::nan(""); }, "nan" },
+    { "noise_offset", [](auto& p) { p.noise_offset = -1.0; }, "-1.000000" },
+    { "noise_offset", [](auto& p) { p.noise_offset = 12.0; }, "12.000000" },
+    { "noise_offset", [](auto& p) { p.noise_offset = std::nan(""); }, "nan" },
     { "confirm_scans", [](auto& p) { p.confirm_scans = -1; }, "-1" },
     { "confirm_scans", [](auto& p) { p.confirm_scans = 256; }, "256" },
     { "reopen_probability", [](auto& p) { p.reopen_probability = 0.5; }, "0.500000" },
@@ -351,6 +356,7 @@ TEST(RosParams, SensorModelReachesTheOctoMap)
   p.sensor_max = 0.99;
   p.occupancy_threshold = 0.55;
   p.hit_offset = 0.025;
+  p.noise_offset = 1.5;
   p.max_range = 5.0;
   p.confirm_scans = 7;
   p.grid_size = { 2.0, 2.0 };
@@ -371,6 +377,7 @@ TEST(RosParams, SensorModelReachesTheOctoMap)
   EXPECT_NEAR(tree.getClampingThresMax(), 0.99, 1e-6);
   EXPECT_NEAR(tree.getOccupancyThres(), 0.55, 1e-6);
   EXPECT_EQ(mapper.map().config().hit_offset, 0.025);
+  EXPECT_EQ(mapper.map().config().noise_offset, 1.5);
 
   // ~hit_offset moves the occupied voxel: a wall measured at 0.98 m marks the voxel [0.95, 1.0) without it and
   // [1.0, 1.05) with 0.025 m, leaving [0.95, 1.0) free.

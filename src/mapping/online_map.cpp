@@ -62,6 +62,8 @@ void OnlineMapConfig::validate() const
     bad("memory bound " + std::to_string(max_memory_mb) + " MiB must be positive (infinity: none)");
   if (!(hit_offset >= 0.0 && hit_offset <= 1.0))
     bad("hit offset " + std::to_string(hit_offset) + " m must be in [0, 1]");
+  if (!(noise_offset >= 0.0 && noise_offset <= 10.0))
+    bad("noise offset " + std::to_string(noise_offset) + " (range noise deviations) must be in [0, 10]");
 }
 
 OnlineMap::OnlineMap(const OnlineMapConfig& config) : config_(config)
@@ -101,6 +103,12 @@ InsertStats OnlineMap::insertScan(const LaserScan& scan)
   }
   const octomap::point3d origin(static_cast<float>(scan.pose.x), static_cast<float>(scan.pose.y),
                                 static_cast<float>(scan.mount_height));
+  st.hit_offset = config_.hit_offset;
+  if (config_.noise_offset > 0.0)
+  {
+    noise_.add(scan);
+    st.hit_offset += noiseOffset();
+  }
   beams_.clear();
   beams_.reserve(scan.ranges.size());
   const double beyond = 1.5 * scan.max_range;  // a no-return beam's direction point; it is cut to the limit below
@@ -114,7 +122,7 @@ InsertStats OnlineMap::insertScan(const LaserScan& scan)
       continue;
     }
     const bool no_return = r == scan.max_range;
-    const double d = no_return ? beyond : r + config_.hit_offset;
+    const double d = no_return ? beyond : r + st.hit_offset;
     if (no_return)
       ++st.no_returns;
     else
@@ -182,6 +190,14 @@ InsertStats OnlineMap::insertPoints(const Eigen::Vector3d& origin, const std::ve
     castBeams(o, st);
   st.changed_voxels = tree_->numChangesDetected();
   return st;
+}
+
+double OnlineMap::noiseOffset() const
+{
+  // Below 1 mm the estimate is no laser's noise but the rounding of simulated ranges (5e-8 m on map1) or the pixel
+  // steps of a simulated world's round walls (2e-4 m on map8): no offset, so a noise-free run is the run without it.
+  const double sigma = noise_.sigma();
+  return sigma < kNoNoise ? 0.0 : std::min(config_.noise_offset * sigma, 0.5 * config_.resolution);
 }
 
 bool OnlineMap::clipToExtent(const octomap::point3d& origin, octomap::point3d& start, octomap::point3d& end,

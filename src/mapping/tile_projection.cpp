@@ -103,8 +103,12 @@ const char* toString(TileClass c)
   }
 }
 
+double defaultMaxVoxel(double tile_size) { return tile_size >= kFineVoxelTile - 1e-9 ? 0.025 : 0.05; }
+
 VoxelChoice alignedVoxelSize(double tile_size, const Eigen::Vector2d& origin, double max_voxel)
 {
+  if (max_voxel == 0.0 && std::isfinite(tile_size))
+    max_voxel = defaultMaxVoxel(tile_size);
   if (!(tile_size > 0.0) || !std::isfinite(tile_size) || !(max_voxel > 0.0) || !std::isfinite(max_voxel) ||
       !origin.allFinite())
     throw std::invalid_argument("voxel size: tile " + std::to_string(tile_size) + " m, largest voxel " +

@@ -52,8 +52,8 @@ CoverageRos::CoverageRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   ROS_INFO_STREAM_NAMED(kLogger, "OctoMap: " << m.resolution << " m voxels, sensor model hit " << m.prob_hit
                                              << ", miss " << m.prob_miss << ", clamped to [" << m.clamp_min << ", "
                                              << m.clamp_max << "], occupied above " << m.occupancy_thres
-                                             << ", hit offset " << m.hit_offset << " m, range limit " << m.max_range
-                                             << " m");
+                                             << ", hit offset " << m.hit_offset << " m + " << m.noise_offset
+                                             << " x the estimated range noise, range limit " << m.max_range << " m");
   if (!params_.resume_from.empty())
     resumeFromState(params_.resume_from);  // a state that does not fit stops the nodelet here: nothing is written
 
@@ -378,6 +378,8 @@ void CoverageRos::publishStatus()
   s.max_scan_seconds = max_scan_seconds_;
   s.octomap_nodes = mapper_->map().tree().size();
   s.octomap_bytes = mapper_->map().memoryBytes();
+  s.range_noise = mapper_->map().rangeNoise().sigma();
+  s.hit_offset = mapper_->config().map.hit_offset + mapper_->map().noiseOffset();
   {
     std::lock_guard<std::mutex> queue_lock(queue_mutex_);
     s.scan_queue = static_cast<uint32_t>(queue_.size());

@@ -70,6 +70,9 @@ void checkSensorModel(const CoverageRosParams& p)
   if (!(p.hit_offset >= 0.0 && p.hit_offset <= 1.0))
     badParam("hit_offset", std::to_string(p.hit_offset),
              "must lie in [0, 1] m (0: a hit is inserted at its measured range)");
+  if (!(p.noise_offset >= 0.0 && p.noise_offset <= 10.0))
+    badParam("noise_offset", std::to_string(p.noise_offset),
+             "must lie in [0, 10] range-noise deviations (0: no offset from the estimated noise)");
   if (!(p.reopen_probability > 0.0 && p.reopen_probability < p.occupancy_threshold))
     badParam("reopen_probability", std::to_string(p.reopen_probability),
              "must lie in (0, " + thres + "): obstacle tiles re-open below the occupancy threshold");
@@ -222,6 +225,7 @@ mapping::ScanMapperConfig CoverageRosParams::mapperConfig(int cols, int rows, co
   mapper.map.clamp_min = sensor_min;
   mapper.map.clamp_max = sensor_max;
   mapper.map.hit_offset = hit_offset;
+  mapper.map.noise_offset = noise_offset;
   mapper.map.max_range = max_range;
   mapper.map.max_memory_mb = max_octree_mb;
   // A fixed grid: the tree holds the grid and one tile around it, nothing beyond can change a tile. A growing

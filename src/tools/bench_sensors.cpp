@@ -32,11 +32,11 @@ bool parseSensorFlag(cli::Args& args, SensorOptions& options)
 {
   const std::string a = args.flag();
   static const std::set<std::string> kFlags = {
-    "--sensor",       "--beams",         "--fov",          "--range",           "--min-range",
-    "--noise",        "--angular-noise", "--seed",         "--voxel",           "--mount-height",
-    "--height-band",  "--free-fraction", "--save-octomap", "--clear-obstacles", "--obstacle-rule",
-    "--prob-hit",     "--prob-miss",     "--hit-offset",   "--linear-update",   "--angular-update",
-    "--confirm-scans"
+    "--sensor",        "--beams",         "--fov",          "--range",           "--min-range",
+    "--noise",         "--angular-noise", "--seed",         "--voxel",           "--mount-height",
+    "--height-band",   "--free-fraction", "--save-octomap", "--clear-obstacles", "--obstacle-rule",
+    "--prob-hit",      "--prob-miss",     "--hit-offset",   "--linear-update",   "--angular-update",
+    "--confirm-scans", "--noise-offset"
   };
   if (!kFlags.count(a))
     return false;
@@ -93,6 +93,8 @@ bool parseSensorFlag(cli::Args& args, SensorOptions& options)
     c.map.prob_miss = cli::number(a, v);
   else if (a == "--hit-offset")
     c.map.hit_offset = cli::number(a, v);
+  else if (a == "--noise-offset")
+    c.map.noise_offset = cli::number(a, v);
   else if (a == "--linear-update")
     c.linear_update = cli::number(a, v);
   else if (a == "--angular-update")
@@ -148,19 +150,21 @@ const char* sensorUsage()
          "  --noise M           laser range noise, standard deviation [m] (default 0)\n"
          "  --angular-noise DEG laser direction noise, standard deviation [deg] (default 0)\n"
          "  --seed N            laser noise seed (default 1)\n"
-         "  --voxel M           OctoMap voxel size [m] (default: the largest voxel of at most 0.05 m that\n"
-         "                      divides the tile and puts the grid origin on a voxel edge, e.g. 0.05 m for\n"
-         "                      0.2 m tiles, 0.34 / 7 m for 0.34 m tiles)\n"
+         "  --voxel M           OctoMap voxel size [m] (default: the largest voxel of at most 0.05 m, 0.025 m for\n"
+         "                      tiles of 0.4 m and more, that divides the tile and puts the grid origin on a\n"
+         "                      voxel edge, e.g. 0.05 m for 0.2 m tiles, 0.34 / 7 m for 0.34 m tiles)\n"
          "  --mount-height M    height of the scan plane [m] (default 0.15)\n"
          "  --height-band A,B   robot height band [m] for the projection and for slicing .bt/.ot maps\n"
          "                      (default 0,0.5)\n"
          "  --free-fraction F   share of a tile's voxel columns that must be seen free (default 1)\n"
          "  --clear-obstacles B 1: obstacle tiles whose voxels are cleared again become free (default 0)\n"
          "  --confirm-scans N   an obstacle tile hit in fewer than N scans heals when seen free again (stray\n"
-         "                      hits of range noise); hit in N scans it stays (default 0: off)\n"
+         "                      hits of range noise); hit in N scans it stays (default 5, the nodelet's; 0: off)\n"
          "  --prob-hit P        OctoMap's occupancy probability of a hit, in (0.5, 1) (default 0.7)\n"
          "  --prob-miss P       OctoMap's occupancy probability of a traversed voxel, in (0, 0.5) (default 0.4)\n"
-         "  --hit-offset M      a hit is inserted M beyond its measured range (default 0)\n"
+         "  --hit-offset M      a fixed offset: a hit is inserted M beyond its measured range (default 0)\n"
+         "  --noise-offset K    hits are moved on by K deviations of the range noise estimated from the\n"
+         "                      scans, at most half a voxel (default 2; 0: off; none without noise)\n"
          "  --linear-update M   motion filter (gmapping's linearUpdate): a scan is taken only after the robot\n"
          "                      moved M since the last one, or when a tile around it is not covered (default 0:\n"
          "                      every step)\n"
@@ -207,6 +211,10 @@ std::string afterRun(const SensorOptions& options, const Sensor& sensor, const s
       << s.rejected_scans << " rejected scans, " << s.suppressed_obstacles << " obstacle readings on covered tiles, "
       << s.kept_obstacles << " kept obstacles, " << s.filtered_scans << " scans left out by the motion filter; voxel "
       << tree.getResolution() << " m; OcTree " << tree.size() << " nodes, " << tree.memoryUsage() / 1024 << " KiB\n";
+  const mapping::RangeNoiseEstimator& noise = laser->map().rangeNoise();
+  if (laser->map().config().noise_offset > 0.0)
+    log << "  laser noise: estimated range noise " << noise.sigma() * 1000.0 << " mm over " << noise.scans()
+        << " scans; hit offset " << (laser->map().config().hit_offset + laser->map().noiseOffset()) * 1000.0 << " mm\n";
   // Wall time moves with the machine's load; CPU time (the process's, all threads) is the cost.
   char times[512];
   std::snprintf(times, sizeof times,

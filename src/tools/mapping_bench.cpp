@@ -11,6 +11,7 @@
 #include <online_coverage/core/run.h>
 #include <online_coverage/core/sensor.h>
 #include <online_coverage/mapping/laser_sensor.h>
+#include <online_coverage/mapping/range_noise.h>
 #include <online_coverage/mapping/scan_mapper.h>
 
 #include <benchmark/benchmark.h>
@@ -307,5 +308,43 @@ void BM_HokuyoOnRealLog(benchmark::State& state)
 }
 // Two passes over the Intel log (910 scans); the argument is the clearing range [m].
 BENCHMARK(BM_HokuyoOnRealLog)->Arg(10)->Iterations(1820)->UseManualTime()->Unit(benchmark::kMillisecond);
+
+// ---- The range noise of a real laser ----
+// RangeNoiseEstimator over the scans of OC_REAL_LOG as logged (beam i at -90 + i x 180 / n degrees): the noise
+// the automatic hit offset (OnlineMapConfig::noise_offset) would follow on that laser, and the estimator's cost.
+void BM_RangeNoiseOfRealLog(benchmark::State& state)
+{
+  const char* path = std::getenv("OC_REAL_LOG");
+  const std::vector<LogScan> log = path ? readCarmen(path) : std::vector<LogScan>{};
+  if (log.empty())
+  {
+    state.SkipWithError("set OC_REAL_LOG to a CARMEN log (FLASER lines), e.g. intel-corrected.log.gz");
+    return;
+  }
+  double no_return = 0.0;
+  for (const LogScan& s : log)
+    for (double r : s.ranges)
+      no_return = std::max(no_return, r);
+  std::vector<ocm::LaserScan> scans;
+  for (const LogScan& src : log)
+  {
+    ocm::LaserScan scan;
+    scan.pose = src.pose;
+    scan.min_range = 0.02;
+    scan.max_range = no_return;
+    const int n = static_cast<int>(src.ranges.size());
+    for (int i = 0; i < n; ++i)
+      scan.angles.push_back(-M_PI / 2 + M_PI * i / n);
+    scan.ranges = src.ranges;
+    scans.push_back(std::move(scan));
+  }
+  ocm::RangeNoiseEstimator noise;
+  std::size_t k = 0;
+  for (auto _ : state)
+    noise.add(scans[k++ % scans.size()]);
+  state.counters["sigma_mm"] = 1e3 * noise.sigma();
+  state.counters["scans_counted"] = static_cast<double>(noise.scans());
+}
+BENCHMARK(BM_RangeNoiseOfRealLog)->Iterations(910)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <online_coverage/mapping/laser_scanner.h>
+#include <online_coverage/mapping/range_noise.h>
 
 #include <octomap/OcTree.h>
 
@@ -47,6 +48,13 @@ struct OnlineMapConfig
   /// of about half of it puts the occupied voxel behind the surface instead of in front of it half of the time
   /// (a wall face on a tile edge otherwise marks the free tile in front of it). 0: the measured point.
   double hit_offset = 0.0;
+  /// >= 0: a scan's hits are moved on by a further noise_offset x the range noise estimated from the scans so far
+  /// (RangeNoiseEstimator; none for an estimate under 1 mm, a noise-free simulated laser's, nor for point clouds), at
+  /// most half a voxel.
+  /// The offset then follows the laser's own noise instead of a value chosen for it. 0: off. 2 (the default):
+  /// with 1 cm range and 0.1 degree direction noise map1-8 keep 99.1-99.9 % of their tiles (README "Range
+  /// sensing"); 2.25 and more let single obstacle pixels through on map8.
+  double noise_offset = 2.0;
 
   /// @throws std::invalid_argument naming the field at fault
   void validate() const;
@@ -62,6 +70,7 @@ struct InsertStats
   std::size_t changed_voxels = 0;  //!< voxels created or flipped between free and occupied
   std::size_t clipped = 0;         //!< beams cut short by max_range or the extent (free space only)
   bool memory_full = false;        //!< not inserted: the tree had reached max_memory_mb
+  double hit_offset = 0.0;         //!< [m] the offset the scan's hits were moved by (hit_offset + the noise's share)
 };
 
 /**
@@ -170,6 +179,13 @@ public:
   std::size_t raysInserted() const { return rays_; }
   /// Voxel updates skipped because the ClampIndex knew the voxel was at the bound the update points to.
   std::size_t skippedUpdates() const { return skipped_updates_; }
+  /// The range noise estimated from the scans inserted so far (config noise_offset > 0 only).
+  const RangeNoiseEstimator& rangeNoise() const { return noise_; }
+  /// The share of the hit offset the noise estimate gives now [m]: noise_offset x sigma, at most half a voxel, 0
+  /// for an estimate under kNoNoise (a noise-free simulated laser's rounding and pixel steps).
+  double noiseOffset() const;
+  /// [m] a range noise estimate below this gives no offset.
+  static constexpr double kNoNoise = 1e-3;
   /// The ClampIndex's memory [bytes] (not part of memoryBytes(), which is the tree's).
   std::size_t clampIndexBytes() const { return clamped_.bytes(); }
 
@@ -222,6 +238,7 @@ private:
   std::size_t win_dx_ = 0, win_dy_ = 0;
   octomap::KeySet free_keys_, hit_keys_;
   std::vector<octomap::OcTreeKey> free_list_, hit_list_, touched_;
+  RangeNoiseEstimator noise_;
   ClampIndex clamped_;  //!< the voxels at a clamping bound (see ClampIndex); cleared with the tree
   std::size_t skipped_updates_ = 0;
   octomap::KeyRay ray_;

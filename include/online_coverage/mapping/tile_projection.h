@@ -45,7 +45,8 @@ struct VoxelChoice
 };
 
 /**
- * A voxel size for the tiles: the largest voxel no larger than max_voxel (and not finer than half of it) that
+ * A voxel size for the tiles: the largest voxel no larger than max_voxel (0: defaultMaxVoxel(tile_size)), and not
+ * finer than half of it, that
  * tiles the tile side exactly and puts the grid origin on a voxel boundary of the OcTree (whose voxels start
  * at 0). Then every tile edge is a voxel edge and no voxel straddles two tiles: a wall whose face lies on a
  * tile edge marks only the tile behind it. Without it (0.05 m voxels for a 0.34 m tile from 0) every tile
@@ -54,7 +55,20 @@ struct VoxelChoice
  * (origin_aligned false).
  * @throws std::invalid_argument on a non-positive or non-finite tile size or max_voxel, or a non-finite origin
  */
-VoxelChoice alignedVoxelSize(double tile_size, const Eigen::Vector2d& origin, double max_voxel = 0.05);
+VoxelChoice alignedVoxelSize(double tile_size, const Eigen::Vector2d& origin, double max_voxel = 0.0);
+
+/// Tiles of this side [m] and larger get voxels of at most 0.025 m by default (defaultMaxVoxel()).
+constexpr double kFineVoxelTile = 0.4;
+
+/**
+ * The largest voxel alignedVoxelSize() chooses by default (max_voxel 0): 0.05 m, and 0.025 m for tiles of
+ * kFineVoxelTile and larger (robots of 0.2 m radius and more). On such tiles a 0.05 m voxel let single 2 cm
+ * obstacle pixels in a tile's corner through (map6 at 0.2 m, map3 at 0.25 m: each voxel was seen free many
+ * times before a beam hit the pixel); with 0.025 m all 18 runs of map1-8 and turtlebot3_world at 0.2 and
+ * 0.25 m are accepted by the validator. The cost per square metre stays below the 0.1 m robot's: a 0.4 m tile
+ * takes a quarter of the scans.
+ */
+double defaultMaxVoxel(double tile_size);
 
 /// The rule of the projection.
 struct ProjectionConfig

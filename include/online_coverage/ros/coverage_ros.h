@@ -67,8 +67,8 @@ struct CoverageRosParams
   std::string scan_topic = "scan";  //!< sensor_msgs/LaserScan (empty: none)
   std::string cloud_topic = "";     //!< sensor_msgs/PointCloud2 (empty: none)
   std::string prior_topic = "";     //!< nav_msgs/OccupancyGrid prior (empty: none), e.g. "map"
-  /// [m]; 0: the largest voxel of at most 0.05 m that divides the tile and puts ~grid_origin on a voxel
-  /// edge (mapping::alignedVoxelSize): 0.05 m for 0.2 m tiles, 0.34 / 7 m for 0.34 m tiles
+  /// [m]; 0: the largest voxel of at most 0.05 m (0.025 m for tiles of 0.4 m and more) that divides the tile and puts
+  /// ~grid_origin on a voxel edge (mapping::alignedVoxelSize): 0.05 m for 0.2 m tiles, 0.34 / 7 m for 0.34 m tiles
   double octomap_resolution = 0.0;
   std::string obstacle_rule = "centre";  //!< centre | overlap (mapping::ObstacleRule)
   double z_min = 0.0;                    //!< robot height band [m]
@@ -87,6 +87,9 @@ struct CoverageRosParams
   /// [m], in [0, 1]: a hit is inserted this far beyond its measured range (mapping::OnlineMapConfig::hit_offset),
   /// so that range noise does not mark the free voxel in front of a wall (README: 0.025 for 1 cm noise)
   double hit_offset = mapping::OnlineMapConfig().hit_offset;
+  /// in [0, 10]: hits are moved on by a further this many range-noise deviations, estimated from the scans
+  /// (mapping::OnlineMapConfig::noise_offset, at most half a voxel); 0: off
+  double noise_offset = mapping::OnlineMapConfig().noise_offset;
 
   bool drive = true;           //!< false: passive (bag) mode, no goals
   bool use_move_base = false;  //!< also send goals to a move_base action server
@@ -170,6 +173,7 @@ struct CoverageRosParams
     f("sensor_model/max", sensor_max);
     f("sensor_model/occupancy_threshold", occupancy_threshold);
     f("hit_offset", hit_offset);
+    f("noise_offset", noise_offset);
     f("drive", drive);
     f("use_move_base", use_move_base);
     f("move_base_action", move_base_action);

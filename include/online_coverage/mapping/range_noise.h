@@ -1,0 +1,54 @@
+// An online estimate of a laser's range noise from the scans themselves, for the hit offset.
+#pragma once
+
+#include <online_coverage/mapping/laser_scanner.h>
+
+#include <cstddef>
+#include <vector>
+
+namespace online_coverage
+{
+namespace mapping
+{
+/**
+ * Estimates the range noise of a planar laser (one standard deviation along the beam [m]) from the scans:
+ * three neighbouring hits on one surface lie on a line but for noise, so the middle one's distance from the
+ * line through the outer two measures it. Per scan, the lower quartile of those distances over every triple of
+ * neighbouring hits (on one surface: the outer two less than max_gap apart, the beams at most 60 degrees off
+ * the surface's normal), each divided by the cosine of that angle (the distance is the noise's component along
+ * the normal), is a robust value for the scan: corners, depth jumps and the steps of pixelised round walls are a
+ * minority of the triples, and their large distances do not move a quartile (the median did: 5 mm on map8's
+ * noise-free round obstacles, 0.2 mm with the quartile). For Gaussian range noise of deviation s on a flat
+ * surface the middle hit's distance from the outer two's line has the deviation s x sqrt(1.5), whose absolute
+ * value's lower quartile is 0.390 s; the estimate is the mean of the scans' quartiles over 0.390. Direction
+ * noise adds its share along the normal, which is what puts hits in front of a surface too. A noise-free laser
+ * on straight walls gives 0. Deterministic: it depends only on the scans and their order.
+ */
+class RangeNoiseEstimator
+{
+public:
+  /// Scans with fewer usable triples than this add nothing.
+  static constexpr std::size_t kMinTriples = 20;
+
+  /// Adds one scan (sensor-frame ranges and angles; the mapper's reading convention); @return whether it counted.
+  bool add(const LaserScan& scan);
+  /// The estimated range noise [m]; 0 before any scan counted.
+  double sigma() const { return scans_ ? sum_ / static_cast<double>(scans_) / kQuartileAbs : 0.0; }
+  /// Scans that counted.
+  std::size_t scans() const { return scans_; }
+  /// The quartile of the last scan that counted, over 0.390 [m] (that scan's own estimate).
+  double lastScanSigma() const { return last_ / kQuartileAbs; }
+
+  /// Outer hits of a triple at most this far apart [m] count as one surface.
+  double max_gap = 0.3;
+
+private:
+  static constexpr double kQuartileAbs = 0.3902;  // lower quartile of |N(0, 1.5)| = 0.3186 x sqrt(1.5)
+  std::vector<double> residuals_;                 // scratch
+  double sum_ = 0.0;
+  double last_ = 0.0;
+  std::size_t scans_ = 0;
+};
+
+}  // namespace mapping
+}  // namespace online_coverage

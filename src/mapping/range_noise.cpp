@@ -1,0 +1,51 @@
+#include <online_coverage/mapping/range_noise.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace online_coverage
+{
+namespace mapping
+{
+bool RangeNoiseEstimator::add(const LaserScan& scan)
+{
+  const std::size_t n = std::min(scan.ranges.size(), scan.angles.size());
+  const auto isHit = [&](std::size_t k) {
+    const double r = scan.ranges[k];
+    return std::isfinite(r) && std::isfinite(scan.angles[k]) && r >= scan.min_range && r < scan.max_range;
+  };
+  residuals_.clear();
+  const double cos_limit = 0.5;  // beams at most 60 degrees off the surface's normal
+  for (std::size_t k = 1; k + 1 < n; ++k)
+  {
+    if (!isHit(k - 1) || !isHit(k) || !isHit(k + 1))
+      continue;
+    const auto point = [&](std::size_t j) {
+      return Eigen::Vector2d(scan.ranges[j] * std::cos(scan.angles[j]), scan.ranges[j] * std::sin(scan.angles[j]));
+    };
+    const Eigen::Vector2d a = point(k - 1), p = point(k), b = point(k + 1);
+    const Eigen::Vector2d ab = b - a;
+    const double len = ab.norm();
+    if (!(len > 1e-9) || len > max_gap)
+      continue;
+    const Eigen::Vector2d normal(-ab.y() / len, ab.x() / len);
+    const double along = p.norm();
+    if (!(along > 0.0))
+      continue;
+    const double cos_incidence = std::abs(normal.dot(p)) / along;
+    if (cos_incidence < cos_limit)
+      continue;
+    residuals_.push_back(std::abs(normal.dot(p - a)) / cos_incidence);
+  }
+  if (residuals_.size() < kMinTriples)
+    return false;
+  const auto mid = residuals_.begin() + static_cast<std::ptrdiff_t>(residuals_.size() / 4);
+  std::nth_element(residuals_.begin(), mid, residuals_.end());
+  last_ = *mid;
+  sum_ += last_;
+  ++scans_;
+  return true;
+}
+
+}  // namespace mapping
+}  // namespace online_coverage
