@@ -156,31 +156,43 @@ double clearance(const oc::GroundTruth& gt, const Eigen::Vector2d& p, const Eige
   return best;
 }
 
-Outcome sweepOne(const std::string& map, double radius)
+/// The laser's range and direction noise for sweepOne (none by default), and its seed.
+struct Noise
+{
+  double range = 0.0, degrees = 0.0;
+  unsigned seed = 1;
+};
+
+Outcome sweepOne(const std::string& map, double radius, const Noise& noise = {})
 {
   Outcome out;
-  out.name = map + " r=" + std::to_string(radius);
+  out.name = map + " r=" + std::to_string(radius) + (noise.range > 0 ? " noise " + std::to_string(noise.range) : "");
   try
   {
     const oc::GroundTruth gt = oc::loadGroundTruth(std::string(MAPS_DIR) + "/" + map + ".yaml", radius);
     ocm::LaserSensorConfig config;
     config.map.resolution = ocm::alignedVoxelSize(gt.tile_size, gt.origin).resolution;  // what coverage_bench and
                                                                                         // the nodelet choose
+    config.confirm_scans = 5;  // coverage_bench's and the nodelet's default; the noise offset is on by default
+    config.laser.range_noise = noise.range;
+    config.laser.angular_noise = noise.degrees * M_PI / 180.0;
+    config.laser.seed = noise.seed;
     ocm::LaserSensor sensor(gt, config);
     auto planner = oc::makePlanner("TWPS");
     const oc::RunRecord run = oc::simulateCoverage(gt, map, sensor, *planner, oc::defaultStart(gt));
     out.rate = run.metrics.coverage_rate;
-    // The robot's disc at every covered tile's centre and along every backtrack segment keeps clear of every
-    // obstacle pixel (a tile can hold an obstacle pixel in a corner, beyond the disc, that the laser saw only
-    // after the tile was covered: the tiling calls it an obstacle, the robot never touched it).
+    // Every covered tile is free in the ground truth (validate_run.py's rule: no obstacle pixel in the tile, even
+    // in a corner beyond the disc, which 0.05 m voxels let through on 0.4 and 0.5 m tiles), and the robot's disc
+    // along every backtrack segment keeps clear of every obstacle pixel.
     const double tol = 1e-6;
     for (const oc::Region& r : run.regions)
       for (const oc::Tile& t : r.tiles)
       {
         const Eigen::Vector2d c = gt.tileCenter(t);
-        if (!gt.isFree(t) && clearance(gt, c, c, radius) < radius - tol)
+        if (!gt.isFree(t))
           out.collisions.push_back("region " + std::to_string(r.index) + " covers tile (" + std::to_string(t.i) + ", " +
-                                   std::to_string(t.j) + "): an obstacle within the disc");
+                                   std::to_string(t.j) + "), not free in the ground truth" +
+                                   (clearance(gt, c, c, radius) < radius - tol ? ": an obstacle within the disc" : ""));
       }
     for (std::size_t b = 0; b < run.backtracks.size(); ++b)
     {
@@ -204,7 +216,8 @@ Outcome sweepOne(const std::string& map, double radius)
 }  // namespace
 
 // Any robot radius: tiles of 0.3, 0.34, 0.4 and 0.5 m do not all hold whole 0.05 m voxels; with the
-// automatic voxel and the centre rule every map reaches 99 % and the disc never touches an obstacle.
+// automatic voxel (0.025 m for the 0.4 and 0.5 m tiles) and the centre rule every map reaches 99 %, covers
+// only tiles free in the ground truth, and the disc never touches an obstacle.
 TEST(LaserCoverage, EveryRadiusReaches99PercentWithoutTouchingAnObstacle)
 {
   std::vector<std::pair<std::string, double>> jobs;
@@ -212,6 +225,17 @@ TEST(LaserCoverage, EveryRadiusReaches99PercentWithoutTouchingAnObstacle)
     for (int m = 1; m <= 8; ++m)
       jobs.emplace_back("map" + std::to_string(m), r);
   expectAll(runParallel(jobs, [](const auto& j) { return sweepOne(j.first, j.second); }), 0.99);
+}
+
+// A noisy laser (1 cm range, 0.1 degree direction noise, seed 1): the hit offset that follows the estimated
+// noise and the healing of stray hits keep 99 % of every map's tiles, and nothing but free tiles is covered.
+// Without them (noise_offset 0, confirm_scans 0) map1 reached 97.9 % and map4 96.1 %.
+TEST(LaserCoverage, ANoisyLaserReaches99PercentOnEveryMap)
+{
+  std::vector<std::pair<std::string, double>> jobs;
+  for (int m = 1; m <= 8; ++m)
+    jobs.emplace_back("map" + std::to_string(m), 0.1);
+  expectAll(runParallel(jobs, [](const auto& j) { return sweepOne(j.first, j.second, { 0.01, 0.1, 1 }); }), 0.99);
 }
 
 TEST(LaserCoverage, TheClearanceCheckSeesAnObstacleInTheDisc)
