@@ -234,25 +234,34 @@ std::vector<LogScan> readCarmen(const std::string& path)
   return out;
 }
 
-void BM_HokuyoOnRealLog(benchmark::State& state)
+/// The scans of OC_REAL_LOG and their no-return range (the largest logged); none, with the benchmark skipped and
+/// told why, when it is unset or holds no FLASER line.
+std::vector<LogScan> realLog(benchmark::State& state, double& no_return)
 {
   const char* path = std::getenv("OC_REAL_LOG");
-  const std::vector<LogScan> log = path ? readCarmen(path) : std::vector<LogScan>{};
+  std::vector<LogScan> log = path ? readCarmen(path) : std::vector<LogScan>{};
   if (log.empty())
-  {
     state.SkipWithError("set OC_REAL_LOG to a CARMEN log (FLASER lines), e.g. intel-corrected.log.gz");
+  no_return = 0.0;
+  for (const LogScan& s : log)
+    for (double r : s.ranges)
+      no_return = std::max(no_return, r);
+  return log;
+}
+
+void BM_HokuyoOnRealLog(benchmark::State& state)
+{
+  double no_return = 0.0;
+  const std::vector<LogScan> log = realLog(state, no_return);
+  if (log.empty())
     return;
-  }
   constexpr int kBeams = 1081;
   constexpr double kPi = 3.14159265358979323846;
   constexpr double kFov = 1.5 * kPi;
   const double clear_range = static_cast<double>(state.range(0));
-  double no_return = 0.0;
   Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
   for (const LogScan& s : log)
   {
-    for (double r : s.ranges)
-      no_return = std::max(no_return, r);
     lo = lo.cwiseMin(Eigen::Vector2d(s.pose.x, s.pose.y));
     hi = hi.cwiseMax(Eigen::Vector2d(s.pose.x, s.pose.y));
   }
@@ -314,17 +323,10 @@ BENCHMARK(BM_HokuyoOnRealLog)->Arg(10)->Iterations(1820)->UseManualTime()->Unit(
 // the automatic hit offset (OnlineMapConfig::noise_offset) would follow on that laser, and the estimator's cost.
 void BM_RangeNoiseOfRealLog(benchmark::State& state)
 {
-  const char* path = std::getenv("OC_REAL_LOG");
-  const std::vector<LogScan> log = path ? readCarmen(path) : std::vector<LogScan>{};
-  if (log.empty())
-  {
-    state.SkipWithError("set OC_REAL_LOG to a CARMEN log (FLASER lines), e.g. intel-corrected.log.gz");
-    return;
-  }
   double no_return = 0.0;
-  for (const LogScan& s : log)
-    for (double r : s.ranges)
-      no_return = std::max(no_return, r);
+  const std::vector<LogScan> log = realLog(state, no_return);
+  if (log.empty())
+    return;
   std::vector<ocm::LaserScan> scans;
   for (const LogScan& src : log)
   {
