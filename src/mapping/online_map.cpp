@@ -103,10 +103,17 @@ InsertStats OnlineMap::insertScan(const LaserScan& scan)
   }
   const octomap::point3d origin(static_cast<float>(scan.pose.x), static_cast<float>(scan.pose.y),
                                 static_cast<float>(scan.mount_height));
+  // Each beam's direction in the map frame, once: for the noise estimate and for the end points.
+  directions_.resize(scan.ranges.size());
+  for (std::size_t k = 0; k < scan.ranges.size(); ++k)
+  {
+    const double a = scan.pose.yaw + scan.angles[k];
+    directions_[k] = Eigen::Vector2d(std::cos(a), std::sin(a));
+  }
   st.hit_offset = config_.hit_offset;
   if (config_.noise_offset > 0.0)
   {
-    noise_.add(scan);
+    noise_.add(scan, directions_);
     st.hit_offset += noiseOffset();
   }
   beams_.clear();
@@ -127,8 +134,9 @@ InsertStats OnlineMap::insertScan(const LaserScan& scan)
       ++st.no_returns;
     else
       ++st.hits;
-    const octomap::point3d p(static_cast<float>(scan.pose.x + d * std::cos(a)),
-                             static_cast<float>(scan.pose.y + d * std::sin(a)), static_cast<float>(scan.mount_height));
+    const octomap::point3d p(static_cast<float>(scan.pose.x + d * directions_[k].x()),
+                             static_cast<float>(scan.pose.y + d * directions_[k].y()),
+                             static_cast<float>(scan.mount_height));
     // As insertPointCloud with maxrange: a point farther than the limit clears space up to the limit only.
     if (static_cast<double>((p - origin).norm()) <= limit)
       beams_.push_back({ p, true });
@@ -236,10 +244,6 @@ bool OnlineMap::clipToExtent(const octomap::point3d& origin, octomap::point3d& s
 }
 
 // The per-key marks of a scan, called once per voxel a beam passes (inline: only castBeams calls them).
-inline std::size_t OnlineMap::markIndex(const octomap::OcTreeKey& k) const
-{
-  return (static_cast<std::size_t>(k[2] - win_lo_[2]) * win_dy_ + (k[1] - win_lo_[1])) * win_dx_ + (k[0] - win_lo_[0]);
-}
 
 inline bool OnlineMap::markFree(const octomap::OcTreeKey& k)
 {
@@ -288,6 +292,7 @@ void OnlineMap::openWindow(unsigned lo[3], unsigned hi[3])
       win_lo_ = octomap::OcTreeKey(lo[0], lo[1], lo[2]);
       win_dx_ = dx;
       win_dy_ = dy;
+      win_dz_ = dz;
       if (marks_.size() < dx * dy * dz)
         marks_.resize(dx * dy * dz, 0);
       if (++generation_ >= (1u << 31))  // 2 gen + 1 must fit: start again from a cleared window

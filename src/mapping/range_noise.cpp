@@ -9,20 +9,26 @@ namespace mapping
 {
 bool RangeNoiseEstimator::add(const LaserScan& scan)
 {
-  const std::size_t n = std::min(scan.ranges.size(), scan.angles.size());
+  directions_.resize(std::min(scan.ranges.size(), scan.angles.size()));
+  for (std::size_t k = 0; k < directions_.size(); ++k)
+    directions_[k] = Eigen::Vector2d(std::cos(scan.angles[k]), std::sin(scan.angles[k]));
+  return add(scan, directions_);
+}
+
+bool RangeNoiseEstimator::add(const LaserScan& scan, const std::vector<Eigen::Vector2d>& directions)
+{
+  const std::size_t n = std::min({ scan.ranges.size(), scan.angles.size(), directions.size() });
   const auto isHit = [&](std::size_t k) {
     const double r = scan.ranges[k];
-    return std::isfinite(r) && std::isfinite(scan.angles[k]) && r >= scan.min_range && r < scan.max_range;
+    return std::isfinite(r) && directions[k].allFinite() && r >= scan.min_range && r < scan.max_range;
   };
   residuals_.clear();
   const double cos_limit = 0.5;  // beams at most 60 degrees off the surface's normal
+  const auto point = [&](std::size_t j) { return Eigen::Vector2d(scan.ranges[j] * directions[j]); };
   for (std::size_t k = 1; k + 1 < n; ++k)
   {
     if (!isHit(k - 1) || !isHit(k) || !isHit(k + 1))
       continue;
-    const auto point = [&](std::size_t j) {
-      return Eigen::Vector2d(scan.ranges[j] * std::cos(scan.angles[j]), scan.ranges[j] * std::sin(scan.angles[j]));
-    };
     const Eigen::Vector2d a = point(k - 1), p = point(k), b = point(k + 1);
     const Eigen::Vector2d ab = b - a;
     const double len = ab.norm();
@@ -39,9 +45,9 @@ bool RangeNoiseEstimator::add(const LaserScan& scan)
   }
   if (residuals_.size() < kMinTriples)
     return false;
-  const auto mid = residuals_.begin() + static_cast<std::ptrdiff_t>(residuals_.size() / 4);
-  std::nth_element(residuals_.begin(), mid, residuals_.end());
-  last_ = *mid;
+  const auto quartile = residuals_.begin() + static_cast<std::ptrdiff_t>(residuals_.size() / 4);
+  std::nth_element(residuals_.begin(), quartile, residuals_.end());
+  last_ = *quartile;
   sum_ += last_;
   ++scans_;
   return true;

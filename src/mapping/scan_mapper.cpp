@@ -273,13 +273,38 @@ bool ScanMapper::reopen(int index, CoverageModel& model)
 std::size_t ScanMapper::recheckPending(CoverageModel& model)
 {
   touched_.clear();
-  forEachTileOf(projection_, map_.lastRayKeys(), [&](int index) {
+  const auto seen = [&](int index) {
     if (pending_[index] == 1)
     {
       pending_[index] = 2;  // seen in this scan
       touched_.push_back(index);
     }
-  });
+  };
+  octomap::OcTreeKey wlo, whi;
+  int i0, i1, j0, j1;
+  if (map_.lastWindow(wlo, whi))
+  {
+    // The pending tiles under the scan's window whose voxels it touched: the tiles of lastRayKeys() that are
+    // pending, found without a pass over every key of the scan (tens of thousands, against the window's tiles).
+    if (projection_.tilesMeeting(wlo, whi, i0, i1, j0, j1))
+      for (int j = j0; j <= j1; ++j)
+        for (int i = i0; i <= i1; ++i)
+        {
+          const int index = j * projection_.cols() + i;
+          octomap::OcTreeKey lo, hi;
+          if (pending_[index] != 1 || !projection_.keyBox(i, j, lo, hi))
+            continue;
+          bool touched = false;
+          for (unsigned kz = std::max(lo[2], wlo[2]); kz <= std::min(hi[2], whi[2]) && !touched; ++kz)
+            for (unsigned ky = std::max(lo[1], wlo[1]); ky <= std::min(hi[1], whi[1]) && !touched; ++ky)
+              for (unsigned kx = std::max(lo[0], wlo[0]); kx <= std::min(hi[0], whi[0]) && !touched; ++kx)
+                touched = map_.touchedLast(octomap::OcTreeKey(kx, ky, kz));
+          if (touched)
+            seen(index);
+        }
+  }
+  else
+    forEachTileOf(projection_, map_.lastRayKeys(), seen);
   std::sort(touched_.begin(), touched_.end());  // deterministic order
   std::size_t changed = 0;
   for (const int index : touched_)

@@ -198,29 +198,6 @@ TileProjection::TileProjection(int cols, int rows, const Eigen::Vector2d& origin
   stamp_.assign(classes_.size(), 0);
 }
 
-namespace
-{
-bool lookUp(const std::vector<int>& firsts, const std::vector<int>& lasts, unsigned base, unsigned k, int& first,
-            int& last)
-{
-  if (k < base || k - base >= firsts.size())
-    return false;
-  first = firsts[k - base];
-  last = lasts[k - base];
-  return first <= last;
-}
-}  // namespace
-
-bool TileProjection::overlappedX(unsigned k, int& first, int& last) const
-{
-  return lookUp(x_tiles_.first, x_tiles_.last, x_tiles_.base, k, first, last);
-}
-
-bool TileProjection::overlappedY(unsigned k, int& first, int& last) const
-{
-  return lookUp(y_tiles_.first, y_tiles_.last, y_tiles_.base, k, first, last);
-}
-
 TileClass TileProjection::decide(int occupied, int free_cells, int cells) const
 {
   if (occupied > 0)
@@ -259,9 +236,37 @@ TileClass TileProjection::classify(const octomap::OcTree& tree, int i, int j) co
   return decide(0, free_cells, cells);
 }
 
-bool TileProjection::tilesOf(const octomap::OcTreeKey& key, int& i0, int& i1, int& j0, int& j1) const
+bool TileProjection::keyBox(int i, int j, octomap::OcTreeKey& lo, octomap::OcTreeKey& hi) const
 {
-  return key[2] >= kz_lo_ && key[2] <= kz_hi_ && overlappedX(key[0], i0, i1) && overlappedY(key[1], j0, j1);
+  if (i < 0 || j < 0 || i >= cols_ || j >= rows_ || kz_lo_ > kz_hi_ || ox_lo_[i] == kNone || oy_lo_[j] == kNone)
+    return false;
+  lo = octomap::OcTreeKey(static_cast<octomap::key_type>(ox_lo_[i]), static_cast<octomap::key_type>(oy_lo_[j]),
+                          static_cast<octomap::key_type>(kz_lo_));
+  hi = octomap::OcTreeKey(static_cast<octomap::key_type>(ox_hi_[i]), static_cast<octomap::key_type>(oy_hi_[j]),
+                          static_cast<octomap::key_type>(kz_hi_));
+  return true;
+}
+
+bool TileProjection::tilesMeeting(const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi, int& i0, int& i1, int& j0,
+                                  int& j1) const
+{
+  if (kz_lo_ > kz_hi_ || hi[2] < kz_lo_ || lo[2] > kz_hi_)
+    return false;
+  // The overlap ranges grow with the column (row): the first and last that meet [lo, hi].
+  const auto range = [](const std::vector<unsigned>& los, const std::vector<unsigned>& his, unsigned a, unsigned b,
+                        int& first, int& last) {
+    first = -1;
+    last = -2;
+    for (int t = 0; t < static_cast<int>(los.size()); ++t)
+      if (los[t] != kNone && los[t] <= b && his[t] >= a)
+      {
+        if (first < 0)
+          first = t;
+        last = t;
+      }
+    return first >= 0;
+  };
+  return range(ox_lo_, ox_hi_, lo[0], hi[0], i0, i1) && range(oy_lo_, oy_hi_, lo[1], hi[1], j0, j1);
 }
 
 bool TileProjection::clearlyFree(const octomap::OcTree& tree, int i, int j, float max_logodds) const

@@ -171,6 +171,20 @@ public:
   std::size_t memoryBytes() const { return memory_bytes_; }
   /// The voxels the last inserted scan or cloud cleared or hit (finest keys; until the next insertion).
   const std::vector<octomap::OcTreeKey>& lastRayKeys() const { return touched_; }
+  /// The key box [lo, hi] of the last scan's window of marks; false when the scan used key sets instead (a scan
+  /// too wide for the window) or none was inserted: then only lastRayKeys() tells what it touched.
+  bool lastWindow(octomap::OcTreeKey& lo, octomap::OcTreeKey& hi) const
+  {
+    if (!windowed_)
+      return false;
+    lo = win_lo_;
+    hi = octomap::OcTreeKey(static_cast<octomap::key_type>(win_lo_[0] + win_dx_ - 1),
+                            static_cast<octomap::key_type>(win_lo_[1] + win_dy_ - 1),
+                            static_cast<octomap::key_type>(win_lo_[2] + win_dz_ - 1));
+    return true;
+  }
+  /// Whether the last scan cleared or hit voxel k (k is in lastRayKeys()); k inside lastWindow()'s box.
+  bool touchedLast(const octomap::OcTreeKey& k) const { return marks_[markIndex(k)] >= 2 * generation_; }
   /// The voxels the last scan marked occupied (each once).
   const std::vector<octomap::OcTreeKey>& lastHitKeys() const { return hit_list_; }
   /// Whether max_memory_mb has been reached (then no scan is inserted any more).
@@ -221,12 +235,17 @@ private:
   bool clipToExtent(const octomap::point3d& origin, octomap::point3d& start, octomap::point3d& end, bool& hit) const;
   void refreshMemory(bool force);
 
-  std::vector<Beam> beams_;  //!< scratch: the valid beams of a scan
+  std::vector<Beam> beams_;                  //!< scratch: the valid beams of a scan
+  std::vector<Eigen::Vector2d> directions_;  //!< scratch: each beam's direction (cos, sin) in the map frame
   /// Marks a key of this scan in marks_ (the window) or the key sets; @return false when it was marked before.
   bool markFree(const octomap::OcTreeKey& k);
   bool markHit(const octomap::OcTreeKey& k);
   bool isHit(const octomap::OcTreeKey& k) const;
-  std::size_t markIndex(const octomap::OcTreeKey& k) const;  //!< k's place in marks_ (windowed_ only)
+  std::size_t markIndex(const octomap::OcTreeKey& k) const  //!< k's place in marks_ (windowed_ only)
+  {
+    return (static_cast<std::size_t>(k[2] - win_lo_[2]) * win_dy_ + (k[1] - win_lo_[1])) * win_dx_ +
+           (k[0] - win_lo_[0]);
+  }
 
   // Scratch of castBeams. A scan's keys are de-duplicated in a flat window over their bounding box when it is
   // small enough (a planar scan: (2 x range / voxel)^2 cells), marked with the scan's generation (2 gen: cleared,
@@ -235,7 +254,7 @@ private:
   std::uint32_t generation_ = 0;
   bool windowed_ = false;
   octomap::OcTreeKey win_lo_;
-  std::size_t win_dx_ = 0, win_dy_ = 0;
+  std::size_t win_dx_ = 0, win_dy_ = 0, win_dz_ = 0;
   octomap::KeySet free_keys_, hit_keys_;
   std::vector<octomap::OcTreeKey> free_list_, hit_list_, touched_;
   RangeNoiseEstimator noise_;

@@ -32,6 +32,9 @@ public:
 
   /// Adds one scan (sensor-frame ranges and angles; the mapper's reading convention); @return whether it counted.
   bool add(const LaserScan& scan);
+  /// The same with each beam's unit direction given (directions[k] for beam k, in any frame that is the sensor
+  /// frame rotated: the distances do not change), so that a caller that has them computes no cosine again.
+  bool add(const LaserScan& scan, const std::vector<Eigen::Vector2d>& directions);
   /// The estimated range noise [m]; 0 before any scan counted.
   double sigma() const { return scans_ ? sum_ / static_cast<double>(scans_) / kQuartileAbs : 0.0; }
   /// Scans that counted.
@@ -45,6 +48,7 @@ public:
 private:
   static constexpr double kQuartileAbs = 0.3902;  // lower quartile of |N(0, 1.5)| = 0.3186 x sqrt(1.5)
   std::vector<double> residuals_;                 // scratch
+  std::vector<Eigen::Vector2d> directions_;       // scratch of add(scan)
   double sum_ = 0.0;
   double last_ = 0.0;
   std::size_t scans_ = 0;
