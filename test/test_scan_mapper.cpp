@@ -264,6 +264,33 @@ TEST(ClampIndex, RemembersStatesPerVoxelAcrossPages)
   EXPECT_EQ(index.pages(), 0u);
 }
 
+TEST(ClampIndex, KnowsABlockWhoseVoxelsAreAllClampedFree)
+{
+  ocm::ClampIndex index;
+  const unsigned x0 = 32768 + 8, y0 = 32768 + 16, z = 32770;  // the block of keys [x0, x0 + 8) x [y0, y0 + 8)
+  const octomap::OcTreeKey corner(x0, y0, z), last(x0 + 7, y0 + 7, z);
+  for (unsigned y = y0; y < y0 + 8; ++y)
+    for (unsigned x = x0; x < x0 + 8; ++x)
+    {
+      EXPECT_FALSE(index.blockAtMin(corner)) << "the block is not full before its last voxel";
+      index.set(octomap::OcTreeKey(x, y, z), ocm::ClampIndex::kAtMin);
+    }
+  EXPECT_TRUE(index.blockAtMin(corner));
+  EXPECT_TRUE(index.blockAtMin(last));
+  EXPECT_FALSE(index.blockAtMin(octomap::OcTreeKey(x0 + 8, y0, z))) << "the next block in x";
+  EXPECT_FALSE(index.blockAtMin(octomap::OcTreeKey(x0, y0 - 1, z))) << "the block below";
+  EXPECT_FALSE(index.blockAtMin(octomap::OcTreeKey(x0, y0, z + 1))) << "another z level";
+  index.set(last, ocm::ClampIndex::kAtMin);  // setting a state again does not count it twice
+  index.set(last, ocm::ClampIndex::kAtMax);  // a hit clamped it occupied
+  EXPECT_FALSE(index.blockAtMin(corner));
+  index.set(last, ocm::ClampIndex::kUnknown);
+  EXPECT_FALSE(index.blockAtMin(corner));
+  index.set(last, ocm::ClampIndex::kAtMin);
+  EXPECT_TRUE(index.blockAtMin(corner));
+  index.clear();
+  EXPECT_FALSE(index.blockAtMin(corner));
+}
+
 TEST(RangeLimit, NoReturnAndFarHitsClearOnlyUpToTheLimit)
 {
   ocm::OnlineMapConfig config;

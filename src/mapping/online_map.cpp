@@ -24,14 +24,21 @@ void ClampIndex::set(const octomap::OcTreeKey& k, State s)
   if (!page)
   {
     if (s == kUnknown)
-      return;                                                      // an absent page already says kUnknown
-    auto fresh = std::make_unique<std::uint8_t[]>(kSide * kSide);  // value-initialised: kUnknown
+      return;                                                          // an absent page already says kUnknown
+    auto fresh = std::make_unique<std::uint8_t[]>(kCounts + kBlocks);  // value-initialised: kUnknown, counts 0
     page = fresh.get();
     pages_.emplace(key, std::move(fresh));
     last_key_ = key;
     last_page_ = page;
   }
-  page[offset(k)] = s;
+  std::uint8_t& state = page[offset(k)];
+  if (state == s)
+    return;
+  if (state == kAtMin)
+    --page[kCounts + blockOf(k)];
+  if (s == kAtMin)
+    ++page[kCounts + blockOf(k)];
+  state = s;
 }
 
 void ClampIndex::clear()
@@ -350,6 +357,11 @@ void OnlineMap::castBeams(const octomap::point3d& origin, InsertStats& st)
   const std::uint32_t cleared = 2 * generation_;
   std::size_t plane = 0;  // the offset of the beam's z level in the window
   const auto mark_planar = [&](const octomap::OcTreeKey& k) {
+    if (clamped_.blockAtMin(k))  // all of its 8 x 8 block clamped free: a miss would change none of them
+    {
+      ++skipped_updates_;
+      return;
+    }
     std::uint32_t& m = marks_[plane + static_cast<std::size_t>(k[1] - win_lo_[1]) * win_dx_ + (k[0] - win_lo_[0])];
     if (m < cleared)
     {

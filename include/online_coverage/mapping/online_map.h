@@ -96,13 +96,29 @@ public:
     return page ? static_cast<State>(page[offset(k)]) : kUnknown;
   }
   void set(const octomap::OcTreeKey& k, State s);
+  /// Whether every voxel of k's block (the 8 x 8 keys of one z level holding k) is kAtMin: a beam through the
+  /// block changes none of them, so the planar walk need not mark them.
+  bool blockAtMin(const octomap::OcTreeKey& k) const
+  {
+    const std::uint8_t* page = find(pageKey(k));
+    return page && page[kCounts + blockOf(k)] == kBlock * kBlock;
+  }
   void clear();
   std::size_t pages() const { return pages_.size(); }
-  std::size_t bytes() const { return pages_.size() * (kSide * kSide + 48); }
+  std::size_t bytes() const { return pages_.size() * (kCounts + kBlocks + 48); }
 
 private:
   static constexpr unsigned kBits = 6;
   static constexpr unsigned kSide = 1u << kBits;
+  // A page holds kSide x kSide states, then one count of kAtMin states per block of kBlock x kBlock keys.
+  static constexpr unsigned kBlockBits = 3;
+  static constexpr unsigned kBlock = 1u << kBlockBits;
+  static constexpr unsigned kCounts = kSide * kSide;
+  static constexpr unsigned kBlocks = (kSide / kBlock) * (kSide / kBlock);
+  static std::size_t blockOf(const octomap::OcTreeKey& k)
+  {
+    return (((k[1] & (kSide - 1)) >> kBlockBits) << (kBits - kBlockBits)) | ((k[0] & (kSide - 1)) >> kBlockBits);
+  }
   static std::uint64_t pageKey(const octomap::OcTreeKey& k)
   {
     return (static_cast<std::uint64_t>(k[2]) << 32) | (static_cast<std::uint64_t>(k[1] >> kBits) << 16) |
@@ -169,7 +185,9 @@ public:
   /// (every 1/16 of growth within 3/4 of the bound, and before the bound is declared reached), in between
   /// scaled by the node count.
   std::size_t memoryBytes() const { return memory_bytes_; }
-  /// The voxels the last inserted scan or cloud cleared or hit (finest keys; until the next insertion).
+  /// The voxels the last inserted scan or cloud cleared or hit (finest keys; until the next insertion), but for
+  /// those a planar beam crossed in a block the ClampIndex knows clamped free (ClampIndex::blockAtMin): nothing
+  /// about them changed.
   const std::vector<octomap::OcTreeKey>& lastRayKeys() const { return touched_; }
   /// The key box [lo, hi] of the last scan's window of marks; false when the scan used key sets instead (a scan
   /// too wide for the window) or none was inserted: then only lastRayKeys() tells what it touched.
