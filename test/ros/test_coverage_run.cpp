@@ -41,6 +41,7 @@ protected:
     pnh.param<std::string>("expected_planner", expected_planner_, "online_coverage/TWPS");
     pnh.param("robot_radius", robot_radius_, 0.1);
     pnh.param("min_rate", min_rate_, 0.97);
+    pnh.param("range_noise", range_noise_, 0.0);
     pnh.param("timeout", timeout_, 240.0);
     pnh.param("max_unreachable", max_unreachable_, 0);
     XmlRpc::XmlRpcValue polygon;
@@ -184,6 +185,7 @@ protected:
   int max_unreachable_ = 0;
   double push_at_ = 0.3, push_seconds_ = 20.0, pause_seconds_ = 10.0;
   double robot_radius_ = 0.1, min_rate_ = 0.97, timeout_ = 240.0;
+  double range_noise_ = 0.0;  //!< the simulated laser's range noise, which the nodelet estimates
   ros::Subscriber status_sub_, markers_sub_, tiles_sub_, path_sub_, bt_sub_, collisions_sub_;
   oc::CoverageStatus::ConstPtr status_;
   visualization_msgs::MarkerArray::ConstPtr markers_;
@@ -254,6 +256,19 @@ TEST_F(CoverageRunTest, CompletesWithTheNamedPlannerAndReportsItsTopics)
         }
     EXPECT_GT(covered, 0u);
     EXPECT_EQ(outside, 0u) << outside << " of " << covered << " covered tiles lie outside ~coverage_polygon";
+  }
+  // The nodelet's estimate of the laser's range noise (~noise_offset): none for a noise-free laser (float ranges
+  // and angles round to far under a millimetre), so no offset; with noise, about that noise, and hits moved on by
+  // twice it, at most half a voxel.
+  if (range_noise_ > 0.0)
+  {
+    EXPECT_NEAR(status_->range_noise, range_noise_, 0.3 * range_noise_);
+    EXPECT_NEAR(status_->hit_offset, std::min(2.0 * status_->range_noise, 0.025), 1e-9);
+  }
+  else
+  {
+    EXPECT_LT(status_->range_noise, 1e-3);
+    EXPECT_EQ(status_->hit_offset, 0.0);
   }
   EXPECT_GE(status_->regions, 1u);
   EXPECT_EQ(status_->backtracks + 1, status_->regions);
