@@ -84,6 +84,11 @@ struct World
           hits.push_back(0);
         }
       }
+    for (const Eigen::Vector2d& e : extra_hits)
+    {
+      ends.push_back(e);
+      hits.push_back(1);
+    }
   }
 
   oc::GroundTruth truth;
@@ -91,6 +96,7 @@ struct World
   int radius = 3;
   /// false: the map lags (an OctoMap that needs more hits): blocked tiles are seen in the scan only.
   bool mark_blocked = true;
+  std::vector<Eigen::Vector2d> extra_hits;  //!< returns every scan has as well (range noise on a wall's face)
 };
 
 struct Rig
@@ -270,6 +276,49 @@ TEST(DynamicExecutor, AHitInTheCorridorTheMapDoesNotShowYetStopsTheRobotAtOnce)
   EXPECT_TRUE(rig.exec->blockedTiles().empty());
   EXPECT_GE(rig.min_clearance, 0.2 - 1e-9);
   EXPECT_EQ(rig.exec->stats().replan_seconds.size(), 1u);
+}
+
+// A noisy laser: returns 1.5 cm in front of the wall the corridor ends at, inside the free tile the lane ends
+// on and inside the disc there. Without the range noise they stop the robot (someone might have stepped in);
+// told the noise (1 cm: 3 deviations), the executor takes them for the wall and the lane is swept to its end.
+// Something deep inside a free tile still stops it.
+TEST(DynamicExecutor, NoisyHitsOnAWallsFaceStopTheRobotOnlyWithoutTheRangeNoise)
+{
+  for (const bool told : { false, true })
+  {
+    oc::ExecutorOptions o;
+    o.wait_for_clear = 5.0;
+    Rig rig(kCorridor, o);
+    if (told)
+      rig.exec->setRangeNoise(0.01);
+    const double face = rig.model.origin().y() + 13 * rig.model.tileSize();  // the north wall's tile starts here
+    rig.world.radius = 5;  // the map shows the wall's tile before its hits come within the look-ahead
+    rig.world.extra_hits = { { rig.model.tileCenter({ 1, 12 }).x() - 0.03, face - 0.015 },
+                             { rig.model.tileCenter({ 1, 12 }).x() + 0.02, face - 0.01 } };
+    rig.place({ 1, 1 });
+    rig.runToEnd(4000);
+    if (!told)
+    {
+      EXPECT_GE(rig.exec->stats().obstacle_stops, 1u) << "the reproduction: noisy wall hits stop the robot";
+      continue;
+    }
+    ASSERT_EQ(rig.exec->state(), ExecutionState::kComplete);
+    EXPECT_EQ(rig.exec->stats().obstacle_stops, 0u);
+    EXPECT_EQ(rig.model.count(TileState::kCovered), 12u);
+  }
+  // Told the noise, a person two tiles ahead still stops the robot.
+  oc::ExecutorOptions o;
+  o.wait_for_clear = 5.0;
+  Rig rig(kCorridor, o);
+  rig.exec->setRangeNoise(0.01);
+  rig.world.mark_blocked = false;
+  rig.place({ 1, 1 });
+  driveTo(rig, rig.model.tileCenter({ 1, 3 }).y());
+  const Tile robot = *rig.model.worldToTile(rig.p);
+  rig.world.blocked.insert({ 1, robot.j + 2 });
+  rig.tick();
+  EXPECT_EQ(rig.exec->stats().obstacle_stops, 1u);
+  EXPECT_TRUE(rig.exec->waitingForClear());
 }
 
 TEST(DynamicExecutor, AnObstacleThatLeavesLetsTheLaneContinue)

@@ -83,6 +83,8 @@ std::vector<Eigen::Vector2d> CoverageExecutor::corridorHits(const Eigen::Vector2
         continue;  // waited for already: the planners go around it now
       if (st == TileState::kObstacle)
         widen = -0.03 * options_.robot_radius;
+      if (range_noise_ > 0.0 && nearWall(p, *t, 3.0 * range_noise_))
+        continue;  // a wall's face, seen through the range noise
     }
     for (std::size_t s = 0; s < segments.size(); ++s)
     {
@@ -100,6 +102,21 @@ std::vector<Eigen::Vector2d> CoverageExecutor::corridorHits(const Eigen::Vector2
     }
   }
   return found;
+}
+
+bool CoverageExecutor::nearWall(const Eigen::Vector2d& p, const Tile& t, double margin) const
+{
+  const double ts = model_.tileSize();
+  const Eigen::Vector2d lo = model_.origin() + Eigen::Vector2d(t.i, t.j) * ts;  // the tile's lower corner
+  const Eigen::Vector2d in = p - lo;                                            // p within the tile, [0, ts)
+  const auto wall = [&](int di, int dj) {
+    const Tile n{ t.i + di, t.j + dj };
+    if (!model_.contains(n) || model_.state(n) != TileState::kObstacle)
+      return false;
+    return appeared_.count(model_.index(n)) == 0;  // there from the start: a wall, not something that came
+  };
+  return (in.x() < margin && wall(-1, 0)) || (ts - in.x() < margin && wall(1, 0)) || (in.y() < margin && wall(0, -1)) ||
+         (ts - in.y() < margin && wall(0, 1));
 }
 
 bool CoverageExecutor::watchAhead(const Eigen::Vector2d& robot, double now)

@@ -239,7 +239,9 @@ TEST_F(CoverageRunTest, CompletesWithTheNamedPlannerAndReportsItsTopics)
   ROS_INFO_STREAM("complete: " << status_->covered_tiles << " covered, " << status_->unreachable_tiles
                                << " unreachable, " << status_->goals_sent << " goals, " << status_->goal_retries
                                << " retries, " << status_->progress_timeouts << " timeouts, "
-                               << status_->execution_seconds << " s");
+                               << status_->execution_seconds << " s, range noise " << status_->range_noise
+                               << " m, hit offset " << status_->hit_offset << " m, " << status_->obstacle_tiles
+                               << " obstacle tiles");
   EXPECT_LE(status_->covered_tiles, reachable) << "covered more tiles than the ground truth has";
   if (area_)
   {

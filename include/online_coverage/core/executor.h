@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -164,6 +165,10 @@ public:
    */
   void observeScan(const Eigen::Vector2d& origin, std::vector<Eigen::Vector2d> ends, std::vector<std::uint8_t> hit,
                    double now);
+  /// The laser's range noise [m, one deviation] (the mapping's estimate): a hit within 3 deviations of the edge
+  /// of a wall's tile (an obstacle tile that did not appear during the run) is that wall seen through the noise,
+  /// not something that stepped in, and does not stop the robot. 0 (the default): every hit counts.
+  void setRangeNoise(double sigma) { range_noise_ = std::isfinite(sigma) && sigma > 0.0 ? sigma : 0.0; }
   /// Tiles seen free during the run that an obstacle blocks now (sensed obstacles, or tiles the execution
   /// marked blocked to replan); at completion, the tiles that stayed blocked (not covered, not dropped).
   std::vector<Tile> blockedTiles() const;
@@ -246,6 +251,8 @@ private:
   /// @return true when this cycle is spent stopped (waiting, or replanned)
   bool watchAhead(const Eigen::Vector2d& robot, double now);
   /// Hits of the latest scan in the corridor the disc sweeps along the goal's path, within lookahead.
+  /// Whether p (in tile t) lies within margin of the edge t shares with a wall's tile (see setRangeNoise()).
+  bool nearWall(const Eigen::Vector2d& p, const Tile& t, double margin) const;
   std::vector<Eigen::Vector2d> corridorHits(const Eigen::Vector2d& robot, const MotionGoal& goal) const;
   /// Marks the traversable tiles holding `hits` as obstacles (kept in borrowed_). @return how many
   std::size_t borrow(const std::vector<Eigen::Vector2d>& hits, const Eigen::Vector2d& robot);
@@ -312,6 +319,7 @@ private:
     int clear_scans = 0;  //!< consecutive scans that passed through the tile without a hit in it
   };
   std::optional<LiveScan> live_;
+  double range_noise_ = 0.0;                                //!< setRangeNoise()
   std::optional<double> blocked_since_;                     //!< stopped for a hit in the corridor since then
   std::optional<MotionGoal> blocked_goal_;                  //!< the goal withdrawn for it
   std::pair<double, double> blocked_progress_{ 0.0, 0.0 };  //!< its last_progress_ and best_distance_ then
