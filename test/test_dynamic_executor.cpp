@@ -193,6 +193,19 @@ void driveTo(Rig& rig, double y)
   ASSERT_GE(rig.p.y(), y);
 }
 
+/// Drives north to tile row 3 and lets a person step in two tiles ahead, seen by the scan only (the map lags).
+/// @return the robot's tile when the person stepped in
+Tile personStepsInTwoTilesAhead(Rig& rig)
+{
+  rig.world.mark_blocked = false;  // only the scan shows it (the map lags, or the tile is covered)
+  rig.place({ 1, 1 });
+  driveTo(rig, rig.model.tileCenter({ 1, 3 }).y());
+  const Tile robot = *rig.model.worldToTile(rig.p);
+  rig.world.blocked.insert({ 1, robot.j + 2 });
+  rig.tick();
+  return robot;
+}
+
 }  // namespace
 
 TEST(DynamicExecutor, OptionsAreValidated)
@@ -247,12 +260,7 @@ TEST(DynamicExecutor, AHitInTheCorridorTheMapDoesNotShowYetStopsTheRobotAtOnce)
   oc::ExecutorOptions o;
   o.wait_for_clear = 5.0;
   Rig rig(kCorridor, o);
-  rig.world.mark_blocked = false;  // only the scan shows it (the map lags, or the tile is covered)
-  rig.place({ 1, 1 });
-  driveTo(rig, rig.model.tileCenter({ 1, 3 }).y());
-  const Tile robot = *rig.model.worldToTile(rig.p);
-  rig.world.blocked.insert({ 1, robot.j + 2 });
-  rig.tick();
+  const Tile robot = personStepsInTwoTilesAhead(rig);
   EXPECT_EQ(rig.exec->stats().obstacle_stops, 1u);
   EXPECT_TRUE(rig.exec->waitingForClear());
   EXPECT_FALSE(rig.exec->goal());  // withdrawn: the robot stands
@@ -311,12 +319,7 @@ TEST(DynamicExecutor, NoisyHitsOnAWallsFaceStopTheRobotOnlyWithoutTheRangeNoise)
   o.wait_for_clear = 5.0;
   Rig rig(kCorridor, o);
   rig.exec->setRangeNoise(0.01);
-  rig.world.mark_blocked = false;
-  rig.place({ 1, 1 });
-  driveTo(rig, rig.model.tileCenter({ 1, 3 }).y());
-  const Tile robot = *rig.model.worldToTile(rig.p);
-  rig.world.blocked.insert({ 1, robot.j + 2 });
-  rig.tick();
+  personStepsInTwoTilesAhead(rig);
   EXPECT_EQ(rig.exec->stats().obstacle_stops, 1u);
   EXPECT_TRUE(rig.exec->waitingForClear());
 }
