@@ -117,12 +117,9 @@ InsertStats OnlineMap::insertScan(const LaserScan& scan)
     const double a = scan.pose.yaw + scan.angles[k];
     directions_[k] = Eigen::Vector2d(std::cos(a), std::sin(a));
   }
-  st.hit_offset = config_.hit_offset;
   if (config_.noise_offset > 0.0)
-  {
     noise_.add(scan, directions_);
-    st.hit_offset += noiseOffset();
-  }
+  st.hit_offset = hitOffset();
   beams_.clear();
   beams_.reserve(scan.ranges.size());
   const double beyond = 1.5 * scan.max_range;  // a no-return beam's direction point; it is cut to the limit below
@@ -207,12 +204,17 @@ InsertStats OnlineMap::insertPoints(const Eigen::Vector3d& origin, const std::ve
   return st;
 }
 
-double OnlineMap::noiseOffset() const
+double OnlineMap::rangeNoiseSigma() const
 {
   // Below 1 mm the estimate is no laser's noise but the rounding of simulated ranges (5e-8 m on map1) or the pixel
-  // steps of a simulated world's round walls (2e-4 m on map8): no offset, so a noise-free run is the run without it.
+  // steps of a simulated world's round walls (2e-4 m on map8): none, so a noise-free run is the run without it.
   const double sigma = noise_.sigma();
-  return sigma < kNoNoise ? 0.0 : std::min(config_.noise_offset * sigma, 0.5 * config_.resolution);
+  return sigma < kNoNoise ? 0.0 : sigma;
+}
+
+double OnlineMap::noiseOffset() const
+{
+  return std::min(config_.noise_offset * rangeNoiseSigma(), 0.5 * config_.resolution);
 }
 
 bool OnlineMap::clipToExtent(const octomap::point3d& origin, octomap::point3d& start, octomap::point3d& end,

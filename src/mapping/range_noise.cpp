@@ -47,8 +47,7 @@ bool RangeNoiseEstimator::add(const LaserScan& scan, const std::vector<Eigen::Ve
     return false;
   const auto quartile = residuals_.begin() + static_cast<std::ptrdiff_t>(residuals_.size() / 4);
   std::nth_element(residuals_.begin(), quartile, residuals_.end());
-  last_ = *quartile;
-  sum_ += last_;
+  sum_ += *quartile;
   ++scans_;
   return true;
 }

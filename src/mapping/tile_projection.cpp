@@ -252,7 +252,8 @@ bool TileProjection::tilesMeeting(const octomap::OcTreeKey& lo, const octomap::O
 {
   if (kz_lo_ > kz_hi_ || hi[2] < kz_lo_ || lo[2] > kz_hi_)
     return false;
-  // The overlap ranges grow with the column (row): the first and last that meet [lo, hi].
+  // The first and last column (row) whose overlap range meets [lo, hi]; a pass over the columns and rows, once per
+  // scan.
   const auto range = [](const std::vector<unsigned>& los, const std::vector<unsigned>& his, unsigned a, unsigned b,
                         int& first, int& last) {
     first = -1;

@@ -379,7 +379,7 @@ void CoverageRos::publishStatus()
   s.octomap_nodes = mapper_->map().tree().size();
   s.octomap_bytes = mapper_->map().memoryBytes();
   s.range_noise = mapper_->map().rangeNoise().sigma();
-  s.hit_offset = mapper_->config().map.hit_offset + mapper_->map().noiseOffset();
+  s.hit_offset = mapper_->map().hitOffset();
   {
     std::lock_guard<std::mutex> queue_lock(queue_mutex_);
     s.scan_queue = static_cast<uint32_t>(queue_.size());

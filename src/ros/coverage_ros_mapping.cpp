@@ -178,8 +178,7 @@ void CoverageRos::insertScan(const sensor_msgs::LaserScan& msg, const geometry_m
   if (executor_ && params_.drive)
   {
     ScanEnds ends = scanEndPoints(scan);
-    const double sigma = mapper_->map().rangeNoise().sigma();  // up to the previous scan
-    executor_->setRangeNoise(sigma < mapping::OnlineMap::kNoNoise ? 0.0 : sigma);
+    executor_->setRangeNoise(mapper_->map().rangeNoiseSigma());  // estimated up to the previous scan
     executor_->observeScan({ scan.pose.x, scan.pose.y }, std::move(ends.points), std::move(ends.hits),
                            msg.header.stamp.toSec());
   }

@@ -214,7 +214,7 @@ std::string afterRun(const SensorOptions& options, const Sensor& sensor, const s
   const mapping::RangeNoiseEstimator& noise = laser->map().rangeNoise();
   if (laser->map().config().noise_offset > 0.0)
     log << "  laser noise: estimated range noise " << noise.sigma() * 1000.0 << " mm over " << noise.scans()
-        << " scans; hit offset " << (laser->map().config().hit_offset + laser->map().noiseOffset()) * 1000.0 << " mm\n";
+        << " scans; hit offset " << laser->map().hitOffset() * 1000.0 << " mm\n";
   // Wall time moves with the machine's load; CPU time (the process's, all threads) is the cost.
   char times[512];
   std::snprintf(times, sizeof times,

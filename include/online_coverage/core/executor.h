@@ -250,9 +250,9 @@ private:
   // A changing world: the corridor watch, waits and replanning around obstacles that appear.
   /// @return true when this cycle is spent stopped (waiting, or replanned)
   bool watchAhead(const Eigen::Vector2d& robot, double now);
-  /// Hits of the latest scan in the corridor the disc sweeps along the goal's path, within lookahead.
   /// Whether p (in tile t) lies within margin of the edge t shares with a wall's tile (see setRangeNoise()).
   bool nearWall(const Eigen::Vector2d& p, const Tile& t, double margin) const;
+  /// Hits of the latest scan in the corridor the disc sweeps along the goal's path, within lookahead.
   std::vector<Eigen::Vector2d> corridorHits(const Eigen::Vector2d& robot, const MotionGoal& goal) const;
   /// Marks the traversable tiles holding `hits` as obstacles (kept in borrowed_). @return how many
   std::size_t borrow(const std::vector<Eigen::Vector2d>& hits, const Eigen::Vector2d& robot);

@@ -213,9 +213,14 @@ public:
   std::size_t skippedUpdates() const { return skipped_updates_; }
   /// The range noise estimated from the scans inserted so far (config noise_offset > 0 only).
   const RangeNoiseEstimator& rangeNoise() const { return noise_; }
-  /// The share of the hit offset the noise estimate gives now [m]: noise_offset x sigma, at most half a voxel, 0
-  /// for an estimate under kNoNoise (a noise-free simulated laser's rounding and pixel steps).
+  /// The range noise as the mapping uses it [m]: rangeNoise()'s estimate, 0 under kNoNoise (a noise-free simulated
+  /// laser's rounding and pixel steps).
+  double rangeNoiseSigma() const;
+  /// The share of the hit offset the noise estimate gives now [m]: noise_offset x rangeNoiseSigma(), at most half
+  /// a voxel.
   double noiseOffset() const;
+  /// The offset the next scan's hits get [m]: config hit_offset + noiseOffset().
+  double hitOffset() const { return config_.hit_offset + noiseOffset(); }
   /// [m] a range noise estimate below this gives no offset.
   static constexpr double kNoNoise = 1e-3;
   /// The ClampIndex's memory [bytes] (not part of memoryBytes(), which is the tree's).

@@ -39,8 +39,6 @@ public:
   double sigma() const { return scans_ ? sum_ / static_cast<double>(scans_) / kQuartileAbs : 0.0; }
   /// Scans that counted.
   std::size_t scans() const { return scans_; }
-  /// The quartile of the last scan that counted, over 0.390 [m] (that scan's own estimate).
-  double lastScanSigma() const { return last_ / kQuartileAbs; }
 
   /// Outer hits of a triple at most this far apart [m] count as one surface.
   double max_gap = 0.3;
@@ -50,7 +48,6 @@ private:
   std::vector<double> residuals_;                 // scratch
   std::vector<Eigen::Vector2d> directions_;       // scratch of add(scan)
   double sum_ = 0.0;
-  double last_ = 0.0;
   std::size_t scans_ = 0;
 };
 

@@ -136,12 +136,12 @@ public:
   /// Classifies one tile by searching the tree.
   TileClass classify(const octomap::OcTree& tree, int i, int j) const;
 
-  /// The tiles [i0, i1] x [j0, j1] whose footprint the cell of a key (in the band) overlaps; false when none.
   /// The key box of tile (i, j): the cells overlapping it (tilesOf's inverse), in the band; false when it has none.
   bool keyBox(int i, int j, octomap::OcTreeKey& lo, octomap::OcTreeKey& hi) const;
   /// The tiles (columns i0..i1, rows j0..j1) whose key box meets the key box [lo, hi]; false when none does.
   bool tilesMeeting(const octomap::OcTreeKey& lo, const octomap::OcTreeKey& hi, int& i0, int& i1, int& j0,
                     int& j1) const;
+  /// The tiles [i0, i1] x [j0, j1] whose footprint the cell of a key (in the band) overlaps; false when none.
   bool tilesOf(const octomap::OcTreeKey& key, int& i0, int& i1, int& j0, int& j1) const
   {
     return key[2] >= kz_lo_ && key[2] <= kz_hi_ && overlappedX(key[0], i0, i1) && overlappedY(key[1], j0, j1);
@@ -182,8 +182,8 @@ public:
   bool bandBounds(const std::vector<octomap::OcTreeKey>& keys, Eigen::Vector2d& lo, Eigen::Vector2d& hi) const;
 
 private:
-  /// Tiles [first, last] whose footprint a key's cell overlaps, along x or y; false when none.
-  /// The tile columns (rows) whose voxel range holds key k; inline, for the loops over a scan's keys.
+  /// Tiles [first, last] whose footprint a key's cell overlaps, along x or y; false when none (inline: the loops
+  /// over a scan's keys call them).
   bool overlappedX(unsigned k, int& first, int& last) const { return x_tiles_.lookUp(k, first, last); }
   bool overlappedY(unsigned k, int& first, int& last) const { return y_tiles_.lookUp(k, first, last); }
   TileClass decide(int occupied, int free_cells, int cells) const;
