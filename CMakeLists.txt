@@ -65,6 +65,7 @@ add_library(online_coverage_core
   src/core/backtracking_planner.cpp
   src/core/backtracking_points.cpp
   src/core/coverage.cpp
+  src/core/coverage_resume.cpp
   src/core/coverage_area.cpp
   src/core/coverage_model.cpp
   src/core/dstar_lite.cpp

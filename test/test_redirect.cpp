@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace oc = online_coverage;
@@ -116,6 +117,68 @@ TEST(Redirect, BlockedTargetIsDroppedAndAnotherIsChosen)
   }
   else
     EXPECT_EQ(next.type, StepType::kComplete);
+}
+
+// Reproduces a noisy-laser run of u_trap that ended at 104 of 290 tiles: the robot stood on a tile the noise had
+// just made an obstacle when its backtrack was replanned; no plan starts on an obstacle, so every target was
+// dropped as unreachable and the coverage was declared complete with free tiles left.
+TEST(Redirect, TheRobotsOwnTileTurnedObstacleDropsNoTarget)
+{
+  Stepper s(kTwoRooms);
+  const oc::CoverageStep bt = s.untilBacktrack({ 1, 1 });
+  ASSERT_EQ(bt.type, StepType::kBacktrack);
+  const oc::Backtrack first = *bt.backtrack;
+  // The robot is still at the critical point when the noise marks its tile.
+  const Tile here = first.from;
+  s.model.setState(here, TileState::kObstacle);
+  const std::size_t unreachable = s.engine.unreachablePoints();
+  const oc::CoverageStep next = s.engine.redirect(here, { here });
+  ASSERT_EQ(next.type, StepType::kBacktrack);
+  EXPECT_EQ(s.engine.unreachablePoints(), unreachable);
+  const oc::Backtrack& revised = s.engine.backtracks().back();
+  EXPECT_EQ(revised.from, first.from);
+  ASSERT_GE(revised.waypoints.size(), 3u);
+  EXPECT_EQ(revised.waypoints[0], here);
+  EXPECT_EQ(s.model.state(revised.waypoints[1]), TileState::kCovered);  // stepped off to a covered neighbour
+  EXPECT_EQ(std::abs(revised.waypoints[1].i - here.i) + std::abs(revised.waypoints[1].j - here.j) <= 2, true);
+  EXPECT_EQ(revised.waypoints.back(), next.to);
+  EXPECT_NEAR(revised.length, oc::polylineLength(revised.waypoints), 1e-9);
+}
+
+TEST(Redirect, ARobotOnAnObstacleTileNeverEndsTheCoverage)
+{
+  // Each of the first backtracks of a generated building: the robot's tile on the way becomes an obstacle and
+  // the backtrack is replanned from there. Every replanning finds a target, none is dropped.
+  const oc::GroundTruth truth = oc::generateRooms(40, 40, 3);
+  const Tile start = oc::defaultStart(truth);
+  oc::CoverageModel model = oc::makeModel(truth);
+  oc::NeighbourSensor sensor(truth);
+  auto planner = oc::makePlanner("TWPS");
+  oc::OnlineCoverage engine(model, *planner);
+  const auto sense = [&](const Tile& t) {
+    const Eigen::Vector2d c = model.tileCenter(t);
+    sensor.sense({ c.x(), c.y(), 0.0 }, model);
+  };
+  sense(start);
+  engine.start(start);
+  int redirects = 0;
+  for (oc::CoverageStep step = engine.step(); step.type != StepType::kComplete && redirects < 5;)
+  {
+    if (step.type == StepType::kBacktrack && step.backtrack->waypoints.size() >= 3)
+    {
+      const oc::Backtrack b = *step.backtrack;
+      const Tile here = b.waypoints[1];
+      model.setState(here, TileState::kObstacle);
+      const std::size_t unreachable = engine.unreachablePoints();
+      step = engine.redirect(here, { b.from, here });
+      ++redirects;
+      ASSERT_EQ(step.type, StepType::kBacktrack) << "replanning from the obstacle tile " << here.i << ", " << here.j;
+      EXPECT_EQ(engine.unreachablePoints(), unreachable);
+    }
+    sense(step.to);
+    step = engine.step();
+  }
+  EXPECT_EQ(redirects, 5);
 }
 
 TEST(KnownReachable, CountsSensedTraversableTilesConnectedToTheStart)

@@ -212,6 +212,9 @@ private:
   std::optional<Tile> nextBacktrackingPoint(bool& from_fallback);
   /// Picks and plans the next backtrack from the robot's tile; appends it and the new region.
   CoverageStep backtrackFrom(const Tile& origin, const std::vector<Tile>& prefix);
+  /// Where a robot standing on the untraversable tile origin steps off to: a covered 8-neighbour it can step to,
+  /// else the last traversable tile of prefix (the way it came), else any traversable 8-neighbour.
+  std::optional<Tile> stepOff(const Tile& origin, const std::vector<Tile>& prefix) const;
   std::optional<Tile> nearestByPath(bool& from_fallback);
   /// The next boustrophedon move of the configured strategy; std::nullopt at a critical point.
   std::optional<Tile> nextMove() const;
