@@ -103,6 +103,7 @@ add_library(online_coverage_mapping
   src/mapping/laser_sensor.cpp
   src/mapping/octomap_io.cpp
   src/mapping/online_map.cpp
+  src/mapping/online_map_beams.cpp
   src/mapping/range_noise.cpp
   src/mapping/scan_mapper.cpp
   src/mapping/tile_projection.cpp

@@ -30,6 +30,7 @@ sensor_model:              # the OctoMap's sensor model under octomap_server's n
   occupancy_threshold: 0.5 # double (0, 1): a voxel is occupied above this probability
 hit_offset: 0.0            # double [0, 1] [m]: a fixed offset, a hit is inserted this far beyond its measured range (on top of noise_offset's); without range noise any offset lets thin walls vanish
 noise_offset: 2.0          # double [0, 10]: hits are moved on by this many deviations of the range noise the nodelet estimates from the scans (at most half a voxel); a noise-free laser gets no offset; 0: off
+noise_vote: 10.0           # double [0, 1000]: with range noise, a voxel that a scan's beams cross this many times as often as they end in it is cleared, not marked occupied (a dense laser up close to a wall); 0: off (OctoMap's rule: one hit of a scan wins)
 drive: true                # bool: false = passive mode (bags): map and preview the plan, no goals
 use_move_base: false       # bool: also send goals to a move_base action server
 move_base_action: move_base  # string: its action namespace
@@ -58,6 +59,7 @@ tf_cache: 30.0             # double [s]: tf buffer length; a scan older than the
 clear_obstacles: false     # bool: obstacle tiles whose voxels are all seen free again become free (covered stays covered); off by default: a wall thinner than a voxel re-opens too and lets the robot into it; on for bags with people walking past
 reopen_probability: 0.2    # double (0, sensor_model/occupancy_threshold), and >= sensor_model/min with clear_obstacles: ... once every voxel of the tile is at most this occupancy probability
 confirm_scans: 5           # int [0, 255]: an obstacle tile hit in fewer scans heals once seen free again (stray hits of range noise, a grazing beam at a corner); hit in this many it stays; 0: off
+confirm_dense_scans: 3.0  # >= 0: with range noise and at least this many scans per tile travelled (a 10 Hz laser), only hits that leave their voxel at the clamping maximum count towards confirm_scans (a wall is hit in every look, the noise in front of it is cleared); 0: every hit counts
 linear_update: 0.0        # double >= 0 [m]: motion filter (gmapping's linearUpdate): insert a scan only after moving this far since the last one (or while a tile around the robot is not covered); 0 with angular_update 0: every scan
 angular_update: 0.0       # double >= 0 [rad]: the same for turning; 0: turning alone inserts no scan (when linear_update is set)
 coverage_polygon: []      # [[x, y], ...] [m] in map_frame: the area to cover (at least 3 vertices); default [] = everywhere

@@ -3,9 +3,11 @@
 // laser gets no offset at all.
 #include <online_coverage/mapping/online_map.h>
 #include <online_coverage/mapping/range_noise.h>
+#include <online_coverage/mapping/scan_mapper.h>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -215,6 +217,139 @@ TEST(RangeNoise, ABadNoiseOffsetIsNamed)
     catch (const std::invalid_argument& e)
     {
       EXPECT_NE(std::string(e.what()).find("noise offset"), std::string::npos) << e.what();
+    }
+  }
+}
+
+namespace
+{
+// The occupied voxels in front of a wall at x = 1.0 after 40 scans of a 0.25 degree laser (a Hokuyo UTM-30LX)
+// standing 0.3 m before it, with 1 cm of range noise.
+int occupiedInFrontUpClose(double noise_vote)
+{
+  ocm::OnlineMapConfig c;
+  c.resolution = 0.05;
+  c.noise_vote = noise_vote;
+  ocm::OnlineMap map(c);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  for (int i = 0; i < 40; ++i)
+  {
+    ocm::LaserScan s;
+    s.pose = { 0.7, 0.5, 0.0 };
+    s.mount_height = 0.125;
+    s.max_range = 8.0;
+    for (int k = -180; k <= 180; ++k)  // +-45 degrees
+    {
+      const double a = 0.25 * k * M_PI / 180.0;
+      s.angles.push_back(a);
+      s.ranges.push_back(0.3 / std::cos(a) + noise(rng));
+    }
+    map.insertScan(s);
+  }
+  int n = 0;
+  for (double y = 0.225; y < 0.8; y += 0.05)
+  {
+    const octomap::OcTreeNode* v = map.tree().search(0.975, y, 0.125);
+    n += v && map.tree().isNodeOccupied(v) ? 1 : 0;
+  }
+  return n;
+}
+}  // namespace
+
+TEST(RangeNoise, TheNoiseVoteClearsWhatADenseLaserHitsInFrontOfAWall)
+{
+  // OctoMap's rule (a voxel hit by one beam of a scan is occupied, however many of its beams cross it): up close,
+  // tens of beams cross each voxel in front of the face, and the noise lands one of them short in most scans.
+  EXPECT_GE(occupiedInFrontUpClose(0.0), 3) << "the reproduction";
+  EXPECT_EQ(occupiedInFrontUpClose(10.0), 0);
+}
+
+namespace
+{
+// The tiles of a 10 x 5 grid of 0.2 m tiles in front of a wall at x = 1.0 (a tile edge: tile column 5 is the
+// wall) after a noisy laser (1 cm) has looked at the wall from (x, 0.5) `standing` times, then from x = 0.3 m
+// back, moving 5 cm per scan. What a 10 Hz laser does on a robot that stops in front of a wall at a lane's end.
+struct WallRun
+{
+  std::vector<online_coverage::TileState> front;  //!< tiles (4, 0..4)
+  online_coverage::TileState wall;                //!< tile (5, 2)
+};
+WallRun lookAtAWall(double confirm_dense_scans, int standing)
+{
+  online_coverage::CoverageModel m(10, 5, Eigen::Vector2d::Zero(), 0.2);
+  ocm::ScanMapperConfig c;
+  c.map.resolution = 0.05;
+  c.confirm_scans = 5;
+  c.confirm_dense_scans = confirm_dense_scans;
+  ocm::ScanMapper mapper(m, c);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  const auto scan = [&](double x) {
+    ocm::LaserScan s;
+    s.pose = { x, 0.5, 0.0 };
+    s.mount_height = 0.125;
+    s.max_range = 8.0;
+    for (int k = -120; k <= 120; ++k)  // +-60 degrees towards the wall, 0.5 degree apart
+    {
+      const double a = 0.5 * k * M_PI / 180.0;
+      s.angles.push_back(a);
+      s.ranges.push_back((1.0 - x) / std::cos(a) + noise(rng));
+    }
+    mapper.insertScan(s, m);
+  };
+  for (int k = 0; k < standing; ++k)
+    scan(0.7);
+  for (double x = 0.7; x >= 0.3; x -= 0.05)
+    scan(x);
+  WallRun r;
+  for (int j = 0; j < 5; ++j)
+    r.front.push_back(m.state({ 4, j }));
+  r.wall = m.state({ 5, 2 });
+  return r;
+}
+}  // namespace
+
+TEST(RangeNoise, ALaserThatLooksOftenDoesNotConfirmTheNoiseInFrontOfAWall)
+{
+  // The reproduction: every hit counting, the tiles in front of the wall are confirmed obstacles for good.
+  const WallRun every = lookAtAWall(0.0, 60);
+  EXPECT_EQ(every.wall, online_coverage::TileState::kObstacle);
+  EXPECT_GE(std::count(every.front.begin(), every.front.end(), online_coverage::TileState::kObstacle), 1);
+  // With confirm_dense_scans (the robot stands still: every scan from the same place), only hits that leave their
+  // voxel at the clamping maximum confirm: the noise in front of the wall heals, the wall stays.
+  const WallRun dense = lookAtAWall(3.0, 60);
+  EXPECT_EQ(dense.wall, online_coverage::TileState::kObstacle);
+  for (std::size_t j = 0; j < dense.front.size(); ++j)
+    EXPECT_NE(dense.front[j], online_coverage::TileState::kObstacle) << "tile (4, " << j << ")";
+}
+
+TEST(RangeNoise, ABadNoiseVoteOrDenseRateIsNamed)
+{
+  for (const double k : { -1.0, 1001.0, std::numeric_limits<double>::quiet_NaN() })
+  {
+    ocm::OnlineMapConfig c;
+    c.noise_vote = k;
+    try
+    {
+      ocm::OnlineMap map(c);
+      ADD_FAILURE() << "accepted noise vote " << k;
+    }
+    catch (const std::invalid_argument& e)
+    {
+      EXPECT_NE(std::string(e.what()).find("noise vote"), std::string::npos) << e.what();
+    }
+    online_coverage::CoverageModel m(4, 4, Eigen::Vector2d::Zero(), 0.2);
+    ocm::ScanMapperConfig sc;
+    sc.confirm_dense_scans = k < 0.0 || std::isnan(k) ? k : std::numeric_limits<double>::infinity();
+    try
+    {
+      ocm::ScanMapper mapper(m, sc);
+      ADD_FAILURE() << "accepted confirm_dense_scans " << sc.confirm_dense_scans;
+    }
+    catch (const std::invalid_argument& e)
+    {
+      EXPECT_NE(std::string(e.what()).find("confirm_dense_scans"), std::string::npos) << e.what();
     }
   }
 }

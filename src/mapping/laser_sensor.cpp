@@ -36,6 +36,7 @@ ScanMapperConfig mapperConfig(const LaserSensorConfig& c)
   m.projection = c.projection;
   m.clear_obstacles = c.clear_obstacles;
   m.confirm_scans = c.confirm_scans;
+  m.confirm_dense_scans = c.confirm_dense_scans;
   m.linear_update = c.linear_update;
   m.angular_update = c.angular_update;
   return m;

@@ -1,7 +1,5 @@
 #include <online_coverage/mapping/online_map.h>
 
-#include <online_coverage/mapping/planar_ray.h>
-
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -71,6 +69,8 @@ void OnlineMapConfig::validate() const
     bad("hit offset " + std::to_string(hit_offset) + " m must be in [0, 1]");
   if (!(noise_offset >= 0.0 && noise_offset <= 10.0))
     bad("noise offset " + std::to_string(noise_offset) + " (range noise deviations) must be in [0, 10]");
+  if (!(noise_vote >= 0.0 && noise_vote <= 1000.0))
+    bad("noise vote " + std::to_string(noise_vote) + " (crossings per hit) must be in [0, 1000] (0: off)");
 }
 
 OnlineMap::OnlineMap(const OnlineMapConfig& config) : config_(config)
@@ -250,180 +250,6 @@ bool OnlineMap::clipToExtent(const octomap::point3d& origin, octomap::point3d& s
     hit = false;
   }
   return true;
-}
-
-// The per-key marks of a scan, called once per voxel a beam passes (inline: only castBeams calls them).
-
-inline bool OnlineMap::markFree(const octomap::OcTreeKey& k)
-{
-  if (!windowed_)
-    return free_keys_.insert(k).second;
-  std::uint32_t& m = marks_[markIndex(k)];
-  if (m >= 2 * generation_)
-    return false;
-  m = 2 * generation_;
-  return true;
-}
-
-inline bool OnlineMap::markHit(const octomap::OcTreeKey& k)
-{
-  if (!windowed_)
-    return hit_keys_.insert(k).second;
-  std::uint32_t& m = marks_[markIndex(k)];
-  if (m == 2 * generation_ + 1)
-    return false;
-  m = 2 * generation_ + 1;
-  return true;
-}
-
-inline bool OnlineMap::isHit(const octomap::OcTreeKey& k) const
-{
-  if (!windowed_)
-    return hit_keys_.count(k) > 0;
-  return marks_[markIndex(k)] == 2 * generation_ + 1;
-}
-
-void OnlineMap::openWindow(unsigned lo[3], unsigned hi[3])
-{
-  constexpr std::size_t kMaxWindow = std::size_t(1) << 24;  // 16 M marks, 64 MiB
-  windowed_ = false;
-  if (!beams_.empty() && lo[0] <= hi[0])
-  {
-    for (int a = 0; a < 3; ++a)  // one key of margin against rounding at a ray's ends
-    {
-      lo[a] = lo[a] > 0 ? lo[a] - 1 : 0;
-      hi[a] = hi[a] < 65535 ? hi[a] + 1 : 65535;
-    }
-    const std::size_t dx = hi[0] - lo[0] + 1, dy = hi[1] - lo[1] + 1, dz = hi[2] - lo[2] + 1;
-    if (dx * dy <= kMaxWindow && dx * dy * dz <= kMaxWindow)
-    {
-      windowed_ = true;
-      win_lo_ = octomap::OcTreeKey(lo[0], lo[1], lo[2]);
-      win_dx_ = dx;
-      win_dy_ = dy;
-      win_dz_ = dz;
-      if (marks_.size() < dx * dy * dz)
-        marks_.resize(dx * dy * dz, 0);
-      if (++generation_ >= (1u << 31))  // 2 gen + 1 must fit: start again from a cleared window
-      {
-        std::fill(marks_.begin(), marks_.end(), 0);
-        generation_ = 1;
-      }
-    }
-  }
-}
-
-void OnlineMap::castBeams(const octomap::point3d& origin, InsertStats& st)
-{
-  // The beams to cast, clipped to the extent (a beam wholly outside is dropped), and the key box that holds
-  // them: a ray's keys lie in the box of its end points' keys.
-  unsigned lo[3] = { 65535, 65535, 65535 }, hi[3] = { 0, 0, 0 };
-  const std::size_t beams = beams_.size();  // counted as inserted rays, clipped away or not (as before)
-  std::size_t kept = 0;
-  for (Beam& b : beams_)
-  {
-    b.start = origin;
-    if (config_.extent)
-    {
-      const bool was_hit = b.hit;
-      const octomap::point3d was_end = b.end;
-      if (!clipToExtent(origin, b.start, b.end, b.hit))
-      {
-        ++st.clipped;
-        continue;
-      }
-      st.clipped += (was_hit != b.hit || !(was_end == b.end) || !(b.start == origin)) ? 1 : 0;
-    }
-    beams_[kept++] = b;
-    octomap::OcTreeKey ks, ke;
-    if (!tree_->coordToKeyChecked(b.start, ks) || !tree_->coordToKeyChecked(b.end, ke))
-    {
-      lo[0] = 0;  // outside the key range: no window (computeRayKeys refuses such rays anyway)
-      hi[0] = 65535;
-      continue;
-    }
-    for (int a = 0; a < 3; ++a)
-    {
-      lo[a] = std::min<unsigned>(lo[a], std::min(ks[a], ke[a]));
-      hi[a] = std::max<unsigned>(hi[a], std::max(ks[a], ke[a]));
-    }
-  }
-  beams_.resize(kept);
-  openWindow(lo, hi);
-  free_keys_.clear();
-  hit_keys_.clear();
-  free_list_.clear();
-  hit_list_.clear();
-  // A planar beam's keys are walked and marked in the window in one pass (the same keys as computeRayKeys,
-  // planar_ray.h): no KeyRay, no call per key.
-  const std::uint32_t cleared = 2 * generation_;
-  std::size_t plane = 0;  // the offset of the beam's z level in the window
-  const auto mark_planar = [&](const octomap::OcTreeKey& k) {
-    if (clamped_.blockAtMin(k))  // all of its 8 x 8 block clamped free: a miss would change none of them
-    {
-      ++skipped_updates_;
-      return;
-    }
-    std::uint32_t& m = marks_[plane + static_cast<std::size_t>(k[1] - win_lo_[1]) * win_dx_ + (k[0] - win_lo_[0])];
-    if (m < cleared)
-    {
-      m = cleared;
-      free_list_.push_back(k);
-    }
-  };
-  for (const Beam& b : beams_)
-  {
-    bool walked = false;
-    if (windowed_)
-    {
-      const octomap::key_type z = tree_->coordToKey(b.start.z());
-      plane = static_cast<std::size_t>(z - win_lo_[2]) * win_dy_ * win_dx_;
-      walked = forEachPlanarRayKey(*tree_, b.start, b.end, mark_planar);
-    }
-    if (!walked && tree_->computeRayKeys(b.start, b.end, ray_))
-      for (const octomap::OcTreeKey& k : ray_)
-        if (markFree(k))
-          free_list_.push_back(k);
-    octomap::OcTreeKey key;
-    if (b.hit && tree_->coordToKeyChecked(b.end, key))
-      hit_list_.push_back(key);
-  }
-  // Hits after the clearing marks: a hit mark replaces a free one (then the key is not cleared).
-  std::size_t hits = 0;
-  for (const octomap::OcTreeKey& k : hit_list_)
-    if (markHit(k))
-      hit_list_[hits++] = k;
-  hit_list_.resize(hits);
-  // OctoMap's rule: a voxel that holds a hit of this scan is not also cleared by it. An update towards the
-  // bound a voxel is at changes nothing (updateNode's own early abort): the ClampIndex skips it unsearched.
-  touched_.clear();
-  const float min_log = tree_->getClampingThresMinLog(), max_log = tree_->getClampingThresMaxLog();
-  for (const octomap::OcTreeKey& k : free_list_)
-    if (!isHit(k))
-    {
-      touched_.push_back(k);
-      if (clamped_.get(k) == ClampIndex::kAtMin)
-      {
-        ++skipped_updates_;
-        continue;
-      }
-      const octomap::OcTreeNode* n = tree_->updateNode(k, false, /*lazy_eval=*/false);
-      clamped_.set(k, n && n->getLogOdds() <= min_log ? ClampIndex::kAtMin : ClampIndex::kUnknown);
-    }
-  for (const octomap::OcTreeKey& k : hit_list_)
-  {
-    touched_.push_back(k);  // lastRayKeys(): every voxel this scan touched
-    if (clamped_.get(k) == ClampIndex::kAtMax)
-    {
-      ++skipped_updates_;
-      continue;
-    }
-    const octomap::OcTreeNode* n = tree_->updateNode(k, true, /*lazy_eval=*/false);
-    clamped_.set(k, n && n->getLogOdds() >= max_log ? ClampIndex::kAtMax : ClampIndex::kUnknown);
-  }
-  ++scans_;
-  rays_ += beams;
-  refreshMemory(false);
 }
 
 void OnlineMap::refreshMemory(bool force)

@@ -57,6 +57,9 @@ void ScanMapperConfig::validate() const
   if (confirm_scans < 0 || confirm_scans > 255)
     throw std::invalid_argument("mapper: confirm_scans " + std::to_string(confirm_scans) +
                                 " must lie in [0, 255] (0: off)");
+  if (!(confirm_dense_scans >= 0.0) || !std::isfinite(confirm_dense_scans))
+    throw std::invalid_argument("mapper: confirm_dense_scans " + std::to_string(confirm_dense_scans) +
+                                " (scans per tile travelled) must be finite and >= 0 (0: every hit counts)");
   if (!(linear_update >= 0.0) || !std::isfinite(linear_update))
     throw std::invalid_argument("mapper: linear_update " + std::to_string(linear_update) +
                                 " m must be finite and >= 0 (0: no motion filter)");
@@ -149,7 +152,10 @@ SenseResult ScanMapper::insertScan(const LaserScan& scan, CoverageModel& model)
   const Stopwatch timer;
   const InsertStats ins = map_.insertScan(scan);
   if (!ins.scan_rejected && !ins.memory_full)
+  {
     last_inserted_ = scan.pose;
+    followSensor(scan.pose.x, scan.pose.y);
+  }
   return apply(ins, timer.seconds(), model);
 }
 
@@ -159,6 +165,8 @@ SenseResult ScanMapper::insertCloud(const Eigen::Vector3d& origin, const std::ve
   followGrid(model);
   const Stopwatch timer;
   const InsertStats ins = map_.insertPoints(origin, points, max_range);
+  if (!ins.scan_rejected && !ins.memory_full && origin.allFinite())
+    followSensor(origin.x(), origin.y());
   return apply(ins, timer.seconds(), model);
 }
 
@@ -230,10 +238,42 @@ SenseResult ScanMapper::apply(const InsertStats& ins, double insert_seconds, Cov
   return result;
 }
 
+void ScanMapper::followSensor(double x, double y)
+{
+  if (last_sensor_)
+  {
+    // An exponential mean over about the last 5 scans; a jump (a relocalisation) counts as one long step.
+    const double step = std::hypot(x - last_sensor_->x, y - last_sensor_->y) / projection_.tileSize();
+    step_tiles_ += 0.2 * (std::min(step, 20.0) - step_tiles_);
+  }
+  last_sensor_ = Pose2D{ x, y, 0.0 };
+}
+
+bool ScanMapper::denseLooks() const
+{
+  return config_.confirm_dense_scans > 0.0 && step_tiles_ * config_.confirm_dense_scans <= 1.0 &&
+         map_.rangeNoiseSigma() > 0.0;
+}
+
 void ScanMapper::countHits()
 {
+  const std::vector<octomap::OcTreeKey>* hits = &map_.lastHitKeys();
+  if (denseLooks())
+  {
+    // Only the hits that leave their voxel at the clamping maximum count (ScanMapperConfig::confirm_dense_scans).
+    const octomap::OcTree& tree = map_.tree();
+    const float max_log = tree.getClampingThresMaxLog();
+    confirming_.clear();
+    for (const octomap::OcTreeKey& key : *hits)
+    {
+      const octomap::OcTreeNode* node = tree.search(key);
+      if (node != nullptr && node->getLogOdds() >= max_log - 1e-4f)
+        confirming_.push_back(key);
+    }
+    hits = &confirming_;
+  }
   hit_tiles_.clear();
-  forEachTileOf(projection_, map_.lastHitKeys(), [&](int index) { hit_tiles_.push_back(index); });
+  forEachTileOf(projection_, *hits, [&](int index) { hit_tiles_.push_back(index); });
   std::sort(hit_tiles_.begin(), hit_tiles_.end());
   hit_tiles_.erase(std::unique(hit_tiles_.begin(), hit_tiles_.end()), hit_tiles_.end());
   for (const int index : hit_tiles_)

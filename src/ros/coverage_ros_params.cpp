@@ -73,12 +73,18 @@ void checkSensorModel(const CoverageRosParams& p)
   if (!(p.noise_offset >= 0.0 && p.noise_offset <= 10.0))
     badParam("noise_offset", std::to_string(p.noise_offset),
              "must lie in [0, 10] range-noise deviations (0: no offset from the estimated noise)");
+  if (!(p.noise_vote >= 0.0 && p.noise_vote <= 1000.0))
+    badParam("noise_vote", std::to_string(p.noise_vote),
+             "must lie in [0, 1000] crossings per hit (0: OctoMap's rule, a hit of a scan always wins)");
   if (!(p.reopen_probability > 0.0 && p.reopen_probability < p.occupancy_threshold))
     badParam("reopen_probability", std::to_string(p.reopen_probability),
              "must lie in (0, " + thres + "): obstacle tiles re-open below the occupancy threshold");
   if (p.confirm_scans < 0 || p.confirm_scans > 255)
     badParam("confirm_scans", std::to_string(p.confirm_scans),
              "must lie in [0, 255] scans (0: obstacle tiles stay obstacles unless ~clear_obstacles)");
+  if (!(p.confirm_dense_scans >= 0.0 && p.confirm_dense_scans <= 1000.0))
+    badParam("confirm_dense_scans", std::to_string(p.confirm_dense_scans),
+             "must lie in [0, 1000] scans per tile travelled (0: every hit counts towards ~confirm_scans)");
   if ((p.clear_obstacles || p.confirm_scans > 0) && p.reopen_probability < p.sensor_min)
     badParam("reopen_probability", std::to_string(p.reopen_probability),
              "is below ~sensor_model/min (" + std::to_string(p.sensor_min) +
@@ -226,6 +232,7 @@ mapping::ScanMapperConfig CoverageRosParams::mapperConfig(int cols, int rows, co
   mapper.map.clamp_max = sensor_max;
   mapper.map.hit_offset = hit_offset;
   mapper.map.noise_offset = noise_offset;
+  mapper.map.noise_vote = noise_vote;
   mapper.map.max_range = max_range;
   mapper.map.max_memory_mb = max_octree_mb;
   // A fixed grid: the tree holds the grid and one tile around it, nothing beyond can change a tile. A growing
@@ -241,6 +248,7 @@ mapping::ScanMapperConfig CoverageRosParams::mapperConfig(int cols, int rows, co
   mapper.clear_obstacles = clear_obstacles;
   mapper.reopen_probability = reopen_probability;
   mapper.confirm_scans = confirm_scans;
+  mapper.confirm_dense_scans = confirm_dense_scans;
   mapper.linear_update = linear_update;
   mapper.angular_update = angular_update;
   return mapper;

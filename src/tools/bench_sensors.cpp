@@ -32,11 +32,12 @@ bool parseSensorFlag(cli::Args& args, SensorOptions& options)
 {
   const std::string a = args.flag();
   static const std::set<std::string> kFlags = {
-    "--sensor",        "--beams",         "--fov",          "--range",           "--min-range",
-    "--noise",         "--angular-noise", "--seed",         "--voxel",           "--mount-height",
-    "--height-band",   "--free-fraction", "--save-octomap", "--clear-obstacles", "--obstacle-rule",
-    "--prob-hit",      "--prob-miss",     "--hit-offset",   "--linear-update",   "--angular-update",
-    "--confirm-scans", "--noise-offset"
+    "--sensor",        "--beams",           "--fov",           "--range",
+    "--min-range",     "--noise",           "--angular-noise", "--seed",
+    "--voxel",         "--mount-height",    "--height-band",   "--free-fraction",
+    "--save-octomap",  "--clear-obstacles", "--obstacle-rule", "--prob-hit",
+    "--prob-miss",     "--hit-offset",      "--linear-update", "--angular-update",
+    "--confirm-scans", "--noise-offset",    "--noise-vote",    "--confirm-dense-scans"
   };
   if (!kFlags.count(a))
     return false;
@@ -95,6 +96,10 @@ bool parseSensorFlag(cli::Args& args, SensorOptions& options)
     c.map.hit_offset = cli::number(a, v);
   else if (a == "--noise-offset")
     c.map.noise_offset = cli::number(a, v);
+  else if (a == "--noise-vote")
+    c.map.noise_vote = cli::number(a, v);
+  else if (a == "--confirm-dense-scans")
+    c.confirm_dense_scans = cli::number(a, v);
   else if (a == "--linear-update")
     c.linear_update = cli::number(a, v);
   else if (a == "--angular-update")
@@ -117,6 +122,7 @@ bool parseSensorFlag(cli::Args& args, SensorOptions& options)
     if (v != "0" && v != "1")
       cli::fail("--clear-obstacles: '" + v + "' is not 0 or 1");
     c.clear_obstacles = v == "1";
+    options.clear_obstacles_given = true;
   }
   return true;
 }
@@ -157,7 +163,8 @@ const char* sensorUsage()
          "  --height-band A,B   robot height band [m] for the projection and for slicing .bt/.ot maps\n"
          "                      (default 0,0.5)\n"
          "  --free-fraction F   share of a tile's voxel columns that must be seen free (default 1)\n"
-         "  --clear-obstacles B 1: obstacle tiles whose voxels are cleared again become free (default 0)\n"
+         "  --clear-obstacles B 1: obstacle tiles whose voxels are cleared again become free (default 0; with\n"
+         "                      --dynamic 1, so that obstacles that leave free their tiles: 0 is the nodelet's)\n"
          "  --confirm-scans N   an obstacle tile hit in fewer than N scans heals when seen free again (stray\n"
          "                      hits of range noise); hit in N scans it stays (default 5, the nodelet's; 0: off)\n"
          "  --prob-hit P        OctoMap's occupancy probability of a hit, in (0.5, 1) (default 0.7)\n"
@@ -165,6 +172,11 @@ const char* sensorUsage()
          "  --hit-offset M      a fixed offset: a hit is inserted M beyond its measured range (default 0)\n"
          "  --noise-offset K    hits are moved on by K deviations of the range noise estimated from the\n"
          "                      scans, at most half a voxel (default 2; 0: off; none without noise)\n"
+         "  --noise-vote K      with range noise, a voxel a scan's beams cross K times as often as they end\n"
+         "                      in it is cleared, not marked occupied (default 10; 0: off, OctoMap's rule)\n"
+         "  --confirm-dense-scans D  with range noise and at least D scans per tile travelled, only hits that\n"
+         "                      leave their voxel at the clamping maximum count for --confirm-scans (default 3;\n"
+         "                      0: every hit counts)\n"
          "  --linear-update M   motion filter (gmapping's linearUpdate): a scan is taken only after the robot\n"
          "                      moved M since the last one, or when a tile around it is not covered (default 0:\n"
          "                      every step)\n"

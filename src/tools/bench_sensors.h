@@ -33,9 +33,10 @@ struct SensorOptions
   std::string name = "laser";  //!< laser (default) or neighbours
   /// the laser, its OcTree and the projection (used by `laser`); stray hits heal as in the nodelet (~confirm_scans 5)
   mapping::LaserSensorConfig laser = withConfirmScans(5);
-  std::string save_octomap;  //!< write each run's online OcTree here (.bt); empty: don't
-  bool voxel_given = false;  //!< --voxel was given; otherwise each run's voxel is
-                             //!< mapping::alignedVoxelSize(tile, grid origin) (at most 0.05 / 0.025 m)
+  std::string save_octomap;            //!< write each run's online OcTree here (.bt); empty: don't
+  bool clear_obstacles_given = false;  //!< --clear-obstacles was given (--dynamic otherwise clears obstacle tiles)
+  bool voxel_given = false;            //!< --voxel was given; otherwise each run's voxel is
+                                       //!< mapping::alignedVoxelSize(tile, grid origin) (at most 0.05 / 0.025 m)
 };
 
 /// If the current argument is a sensor flag, consumes it and its value and returns true; a bad value is one

@@ -314,6 +314,8 @@ void BM_HokuyoOnRealLog(benchmark::State& state)
   state.counters["cpu_ms_max"] = 1e3 * cpu.back();
   state.counters["octree_mib"] = static_cast<double>(mapper.map().tree().memoryUsage()) / (1024.0 * 1024.0);
   state.counters["scans"] = static_cast<double>(cpu.size());
+  state.counters["noise_mm"] = 1e3 * mapper.map().rangeNoiseSigma();             // as estimated from the scans
+  state.counters["voted_free"] = static_cast<double>(mapper.map().votedFree());  // hits the noise vote cleared
 }
 // Two passes over the Intel log (910 scans); the argument is the clearing range [m].
 BENCHMARK(BM_HokuyoOnRealLog)->Arg(10)->Iterations(1820)->UseManualTime()->Unit(benchmark::kMillisecond);

@@ -26,6 +26,9 @@ struct LaserSensorConfig
   /// (false obstacles near walls then heal) at that risk.
   bool clear_obstacles = false;
   int confirm_scans = 0;  //!< ScanMapperConfig::confirm_scans: stray hits heal unless hit in this many scans
+  /// ScanMapperConfig::confirm_dense_scans: with noise and this many scans per tile travelled, only hits at the
+  /// clamping maximum confirm
+  double confirm_dense_scans = ScanMapperConfig().confirm_dense_scans;
   /// The mapper's motion filter (ScanMapperConfig::linear_update, angular_update): no scan is simulated
   /// while the robot has moved less than this since the last one inserted and its 3 x 3 tiles are covered.
   double linear_update = 0.0;

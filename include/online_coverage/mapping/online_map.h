@@ -55,6 +55,15 @@ struct OnlineMapConfig
   /// with 1 cm range and 0.1 degree direction noise map1-8 keep 99.1-99.9 % of their tiles (README "Range
   /// sensing"); 2.25 and more let single obstacle pixels through on map8.
   double noise_offset = 2.0;
+  /// >= 0: with range noise estimated (rangeNoiseSigma() > 0), a voxel that a scan's beams end in h times and cross
+  /// c times, with c >= noise_vote x h, is cleared by that scan instead of marked occupied: a reading in front of a
+  /// wall that the scan's other beams pass through is the noise, not an obstacle. OctoMap lets one hit of a scan
+  /// win over any number of its misses; close to a wall a 10 Hz laser crosses a voxel with tens of beams and
+  /// its noise lands one of them short now and then, so the voxels in front of walls filled up while the robot
+  /// drove along them (README "Running on a robot", a noisy laser). A surface in the voxel ends a larger share of
+  /// the beams that reach it: 16 % when it lies one deviation in front of the voxel's far face, 2 % and less
+  /// for the noise of a wall behind that face. 0: off (OctoMap's rule); none without noise.
+  double noise_vote = 10.0;
 
   /// @throws std::invalid_argument naming the field at fault
   void validate() const;
@@ -71,6 +80,7 @@ struct InsertStats
   std::size_t clipped = 0;         //!< beams cut short by max_range or the extent (free space only)
   bool memory_full = false;        //!< not inserted: the tree had reached max_memory_mb
   double hit_offset = 0.0;         //!< [m] the offset the scan's hits were moved by (hit_offset + the noise's share)
+  std::size_t voted_free = 0;      //!< voxels hit but cleared by the scan's other beams (noise_vote)
 };
 
 /**
@@ -211,6 +221,8 @@ public:
   std::size_t raysInserted() const { return rays_; }
   /// Voxel updates skipped because the ClampIndex knew the voxel was at the bound the update points to.
   std::size_t skippedUpdates() const { return skipped_updates_; }
+  /// Hits cleared by the noise vote so far (OnlineMapConfig::noise_vote).
+  std::size_t votedFree() const { return voted_free_; }
   /// The range noise estimated from the scans inserted so far (config noise_offset > 0 only).
   const RangeNoiseEstimator& rangeNoise() const { return noise_; }
   /// The range noise as the mapping uses it [m]: rangeNoise()'s estimate, 0 under kNoNoise (a noise-free simulated
@@ -257,6 +269,10 @@ private:
   /// hit); false when nothing of it lies inside.
   bool clipToExtent(const octomap::point3d& origin, octomap::point3d& start, octomap::point3d& end, bool& hit) const;
   void refreshMemory(bool force);
+  /// De-duplicates hit_list_ into hit marks, then (vote_) applies the noise vote.
+  void markHits(std::uint32_t cleared);
+  /// Applies the scan's marks to the tree: a miss to every voxel cleared and not hit, a hit to every voxel hit.
+  void updateTree();
 
   std::vector<Beam> beams_;                  //!< scratch: the valid beams of a scan
   std::vector<Eigen::Vector2d> directions_;  //!< scratch: each beam's direction (cos, sin) in the map frame
@@ -274,6 +290,10 @@ private:
   // small enough (a planar scan: (2 x range / voxel)^2 cells), marked with the scan's generation (2 gen: cleared,
   // 2 gen + 1: hit) so that the window is never cleared; else in hash sets, as OctoMap does.
   std::vector<std::uint32_t> marks_;
+  /// With the noise vote (OnlineMapConfig::noise_vote): per window cell, the beams of this scan that crossed it
+  /// (valid while its mark is this scan's) and, at the hits, the beams that ended in it.
+  std::vector<std::uint16_t> crossed_, ended_;
+  bool vote_ = false;  //!< this scan counts crossings for the noise vote
   std::uint32_t generation_ = 0;
   bool windowed_ = false;
   octomap::OcTreeKey win_lo_;
@@ -283,6 +303,7 @@ private:
   RangeNoiseEstimator noise_;
   ClampIndex clamped_;  //!< the voxels at a clamping bound (see ClampIndex); cleared with the tree
   std::size_t skipped_updates_ = 0;
+  std::size_t voted_free_ = 0;
   octomap::KeyRay ray_;
   std::size_t memory_bytes_ = 0;
   std::size_t counted_size_ = 0;   //!< tree size at the last memory count

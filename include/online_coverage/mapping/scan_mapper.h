@@ -42,6 +42,16 @@ struct ScanMapperConfig
   /// A wall is hit in nearly every scan that sees it, a noisy reading lands in front of it now and then.
   /// 0 (the default): off, obstacle tiles stay obstacles unless clear_obstacles is set.
   int confirm_scans = 0;
+  /// With range noise (OnlineMap::rangeNoiseSigma() > 0) and a laser that looks at the same place often, every
+  /// tile in front of a wall is hit by the noise in confirm_scans scans sooner or later: a 10 Hz laser lost the
+  /// ring of tiles along every wall of u_trap (README "Running on a robot"). So while the mapper inserts at least
+  /// confirm_dense_scans scans per tile the sensor travels (measured over about the last 5 scans; a 10 Hz laser at
+  /// 0.5 m/s on 0.2 m tiles inserts 4, a robot standing still any number), a scan confirms a tile only when one
+  /// of its hits leaves a voxel of the tile at the tree's clamping maximum: a surface is hit in nearly every
+  /// look, the noise in front of it is cleared by the beams that reach the surface. At a sparser rate (one scan
+  /// per tile, as coverage_bench's sensors take them) a surface in a corner of a voxel is hit from some places
+  /// only and never reaches the maximum, so every hit counts, as without noise. 0: every hit counts always.
+  double confirm_dense_scans = 3.0;
   /// The area to cover (none: everywhere). A tile whose centre lies outside is made an obstacle as soon as the
   /// projection knows it (free or obstacle), so that it is never planned, covered or crossed.
   std::optional<CoverageArea> area;
@@ -122,6 +132,8 @@ public:
   const OnlineMap& map() const { return map_; }
   const TileProjection& projection() const { return projection_; }
   const ScanMapperStats& stats() const { return stats_; }
+  /// The mean travel of the sensor between the scans inserted lately [tiles] (ScanMapperConfig::confirm_dense_scans).
+  double stepTiles() const { return step_tiles_; }
   const ScanMapperConfig& config() const { return config_; }
   /// Replaces the coverage area (ScanMapperConfig::area) for the tiles the projection changes from now on;
   /// CoverageArea::apply() takes care of the tiles known already.
@@ -138,6 +150,10 @@ private:
   bool mayReopen(int index) const;
   /// Counts the scan's hits per tile (confirm_scans).
   void countHits();
+  /// Follows the sensor's travel between inserted scans (confirm_dense_scans).
+  void followSensor(double x, double y);
+  /// Whether the laser looks often enough for the dense rule of confirm_scans (confirm_dense_scans, with noise).
+  bool denseLooks() const;
   /// Re-checks the pending obstacle tiles the last scan passed.
   std::size_t recheckPending(CoverageModel& model);
 
@@ -147,8 +163,11 @@ private:
   ScanMapperStats stats_;
   std::vector<std::uint8_t> pending_;  //!< per tile: an obstacle of M the projection calls free
   std::size_t pending_count_ = 0;
-  std::vector<std::uint8_t> hit_scans_;  //!< per tile: scans that hit it, saturating (confirm_scans)
-  std::vector<int> hit_tiles_;           //!< scratch
+  std::vector<std::uint8_t> hit_scans_;         //!< per tile: scans that hit it, saturating (confirm_scans)
+  std::vector<int> hit_tiles_;                  //!< scratch
+  std::vector<octomap::OcTreeKey> confirming_;  //!< scratch: the hits of a scan that count (confirm_scans)
+  std::optional<Pose2D> last_sensor_;    //!< where the last scan or cloud was inserted from (confirm_dense_scans)
+  double step_tiles_ = 0.0;              //!< mean travel between inserted scans [tiles] (confirm_dense_scans)
   std::vector<int> touched_;             //!< scratch
   std::optional<Pose2D> last_inserted_;  //!< the pose of the last planar scan inserted (motion filter)
   std::uint64_t followed_model_ = 0;     //!< CoverageModel::instanceId() of the model the projection follows

@@ -90,6 +90,9 @@ struct CoverageRosParams
   /// in [0, 10]: hits are moved on by a further this many range-noise deviations, estimated from the scans
   /// (mapping::OnlineMapConfig::noise_offset, at most half a voxel); 0: off
   double noise_offset = mapping::OnlineMapConfig().noise_offset;
+  /// With range noise, a voxel a scan's beams cross this many times as often as they end in it is cleared by the
+  /// scan, not marked occupied (mapping::OnlineMapConfig::noise_vote); 0: off (OctoMap's rule)
+  double noise_vote = mapping::OnlineMapConfig().noise_vote;
 
   bool drive = true;           //!< false: passive (bag) mode, no goals
   bool use_move_base = false;  //!< also send goals to a move_base action server
@@ -130,6 +133,10 @@ struct CoverageRosParams
   /// becomes free again once its voxels are seen free (the ~reopen_probability hysteresis), even with
   /// ~clear_obstacles off; hit in this many it stays. In [0, 255], 0: off.
   int confirm_scans = 5;
+  /// With range noise and at least this many scans inserted per tile travelled (a 10 Hz laser), only a hit that
+  /// leaves its voxel at the clamping maximum counts towards ~confirm_scans
+  /// (mapping::ScanMapperConfig::confirm_dense_scans). >= 0, 0: every hit counts.
+  double confirm_dense_scans = 3.0;
   /// The motion filter (as gmapping's linearUpdate / angularUpdate, mapping::ScanMapperConfig): a LaserScan is
   /// inserted only after the robot moved linear_update [m] or turned angular_update [rad] since the last one,
   /// or while a tile around it is not covered. 0 and 0: every scan (octomap_server's behaviour).
@@ -174,6 +181,7 @@ struct CoverageRosParams
     f("sensor_model/occupancy_threshold", occupancy_threshold);
     f("hit_offset", hit_offset);
     f("noise_offset", noise_offset);
+    f("noise_vote", noise_vote);
     f("drive", drive);
     f("use_move_base", use_move_base);
     f("move_base_action", move_base_action);
@@ -201,6 +209,7 @@ struct CoverageRosParams
     f("clear_obstacles", clear_obstacles);
     f("reopen_probability", reopen_probability);
     f("confirm_scans", confirm_scans);
+    f("confirm_dense_scans", confirm_dense_scans);
     f("linear_update", linear_update);
     f("angular_update", angular_update);
     f("coverage_polygon", coverage_polygon);
