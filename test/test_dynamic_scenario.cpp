@@ -295,7 +295,13 @@ TEST(Scenario, ThePackagesScenariosLoadOnTheirMaps)
       continue;
     const std::string path = entry.path().string();
     const std::string map = oc::scenarioMapPath(path);
-    ASSERT_FALSE(map.empty()) << path;
+    if (map.empty())
+    {
+      // static.yaml: no map and no obstacles, a static world on the map given with --map.
+      const oc::GroundTruth truth = oc::loadGroundTruth(std::string(MAPS_DIR) + "/map1.yaml", 0.1);
+      EXPECT_TRUE(oc::loadScenario(path, truth).empty()) << path << " names no map, so it must move nothing";
+      continue;
+    }
     const oc::GroundTruth truth = oc::loadGroundTruth(map, 0.1);
     const oc::Scenario s = oc::loadScenario(path, truth);
     EXPECT_FALSE(s.empty()) << path;

@@ -15,7 +15,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -37,6 +36,7 @@ struct Result
   double length = 0.0;   //!< [m] driven
   std::size_t free_tiles = 0, covered = 0, blocked = 0, blocked_explained = 0, blocked_other = 0, unseen = 0,
               unreachable = 0;
+  std::size_t covered_walls = 0;  //!< covered tiles that are not free in the static map (a wrong re-opening)
   std::size_t wall_collisions = 0, obstacle_collisions = 0, struck_while_stopped = 0;
   ExecutorStats stats;
 };
@@ -86,6 +86,31 @@ void observeScan(CoverageExecutor& exec, const mapping::LaserScan& scan, const E
   exec.observeScan(robot, std::move(ends), std::move(hits), now);
 }
 
+/// The tiles at the end of a run, top row first (--verbose): # a wall, ! a covered wall, . covered, X an
+/// obstacle tile that is free in the static map, f free and not covered, u unreachable, ? unknown.
+void printTiles(const GroundTruth& truth, const CoverageModel& model)
+{
+  for (int j = model.rows() - 1; j >= 0; --j)
+  {
+    std::string row;
+    for (int i = 0; i < model.cols(); ++i)
+    {
+      const std::size_t k = static_cast<std::size_t>(j) * model.cols() + i;
+      const TileState st = model.stateAt(static_cast<int>(k));
+      const bool covered = st == TileState::kCovered;
+      if (!truth.free[k])
+        row += covered ? '!' : '#';
+      else
+        row += covered                      ? '.'
+               : st == TileState::kObstacle ? 'X'
+               : st == TileState::kFree     ? 'f'
+               : st == TileState::kUnknown  ? '?'
+                                            : 'u';
+    }
+    std::fprintf(stderr, "  %s\n", row.c_str());
+  }
+}
+
 /// The end of a run: its free tiles covered, unseen or unreachable, and its blocked tiles, explained when an
 /// obstacle of the scenario still covers them at the end (last).
 void tally(Result& res, const GroundTruth& truth, const CoverageModel& model, const std::vector<Tile>& blocked,
@@ -103,6 +128,8 @@ void tally(Result& res, const GroundTruth& truth, const CoverageModel& model, co
   res.blocked_other = blocked.size() - res.blocked;
   for (std::size_t k = 0; k < reach.size(); ++k)
   {
+    if (!truth.free[k] && model.stateAt(static_cast<int>(k)) == TileState::kCovered)
+      ++res.covered_walls;
     if (!reach[k])
       continue;
     ++res.free_tiles;
@@ -120,7 +147,9 @@ Result runOnce(const GroundTruth& truth, const Scenario& scenario, const std::st
   mapping::LaserSensorConfig config = sensor_options.laser;
   if (!sensor_options.voxel_given)
     config.map.resolution = mapping::alignedVoxelSize(truth.tile_size, truth.origin).resolution;
-  config.clear_obstacles = true;  // obstacles that leave must free their tiles again
+  // Obstacles that leave must free their tiles again, unless --clear-obstacles says otherwise (0: the nodelet's
+  // default, a static world).
+  config.clear_obstacles = sensor_options.clear_obstacles_given ? sensor_options.laser.clear_obstacles : true;
   mapping::LaserSensor sensor(truth, config);
   auto planner = makePlanner(planner_name);
   OnlineCoverage engine(model, *planner);
@@ -130,13 +159,14 @@ Result runOnce(const GroundTruth& truth, const Scenario& scenario, const std::st
   eo.wait_for_clear = options.wait_for_clear;
   CoverageExecutor exec(model, engine, *planner, eo);
   double now = 0.0, next_scan = 0.0;
-  if (options.verbose && !scenario.empty())
+  if (options.verbose)
     exec.on_event = [&](const std::string& e) { std::fprintf(stderr, "  t=%.2f s: %s\n", now, e.c_str()); };
   const Tile start = defaultStart(truth);
   Robot robot;
   const SimMotion motion;  // the simulated robot's defaults
   robot.pose.head<2>() = model.tileCenter(start);
-  const double control = 0.05, sub = 0.01, scan_period = 0.1, r = options.robot_radius;
+  const double control = 0.05, sub = 0.01, r = options.robot_radius;
+  const double scan_period = 1.0 / options.scan_rate;
   ScenarioMotion people(scenario);  // the scenario's obstacles; the ones that yield wait for the robot
   std::uint64_t sent = 0;
   bool in_wall = false, in_obstacle = false;
@@ -181,6 +211,7 @@ Result runOnce(const GroundTruth& truth, const Scenario& scenario, const std::st
         sensor.setDynamicObstacles(people.snapshot());
       sensor.sense(pose, model);
       exec.scanInserted();
+      exec.setRangeNoise(sensor.map().rangeNoiseSigma());  // as the nodelet does
       observeScan(exec, sensor.lastScan(), robot.pose.head<2>(), now);
     }
     exec.update({ robot.pose.x(), robot.pose.y(), robot.pose.z() }, now);
@@ -199,6 +230,8 @@ Result runOnce(const GroundTruth& truth, const Scenario& scenario, const std::st
   res.seconds = (res.complete ? exec.stats().completed_at : now) - exec.stats().started_at;
   res.length = exec.stats().travelled;
   tally(res, truth, model, exec.blockedTiles(), people.snapshot(), start);
+  if (options.verbose)
+    printTiles(truth, model);
   return res;
 }
 
@@ -275,9 +308,10 @@ int runDynamic(const DynamicOptions& options, const SensorOptions& sensor, std::
       if (!options.quiet)
         std::fprintf(stderr,
                      "%s %s: static %.1f s %.1f m %zu/%zu covered; dynamic %.1f s %.1f m %zu/%zu covered, "
-                     "%zu blocked, %zu obstacle collisions\n",
+                     "%zu blocked, %zu obstacle collisions, %zu covered wall tiles\n",
                      name.c_str(), planner.c_str(), base.seconds, base.length, base.covered, base.free_tiles,
-                     dyn.seconds, dyn.length, dyn.covered, dyn.free_tiles, dyn.blocked, dyn.obstacle_collisions);
+                     dyn.seconds, dyn.length, dyn.covered, dyn.free_tiles, dyn.blocked, dyn.obstacle_collisions,
+                     dyn.covered_walls);
       auto record = [](const Result& r) {
         nlohmann::ordered_json j;
         j["complete"] = r.complete;
@@ -285,6 +319,7 @@ int runDynamic(const DynamicOptions& options, const SensorOptions& sensor, std::
         j["length_m"] = r.length;
         j["static_free_tiles"] = r.free_tiles;
         j["covered_tiles"] = r.covered;
+        j["covered_wall_tiles"] = r.covered_walls;
         j["blocked_tiles"] = r.blocked;
         j["blocked_explained"] = r.blocked_explained;
         j["blocked_not_static_free"] = r.blocked_other;

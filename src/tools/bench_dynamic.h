@@ -17,6 +17,7 @@ struct DynamicOptions
   std::vector<std::string> planners;
   double robot_radius = 0.1;
   double wait_for_clear = 10.0;  //!< [s] the executor's wait (--wait-for-clear)
+  double scan_rate = 10.0;       //!< [Hz] of simulated time, the laser's (--scan-rate)
   double max_seconds = 20000.0;  //!< [s] simulated time limit of one run
   std::string map;               //!< a map for scenarios without `map`
   std::string json;              //!< write the runs here (deterministic: no wall-clock fields)
@@ -25,10 +26,10 @@ struct DynamicOptions
 };
 
 /**
- * Runs every scenario with every planner twice, in simulated time (control 20 Hz, scans 10 Hz, the simulated
- * robot's motion model): once on the static map and once with the scenario's obstacles, which the laser sees.
- * The executor drives; collisions with walls and with moving obstacles are counted apart. Prints a Markdown
- * table on `out` and writes the JSON. @return 0, or 1 when a run did not complete. Exits 2 on bad input.
+ * Runs every scenario with every planner twice, in simulated time (control 20 Hz, scans at --scan-rate, 10 Hz by
+ * default, the simulated robot's motion model): once on the static map and once with the scenario's obstacles, which
+ * the laser sees. The executor drives; collisions with walls and with moving obstacles are counted apart. Prints a
+ * Markdown table on `out` and writes the JSON. @return 0, or 1 when a run did not complete. Exits 2 on bad input.
  */
 int runDynamic(const DynamicOptions& options, const SensorOptions& sensor, std::ostream& out);
 

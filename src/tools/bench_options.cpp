@@ -58,6 +58,7 @@ run a progress line every --progress-interval seconds (tiles covered, rate, elap
                       and once with the scenario's moving obstacles; prints coverage of the static-free tiles,
                       blocked tiles, collisions, extra length and time, replanning time; --json writes it
   --wait-for-clear S  --dynamic: how long the robot waits for an obstacle in its way to leave [s] (default 10)
+  --scan-rate HZ      --dynamic: the simulated laser's scans per second of simulated time (default 10)
   --verbose           --dynamic: the execution's events and every collision on stderr
   --quiet             no progress lines, no per-run lines
   -h, --help          this text
@@ -121,7 +122,7 @@ bool parseStudyFlag(cli::Args& args, const std::string& a, BenchOptions& o)
 }
 
 /// The flags with a number: --robot-radius, --start, --max-pixels, --max-tiles, --repeat, --progress-interval,
-/// --wait-for-clear. False for another flag.
+/// --wait-for-clear, --scan-rate. False for another flag.
 bool parseNumberFlag(cli::Args& args, const std::string& a, BenchOptions& o)
 {
   if (a == "--robot-radius")
@@ -161,6 +162,12 @@ bool parseNumberFlag(cli::Args& args, const std::string& a, BenchOptions& o)
     o.progress_interval = cli::number(a, v);
     if (!(o.progress_interval > 0.0 && o.progress_interval <= 86400.0))
       cli::fail("--progress-interval: '" + v + "' s must be positive and at most 86400");
+  }
+  else if (a == "--scan-rate")
+  {
+    o.scan_rate = cli::number(a, args.value());
+    if (!(o.scan_rate >= 0.1 && o.scan_rate <= 1000.0))
+      cli::fail("--scan-rate: " + std::to_string(o.scan_rate) + " Hz must lie in [0.1, 1000]");
   }
   else if (a == "--wait-for-clear")
   {

@@ -39,6 +39,7 @@ struct BenchOptions
   double progress_interval = 4.0;    //!< [s] between progress lines during a run
   std::vector<std::string> dynamic;  //!< --dynamic scenario files
   double wait_for_clear = 10.0;
+  double scan_rate = 10.0;  //!< --dynamic: the laser's rate [Hz of simulated time]
   bool verbose = false;
   std::string first_map;  //!< the first --map given (for scenarios that name no map)
 };

@@ -103,6 +103,7 @@ int runDynamicScenarios(const Options& opt)
   d.planners = opt.planners;
   d.robot_radius = opt.robot_radius;
   d.wait_for_clear = opt.wait_for_clear;
+  d.scan_rate = opt.scan_rate;
   d.map = opt.first_map;
   d.json = opt.json;
   d.quiet = opt.quiet;
