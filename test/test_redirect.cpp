@@ -26,7 +26,10 @@ namespace
 struct Stepper
 {
   explicit Stepper(const std::vector<std::string>& ascii, const char* planner = "AStarSPT")
-    : truth(oc::groundTruthFromAscii(ascii)),
+    : Stepper(oc::groundTruthFromAscii(ascii), planner)
+  {}
+  Stepper(const oc::GroundTruth& map, const char* planner)
+    : truth(map),
       model(oc::makeModel(truth)),
       sensor(truth),
       planner_(oc::makePlanner(planner)),
@@ -149,34 +152,26 @@ TEST(Redirect, ARobotOnAnObstacleTileNeverEndsTheCoverage)
 {
   // Each of the first backtracks of a generated building: the robot's tile on the way becomes an obstacle and
   // the backtrack is replanned from there. Every replanning finds a target, none is dropped.
-  const oc::GroundTruth truth = oc::generateRooms(40, 40, 3);
-  const Tile start = oc::defaultStart(truth);
-  oc::CoverageModel model = oc::makeModel(truth);
-  oc::NeighbourSensor sensor(truth);
-  auto planner = oc::makePlanner("TWPS");
-  oc::OnlineCoverage engine(model, *planner);
-  const auto sense = [&](const Tile& t) {
-    const Eigen::Vector2d c = model.tileCenter(t);
-    sensor.sense({ c.x(), c.y(), 0.0 }, model);
-  };
-  sense(start);
-  engine.start(start);
+  Stepper s(oc::generateRooms(40, 40, 3), "TWPS");
+  const Tile start = oc::defaultStart(s.truth);
+  s.sense(start);
+  s.engine.start(start);
   int redirects = 0;
-  for (oc::CoverageStep step = engine.step(); step.type != StepType::kComplete && redirects < 5;)
+  for (oc::CoverageStep step = s.engine.step(); step.type != StepType::kComplete && redirects < 5;)
   {
     if (step.type == StepType::kBacktrack && step.backtrack->waypoints.size() >= 3)
     {
       const oc::Backtrack b = *step.backtrack;
       const Tile here = b.waypoints[1];
-      model.setState(here, TileState::kObstacle);
-      const std::size_t unreachable = engine.unreachablePoints();
-      step = engine.redirect(here, { b.from, here });
+      s.model.setState(here, TileState::kObstacle);
+      const std::size_t unreachable = s.engine.unreachablePoints();
+      step = s.engine.redirect(here, { b.from, here });
       ++redirects;
       ASSERT_EQ(step.type, StepType::kBacktrack) << "replanning from the obstacle tile " << here.i << ", " << here.j;
-      EXPECT_EQ(engine.unreachablePoints(), unreachable);
+      EXPECT_EQ(s.engine.unreachablePoints(), unreachable);
     }
-    sense(step.to);
-    step = engine.step();
+    s.sense(step.to);
+    step = s.engine.step();
   }
   EXPECT_EQ(redirects, 5);
 }
