@@ -51,6 +51,32 @@ TEST(DynamicBench, TheSameScenarioGivesTheSameJson)
   }
 }
 
+TEST(DynamicBench, ANoisyLaserWhileDrivingKeepsTheTilesAlongTheWalls)
+{
+  // The executor drives u_trap with a 10 Hz laser of 1 cm and 0.1 degree noise, ~clear_obstacles off (the
+  // nodelet's defaults). Before the noise vote and the dense-rate confirmation the tiles in front of every wall
+  // stayed obstacles (178 of 290 covered; the nodelet's rostest 162-189); now 276, and no wall tile is covered.
+  TempDir dir("oc_dynamic_bench_noise");
+  const std::string maps = std::string(TEST_DATA_DIR) + "/../../maps";
+  const std::string base = "--dynamic " + maps + "/scenarios/static.yaml --map " + maps +
+                           "/test/u_trap.yaml --planner TWPS --clear-obstacles 0 --noise 0.01 --angular-noise 0.1 "
+                           "--seed 1 --quiet --json ";
+  const auto covered = [&](const std::string& extra, const std::string& name) {
+    std::string err;
+    const std::string json = dir.path().string() + "/" + name;
+    EXPECT_EQ(run(base + json + extra, err), 0) << err;
+    const nlohmann::json runs = nlohmann::json::parse(readText(json));
+    EXPECT_EQ(runs.size(), 1u);
+    const auto& d = runs.at(0)["dynamic"];
+    EXPECT_TRUE(d["complete"].get<bool>()) << name;
+    EXPECT_EQ(d["covered_wall_tiles"].get<int>(), 0) << name;
+    EXPECT_EQ(d["static_free_tiles"].get<int>(), 290);
+    return d["covered_tiles"].get<int>();
+  };
+  EXPECT_LT(covered(" --noise-vote 0 --confirm-dense-scans 0", "before.json"), 200) << "the reproduction";
+  EXPECT_GE(covered("", "now.json"), 270);
+}
+
 TEST(DynamicBench, BadScenariosGiveOneClearError)
 {
   TempDir dir("oc_dynamic_bench_bad");
