@@ -260,16 +260,12 @@ void ScanMapper::countHits()
   const std::vector<octomap::OcTreeKey>* hits = &map_.lastHitKeys();
   if (denseLooks())
   {
-    // Only the hits that leave their voxel at the clamping maximum count (ScanMapperConfig::confirm_dense_scans).
-    const octomap::OcTree& tree = map_.tree();
-    const float max_log = tree.getClampingThresMaxLog();
+    // Only the hits that leave their voxel at the clamping maximum count (ScanMapperConfig::confirm_dense_scans);
+    // the insertion has just recorded that in the ClampIndex, so no tree search.
     confirming_.clear();
     for (const octomap::OcTreeKey& key : *hits)
-    {
-      const octomap::OcTreeNode* node = tree.search(key);
-      if (node != nullptr && node->getLogOdds() >= max_log - 1e-4f)
+      if (map_.atClampMax(key))
         confirming_.push_back(key);
-    }
     hits = &confirming_;
   }
   hit_tiles_.clear();

@@ -215,6 +215,10 @@ public:
   bool touchedLast(const octomap::OcTreeKey& k) const { return marks_[markIndex(k)] >= 2 * generation_; }
   /// The voxels the last scan marked occupied (each once).
   const std::vector<octomap::OcTreeKey>& lastHitKeys() const { return hit_list_; }
+  /// Whether voxel k sits at the tree's upper clamping bound, as the ClampIndex knows it: exact for the keys of
+  /// lastHitKeys(), whose update (or skipped update) has just set their state; else it may say no for a voxel at
+  /// the bound.
+  bool atClampMax(const octomap::OcTreeKey& k) const { return clamped_.get(k) == ClampIndex::kAtMax; }
   /// Whether max_memory_mb has been reached (then no scan is inserted any more).
   bool memoryFull() const { return memory_full_; }
   std::size_t scansInserted() const { return scans_; }

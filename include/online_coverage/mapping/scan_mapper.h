@@ -132,8 +132,6 @@ public:
   const OnlineMap& map() const { return map_; }
   const TileProjection& projection() const { return projection_; }
   const ScanMapperStats& stats() const { return stats_; }
-  /// The mean travel of the sensor between the scans inserted lately [tiles] (ScanMapperConfig::confirm_dense_scans).
-  double stepTiles() const { return step_tiles_; }
   const ScanMapperConfig& config() const { return config_; }
   /// Replaces the coverage area (ScanMapperConfig::area) for the tiles the projection changes from now on;
   /// CoverageArea::apply() takes care of the tiles known already.
