@@ -31,6 +31,18 @@ find_library(STB_LIBRARIES stb REQUIRED)
 find_package(rviz REQUIRED)
 find_package(Qt5 REQUIRED COMPONENTS Widgets)
 find_package(benchmark QUIET)         # Google Benchmark (libbenchmark-dev): the micro-benchmarks are optional
+# jemalloc (libjemalloc-dev) for the executables that build the largest OcTrees, coverage_bench and coverage_node.
+# OctoMap allocates every node (16 bytes) and every child array (64 bytes) on its own, and glibc's malloc puts
+# 8 bytes of header and 8 of rounding on each: a planar laser's one-level tree, which cannot be pruned, then
+# takes 1.5x the memory. jemalloc's size classes carry no header (rooms:1000x1000:1 with the laser: 1.11 GiB
+# peak with glibc, 0.76 GiB with jemalloc, README "Benchmarks"). Not under a sanitizer, which has its own malloc.
+option(OC_JEMALLOC "link jemalloc into coverage_bench and coverage_node" ON)
+if(OC_JEMALLOC AND CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  set(OC_JEMALLOC OFF)
+endif()
+if(OC_JEMALLOC)
+  pkg_check_modules(OC_JEMALLOC_PC REQUIRED IMPORTED_TARGET jemalloc)
+endif()
 set(YAML_CPP_INCLUDE_DIRS ${YAML_CPP_INCLUDE_DIR})
 
 ## Messages and services
@@ -183,6 +195,14 @@ add_executable(coverage_bench
 target_link_libraries(coverage_bench online_coverage_cli online_coverage_mapping online_coverage_render
   nlohmann_json::nlohmann_json)
 target_compile_definitions(coverage_bench PRIVATE ONLINE_COVERAGE_MAPS_DIR="${PROJECT_SOURCE_DIR}/maps")
+# The process's malloc (see OC_JEMALLOC above); --no-as-needed keeps the library although no symbol of the
+# executable itself names it.
+function(oc_use_jemalloc target)
+  if(OC_JEMALLOC)
+    target_link_libraries(${target} -Wl,--push-state,--no-as-needed PkgConfig::OC_JEMALLOC_PC -Wl,--pop-state)
+  endif()
+endfunction()
+oc_use_jemalloc(coverage_bench)
 
 add_executable(coverage_snapshot src/tools/coverage_snapshot.cpp)
 target_link_libraries(coverage_snapshot online_coverage_cli online_coverage_render)
@@ -206,6 +226,7 @@ foreach(node coverage_node simulated_robot_node coverage_watch)
   add_executable(${node} src/nodes/${node}.cpp)
   target_link_libraries(${node} online_coverage_ros)
 endforeach()
+oc_use_jemalloc(coverage_node)
 
 ## Install
 

@@ -35,6 +35,7 @@
   <depend>yaml-cpp</depend>
   <depend>freetype</depend>
   <depend>libpng-dev</depend>
+  <depend>libjemalloc-dev</depend>
   <depend>rviz</depend>
   <depend>zlib</depend>
   <build_depend>message_generation</build_depend>

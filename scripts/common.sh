@@ -17,6 +17,8 @@ OC_DEBS=(
   libeigen3-dev libyaml-cpp-dev libstb-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev zlib1g-dev
   # online OctoMap mapping
   liboctomap-dev octomap-tools
+  # the malloc of coverage_bench and coverage_node (OctoMap's many small nodes; CMakeLists.txt, OC_JEMALLOC)
+  libjemalloc-dev
   # offscreen snapshots
   libosmesa6-dev libfreetype-dev fonts-dejavu-core libpng-dev imagemagick
   # the ROS layer: roscpp, nodelet, pluginlib, tf2, messages, actionlib

@@ -152,6 +152,22 @@ TEST_F(BenchCli, EmptyRoomWithTwps)
   EXPECT_EQ(runRowsWithoutTimes(r.out).size(), 1u) << r.out;
 }
 
+// The bench reports the batch's peak memory and which malloc served it: jemalloc when the build links it
+// (OC_JEMALLOC), which a linker that drops the unreferenced library would silently undo.
+TEST_F(BenchCli, ReportsPeakMemoryAndItsMalloc)
+{
+  const CommandResult r = run("--map " + room() + " --planner TWPS --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string lead = "Peak memory of the process so far: ";
+  std::string line;
+  for (const std::string& l : lines(r.out))
+    if (l.rfind(lead, 0) == 0)
+      line = l;
+  ASSERT_FALSE(line.empty()) << r.out;
+  EXPECT_GT(std::stod(line.substr(lead.size())), 1.0) << line;  // MiB: a process holds more than 1 MiB
+  EXPECT_NE(line.find(std::string(" MiB resident (malloc: ") + OC_BENCH_MALLOC + ")."), std::string::npos) << line;
+}
+
 TEST_F(BenchCli, OwnRoomWithEveryPlanner)
 {
   const CommandResult r = run("--map " + room() + " --planner all --quiet");

@@ -1,5 +1,8 @@
 #include "bench_table.h"
 
+#include <dlfcn.h>
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -226,6 +229,22 @@ void printTimingTable(std::ostream& out, const std::vector<RunRecord>& runs, con
   else
     out << "\nOne repetition per run: no spread (--repeat N measures each run N times). CPU is the process's CPU "
            "time during the run (all threads); CPU / wall well below 1 means the run waited for a core.\n";
+}
+
+const char* mallocName()
+{
+  // jemalloc exports its control interface, mallctl; glibc has no such symbol.
+  return ::dlsym(RTLD_DEFAULT, "mallctl") ? "jemalloc" : "glibc";
+}
+
+void printPeakMemory(std::ostream& out)
+{
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);  // ru_maxrss: KiB on Linux
+  char line[160];
+  std::snprintf(line, sizeof line, "Peak memory of the process so far: %.1f MiB resident (malloc: %s).\n",
+                static_cast<double>(u.ru_maxrss) / 1024.0, mallocName());
+  out << line;
 }
 
 void printPaperComparison(std::ostream& out, const std::vector<RunRecord>& runs)

@@ -50,6 +50,11 @@ struct RunTimes
 /// One row per run: wall, CPU and planner time over the repetitions, median [min-max]; times[k] is runs[k]'s.
 void printTimingTable(std::ostream& out, const std::vector<RunRecord>& runs, const std::vector<RunTimes>& times);
 
+/// The process's malloc: "jemalloc" when jemalloc serves it (CMakeLists.txt, OC_JEMALLOC), else "glibc".
+const char* mallocName();
+/// One line: the peak resident memory of the process so far (getrusage) and its malloc.
+void printPeakMemory(std::ostream& out);
+
 /// For maps named map1..map8: TWPS against A*SPT and A* in this run, next to the paper's figures,
 /// and whether each of the paper's three claims held. The time ratios are taken per repetition
 /// (times[k] belongs to runs[k]) and given as median [min-max]; a single repetition is flagged as noise.

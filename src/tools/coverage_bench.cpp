@@ -364,6 +364,8 @@ void printTables(const std::vector<oc::RunRecord>& runs, const std::vector<oc::b
   oc::bench::printPerBacktrackTable(std::cout, runs);
   std::cout << "\n## Times: wall, CPU and planner\n\n";
   oc::bench::printTimingTable(std::cout, runs, times);
+  std::cout << "\n";
+  oc::bench::printPeakMemory(std::cout);
   std::cout << "\n## Against the paper (ratios measured in this run)\n\n";
   oc::bench::printPaperComparison(std::cout, runs, times);
   std::ostringstream improvements;
