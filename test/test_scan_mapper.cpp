@@ -10,6 +10,9 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
+#include <sstream>
+#include <string>
 #include <tuple>
 
 namespace oc = online_coverage;
@@ -203,33 +206,39 @@ TEST(RangeLimit, WithoutALimitTheTreeIsOctoMapsInsertPointCloud)
   EXPECT_EQ(leaves(map.tree()), leaves(ref));
 }
 
+/// Scan s (0-39) of a robot that moves and turns in the square room [-1, 4] x [-1, 4], where a post of radius 0.3
+/// stands at (2.5, 1.5) in scans 10-24; every 11th beam is a no-return. Free space and walls reach their clamping
+/// bounds, and the post hits voxels that were clamped free.
+ocm::LaserScan roomWithPostScan(int s)
+{
+  const double x = 0.5 + 0.07 * (s % 10), y = 1.0 + 0.05 * (s / 10), yaw = 0.3 * s;
+  ocm::LaserScan scan = uniformScan(x, y, yaw, 8.0, 8.0, kPi);
+  for (std::size_t k = 0; k < scan.size(); ++k)
+  {
+    const double a = yaw + scan.angles[k], c = std::cos(a), d = std::sin(a);
+    double r = 8.0;
+    r = std::min(r, c > 0 ? (4.0 - x) / c : c < 0 ? (-1.0 - x) / c : r);
+    r = std::min(r, d > 0 ? (4.0 - y) / d : d < 0 ? (-1.0 - y) / d : r);
+    if (s >= 10 && s < 25)
+    {
+      const double px = 2.5 - x, py = 1.5 - y, along = px * c + py * d, across2 = px * px + py * py - along * along;
+      if (along > 0 && across2 < 0.09)
+        r = std::min(r, along - std::sqrt(0.09 - across2));
+    }
+    scan.ranges[k] = k % 11 == 0 ? 8.0 : r;  // some no-returns
+  }
+  return scan;
+}
+
 TEST(RangeLimit, SkippedClampedUpdatesLeaveOctoMapsTree)
 {
-  // 40 scans from a robot that moves and turns in a room where an obstacle stands for scans 10-24: free space and
-  // walls reach their clamping bounds (the ClampIndex then skips their updates), the obstacle hits voxels that
-  // were clamped free, and they are free again at the end. The tree must be insertPointCloud's, voxel for voxel, all
-  // the way.
+  // The ClampIndex skips the updates of voxels at their bounds: the tree must be insertPointCloud's, voxel for
+  // voxel, all the way, also where the post appears in clamped-free space and leaves again.
   ocm::OnlineMap map;
   octomap::OcTree ref(0.05);
   for (int s = 0; s < 40; ++s)
   {
-    const double x = 0.5 + 0.07 * (s % 10), y = 1.0 + 0.05 * (s / 10), yaw = 0.3 * s;
-    ocm::LaserScan scan = uniformScan(x, y, yaw, 8.0, 8.0, kPi);
-    for (std::size_t k = 0; k < scan.size(); ++k)
-    {
-      // A square room [-1, 4] x [-1, 4] and, in scans 10-24, a post at (2.5, 1.5) of radius 0.3.
-      const double a = yaw + scan.angles[k], c = std::cos(a), d = std::sin(a);
-      double r = 8.0;
-      r = std::min(r, c > 0 ? (4.0 - x) / c : c < 0 ? (-1.0 - x) / c : r);
-      r = std::min(r, d > 0 ? (4.0 - y) / d : d < 0 ? (-1.0 - y) / d : r);
-      if (s >= 10 && s < 25)
-      {
-        const double px = 2.5 - x, py = 1.5 - y, along = px * c + py * d, across2 = px * px + py * py - along * along;
-        if (along > 0 && across2 < 0.09)
-          r = std::min(r, along - std::sqrt(0.09 - across2));
-      }
-      scan.ranges[k] = k % 11 == 0 ? 8.0 : r;  // some no-returns
-    }
+    const ocm::LaserScan scan = roomWithPostScan(s);
     map.insertScan(scan);
     insertAsPointCloud(ref, scan);
     ASSERT_EQ(leaves(map.tree()), leaves(ref)) << "after scan " << s;
@@ -240,6 +249,51 @@ TEST(RangeLimit, SkippedClampedUpdatesLeaveOctoMapsTree)
   const octomap::OcTreeNode* post = map.tree().search(2.21, 1.5, 0.15);
   ASSERT_NE(post, nullptr);
   EXPECT_FALSE(map.tree().isNodeOccupied(post));
+}
+
+TEST(RangeLimit, TilesReadWithTheMapsHintsAreThoseOfTheTreeSearch)
+{
+  // The projection reads the voxels the ClampIndex knows at a bound from it, and searches only the z levels the
+  // tree's leaves cover (OnlineMap::hints()): every tile of the room must get the class the plain search gives,
+  // after every scan, the post's tiles included, and so in a map restored from the saved tree.
+  ocm::OnlineMap map;
+  const ocm::TileProjection projection(25, 25, Eigen::Vector2d(-1.0, -1.0), 0.2, 0.05);
+  std::size_t obstacles = 0, free_tiles = 0, post_seen = 0;
+  const auto expectSameClasses = [&](const ocm::OnlineMap& m, const std::string& when) {
+    for (int j = 0; j < 25; ++j)
+      for (int i = 0; i < 25; ++i)
+      {
+        const ocm::TileClass searched = projection.classify(m.tree(), i, j);
+        ASSERT_EQ(projection.classify(m.tree(), i, j, m.hints()), searched)
+            << "tile (" << i << ", " << j << ") " << when;
+        obstacles += searched == ocm::TileClass::kObstacle ? 1 : 0;
+        free_tiles += searched == ocm::TileClass::kFree ? 1 : 0;
+      }
+  };
+  for (int s = 0; s < 40; ++s)
+  {
+    map.insertScan(roomWithPostScan(s));
+    expectSameClasses(map, "after scan " + std::to_string(s));
+    post_seen += projection.classify(map.tree(), 16, 12, map.hints()) == ocm::TileClass::kObstacle ? 1 : 0;
+  }
+  EXPECT_GT(obstacles, 0u);
+  EXPECT_GT(free_tiles, 0u);
+  EXPECT_GT(post_seen, 0u) << "the post's tile (2.2-2.4, 1.4-1.6) never classified an obstacle";
+  EXPECT_GT(map.clampIndex().pages(), 0u) << "the ClampIndex knows no voxel: the test does not exercise it";
+  const ocm::TreeHints hints = map.hints();
+  EXPECT_EQ(hints.z_lo, hints.z_hi) << "a planar scan fills one z level";
+  // A restored tree: no ClampIndex, and the z levels read from its leaves.
+  std::stringstream bytes;
+  ASSERT_TRUE(map.tree().writeBinaryConst(bytes));
+  auto copy = std::make_unique<octomap::OcTree>(0.05);
+  ASSERT_TRUE(copy->readBinary(bytes));
+  ocm::OnlineMap restored;
+  restored.restoreTree(std::move(copy));
+  EXPECT_LE(restored.hints().z_lo, hints.z_lo);
+  EXPECT_GE(restored.hints().z_hi, hints.z_hi);
+  expectSameClasses(restored, "in the restored map");
+  restored.insertScan(roomWithPostScan(12));  // the post again, into the restored tree
+  expectSameClasses(restored, "after a scan into the restored map");
 }
 
 TEST(ClampIndex, RemembersStatesPerVoxelAcrossPages)

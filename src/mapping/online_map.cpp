@@ -1,5 +1,7 @@
 #include <online_coverage/mapping/online_map.h>
 
+#include "octree_access.h"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -280,11 +282,15 @@ void OnlineMap::refreshMemory(bool force)
 
 std::vector<octomap::OcTreeKey> OnlineMap::takeChangedKeys()
 {
+  octomap::KeyBoolMap& changed = octree_access::changedKeys(*tree_);
   std::vector<octomap::OcTreeKey> keys;
-  keys.reserve(tree_->numChangesDetected());
-  for (auto it = tree_->changedKeysBegin(); it != tree_->changedKeysEnd(); ++it)
-    keys.push_back(it->first);
-  tree_->resetChangeDetection();
+  keys.reserve(changed.size());
+  for (const auto& k : changed)
+    keys.push_back(k.first);
+  // Not resetChangeDetection(): it clears the map, whose buckets stay as many as the most changes a scan ever
+  // made (the first scans: thousands), and clear() walks them all, in every later scan (perf: 3-6 % of a laser
+  // run). A fresh map starts small. The keys are the same; their order was the hash map's and is not used.
+  octomap::KeyBoolMap().swap(changed);
   return keys;
 }
 
@@ -313,6 +319,15 @@ void OnlineMap::restoreTree(std::unique_ptr<octomap::OcTree> tree)
   tree->resetChangeDetection();
   tree_ = std::move(tree);
   clamped_.clear();  // it described the old tree
+  // The z keys its leaves cover: a leaf at depth d spans 2^(16 - d) keys around the key the iterator gives.
+  z_lo_ = 65536;
+  z_hi_ = 0;
+  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it)
+  {
+    const unsigned z = it.getKey()[2], half = 1u << (tree_->getTreeDepth() - it.getDepth());
+    z_lo_ = std::min(z_lo_, z > half ? z - half : 0u);
+    z_hi_ = std::max(z_hi_, std::min(z + half, 65535u));
+  }
 }
 
 }  // namespace mapping

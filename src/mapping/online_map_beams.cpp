@@ -4,12 +4,15 @@
 
 #include <online_coverage/mapping/planar_ray.h>
 
+#include "octree_access.h"
+
 #include <algorithm>
 
 namespace online_coverage
 {
 namespace mapping
 {
+
 // The per-key marks of a scan, called once per voxel a beam passes (inline: only castBeams calls them).
 
 inline bool OnlineMap::markFree(const octomap::OcTreeKey& k)
@@ -179,30 +182,40 @@ void OnlineMap::castBeams(const octomap::point3d& origin, InsertStats& st)
 void OnlineMap::updateTree()
 {
   // OctoMap's rule: a voxel that holds a hit of this scan is not also cleared by it. An update towards the
-  // bound a voxel is at changes nothing (updateNode's own early abort): the ClampIndex skips it unsearched.
+  // bound a voxel is at changes nothing (updateNode's own early abort): the ClampIndex skips it unsearched, and
+  // the others are updated without that search (octree_access::updateUnsearched).
   touched_.clear();
   const float min_log = tree_->getClampingThresMinLog(), max_log = tree_->getClampingThresMaxLog();
+  const float miss = tree_->getProbMissLog(), hit = tree_->getProbHitLog();
+  // The z keys of the updates bound those the tree's leaves cover: a leaf is an updated voxel, a copy made by
+  // expanding a pruned parent (at its z), or a parent pruned from 8 such children.
+  const auto cover = [this](const octomap::OcTreeKey& k) {
+    z_lo_ = std::min<unsigned>(z_lo_, k[2]);
+    z_hi_ = std::max<unsigned>(z_hi_, k[2]);
+  };
   for (const octomap::OcTreeKey& k : free_list_)
     if (!isHit(k))
     {
       touched_.push_back(k);
+      cover(k);
       if (clamped_.get(k) == ClampIndex::kAtMin)
       {
         ++skipped_updates_;
         continue;
       }
-      const octomap::OcTreeNode* n = tree_->updateNode(k, false, /*lazy_eval=*/false);
+      const octomap::OcTreeNode* n = octree_access::updateUnsearched(*tree_, k, miss);
       clamped_.set(k, n && n->getLogOdds() <= min_log ? ClampIndex::kAtMin : ClampIndex::kUnknown);
     }
   for (const octomap::OcTreeKey& k : hit_list_)
   {
     touched_.push_back(k);  // lastRayKeys(): every voxel this scan touched
+    cover(k);
     if (clamped_.get(k) == ClampIndex::kAtMax)
     {
       ++skipped_updates_;
       continue;
     }
-    const octomap::OcTreeNode* n = tree_->updateNode(k, true, /*lazy_eval=*/false);
+    const octomap::OcTreeNode* n = octree_access::updateUnsearched(*tree_, k, hit);
     clamped_.set(k, n && n->getLogOdds() >= max_log ? ClampIndex::kAtMax : ClampIndex::kUnknown);
   }
 }

@@ -197,7 +197,7 @@ SenseResult ScanMapper::apply(const InsertStats& ins, double insert_seconds, Cov
     followGrid(model);
   if (config_.confirm_scans > 0)
     countHits();
-  const auto changes = projection_.update(map_.tree(), keys);
+  const auto changes = projection_.update(map_.tree(), keys, map_.hints());
   stats_.tile_changes += changes.size();
   for (const TileProjection::Change& c : changes)
   {

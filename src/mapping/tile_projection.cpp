@@ -1,5 +1,7 @@
 #include <online_coverage/mapping/tile_projection.h>
 
+#include <online_coverage/mapping/online_map.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -208,7 +210,7 @@ TileClass TileProjection::decide(int occupied, int free_cells, int cells) const
   return free_cells >= needed ? TileClass::kFree : TileClass::kUnknown;
 }
 
-TileClass TileProjection::classify(const octomap::OcTree& tree, int i, int j) const
+TileClass TileProjection::classify(const octomap::OcTree& tree, int i, int j, const TreeHints& hints) const
 {
   if (kz_lo_ > kz_hi_ || ox_lo_[i] == kNone || oy_lo_[j] == kNone)
     return TileClass::kUnknown;
@@ -221,9 +223,18 @@ TileClass TileProjection::classify(const octomap::OcTree& tree, int i, int j) co
       if (!centred && config_.obstacle_rule == ObstacleRule::kCentre)
         continue;
       bool known_free = false;
-      for (unsigned kz = kz_lo_; kz <= kz_hi_; ++kz)
+      for (unsigned kz = std::max(kz_lo_, hints.z_lo), kz_end = std::min(kz_hi_, hints.z_hi); kz <= kz_end; ++kz)
       {
-        const octomap::OcTreeNode* node = tree.search(octomap::OcTreeKey(kx, ky, kz));
+        const octomap::OcTreeKey key(kx, ky, kz);
+        const ClampIndex::State bound = hints.clamp ? hints.clamp->get(key) : ClampIndex::kUnknown;
+        if (bound == ClampIndex::kAtMax)
+          return TileClass::kObstacle;
+        if (bound == ClampIndex::kAtMin)
+        {
+          known_free = true;
+          continue;
+        }
+        const octomap::OcTreeNode* node = tree.search(key);
         if (!node)
           continue;
         if (tree.isNodeOccupied(node))
@@ -286,7 +297,8 @@ bool TileProjection::clearlyFree(const octomap::OcTree& tree, int i, int j, floa
 }
 
 std::vector<TileProjection::Change> TileProjection::update(const octomap::OcTree& tree,
-                                                           const std::vector<octomap::OcTreeKey>& changed)
+                                                           const std::vector<octomap::OcTreeKey>& changed,
+                                                           const TreeHints& hints)
 {
   std::vector<Change> out;
   if (++generation_ == 0)
@@ -315,7 +327,7 @@ std::vector<TileProjection::Change> TileProjection::update(const octomap::OcTree
   std::sort(dirty_.begin(), dirty_.end());  // deterministic order of the changes
   for (const int index : dirty_)
   {
-    const TileClass c = classify(tree, index % cols_, index / cols_);
+    const TileClass c = classify(tree, index % cols_, index / cols_, hints);
     if (c != classes_[index])
     {
       out.push_back({ index, classes_[index], c });

@@ -3,6 +3,7 @@
 
 #include <online_coverage/mapping/laser_scanner.h>
 #include <online_coverage/mapping/range_noise.h>
+#include <online_coverage/mapping/tile_projection.h>
 
 #include <octomap/OcTree.h>
 
@@ -239,6 +240,10 @@ public:
   double hitOffset() const { return config_.hit_offset + noiseOffset(); }
   /// [m] a range noise estimate below this gives no offset.
   static constexpr double kNoNoise = 1e-3;
+  /// Which voxels of tree() sit at a clamping bound (valid with tree(); cleared when the tree is replaced).
+  const ClampIndex& clampIndex() const { return clamped_; }
+  /// What the map knows of tree() for the tile projection: its ClampIndex and the z keys its nodes cover.
+  TreeHints hints() const { return { &clamped_, z_lo_, z_hi_ }; }
   /// The ClampIndex's memory [bytes] (not part of memoryBytes(), which is the tree's).
   std::size_t clampIndexBytes() const { return clamped_.bytes(); }
 
@@ -305,7 +310,8 @@ private:
   octomap::KeySet free_keys_, hit_keys_;
   std::vector<octomap::OcTreeKey> free_list_, hit_list_, touched_;
   RangeNoiseEstimator noise_;
-  ClampIndex clamped_;  //!< the voxels at a clamping bound (see ClampIndex); cleared with the tree
+  unsigned z_lo_ = 65536, z_hi_ = 0;  //!< the z keys the tree's leaves cover (none: lo > hi); see hints()
+  ClampIndex clamped_;                //!< the voxels at a clamping bound (see ClampIndex); cleared with the tree
   std::size_t skipped_updates_ = 0;
   std::size_t voted_free_ = 0;
   octomap::KeyRay ray_;

@@ -106,6 +106,16 @@ struct ProjectionConfig
  * searching the tree over their footprint; fullProjection() classifies every tile from scratch by one
  * pass over the tree's leaves in the grid's bounding box. Both give the same classes (tested).
  */
+class ClampIndex;  // online_map.h
+
+/// What an OnlineMap knows of its tree that spares the projection searches (OnlineMap::hints()); the classes are
+/// the same with and without (tested).
+struct TreeHints
+{
+  const ClampIndex* clamp = nullptr;  //!< the voxels at a clamping bound, read instead of searched; null: none
+  unsigned z_lo = 0, z_hi = 65535;    //!< no node of the tree covers a z key outside [z_lo, z_hi]
+};
+
 class TileProjection
 {
 public:
@@ -128,13 +138,18 @@ public:
   };
 
   /// Re-classifies the tiles holding a changed key; @return the tiles whose class changed.
-  std::vector<Change> update(const octomap::OcTree& tree, const std::vector<octomap::OcTreeKey>& changed);
+  /// @param hints what the map knows of `tree` (OnlineMap::hints()): see classify()
+  std::vector<Change> update(const octomap::OcTree& tree, const std::vector<octomap::OcTreeKey>& changed,
+                             const TreeHints& hints = {});
 
   /// Classifies every tile from scratch (does not change the incremental state).
   std::vector<TileClass> fullProjection(const octomap::OcTree& tree) const;
 
-  /// Classifies one tile by searching the tree.
-  TileClass classify(const octomap::OcTree& tree, int i, int j) const;
+  /// Classifies one tile by searching the tree. With the map's hints, a voxel the ClampIndex knows at a clamping
+  /// bound is read from it (at the lower bound free, at the upper occupied: the bounds lie on either side of the
+  /// occupancy threshold) instead of searched from the root, and z levels that hold no node are not searched (a
+  /// planar laser fills one of the band's ten); the class is the same (tested).
+  TileClass classify(const octomap::OcTree& tree, int i, int j, const TreeHints& hints = {}) const;
 
   /// The key box of tile (i, j): the cells overlapping it (tilesOf's inverse), in the band; false when it has none.
   bool keyBox(int i, int j, octomap::OcTreeKey& lo, octomap::OcTreeKey& hi) const;
