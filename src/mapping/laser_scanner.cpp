@@ -66,22 +66,31 @@ RayCastGrid::RayCastGrid(const GroundTruth& truth)
 {
   if (width_ <= 0 || height_ <= 0 || !(resolution_ > 0.0))
     throw std::invalid_argument("laser: the ground truth has no occupancy image to cast rays against");
-  blocked_.assign(static_cast<std::size_t>(width_) * height_, 1);
+  blocked_.assign(static_cast<std::size_t>(width_ + 2) * static_cast<std::size_t>(height_ + 2), 1);
   for (int r = 0; r < height_; ++r)
   {
     const int image_row = height_ - 1 - r;  // image row 0 is the north
     for (int c = 0; c < width_; ++c)
-      blocked_[static_cast<std::size_t>(r) * width_ + c] = truth.image.isFree(c, image_row) ? 0 : 1;
+      blocked_[paddedIndex(c, r)] = truth.image.isFree(c, image_row) ? 0 : 1;
   }
+}
+
+void RayCastGrid::pad(const std::vector<std::uint8_t>& unpadded)
+{
+  blocked_.assign(static_cast<std::size_t>(width_ + 2) * static_cast<std::size_t>(height_ + 2), 1);
+  for (int r = 0; r < height_; ++r)
+    for (int c = 0; c < width_; ++c)
+      blocked_[paddedIndex(c, r)] = unpadded[static_cast<std::size_t>(r) * width_ + c] != 0 ? 1 : 0;
 }
 
 RayCastGrid::RayCastGrid(int width, int height, double resolution, const Eigen::Vector2d& origin,
                          std::vector<std::uint8_t> blocked)
-  : width_(width), height_(height), resolution_(resolution), origin_(origin), blocked_(std::move(blocked))
+  : width_(width), height_(height), resolution_(resolution), origin_(origin)
 {
   if (width_ <= 0 || height_ <= 0 || !(resolution_ > 0.0) ||
-      blocked_.size() != static_cast<std::size_t>(width_) * height_)
+      blocked.size() != static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_))
     throw std::invalid_argument("laser: ray-cast grid size does not match its bitmap");
+  pad(blocked);
 }
 
 bool RayCastGrid::inside(double x, double y) const
@@ -114,24 +123,27 @@ double RayCastGrid::castRay(double x, double y, double angle, double max_range) 
   const double t_delta_c = dx != 0 ? 1.0 / std::abs(dx) : kInf;
   const double t_delta_r = dy != 0 ? 1.0 / std::abs(dy) : kInf;
   const double t_end = max_range / resolution_;  // [pixels]
+  // (c, r) is on the grid: the walk moves an index into the padded bitmap, whose ring stops it at the border.
+  const std::ptrdiff_t step_at_c = step_c, step_at_r = step_r * static_cast<std::ptrdiff_t>(width_ + 2);
+  const std::uint8_t* at = blocked_.data() + paddedIndex(c, r);
   while (true)
   {
     double t;
     if (t_max_c < t_max_r)
     {
       t = t_max_c;
-      c += step_c;
+      at += step_at_c;
       t_max_c += t_delta_c;
     }
     else
     {
       t = t_max_r;
-      r += step_r;
+      at += step_at_r;
       t_max_r += t_delta_r;
     }
     if (t > t_end)
       return kInf;
-    if (blockedPixel(c, r))
+    if (*at != 0)
       return t * resolution_;
   }
 }

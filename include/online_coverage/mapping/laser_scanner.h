@@ -91,15 +91,23 @@ public:
   const Eigen::Vector2d& origin() const { return origin_; }
 
 private:
+  /// The index of pixel (c, r) in blocked_, for -1 <= c <= width, -1 <= r <= height.
+  std::size_t paddedIndex(int c, int r) const
+  {
+    return static_cast<std::size_t>(r + 1) * static_cast<std::size_t>(width_ + 2) + static_cast<std::size_t>(c + 1);
+  }
   bool blockedPixel(int c, int r) const
   {
-    return c < 0 || r < 0 || c >= width_ || r >= height_ || blocked_[static_cast<std::size_t>(r) * width_ + c] != 0;
+    return c < 0 || r < 0 || c >= width_ || r >= height_ || blocked_[paddedIndex(c, r)] != 0;
   }
+  void pad(const std::vector<std::uint8_t>& unpadded);
 
   int width_ = 0;
   int height_ = 0;
   double resolution_ = 0.0;
   Eigen::Vector2d origin_{ 0, 0 };
+  /// (width + 2) x (height + 2), row-major from the south-west: the grid inside a ring of blocked pixels, so
+  /// that castRay's walk needs no bounds check (a ray leaving the grid stops on the ring, as it stopped outside).
   std::vector<std::uint8_t> blocked_;
 };
 
