@@ -12,7 +12,6 @@ namespace online_coverage
 {
 namespace mapping
 {
-
 // The per-key marks of a scan, called once per voxel a beam passes (inline: only castBeams calls them).
 
 inline bool OnlineMap::markFree(const octomap::OcTreeKey& k)

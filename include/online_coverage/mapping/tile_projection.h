@@ -82,6 +82,16 @@ struct ProjectionConfig
   void validate() const;
 };
 
+class ClampIndex;  // online_map.h
+
+/// What an OnlineMap knows of its tree that spares the projection searches (OnlineMap::hints()); the classes are
+/// the same with and without (tested).
+struct TreeHints
+{
+  const ClampIndex* clamp = nullptr;  //!< the voxels at a clamping bound, read instead of searched; null: none
+  unsigned z_lo = 0, z_hi = 65535;    //!< no leaf of the tree covers a z key outside [z_lo, z_hi]
+};
+
 /**
  * Projects an OcTree onto a grid of tiles.
  *
@@ -106,16 +116,6 @@ struct ProjectionConfig
  * searching the tree over their footprint; fullProjection() classifies every tile from scratch by one
  * pass over the tree's leaves in the grid's bounding box. Both give the same classes (tested).
  */
-class ClampIndex;  // online_map.h
-
-/// What an OnlineMap knows of its tree that spares the projection searches (OnlineMap::hints()); the classes are
-/// the same with and without (tested).
-struct TreeHints
-{
-  const ClampIndex* clamp = nullptr;  //!< the voxels at a clamping bound, read instead of searched; null: none
-  unsigned z_lo = 0, z_hi = 65535;    //!< no node of the tree covers a z key outside [z_lo, z_hi]
-};
-
 class TileProjection
 {
 public:
