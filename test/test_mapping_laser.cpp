@@ -138,6 +138,26 @@ TEST(Laser, ScanRangesFramesAndNoReturn)
   EXPECT_EQ(laser.raysCast(), 4u);
 }
 
+TEST(Laser, ScansAreThoseOfEachPoseWhateverCameBefore)
+{
+  // The laser keeps its beams' directions while the yaw stays: a scan must not depend on the poses before it.
+  ocm::LaserConfig c;
+  c.beams = 90;
+  ocm::SimulatedLaser laser(room({ 70 }), c);
+  const std::vector<oc::Pose2D> poses = {
+    { 1.1, 0.5, 0.0 }, { 0.9, 0.7, 0.0 }, { 0.9, 0.7, 0.5 }, { 1.1, 0.5, 0.5 }, { 1.1, 0.5, 0.0 }
+  };
+  for (std::size_t k = 0; k < poses.size(); ++k)
+  {
+    ocm::SimulatedLaser fresh(room({ 70 }), c);
+    EXPECT_EQ(laser.scan(poses[k]).ranges, fresh.scan(poses[k]).ranges) << "pose " << k;
+    // ... and the same with the other overload the grid offers (a direction instead of an angle)
+    const double a = poses[k].yaw + c.beamAngle(5);
+    EXPECT_EQ(laser.grid().castRay(poses[k].x, poses[k].y, a, c.max_range),
+              laser.grid().castRay(poses[k].x, poses[k].y, Eigen::Vector2d(std::cos(a), std::sin(a)), c.max_range));
+  }
+}
+
 TEST(Laser, NoiseIsSeededAndBounded)
 {
   ocm::LaserConfig c;

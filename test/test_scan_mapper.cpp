@@ -296,6 +296,27 @@ TEST(RangeLimit, TilesReadWithTheMapsHintsAreThoseOfTheTreeSearch)
   expectSameClasses(restored, "after a scan into the restored map");
 }
 
+TEST(RangeLimit, ScansWithTheSameYawAndOtherAnglesAreInsertedAlongTheirOwnBeams)
+{
+  // The map keeps its beams' directions while the yaw and the angles stay: a scan with the same yaw but other
+  // beam angles (another laser on the robot, a changed field of view) must be inserted along its own beams.
+  ocm::OnlineMap map;
+  octomap::OcTree ref(0.05);
+  std::vector<ocm::LaserScan> scans = { uniformScan(1.0, 1.0, 0.4, 2.0, 8.0, 0.5),
+                                        uniformScan(1.0, 1.0, 0.4, 2.0, 8.0, 0.5),
+                                        uniformScan(1.0, 1.0, 0.4, 2.5, 8.0, 1.5),
+                                        uniformScan(1.0, 1.0, 0.4, 2.5, 8.0, 1.5),
+                                        uniformScan(1.0, 1.0, 1.9, 2.5, 8.0, 1.5) };
+  for (double& a : scans[3].angles)
+    a += 0.7;  // as many beams as scan 2, each turned by 40 degrees
+  for (std::size_t s = 0; s < scans.size(); ++s)
+  {
+    map.insertScan(scans[s]);
+    insertAsPointCloud(ref, scans[s]);
+    ASSERT_EQ(leaves(map.tree()), leaves(ref)) << "after scan " << s;
+  }
+}
+
 TEST(ClampIndex, RemembersStatesPerVoxelAcrossPages)
 {
   ocm::ClampIndex index;

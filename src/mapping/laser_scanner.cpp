@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -109,6 +110,11 @@ bool RayCastGrid::blocked(double x, double y) const
 
 double RayCastGrid::castRay(double x, double y, double angle, double max_range) const
 {
+  return castRay(x, y, Eigen::Vector2d(std::cos(angle), std::sin(angle)), max_range);
+}
+
+double RayCastGrid::castRay(double x, double y, const Eigen::Vector2d& direction, double max_range) const
+{
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const double px = (x - origin_.x()) / resolution_, py = (y - origin_.y()) / resolution_;
   if (!std::isfinite(px) || !std::isfinite(py))
@@ -116,7 +122,7 @@ double RayCastGrid::castRay(double x, double y, double angle, double max_range) 
   int c = static_cast<int>(std::floor(px)), r = static_cast<int>(std::floor(py));
   if (blockedPixel(c, r))
     return 0.0;
-  const double dx = std::cos(angle), dy = std::sin(angle);
+  const double dx = direction.x(), dy = direction.y();
   const int step_c = dx > 0 ? 1 : -1, step_r = dy > 0 ? 1 : -1;
   double t_max_c = dx > 0 ? (c + 1 - px) / dx : (dx < 0 ? (px - c) / -dx : kInf);
   double t_max_r = dy > 0 ? (r + 1 - py) / dy : (dy < 0 ? (py - r) / -dy : kInf);
@@ -177,12 +183,26 @@ LaserScan SimulatedLaser::cast(const Pose2D& pose, const ObstacleSnapshot* dynam
   s.max_range = config_.max_range;
   s.angles = angles_;
   s.ranges.resize(angles_.size());
+  // Without angular noise each beam's direction depends on the yaw alone, which a robot on a lane keeps: the
+  // sines and cosines are computed again only when it changes (bit for bit; the same inputs, the same values).
+  const bool noiseless = config_.angular_noise == 0.0;
+  if (noiseless && (directions_.empty() || std::memcmp(&directions_yaw_, &pose.yaw, sizeof(double)) != 0))
+  {
+    directions_yaw_ = pose.yaw;
+    directions_.resize(angles_.size());
+    for (std::size_t k = 0; k < angles_.size(); ++k)
+    {
+      const double a = pose.yaw + angles_[k];
+      directions_[k] = Eigen::Vector2d(std::cos(a), std::sin(a));
+    }
+  }
   for (std::size_t k = 0; k < angles_.size(); ++k)
   {
     double a = pose.yaw + angles_[k];
-    if (config_.angular_noise > 0.0)
+    if (!noiseless)
       a += config_.angular_noise * unit_(rng_);
-    double range = grid_.castRay(pose.x, pose.y, a, config_.max_range);
+    double range = noiseless ? grid_.castRay(pose.x, pose.y, directions_[k], config_.max_range)
+                             : grid_.castRay(pose.x, pose.y, a, config_.max_range);
     if (dynamic)  // the static map's path stays one branch per beam
       range = std::min(range, dynamic->castRay(pose.x, pose.y, a, std::min(range, config_.max_range)));
     if (std::isfinite(range))

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -112,12 +113,24 @@ InsertStats OnlineMap::insertScan(const LaserScan& scan)
   }
   const octomap::point3d origin(static_cast<float>(scan.pose.x), static_cast<float>(scan.pose.y),
                                 static_cast<float>(scan.mount_height));
-  // Each beam's direction in the map frame, once: for the noise estimate and for the end points.
-  directions_.resize(scan.ranges.size());
-  for (std::size_t k = 0; k < scan.ranges.size(); ++k)
+  // Each beam's direction in the map frame, once: for the noise estimate and for the end points. A robot on a
+  // lane keeps its heading from scan to scan, so they are computed again only when the yaw or the beam angles
+  // change (compared bit for bit: the same inputs give the same sines and cosines; they were 5 % of a laser run).
+  const auto same_bits = [](const double* a, const double* b, std::size_t n) {
+    return std::memcmp(a, b, n * sizeof(double)) == 0;
+  };
+  if (directions_.size() != scan.ranges.size() || direction_angles_.size() != scan.angles.size() ||
+      !same_bits(&direction_yaw_, &scan.pose.yaw, 1) ||
+      !same_bits(direction_angles_.data(), scan.angles.data(), scan.angles.size()))
   {
-    const double a = scan.pose.yaw + scan.angles[k];
-    directions_[k] = Eigen::Vector2d(std::cos(a), std::sin(a));
+    direction_yaw_ = scan.pose.yaw;
+    direction_angles_ = scan.angles;
+    directions_.resize(scan.ranges.size());
+    for (std::size_t k = 0; k < scan.ranges.size(); ++k)
+    {
+      const double a = scan.pose.yaw + scan.angles[k];
+      directions_[k] = Eigen::Vector2d(std::cos(a), std::sin(a));
+    }
   }
   if (config_.noise_offset > 0.0)
     noise_.add(scan, directions_);

@@ -84,6 +84,8 @@ public:
    * @param angle map-frame direction [rad]; @param max_range [m]
    */
   double castRay(double x, double y, double angle, double max_range) const;
+  /// The same along a direction given as (cos(angle), sin(angle)), computed by the caller.
+  double castRay(double x, double y, const Eigen::Vector2d& direction, double max_range) const;
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -145,6 +147,8 @@ private:
   std::mt19937 rng_;
   std::normal_distribution<double> unit_{ 0.0, 1.0 };
   std::vector<double> angles_;
+  double directions_yaw_ = 0.0;              //!< the yaw directions_ was computed for (none while it is empty)
+  std::vector<Eigen::Vector2d> directions_;  //!< each beam's map-frame direction at that yaw, without noise
   std::size_t rays_ = 0;
 };
 

@@ -284,7 +284,9 @@ private:
   void updateTree();
 
   std::vector<Beam> beams_;                  //!< scratch: the valid beams of a scan
-  std::vector<Eigen::Vector2d> directions_;  //!< scratch: each beam's direction (cos, sin) in the map frame
+  std::vector<Eigen::Vector2d> directions_;  //!< each beam's direction (cos, sin) in the map frame, for:
+  double direction_yaw_ = 0.0;               //!< the scan yaw and
+  std::vector<double> direction_angles_;     //!< the beam angles they were computed from
   /// Marks a key of this scan in marks_ (the window) or the key sets; @return false when it was marked before.
   bool markFree(const octomap::OcTreeKey& k);
   bool markHit(const octomap::OcTreeKey& k);
