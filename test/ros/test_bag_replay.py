@@ -24,7 +24,7 @@ import rospy
 from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import OccupancyGrid
 from online_coverage.msg import CoverageStatus
-from rosgraph_msgs.msg import Clock
+from rosgraph_msgs.msg import Clock, Log
 from std_srvs.srv import Trigger
 from tf2_msgs.msg import TFMessage
 
@@ -40,6 +40,8 @@ class BagReplay(unittest.TestCase):
         cls.tiles = None
         cls.poses = []
         cls.clock = None
+        cls.jumps = 0  # tf2 listeners that logged the clock's jump back (the nodelet's, in run 2)
+        rospy.Subscriber("/rosout", Log, cls.on_log)
         rospy.Subscriber("/coverage/status", CoverageStatus, cls.on_status)
         rospy.Subscriber("/coverage/tiles", OccupancyGrid, cls.on_tiles)
         rospy.Subscriber("/tf", TFMessage, cls.on_tf)
@@ -63,6 +65,12 @@ class BagReplay(unittest.TestCase):
             for t in msg.transforms:
                 if t.child_frame_id == "base_link":
                     cls.poses.append((t.transform.translation.x, t.transform.translation.y))
+
+    @classmethod
+    def on_log(cls, msg):
+        if "jump back in time" in msg.msg:  # tf2_ros::TransformListener: "Detected jump back in time ..."
+            with cls.lock:
+                cls.jumps += 1
 
     @classmethod
     def on_clock(cls, msg):
@@ -99,6 +107,8 @@ class BagReplay(unittest.TestCase):
         bag.launch has no such past."""
         with rosbag.Bag(bag) as b:
             start = rospy.Time.from_sec(b.get_start_time()) - rospy.Duration(0.5)
+        with self.lock:
+            jumps = self.jumps
         for _ in range(10):
             self.clock_pub.publish(Clock(start))
             time.sleep(0.02)
@@ -108,6 +118,17 @@ class BagReplay(unittest.TestCase):
         marker.child_frame_id = "replay_rewind"
         marker.transform.rotation.w = 1.0
         self.tf_pub.publish(TFMessage([marker]))
+        # A fixed wait was not always enough on a loaded machine (CI: the second run once inserted 149 of its
+        # 150 scans, none waiting): wait until the nodelet's listener says it cleared its buffer (its warning
+        # on /rosout), then a little more; at most 15 s, then go on as before.
+        end = time.time() + 15.0
+        cleared = False
+        while not cleared and time.time() < end and not rospy.is_shutdown():
+            time.sleep(0.05)
+            with self.lock:
+                cleared = self.jumps > jumps
+        sys.stderr.write("rewind: the nodelet's tf listener %s\n"
+                         % ("cleared its buffer" if cleared else "said nothing in 15 s"))
         time.sleep(0.5)
 
     def replay(self, run):
