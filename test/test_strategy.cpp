@@ -299,6 +299,68 @@ TEST(Strategy, LaneOrderFollowsTheLongerSensedRun)
   EXPECT_EQ(oc::chooseLaneOrder(covered, { 3, 1 }, tuning), oc::kEastWestLanes);
 }
 
+TEST(Strategy, LaneOrderOfALargeSensedAreaHasFewerLanes)
+{
+  const oc::AdaptiveTuning tuning;
+  ASSERT_EQ(tuning.lane_fill_min, 32u);
+  // A one-tile corridor, 6 tiles long, north into a room 20 wide and 4 deep: 86 sensed free tiles. Through the
+  // start, the run north-south (9) is longer than east-west (0): the run rule says north-south. But the area
+  // lies in 10 east-west lanes (6 corridor rows, 4 room rows) against 20 north-south ones: east-west.
+  const oc::CoverageModel room = modelFrom({ "######################",  //
+                                             "#....................#",  //
+                                             "#....................#",  //
+                                             "#....................#",  //
+                                             "#....................#",  //
+                                             "##########.###########",  //
+                                             "##########.###########",  //
+                                             "##########.###########",  //
+                                             "##########.###########",  //
+                                             "##########.###########",  //
+                                             "##########.###########",  //
+                                             "######################" });
+  const Tile start{ 10, 1 };
+  EXPECT_EQ(oc::chooseLaneOrder(room, start, tuning), oc::kEastWestLanes);
+  // Disabled, or with a larger minimum than the area, the run rule decides.
+  oc::AdaptiveTuning runs_only = tuning;
+  runs_only.lane_fill_tiles = 0;
+  EXPECT_EQ(oc::chooseLaneOrder(room, start, runs_only), oc::kNorthSouthLanes);
+  oc::AdaptiveTuning larger_min = tuning;
+  larger_min.lane_fill_min = 87;
+  larger_min.lane_fill_tiles = 500;
+  EXPECT_EQ(oc::chooseLaneOrder(room, start, larger_min), oc::kNorthSouthLanes);
+  larger_min.lane_fill_min = 86;
+  EXPECT_EQ(oc::chooseLaneOrder(room, start, larger_min), oc::kEastWestLanes);
+  // Counted breadth first up to lane_fill_tiles: the first 12 tiles are the corridor's 6 and 6 room tiles at
+  // its mouth, in 3 north-south lanes against 9 east-west ones: north-south.
+  oc::AdaptiveTuning few = tuning;
+  few.lane_fill_tiles = 12;
+  few.lane_fill_min = 12;
+  EXPECT_EQ(oc::chooseLaneOrder(room, start, few), oc::kNorthSouthLanes);
+  // Unsensed and covered tiles are not in the area. A shorter corridor into a room whose west part is covered
+  // and east part unsensed: the free area is the corridor and one room column, 6 tiles in one north-south lane
+  // (6 east-west). Counting the covered tiles too would make it 6 east-west lanes against 10: east-west.
+  const oc::CoverageModel half = modelFrom({ "######################",  //
+                                             "#ccccccccc.??????????#",  //
+                                             "#ccccccccc.??????????#",  //
+                                             "#ccccccccc.??????????#",  //
+                                             "#ccccccccc.??????????#",  //
+                                             "##########.###########",  //
+                                             "##########.###########",  //
+                                             "######################" });
+  oc::AdaptiveTuning small_min = tuning;
+  small_min.lane_fill_min = 4;
+  EXPECT_EQ(oc::chooseLaneOrder(half, start, small_min), oc::kNorthSouthLanes);
+  // A square area is a tie (as many lanes each way): north-south, Algorithm 1's order.
+  const oc::CoverageModel square =
+      modelFrom({ "########", "#......#", "#......#", "#......#", "#......#", "#......#", "#......#", "########" });
+  small_min.lane_fill_min = 32;
+  EXPECT_EQ(oc::chooseLaneOrder(square, { 3, 3 }, small_min), oc::kNorthSouthLanes);
+  // 7 wide and 6 tall: fewer east-west lanes.
+  const oc::CoverageModel wide = modelFrom(
+      { "#########", "#.......#", "#.......#", "#.......#", "#.......#", "#.......#", "#.......#", "#########" });
+  EXPECT_EQ(oc::chooseLaneOrder(wide, { 3, 3 }, small_min), oc::kEastWestLanes);
+}
+
 TEST(Strategy, AdaptiveMoveCoversAClosedSidePocketFirst)
 {
   const oc::AdaptiveTuning tuning;

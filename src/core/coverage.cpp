@@ -66,7 +66,7 @@ void OnlineCoverage::start(const Tile& s)
 void OnlineCoverage::beginRegion()
 {
   if (options_.strategy == Strategy::kAdaptive)
-    lane_order_ = chooseLaneOrder(model_, robot_, options_.tuning);
+    lane_order_ = lane_chooser_.choose(model_, robot_, options_.tuning);
 }
 
 std::optional<Tile> OnlineCoverage::nextMove() const

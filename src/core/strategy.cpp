@@ -77,6 +77,12 @@ bool fillPocket(const CoverageModel& model, const std::vector<Tile>& seeds, cons
 
 LaneOrder chooseLaneOrder(const CoverageModel& model, const Tile& start, const AdaptiveTuning& tuning)
 {
+  LaneChooser chooser;
+  return chooser.choose(model, start, tuning);
+}
+
+LaneOrder LaneChooser::choose(const CoverageModel& model, const Tile& start, const AdaptiveTuning& tuning)
+{
   constexpr int kLimit = 4096;
   Tile seed = start;
   if (model.state(seed) != TileState::kFree)
@@ -86,6 +92,38 @@ LaneOrder chooseLaneOrder(const CoverageModel& model, const Tile& start, const A
     if (it == kBoustrophedonOrder.end())
       return kNorthSouthLanes;
     seed = start + *it;
+  }
+  if (tuning.lane_fill_tiles > 0 && tuning.lane_fill_tiles >= tuning.lane_fill_min)
+  {
+    // The sensed free area around the seed, breadth first, and its lanes each way: a tile starts an east-west
+    // run when its west neighbour is not in the area, a north-south run when its south neighbour is not.
+    in_.reset(model.size());
+    tiles_.assign(1, seed);
+    in_.set(static_cast<std::size_t>(model.index(seed)), 1);
+    for (std::size_t k = 0; k < tiles_.size() && tiles_.size() < tuning.lane_fill_tiles; ++k)
+      for (const Tile& d : kBoustrophedonOrder)
+      {
+        const Tile n = tiles_[k] + d;
+        if (model.state(n) != TileState::kFree || in_.has(static_cast<std::size_t>(model.index(n))))
+          continue;
+        in_.set(static_cast<std::size_t>(model.index(n)), 1);
+        tiles_.push_back(n);
+        if (tiles_.size() >= tuning.lane_fill_tiles)
+          break;
+      }
+    if (tiles_.size() >= tuning.lane_fill_min)
+    {
+      const auto inside = [&](const Tile& t) {
+        return model.contains(t) && in_.has(static_cast<std::size_t>(model.index(t)));
+      };
+      std::size_t ew_runs = 0, ns_runs = 0;
+      for (const Tile& t : tiles_)
+      {
+        ew_runs += inside(t + Tile{ -1, 0 }) ? 0 : 1;
+        ns_runs += inside(t + Tile{ 0, -1 }) ? 0 : 1;
+      }
+      return ew_runs < ns_runs ? kEastWestLanes : kNorthSouthLanes;
+    }
   }
   const int ew = run(model, seed, { 1, 0 }, kLimit) + run(model, seed, { -1, 0 }, kLimit);
   const int ns = run(model, seed, { 0, 1 }, kLimit) + run(model, seed, { 0, -1 }, kLimit);

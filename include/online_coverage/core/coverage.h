@@ -243,6 +243,7 @@ private:
   StampedArray<std::uint8_t> selection_closed_{ 0 };
   LaneOrder lane_order_ = kNorthSouthLanes;  //!< the current region's move order (kAdaptive)
   StartSelector selector_;                   //!< the next start (kAdaptive)
+  LaneChooser lane_chooser_;                 //!< the lane order of each region (kAdaptive)
 };
 
 /// Heading changes along a polyline of tile centres (collinear repeats and zero-length steps ignored).

@@ -19,7 +19,8 @@ namespace online_coverage
 /**
  * - kPaper: the paper's Algorithm 1 (north, south, east, west) and Eq. 4/5 with the configured Selection;
  *   what Tables 1-3 use, bit for bit.
- * - kAdaptive: the package's default. Lanes along the longer sensed extent of the region at its start,
+ * - kAdaptive: the package's default. Lanes along the axis that lays the sensed free area around the region's
+ *   start in fewer lanes (chooseLaneOrder),
  *   dead-end and small closed side pockets covered before the lane moves on, and the next start chosen by
  *   path length plus a penalty for what is left around it (small closed pockets nearby first). Uses only
  *   sensed tiles; every step is decided from the model as it is (steppable, deterministic).
@@ -57,14 +58,37 @@ struct AdaptiveTuning
   std::size_t pocket_cap = 16;
   /// Lanes east-west when the sensed free run through a region's start is this much longer east-west.
   double lane_ratio = 1.0;
+  /// The lane axis from the sensed free area around a region's start: the free tiles 4-connected to it, up
+  /// to this many, laid in lanes both ways; the axis with fewer lanes (fewer U-turns) wins, a tie goes to
+  /// north-south. 0 disables it (the run rule above alone).
+  std::size_t lane_fill_tiles = 500;
+  /// ... when that area has at least this many tiles; a smaller one (the neighbour sensor senses little
+  /// beyond the robot) says little about the room's shape, and the run rule decides.
+  std::size_t lane_fill_min = 32;
 };
 
 /**
- * The lane order for a region starting at `start`: east-west when the run of sensed free tiles through
- * `start` (or, when `start` is covered, through its first free 4-neighbour in Algorithm 1's order) is longer
- * east-west than tuning.lane_ratio times its north-south run, else north-south (Algorithm 1's order).
+ * The lane order for a region starting at `start` (or, when `start` is covered, at its first free 4-neighbour
+ * in Algorithm 1's order):
+ * - when the sensed free tiles 4-connected to it number at least tuning.lane_fill_min (counted up to
+ *   tuning.lane_fill_tiles, breadth first): east-west when those tiles form fewer east-west runs than
+ *   north-south runs (each run is a lane of a boustrophedon over them, each lane end two turns), else
+ *   north-south;
+ * - else east-west when the run of sensed free tiles through it is longer east-west than tuning.lane_ratio
+ *   times its north-south run, else north-south (Algorithm 1's order).
  */
 LaneOrder chooseLaneOrder(const CoverageModel& model, const Tile& start, const AdaptiveTuning& tuning);
+
+/// chooseLaneOrder with its scratch kept from call to call (the engine chooses once per region).
+class LaneChooser
+{
+public:
+  LaneOrder choose(const CoverageModel& model, const Tile& start, const AdaptiveTuning& tuning);
+
+private:
+  StampedArray<std::uint8_t> in_{ 0 };
+  std::vector<Tile> tiles_;
+};
 
 /**
  * Size of the closed pocket of free tiles reachable from `from` through free 4-neighbours (never through
