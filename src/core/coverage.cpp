@@ -261,16 +261,23 @@ CoverageStep OnlineCoverage::backtrackFrom(const Tile& origin, const std::vector
       const Tile& b = bt.waypoints.back();
       heading_ = std::atan2(b.j - a.j, b.i - a.i);
     }
-    backtracks_.push_back(std::move(bt));
-    robot_ = *target;
-    beginRegion();
-    regions_.push_back({ static_cast<int>(regions_.size()) + 1, robot_, robot_, { robot_ } });
-    out.type = StepType::kBacktrack;
-    out.to = robot_;
-    out.heading = heading_;
-    out.backtrack = &backtracks_.back();
-    return out;
+    return arriveAt(std::move(bt), out.from);
   }
+}
+
+CoverageStep OnlineCoverage::arriveAt(Backtrack bt, const Tile& from)
+{
+  robot_ = bt.to;
+  backtracks_.push_back(std::move(bt));
+  beginRegion();
+  regions_.push_back({ static_cast<int>(regions_.size()) + 1, robot_, robot_, { robot_ } });
+  CoverageStep out;
+  out.type = StepType::kBacktrack;
+  out.from = from;
+  out.to = robot_;
+  out.heading = heading_;
+  out.backtrack = &backtracks_.back();
+  return out;
 }
 
 std::optional<Tile> OnlineCoverage::moveAt(const Tile& p, const Tile& behind) const
@@ -358,17 +365,7 @@ CoverageStep OnlineCoverage::redirect(const Tile& current, const std::vector<Til
     bt.stats.seconds += plan.stats.seconds;
     if (bt.fallback)
       ++fallback_points_;
-    backtracks_.push_back(std::move(bt));
-    robot_ = previous.to;
-    beginRegion();
-    regions_.push_back({ static_cast<int>(regions_.size()) + 1, robot_, robot_, { robot_ } });
-    CoverageStep out;
-    out.type = StepType::kBacktrack;
-    out.from = current;
-    out.to = robot_;
-    out.heading = heading_;
-    out.backtrack = &backtracks_.back();
-    return out;
+    return arriveAt(std::move(bt), current);
   }
   return dropTargetAndReselect(previous.to, current, traveled);
 }

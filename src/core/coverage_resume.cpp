@@ -76,20 +76,12 @@ CoverageStep OnlineCoverage::resumeFrom(const Tile& current)
     // The robot stopped on a tile the saved state does not have covered (it moved on after the save): the
     // next region starts right here, after a backtrack of length 0. A backtrack to the saved area could also
     // fail: what the robot sensed after the save is lost, so the two may not be connected in M yet.
-    beginRegion();
-    model_.markCovered(current);
     Backtrack bt;
     bt.from = current;
     bt.to = current;
     bt.waypoints = { current };
-    backtracks_.push_back(std::move(bt));
-    regions_.push_back({ static_cast<int>(regions_.size()) + 1, current, current, { current } });
-    CoverageStep out;
-    out.type = StepType::kBacktrack;
-    out.from = current;
-    out.to = current;
-    out.heading = heading_;
-    out.backtrack = &backtracks_.back();
+    CoverageStep out = arriveAt(std::move(bt), current);  // the lane order chosen with current still free
+    model_.markCovered(current);
     return out;
   }
   return backtrackFrom(current, {});

@@ -220,6 +220,9 @@ private:
   std::optional<Tile> nextMove() const;
   /// A region starts at robot_: the adaptive strategy chooses its lane order.
   void beginRegion();
+  /// Ends a backtrack at bt.to: appends it, moves the robot there, starts the next region there (beginRegion and
+  /// its record) and returns the kBacktrack step from `from`.
+  CoverageStep arriveAt(Backtrack bt, const Tile& from);
   /// Takes back the last backtrack and its region (redirect, abandonBacktrack). @throws std::logic_error
   Backtrack popLastBacktrack(const char* caller);
   /// Drops target from the backtracking list and picks and plans the next one from current.
