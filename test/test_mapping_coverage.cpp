@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <mutex>
 #include <sstream>
@@ -236,6 +237,57 @@ TEST(LaserCoverage, ANoisyLaserReaches99PercentOnEveryMap)
   for (int m = 1; m <= 8; ++m)
     jobs.emplace_back("map" + std::to_string(m), 0.1);
   expectAll(runParallel(jobs, [](const auto& j) { return sweepOne(j.first, j.second, { 0.01, 0.1, 1 }); }), 0.99);
+}
+
+TEST(VoxelAlignment, TheShiftPutsTheOriginOnTheLatticeOrIsZero)
+{
+  const double res = 0.05;
+  // fcpp_basement's origin: half a voxel off in x, a quarter in y.
+  const Eigen::Vector2d o(-24.024998, -6.2625);
+  const Eigen::Vector2d s = ocm::voxelFrameShift(o, 0.2, res);
+  for (int a = 0; a < 2; ++a)
+  {
+    const double k = (o[a] - s[a]) / res;
+    EXPECT_NEAR(k, std::round(k), 1e-9) << a;
+    EXPECT_LE(std::abs(s[a]), 0.5 * res + 1e-9) << a;
+  }
+  EXPECT_TRUE(ocm::voxelFrameShift({ -10.0, 0.0 }, 0.2, res).isZero());               // on the lattice
+  EXPECT_TRUE(ocm::voxelFrameShift({ 0.01, 0.01 }, 0.34, res).isZero());              // 0.34 / 0.05: no tiling
+  EXPECT_THROW(ocm::voxelFrameShift({ 0.0, 0.0 }, 0.2, 0.0), std::invalid_argument);  // named, not a crash
+  EXPECT_THROW(ocm::voxelFrameShift({ NAN, 0.0 }, 0.2, res), std::invalid_argument);
+}
+
+// fcpp_basement (a map_server map, origin -24.025, -6.275) was covered 97.03 % with the laser against 99.97 % for the
+// same image with an aligned origin: voxel centres on tile edges. Here map1 moved by (0.025, 0.0125) m, half and a
+// quarter of a voxel: with the OcTree in a voxel-aligned frame (the LaserSensor's default) the run is that of the
+// aligned map; in the map frame (align_voxels false) it loses tiles.
+TEST(VoxelAlignment, AGridOriginOffTheVoxelLatticeLosesNoTiles)
+{
+  const double radius = 0.1;
+  const oc::GroundTruth gt = oc::loadGroundTruth(std::string(MAPS_DIR) + "/map1.yaml", radius);
+  const auto run = [&](const Eigen::Vector2d& move, bool align) {
+    oc::GroundTruth moved = gt;
+    moved.origin += move;
+    moved.metadata.origin.head<2>() += move;
+    ocm::LaserSensorConfig config;
+    config.map.resolution = ocm::alignedVoxelSize(moved.tile_size, moved.origin).resolution;
+    config.align_voxels = align;
+    ocm::LaserSensor sensor(moved, config);
+    auto planner = oc::makePlanner("TWPS");
+    return oc::simulateCoverage(moved, "map1", sensor, *planner, oc::defaultStart(moved)).metrics;
+  };
+  const Eigen::Vector2d off(0.025, 0.0125);
+  const oc::CoverageMetrics aligned = run({ 0.0, 0.0 }, true);
+  const oc::CoverageMetrics shifted = run(off, true);
+  const oc::CoverageMetrics unshifted = run(off, false);
+  std::printf(
+      "map1 moved half and a quarter voxel: %.2f %% covered in the voxel-aligned frame, %.2f %% in the map "
+      "frame (%.2f %% unmoved)\n",
+      100.0 * shifted.coverage_rate, 100.0 * unshifted.coverage_rate, 100.0 * aligned.coverage_rate);
+  EXPECT_DOUBLE_EQ(aligned.coverage_rate, 1.0);
+  EXPECT_DOUBLE_EQ(shifted.coverage_rate, aligned.coverage_rate);
+  EXPECT_NEAR(shifted.coverage_length, aligned.coverage_length, 1e-6 * aligned.coverage_length);
+  EXPECT_LT(unshifted.coverage_rate, aligned.coverage_rate) << "the reproduction: tiles lost beside the walls";
 }
 
 TEST(LaserCoverage, TheClearanceCheckSeesAnObstacleInTheDisc)

@@ -573,6 +573,52 @@ TEST(ScanMapper, ReopenProbabilityIsChecked)
   EXPECT_THROW(ocm::ScanMapper(model, c), std::invalid_argument);
 }
 
+// The frame shift (ScanMapperConfig::frame_shift) moves the tree, not the world: a grid and a cloud moved by a
+// quarter voxel, inserted with that shift, give the tiles of the unmoved grid and cloud inserted without one; the
+// same moved grid without the shift puts the wall's voxel centres on tile edges and loses the tile in front of it.
+TEST(ScanMapper, AFrameShiftPutsAGridOffTheVoxelsOnThemAgain)
+{
+  const auto wall = [](const Eigen::Vector3d& move) {
+    std::vector<Eigen::Vector3d> pts;
+    for (double y = 0.5; y <= 3.5; y += 0.01)
+      pts.push_back(Eigen::Vector3d(3.0, y, 0.15) + move);  // on the edge between tile columns 14 and 15
+    return pts;
+  };
+  const auto tiles = [&](const Eigen::Vector2d& move, const Eigen::Vector2d& shift) {
+    oc::CoverageModel model(20, 20, move, 0.2);
+    ocm::ScanMapperConfig c;
+    c.frame_shift = shift;
+    ocm::ScanMapper mapper(model, c);
+    const Eigen::Vector3d m3(move.x(), move.y(), 0.0);
+    mapper.insertCloud(Eigen::Vector3d(1.0, 2.0, 0.15) + m3, wall(m3), 8.0, model);
+    std::vector<TileState> out;
+    for (int k = 0; k < static_cast<int>(model.size()); ++k)
+      out.push_back(model.stateAt(k));
+    return out;
+  };
+  const Eigen::Vector2d move(0.0125, 0.025);  // a quarter and a half voxel of 0.05 m
+  const Eigen::Vector2d shift = ocm::voxelFrameShift(move, 0.2, 0.05);
+  ASSERT_FALSE(shift.isZero());
+  const std::vector<TileState> reference = tiles(Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());
+  EXPECT_EQ(tiles(move, shift), reference);
+  EXPECT_EQ(reference[10 * 20 + 14], TileState::kFree);  // the tile in front of the wall
+  EXPECT_EQ(reference[10 * 20 + 15], TileState::kObstacle);
+  EXPECT_NE(tiles(move, Eigen::Vector2d::Zero()), reference) << "the reproduction: the unshifted tree loses tiles";
+  // More than a voxel is not a shift onto the lattice: one clear error naming the field.
+  oc::CoverageModel model(20, 20, Eigen::Vector2d::Zero(), 0.2);
+  ocm::ScanMapperConfig c;
+  c.frame_shift = { 0.2, 0.0 };
+  try
+  {
+    ocm::ScanMapper mapper(model, c);
+    ADD_FAILURE() << "a shift of 0.2 m for 0.05 m voxels was accepted";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("frame_shift"), std::string::npos) << e.what();
+  }
+}
+
 int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);

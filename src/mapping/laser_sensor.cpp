@@ -29,7 +29,7 @@ void LaserSensorConfig::validate() const
 
 namespace
 {
-ScanMapperConfig mapperConfig(const LaserSensorConfig& c)
+ScanMapperConfig mapperConfig(const LaserSensorConfig& c, const Eigen::Vector2d& origin, double tile_size)
 {
   ScanMapperConfig m;
   m.map = c.map;
@@ -39,6 +39,8 @@ ScanMapperConfig mapperConfig(const LaserSensorConfig& c)
   m.confirm_dense_scans = c.confirm_dense_scans;
   m.linear_update = c.linear_update;
   m.angular_update = c.angular_update;
+  if (c.align_voxels)
+    m.frame_shift = voxelFrameShift(origin, tile_size, c.map.resolution);
   return m;
 }
 }  // namespace
@@ -46,11 +48,13 @@ ScanMapperConfig mapperConfig(const LaserSensorConfig& c)
 LaserSensor::LaserSensor(const GroundTruth& truth, const LaserSensorConfig& config)
   : config_((config.validate(), config)),
     laser_(truth, config.laser),
-    mapper_(truth.cols, truth.rows, truth.origin, truth.tile_size, mapperConfig(config))
+    mapper_(truth.cols, truth.rows, truth.origin, truth.tile_size, mapperConfig(config, truth.origin, truth.tile_size))
 {}
 
 LaserSensor::LaserSensor(const GroundTruth& truth, const CoverageModel& grid, const LaserSensorConfig& config)
-  : config_((config.validate(), config)), laser_(truth, config.laser), mapper_(grid, mapperConfig(config))
+  : config_((config.validate(), config)),
+    laser_(truth, config.laser),
+    mapper_(grid, mapperConfig(config, grid.origin(), grid.tileSize()))
 {}
 
 SenseResult LaserSensor::sense(const Pose2D& pose, CoverageModel& model)

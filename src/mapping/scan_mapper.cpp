@@ -44,6 +44,15 @@ std::vector<std::uint8_t> shiftedTiles(const std::vector<std::uint8_t>& old, int
     }
   return out;
 }
+
+/// The tree's config in the shifted frame (ScanMapperConfig::frame_shift): its extent moved with it.
+OnlineMapConfig shiftedMap(const ScanMapperConfig& config)
+{
+  OnlineMapConfig map = config.map;
+  if (map.extent)
+    map.extent = Eigen::AlignedBox2d(map.extent->min() - config.frame_shift, map.extent->max() - config.frame_shift);
+  return map;
+}
 }  // namespace
 
 void ScanMapperConfig::validate() const
@@ -66,13 +75,17 @@ void ScanMapperConfig::validate() const
   if (!(angular_update >= 0.0) || !std::isfinite(angular_update))
     throw std::invalid_argument("mapper: angular_update " + std::to_string(angular_update) +
                                 " rad must be finite and >= 0 (0: no motion filter)");
+  if (!frame_shift.allFinite() || frame_shift.cwiseAbs().maxCoeff() > map.resolution)
+    throw std::invalid_argument("mapper: frame_shift (" + std::to_string(frame_shift.x()) + ", " +
+                                std::to_string(frame_shift.y()) + ") m must be finite and at most one voxel (" +
+                                std::to_string(map.resolution) + " m) per axis");
 }
 
 ScanMapper::ScanMapper(int cols, int rows, const Eigen::Vector2d& origin, double tile_size,
                        const ScanMapperConfig& config)
   : config_((config.validate(), config)),
-    map_(config.map),
-    projection_(cols, rows, origin, tile_size, config.map.resolution, config.projection),
+    map_(shiftedMap(config)),
+    projection_(cols, rows, origin - config.frame_shift, tile_size, config.map.resolution, config.projection),
     pending_(static_cast<std::size_t>(cols) * rows, 0),
     hit_scans_(config.confirm_scans > 0 ? static_cast<std::size_t>(cols) * rows : 0, 0)
 {}
@@ -86,7 +99,7 @@ ScanMapper::ScanMapper(const CoverageModel& grid, const ScanMapperConfig& config
 
 void ScanMapper::followGrid(const CoverageModel& model)
 {
-  const Eigen::Vector2d offset = (projection_.origin() - model.origin()) / model.tileSize();
+  const Eigen::Vector2d offset = (projection_.origin() + config_.frame_shift - model.origin()) / model.tileSize();
   const double di = std::round(offset.x()), dj = std::round(offset.y());
   const bool same_tiles = std::abs(model.tileSize() - projection_.tileSize()) <= 1e-9 * model.tileSize() &&
                           std::abs(offset.x() - di) < 1e-6 && std::abs(offset.y() - dj) < 1e-6 && std::abs(di) < 1e9 &&
@@ -106,7 +119,7 @@ void ScanMapper::followGrid(const CoverageModel& model)
   // The model grew (CoverageModel::growToInclude): move the projection's tiles and the pending re-opens.
   const int old_cols = projection_.cols(), old_rows = projection_.rows();
   const int si = static_cast<int>(di), sj = static_cast<int>(dj);
-  projection_.gridShifted(si, sj, model.cols(), model.rows(), model.origin());
+  projection_.gridShifted(si, sj, model.cols(), model.rows(), model.origin() - config_.frame_shift);
   pending_ = shiftedTiles(pending_, old_cols, old_rows, si, sj, model.cols(), model.rows());
   pending_count_ =
       static_cast<std::size_t>(std::count_if(pending_.begin(), pending_.end(), [](std::uint8_t p) { return p != 0; }));
@@ -150,7 +163,16 @@ SenseResult ScanMapper::insertScan(const LaserScan& scan, CoverageModel& model)
   if (filterScan(scan.pose, model))
     return {};
   const Stopwatch timer;
-  const InsertStats ins = map_.insertScan(scan);
+  InsertStats ins;
+  if (config_.frame_shift.isZero())
+    ins = map_.insertScan(scan);
+  else
+  {
+    LaserScan shifted = scan;
+    shifted.pose.x -= config_.frame_shift.x();
+    shifted.pose.y -= config_.frame_shift.y();
+    ins = map_.insertScan(shifted);
+  }
   if (!ins.scan_rejected && !ins.memory_full)
   {
     last_inserted_ = scan.pose;
@@ -164,7 +186,16 @@ SenseResult ScanMapper::insertCloud(const Eigen::Vector3d& origin, const std::ve
 {
   followGrid(model);
   const Stopwatch timer;
-  const InsertStats ins = map_.insertPoints(origin, points, max_range);
+  InsertStats ins;
+  if (config_.frame_shift.isZero())
+    ins = map_.insertPoints(origin, points, max_range);
+  else
+  {
+    const Eigen::Vector3d shift(config_.frame_shift.x(), config_.frame_shift.y(), 0.0);
+    std::vector<Eigen::Vector3d> shifted(points.size());
+    std::transform(points.begin(), points.end(), shifted.begin(), [&](const Eigen::Vector3d& p) { return p - shift; });
+    ins = map_.insertPoints(origin - shift, shifted, max_range);
+  }
   if (!ins.scan_rejected && !ins.memory_full && origin.allFinite())
     followSensor(origin.x(), origin.y());
   return apply(ins, timer.seconds(), model);
@@ -193,7 +224,8 @@ SenseResult ScanMapper::apply(const InsertStats& ins, double insert_seconds, Cov
   const std::vector<octomap::OcTreeKey> keys = map_.takeChangedKeys();
   Eigen::Vector2d lo, hi;
   // A growing model grows to hold every tile this scan changed, before they are projected.
-  if (model.growthPolicy().enabled && projection_.bandBounds(keys, lo, hi) && model.growToInclude(lo, hi))
+  if (model.growthPolicy().enabled && projection_.bandBounds(keys, lo, hi) &&
+      model.growToInclude(lo + config_.frame_shift, hi + config_.frame_shift))
     followGrid(model);
   if (config_.confirm_scans > 0)
     countHits();

@@ -140,6 +140,24 @@ VoxelChoice alignedVoxelSize(double tile_size, const Eigen::Vector2d& origin, do
   return { tile_size / n0, n0, false };
 }
 
+Eigen::Vector2d voxelFrameShift(const Eigen::Vector2d& origin, double tile_size, double resolution)
+{
+  if (!(tile_size > 0.0) || !std::isfinite(tile_size) || !(resolution > 0.0) || !std::isfinite(resolution) ||
+      !origin.allFinite())
+    throw std::invalid_argument("voxel frame shift: tile " + std::to_string(tile_size) + " m, voxel " +
+                                std::to_string(resolution) + " m and the grid origin must be finite and positive");
+  const double per_tile = tile_size / resolution;
+  if (std::abs(per_tile - std::round(per_tile)) > 1e-6 * per_tile)
+    return Eigen::Vector2d::Zero();
+  Eigen::Vector2d shift;
+  for (int a = 0; a < 2; ++a)
+  {
+    const double k = origin[a] / resolution;
+    shift[a] = std::abs(k - std::round(k)) < 1e-6 ? 0.0 : origin[a] - std::round(k) * resolution;
+  }
+  return shift;
+}
+
 const char* toString(ObstacleRule r) { return r == ObstacleRule::kOverlap ? "overlap" : "centre"; }
 
 ObstacleRule parseObstacleRule(const std::string& name)

@@ -223,6 +223,9 @@ std::string afterRun(const SensorOptions& options, const Sensor& sensor, const s
       << s.rejected_scans << " rejected scans, " << s.suppressed_obstacles << " obstacle readings on covered tiles, "
       << s.kept_obstacles << " kept obstacles, " << s.filtered_scans << " scans left out by the motion filter; voxel "
       << tree.getResolution() << " m; OcTree " << tree.size() << " nodes, " << tree.memoryUsage() / 1024 << " KiB\n";
+  if (const Eigen::Vector2d shift = laser->mapper().config().frame_shift; !shift.isZero())
+    log << "  laser: the grid origin is off the voxel lattice; the OcTree's frame is the map frame moved by ("
+        << -shift.x() << ", " << -shift.y() << ") m (a saved .bt is in that frame)\n";
   const mapping::RangeNoiseEstimator& noise = laser->map().rangeNoise();
   if (laser->map().config().noise_offset > 0.0)
     log << "  laser noise: estimated range noise " << noise.sigma() * 1000.0 << " mm over " << noise.scans()

@@ -33,6 +33,11 @@ struct LaserSensorConfig
   /// while the robot has moved less than this since the last one inserted and its 3 x 3 tiles are covered.
   double linear_update = 0.0;
   double angular_update = 0.0;
+  /// Whether the OcTree is kept in a frame whose voxel lattice meets the tile grid's origin, when the origin is off
+  /// it (a map_server map's origin, fcpp_basement's -24.025): ScanMapperConfig::frame_shift = voxelFrameShift().
+  /// The simulation is the same world moved by less than half a voxel; M, the poses and the scans stay in the map
+  /// frame. false: the tree in the map frame, as the nodelet keeps it (which warns about such an origin instead).
+  bool align_voxels = true;
 
   /// @throws std::invalid_argument naming the field at fault (also when the scan plane is outside the band)
   void validate() const;

@@ -65,6 +65,11 @@ struct ScanMapperConfig
   /// filtered out is counted (ScanMapperStats::filtered_scans) and changes nothing. Point clouds are never filtered.
   double linear_update = 0.0;
   double angular_update = 0.0;
+  /// [m] The OcTree's frame is the map frame moved by -frame_shift: scans and clouds are inserted from their pose
+  /// minus the shift, and the projection's tiles lie at the grid origin minus the shift (voxelFrameShift(): a grid
+  /// origin off the voxel lattice lands on it, so that no voxel straddles two tiles). M, the poses and every result
+  /// stay in the map frame; the tree itself (map(), a saved .bt) is in the shifted frame. 0 (the default): none.
+  Eigen::Vector2d frame_shift{ 0.0, 0.0 };
 
   /// @throws std::invalid_argument naming the field at fault
   void validate() const;

@@ -57,6 +57,17 @@ struct VoxelChoice
  */
 VoxelChoice alignedVoxelSize(double tile_size, const Eigen::Vector2d& origin, double max_voxel = 0.0);
 
+/**
+ * The shift that puts a grid origin on the lattice of `resolution` voxels (OcTree voxels start at 0): origin minus
+ * the nearest multiple of the resolution, per axis, at most half a voxel. Zero when the origin lies on the lattice
+ * already (within 1e-6 voxel), or when the voxels do not tile the tile side (a shift would align the grid's
+ * origin but not its other tile edges). A map_server map's origin is often off it (fcpp_basement: -24.025, -6.275
+ * for 0.05 m voxels): voxel centres then lie on tile edges, and tiles beside walls are lost (97.03 % covered with
+ * the laser against 99.97 % for the same image with an aligned origin). @throws std::invalid_argument on a
+ * non-positive or non-finite tile size or resolution, or a non-finite origin
+ */
+Eigen::Vector2d voxelFrameShift(const Eigen::Vector2d& origin, double tile_size, double resolution);
+
 /// Tiles of this side [m] and larger get voxels of at most 0.025 m by default (defaultMaxVoxel()).
 constexpr double kFineVoxelTile = 0.4;
 
