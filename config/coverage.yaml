@@ -42,6 +42,7 @@ wait_for_clear: 10.0       # double [s]: stopped for an obstacle that appeared i
 lookahead: 0.6             # double [m]: how far ahead along the goal's path scans are watched for obstacles (> the base's braking distance)
 clearance: 0.1             # double [m]: the watched corridor is the robot's sweep widened by this on each side
 max_redirects: 8           # int: replans of one backtrack target before it is given up (its tiles reported as blocked)
+max_vanished: 2            # int: arrivals beside a tile seen free that found it an obstacle, before it is no longer selected (>= 1)
 control_rate: 20.0         # double [Hz]: coverage control loop
 visualization_rate: 2.0    # double [Hz]: ~tiles, ~markers, paths, ~status
 plan_rate: 1.0             # double [Hz]: passive mode's plan preview

@@ -467,6 +467,36 @@ TEST_P(BacktrackingListTest, DiscardUntilANearbyChange)
   list.discard({ -1, 3 });  // outside: ignored
 }
 
+// A point dropped while the way to it was blocked: no change near it would bring it back (the way is open again far
+// from it); reconsiderAll() does, and only what still qualifies.
+TEST_P(BacktrackingListTest, ReconsiderAllBringsBackDiscardedPointsThatStillQualify)
+{
+  oc::CoverageModel m(9, 9, Eigen::Vector2d::Zero(), 0.2);
+  oc::BacktrackingList list(m, GetParam());
+  m.setState({ 4, 4 }, TileState::kCovered);
+  m.setState({ 5, 4 }, TileState::kFree);
+  m.setState({ 5, 3 }, TileState::kObstacle);
+  m.setState({ 1, 1 }, TileState::kCovered);
+  m.setState({ 2, 1 }, TileState::kFree);
+  m.setState({ 2, 0 }, TileState::kObstacle);
+  list.update();
+  const std::set<int> corners = indices(list.corners(), 9), fallback = indices(list.fallback(), 9);
+  ASSERT_TRUE(corners.count(m.index({ 4, 4 })) && corners.count(m.index({ 1, 1 })));
+  list.discard({ 4, 4 });
+  list.discard({ 1, 1 });
+  m.setState({ 2, 1 }, TileState::kCovered);   // (1, 1) no longer borders a free tile
+  m.setState({ 8, 8 }, TileState::kObstacle);  // a change far from (4, 4)
+  list.update();
+  EXPECT_FALSE(list.corners().contains(m.index({ 4, 4 })));
+  EXPECT_GE(list.reconsiderAll(), 1u);
+  EXPECT_TRUE(list.corners().contains(m.index({ 4, 4 })));
+  EXPECT_TRUE(list.fallback().contains(m.index({ 4, 4 })));
+  EXPECT_FALSE(list.fallback().contains(m.index({ 1, 1 })));
+  EXPECT_EQ(indices(list.corners(), 9), bruteCorners(m, GetParam()));
+  EXPECT_EQ(indices(list.fallback(), 9), bruteFallback(m));
+  EXPECT_EQ(list.reconsiderAll(), 0u);  // nothing left out: nothing comes back
+}
+
 INSTANTIATE_TEST_SUITE_P(BothCriteria, BacktrackingListTest, testing::Values(Criterion::kEq2, Criterion::kEq5),
                          [](const testing::TestParamInfo<Criterion>& info) {
                            return std::string(oc::toString(info.param));

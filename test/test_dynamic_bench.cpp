@@ -23,6 +23,21 @@ int run(const std::string& args, std::string& err)
 }
 
 const std::string kScenario = std::string(TEST_DATA_DIR) + "/../scenarios/room_crossing.yaml";
+
+/// The executor's run of the static world (maps/scenarios/static.yaml) on `map` with TWPS: its "dynamic" object.
+nlohmann::json staticRun(const std::string& map, const TempDir& dir)
+{
+  const std::string json = dir.path().string() + "/run.json";
+  std::string err;
+  EXPECT_EQ(run("--dynamic " + std::string(TEST_DATA_DIR) + "/../../maps/scenarios/static.yaml --map " + map +
+                    " --planner TWPS --quiet --json " + json,
+                err),
+            0)
+      << err;
+  const nlohmann::json runs = nlohmann::json::parse(readText(json));
+  EXPECT_EQ(runs.size(), 1u);
+  return runs.at(0)["dynamic"];
+}
 }  // namespace
 
 TEST(DynamicBench, TheSameScenarioGivesTheSameJson)
@@ -75,6 +90,35 @@ TEST(DynamicBench, ANoisyLaserWhileDrivingKeepsTheTilesAlongTheWalls)
   };
   EXPECT_LT(covered(" --noise-vote 0 --confirm-dense-scans 0", "before.json"), 200) << "the reproduction";
   EXPECT_GE(covered("", "now.json"), 270);
+}
+
+TEST(DynamicBench, WallTilesSeenFreeFromAfarDoNotKeepAStaticRunGoingForever)
+{
+  // With the laser's default 360 beams the executor's static run on map6 (TWPS) reached the 20000 s limit with every
+  // free tile covered: wall tiles seen free from afar (grazing beams clear their voxels, ~clear_obstacles on) and as
+  // obstacles from next to them kept sending the robot back (regions 111 -> 200+, 7456 m). Each such tile is now given
+  // up after max_vanished arrivals (2): 2372.6 s, 715 m.
+  TempDir dir("oc_dynamic_bench_vanished");
+  const nlohmann::json d = staticRun(std::string(TEST_DATA_DIR) + "/../../maps/map6.yaml", dir);
+  EXPECT_TRUE(d["complete"].get<bool>());
+  EXPECT_EQ(d["covered_tiles"], d["static_free_tiles"]);
+  EXPECT_EQ(d["covered_wall_tiles"].get<int>(), 0);
+  EXPECT_GE(d["vanished_given_up"].get<int>(), 1) << "the reproduction: tiles that vanished on arrival";
+  EXPECT_LT(d["sim_seconds"].get<double>(), 5000.0);  // simulated time, deterministic (was the 20000 s limit)
+}
+
+TEST(DynamicBench, ATileBlockedToReplanDoesNotEndTheCoverageWithFreeTilesBehindIt)
+{
+  // fcpp_basement (nobleo's full_coverage_path_planner map): a return in a doorway stopped the robot; after the wait
+  // the doorway's covered tile was marked blocked to replan, the replan found no way to the free tiles behind it (the
+  // engine dropped their backtracking points), and the coverage completed with 6626 of 6762 tiles covered. The tile
+  // is given back and the dropped points reconsidered before completion now: 6762.
+  TempDir dir("oc_dynamic_bench_borrowed");
+  const nlohmann::json d = staticRun(std::string(TEST_DATA_DIR) + "/fcpp_basement.yaml", dir);
+  EXPECT_TRUE(d["complete"].get<bool>());
+  EXPECT_GE(d["borrowed_tiles"].get<int>(), 1) << "the reproduction: a tile was marked blocked to replan";
+  EXPECT_EQ(d["covered_tiles"], d["static_free_tiles"]);
+  EXPECT_EQ(d["covered_wall_tiles"].get<int>(), 0);
 }
 
 TEST(DynamicBench, BadScenariosGiveOneClearError)

@@ -48,6 +48,8 @@ struct World
           continue;
         if (!mark_blocked && blocked.count({ t.i, t.j }))
           continue;  // the map does not see it (yet)
+        if (mirages.count({ t.i, t.j }))
+          continue;  // below
         if (blockedNow(t))
         {
           if (model.state(t) != TileState::kCovered)
@@ -56,6 +58,14 @@ struct World
         else
           model.observe(t, oc::Observation::kFree);
       }
+    for (const auto& [i, j] : mirages)
+    {
+      const int d = std::max(std::abs(i - c->i), std::abs(j - c->j));
+      if (d <= 1)
+        model.observe({ i, j }, oc::Observation::kObstacle);
+      else if (d <= mirage_range)
+        model.observe({ i, j }, oc::Observation::kFree);
+    }
   }
 
   void scan(const Eigen::Vector2d& p, const oc::CoverageModel& model, std::vector<Eigen::Vector2d>& ends,
@@ -97,6 +107,10 @@ struct World
   /// false: the map lags (an OctoMap that needs more hits): blocked tiles are seen in the scan only.
   bool mark_blocked = true;
   std::vector<Eigen::Vector2d> extra_hits;  //!< returns every scan has as well (range noise on a wall's face)
+  /// Wall tiles that the map sees free from afar (up to mirage_range tiles; beams grazing the wall clear its
+  /// voxels) and as obstacles from next to them, each time.
+  std::set<std::pair<int, int>> mirages;
+  int mirage_range = 8;
 };
 
 struct Rig
@@ -218,6 +232,9 @@ TEST(DynamicExecutor, OptionsAreValidated)
   o.max_redirects = -1;
   EXPECT_THROW(oc::CoverageExecutor(model, engine, *planner, o), std::invalid_argument);
   o.max_redirects = 8;
+  o.max_vanished = 0;
+  EXPECT_THROW(oc::CoverageExecutor(model, engine, *planner, o), std::invalid_argument);
+  o.max_vanished = 2;
   o.wait_for_clear = -1.0;
   EXPECT_THROW(oc::CoverageExecutor(model, engine, *planner, o), std::invalid_argument);
   o.wait_for_clear = 5.0;
@@ -518,6 +535,74 @@ TEST(DynamicExecutor, ABacktrackBlockedAgainAfterEveryReplanIsGivenUpNotReplanne
   // covered: every free tile is covered or reported.
   EXPECT_TRUE(reported_while_given_up);
   EXPECT_EQ(rig.model.count(TileState::kCovered) + rig.exec->blockedTiles().size(), freeTiles(rig.world.truth));
+}
+
+// The loop of the executor's static runs with 360 beams (coverage_bench --dynamic static.yaml on map6): wall tiles that
+// the OctoMap sees free from afar (grazing beams clear a wall's voxels) and as obstacles from next to them. Each one
+// made the covered tile beside it a backtracking point again as soon as the robot was away; the robot drove there,
+// found the wall, and went to the next one, for good (20000 simulated seconds, "complete NO", every free tile covered).
+// A tile found an obstacle on arrival this often must no longer be selected: it is marked unreachable, and the coverage
+// ends.
+TEST(DynamicExecutor, WallTilesSeenFreeFromAfarAndBlockedOnEveryApproachDoNotKeepTheCoverageGoing)
+{
+  oc::ExecutorOptions o;
+  Rig rig(kRoom, o);
+  rig.world.mirages = { { 0, 3 }, { 9, 3 } };  // in the west and east walls, mid-height
+  rig.place({ 4, 3 });
+  const int ticks = rig.runToEnd(60000);
+  ASSERT_EQ(rig.exec->state(), ExecutionState::kComplete)
+      << "after " << ticks << " ticks, " << rig.engine.regions().size() << " regions";
+  // Every free tile covered; the two mirages are what is reported unreachable, nothing else.
+  EXPECT_EQ(rig.model.count(TileState::kCovered), freeTiles(rig.world.truth));
+  EXPECT_EQ(rig.exec->stats().vanished_on_arrival, rig.exec->stats().vanished_given_up * o.max_vanished);
+  EXPECT_EQ(rig.exec->stats().vanished_given_up, 2u);
+  for (const Tile& m : { Tile{ 0, 3 }, Tile{ 9, 3 } })
+    EXPECT_NE(rig.model.state(m), TileState::kFree) << m.i << ", " << m.j;
+  // Bounded: a few futile trips to each mirage, not one every few seconds.
+  EXPECT_LE(rig.engine.regions().size(), 20u);
+}
+
+// The bound does not give up a tile that something covered once as the robot came (a person stood there): found an
+// obstacle on one arrival, and free again, it is still covered. With max_vanished = 1 it would be given up.
+TEST(DynamicExecutor, ATileBlockedOnOneArrivalIsStillCoveredWhenItIsFreeAgain)
+{
+  const std::vector<std::string> kTwoRooms = {
+    "####################", "#........#.........#", "#........#.........#", "#..................#",
+    "#........#.........#", "#........#.........#", "####################",
+  };
+  for (const int limit : { 2, 1 })
+  {
+    oc::ExecutorOptions o;
+    o.max_vanished = limit;
+    Rig rig(kTwoRooms, o);
+    rig.world.mirages = { { 13, 1 } };  // in the east room: an obstacle from next to it, until the first arrival
+    rig.place({ 1, 3 });
+    bool left = false;
+    int k = 0;
+    for (; k < 60000 && rig.exec->state() != ExecutionState::kComplete; ++k)
+    {
+      if (!left && rig.exec->stats().vanished_on_arrival == 1)
+      {
+        rig.world.mirages.clear();  // the person leaves: the tile is sensed as it is, free
+        left = true;
+      }
+      rig.tick();
+    }
+    ASSERT_EQ(rig.exec->state(), ExecutionState::kComplete) << "after " << k << " ticks";
+    ASSERT_TRUE(left);
+    if (limit == 2)
+    {
+      EXPECT_EQ(rig.exec->stats().vanished_given_up, 0u);
+      EXPECT_EQ(rig.model.state({ 13, 1 }), TileState::kCovered);
+      EXPECT_EQ(rig.model.count(TileState::kCovered), freeTiles(rig.world.truth));
+    }
+    else
+    {
+      EXPECT_EQ(rig.exec->stats().vanished_given_up, 1u);
+      EXPECT_EQ(rig.model.state({ 13, 1 }), TileState::kUnreachable);
+      EXPECT_EQ(rig.model.count(TileState::kCovered) + 1, freeTiles(rig.world.truth));
+    }
+  }
 }
 
 int main(int argc, char** argv)

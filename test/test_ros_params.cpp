@@ -210,9 +210,9 @@ TEST(RosParams, NamesAreTheFieldsOnce)
     EXPECT_GT(names.size(), 20u);
   }
   const auto names = oc::CoverageRosParams::names();
-  for (const char* n :
-       { "robot_radius", "coverage_polygon", "max_redirects", "tf_cache", "sensor_model/hit", "sensor_model/miss",
-         "sensor_model/min", "sensor_model/max", "sensor_model/occupancy_threshold", "hit_offset", "noise_offset" })
+  for (const char* n : { "robot_radius", "coverage_polygon", "max_redirects", "max_vanished", "tf_cache",
+                         "sensor_model/hit", "sensor_model/miss", "sensor_model/min", "sensor_model/max",
+                         "sensor_model/occupancy_threshold", "hit_offset", "noise_offset" })
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
 }
 

@@ -200,6 +200,15 @@ void BacktrackingList::discard(const Tile& v)
   fallback_.erase(model_.index(v));
 }
 
+std::size_t BacktrackingList::reconsiderAll()
+{
+  update();
+  const std::size_t before = corners_.size() + fallback_.size();
+  for (std::size_t k = 0; k < model_.size(); ++k)
+    evaluate(model_.tileAt(static_cast<int>(k)));
+  return corners_.size() + fallback_.size() - before;
+}
+
 std::size_t BacktrackingList::update()
 {
   const auto& journal = model_.journal();

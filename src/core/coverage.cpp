@@ -313,6 +313,8 @@ void OnlineCoverage::reopenCompletion()
   complete_ = false;
 }
 
+std::size_t OnlineCoverage::reconsiderDropped() { return started() ? list_.reconsiderAll() : 0; }
+
 Backtrack OnlineCoverage::popLastBacktrack(const char* caller)
 {
   if (!followingBacktrack())

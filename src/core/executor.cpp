@@ -95,6 +95,8 @@ void ExecutorOptions::validate(double tile_size) const
     bad("clearance", clearance, "must be a finite number of metres >= 0");
   if (max_redirects < 0)
     bad("max_redirects", max_redirects, "must be >= 0");
+  if (max_vanished < 1)
+    bad("max_vanished", max_vanished, "must be at least 1");
 }
 
 CoverageExecutor::CoverageExecutor(CoverageModel& model, OnlineCoverage& engine, BacktrackingPlanner& planner,
@@ -134,6 +136,9 @@ void CoverageExecutor::gridShifted(const GridShift& shift)
   shiftKeys(redirected_);
   shiftKeys(given_up_);
   shiftKeys(gave_up_);
+  shiftKeys(vanished_);
+  for (int& index : expected_)
+    index = shift.applyIndex(index);
 }
 
 ExecutionState CoverageExecutor::state() const
@@ -347,6 +352,7 @@ void CoverageExecutor::creditSweep(const Eigen::Vector2d& a, const Eigen::Vector
     if (!next || pointSegmentDistance(model_.tileCenter(*next), a, b) > options_.robot_radius + 1e-9)
       return;
     engine_.step();
+    expected_.clear();  // the region went on: the backtrack found what it was for
     best_distance_ = goal_ ? (b - goal_->position).norm() : 0.0;
     last_progress_ = now;
   }

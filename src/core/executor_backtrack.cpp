@@ -21,6 +21,10 @@ void CoverageExecutor::beginBacktrack(const CoverageStep& step, const Eigen::Vec
   try_key_ = step.to;
   failed_tries_ = 0;
   join_.clear();
+  expected_.clear();
+  for (const Tile& d : kBoustrophedonOrder)
+    if (model_.contains(step.to + d) && model_.state(step.to + d) == TileState::kFree)
+      expected_.push_back(model_.index(step.to + d));
   const std::vector<Tile>& wps = step.backtrack->waypoints;
   // After a redirect the path starts with what was already traveled: continue from its last vertex.
   std::size_t first = traveled_.empty() ? 0 : std::min(traveled_.size() - 1, wps.size() - 1);
@@ -290,6 +294,26 @@ void CoverageExecutor::finishOrReopen(double now)
     final_waited_ = true;
   }
   final_wait_since_.reset();
+  // Free tiles left: covered tiles the execution marked blocked to replan around something in the way go back now,
+  // not at the end, and the backtracking points the engine dropped while the way to them was blocked come back
+  // (one may be the only way on: a doorway where a return stopped the robot; fcpp_basement's run completed with 133
+  // free tiles behind such a door). Then the coverage goes on, at most max_reoffers times.
+  if (model_.count(TileState::kFree) > 0 && final_releases_ < options_.max_reoffers)
+  {
+    const std::size_t held = borrowed_.size();
+    releaseBorrowed(true);
+    const std::size_t given_back = held - borrowed_.size();
+    const std::size_t points = engine_.reconsiderDropped();
+    if (given_back > 0 || points > 0)
+    {
+      ++final_releases_;
+      engine_.reopenCompletion();
+      goal_.reset();
+      event("before completing: " + std::to_string(given_back) + " blocked tiles given back, " +
+            std::to_string(points) + " dropped backtracking points reconsidered: covering the free tiles left");
+      return;
+    }
+  }
   std::size_t reopened = 0;
   for (std::size_t k = 0; k < model_.size(); ++k)
   {
@@ -331,9 +355,12 @@ void CoverageExecutor::finishOrReopen(double now)
 void CoverageExecutor::reofferOnSensing()
 {
   const auto& journal = model_.journal();
+  std::vector<int> vanished_free;  // tiles given up by noteVanished that sensing shows free again
   for (; journal_cursor_ < journal.size(); ++journal_cursor_)
   {
     const TileChange& c = journal[journal_cursor_];
+    if (c.after == TileState::kFree && suppressed(c.index))
+      vanished_free.push_back(c.index);
     if (borrowed_.count(c.index))
       continue;  // the execution's own mark (or its release)
     if (c.after == TileState::kObstacle && (c.before == TileState::kFree || c.before == TileState::kCovered) &&
@@ -362,6 +389,37 @@ void CoverageExecutor::reofferOnSensing()
     }
   }
   journal_cursor_ = journal.size();
+  // Marked after the cursor, so that the next call sees these marks as before (the coverage's own, skipped).
+  for (const int idx : vanished_free)
+    model_.markUnreachable(model_.tileAt(idx));
+}
+
+void CoverageExecutor::noteVanished()
+{
+  // Arrived at the backtrack's target and about to leave again without a single move: the free tiles it was selected
+  // for are gone. Obstacles now, they were wall tiles the mapping saw free from afar (or something stood there).
+  for (const int idx : expected_)
+  {
+    if (model_.stateAt(idx) != TileState::kObstacle)
+      continue;
+    ++stats_.vanished_on_arrival;
+    if (++vanished_[idx] == options_.max_vanished)
+    {
+      // Given up: no re-offer opens it again (both re-offer paths stop at max_reoffers), and reofferOnSensing marks
+      // it unreachable whenever sensing shows it free.
+      reoffers_[idx] = std::max(reoffers_[idx], options_.max_reoffers);
+      ++stats_.vanished_given_up;
+      event("tile " + tileText(model_.tileAt(idx)) + " was an obstacle on " + std::to_string(options_.max_vanished) +
+            " arrivals beside it after being seen free: no longer selected (marked unreachable when seen free)");
+    }
+  }
+  expected_.clear();
+}
+
+bool CoverageExecutor::suppressed(int index) const
+{
+  const auto it = vanished_.find(index);
+  return it != vanished_.end() && it->second >= options_.max_vanished;
 }
 
 }  // namespace online_coverage

@@ -200,6 +200,7 @@ void CoverageExecutor::updateLane(const Eigen::Vector2d& robot, double now)
     critical_scans_.reset();
     try_key_.reset();
     failed_tries_ = 0;
+    noteVanished();
     const CoverageStep step = engine_.step();
     if (step.type == StepType::kBacktrack)
       beginBacktrack(step, robot, now);

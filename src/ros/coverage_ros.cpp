@@ -231,6 +231,7 @@ void CoverageRos::makeExecutor()
   exec.lookahead = params_.lookahead;
   exec.clearance = params_.clearance;
   exec.max_redirects = params_.max_redirects;
+  exec.max_vanished = params_.max_vanished;
   executor_ = std::make_unique<CoverageExecutor>(*model_, *engine_, *planner_, exec);
   executor_->on_event = [](const std::string& line) { ROS_INFO_STREAM_NAMED(kLogger, line); };
   if (action_goal_active_ && move_base_)

@@ -158,6 +158,8 @@ void CoverageRosParams::validate() const
     bad("clearance", std::to_string(clearance), "must be a finite number of metres >= 0");
   if (max_redirects < 0)
     bad("max_redirects", std::to_string(max_redirects), "must be >= 0");
+  if (max_vanished < 1)
+    bad("max_vanished", std::to_string(max_vanished), "must be at least 1");
   positive("control_rate", control_rate);
   positive("visualization_rate", visualization_rate);
   positive("plan_rate", plan_rate);

@@ -336,6 +336,8 @@ int runDynamic(const DynamicOptions& options, const SensorOptions& sensor, std::
         j["replanning_events"] = r.stats.replan_seconds.size();
         j["goals_sent"] = r.stats.goals_sent;
         j["redirects"] = r.stats.redirects;
+        j["vanished_on_arrival"] = r.stats.vanished_on_arrival;
+        j["vanished_given_up"] = r.stats.vanished_given_up;
         return j;
       };
       nlohmann::ordered_json j;

@@ -93,6 +93,10 @@ public:
 
   /// Takes a tile out of both sets until a change near it re-evaluates it (an unreachable candidate).
   void discard(const Tile& v);
+  /// Evaluates every tile again, so that candidates discard() took out come back wherever they still qualify (a
+  /// way to them that was blocked for a while is open again: no change near them would re-evaluate them).
+  /// @return the candidates (corner and fallback points) that came back; O(tiles)
+  std::size_t reconsiderAll();
 
   const TileSet& corners() const { return corners_; }
   const TileSet& fallback() const { return fallback_; }

@@ -143,6 +143,12 @@ public:
    * unreachable): clears the complete flag, so that the next step() looks for backtracking points again.
    */
   void reopenCompletion();
+  /**
+   * Backtracking points dropped as unreachable (no plan reached them) come back where they still qualify: for an
+   * executor about to declare completion with free tiles left, after a tile that blocked the way was given back.
+   * @return the points that came back (0: nothing to try); O(tiles)
+   */
+  std::size_t reconsiderDropped();
 
   /// True while the last step was a backtrack whose new region has not moved yet (redirect() is valid).
   bool followingBacktrack() const;

@@ -68,6 +68,12 @@ struct ExecutorOptions
   /// blockedTiles(). Without it a path that the mapping blocks and frees again, each time the robot comes
   /// close, was replanned forever (the door_opens and corridor scenarios did).
   int max_redirects = 8;
+  /// How often a free tile may be found an obstacle on arrival at the backtracking point beside it, before anything
+  /// moved, until it is no longer selected (marked unreachable whenever it is seen free again). A laser's OctoMap sees
+  /// some wall tiles free from afar (beams grazing the wall clear its voxels) and as obstacles from next to them;
+  /// without the bound each one was a backtrack again as soon as the robot was away, and the coverage never ended
+  /// (map6 with 360 beams: 20000 s, every free tile covered). >= 1
+  int max_vanished = 2;
 
   /// @throws std::invalid_argument naming the option and its value (tile side for the tolerance bound)
   void validate(double tile_size) const;
@@ -110,11 +116,13 @@ struct ExecutorStats
   double started_at = 0.0;             //!< [s] clock of the first update after the start
   double completed_at = 0.0;           //!< [s] clock of completion (0 while running)
   // A changing world.
-  std::size_t obstacle_stops = 0;     //!< stops because a scan showed an obstacle in the corridor ahead
-  std::size_t cleared_waits = 0;      //!< waits that ended with the way clear again (the goal went on)
-  std::size_t lane_waits = 0;         //!< lanes cut by an obstacle that appeared, waited at
-  std::size_t obstacle_replans = 0;   //!< waits that ran out: the lane or backtrack replanned around the obstacle
-  std::size_t redirect_give_ups = 0;  //!< backtrack targets given up after max_redirects replans
+  std::size_t obstacle_stops = 0;       //!< stops because a scan showed an obstacle in the corridor ahead
+  std::size_t cleared_waits = 0;        //!< waits that ended with the way clear again (the goal went on)
+  std::size_t lane_waits = 0;           //!< lanes cut by an obstacle that appeared, waited at
+  std::size_t obstacle_replans = 0;     //!< waits that ran out: the lane or backtrack replanned around the obstacle
+  std::size_t redirect_give_ups = 0;    //!< backtrack targets given up after max_redirects replans
+  std::size_t vanished_on_arrival = 0;  //!< free tiles a backtrack was for, found obstacles on arrival (per arrival)
+  std::size_t vanished_given_up = 0;    //!< tiles no longer selected after max_vanished such arrivals
   std::size_t borrowed_tiles = 0;  //!< traversable tiles marked obstacle for a replanning (given back once seen clear)
   std::vector<double> replan_seconds;  //!< [s] computing time of each replanning after a wait (wall clock)
 };
@@ -241,6 +249,11 @@ private:
   void fail(const std::string& why, double now);
   void giveUp(const std::string& why, double now);
   void reofferOnSensing();
+  /// At a backtrack's start, before any move: counts the free tiles it was for that are obstacles now (vanished_).
+  void noteVanished();
+  /// Whether noteVanished gave the tile up (max_vanished arrivals): reofferOnSensing marks it unreachable again
+  /// whenever sensing shows it free.
+  bool suppressed(int index) const;
   Tile planningOrigin(const Eigen::Vector2d& robot) const;
   bool remainingBacktrackClear() const;
   /// Whether a backtrack waypoint within the goal tolerance may count as reached: the straight leg from the robot
@@ -327,13 +340,16 @@ private:
   std::optional<Tile> lane_direction_;      //!< direction of the last lane goal
   std::optional<double> final_wait_since_;  //!< waiting before completion for appeared obstacles to leave
   bool final_waited_ = false;
-  bool replan_timing_ = false;                //!< time the next lane update: it replans after a wait at a cut
+  int final_releases_ = 0;      //!< borrowed tiles given back before completion, the coverage going on (finishOrReopen)
+  bool replan_timing_ = false;  //!< time the next lane update: it replans after a wait at a cut
   std::unordered_map<int, double> appeared_;  //!< tile index -> when it turned from free/covered to obstacle
   std::unordered_map<int, int> waited_;       //!< tile index -> lane waits spent on it while blocked
   std::unordered_map<int, Borrowed> borrowed_;
   std::unordered_map<int, int> redirected_;  //!< backtrack target tile index -> replans of its backtrack
   std::unordered_map<int, int> given_up_;    //!< tiles marked unreachable when a target was given up (-> 1)
   std::unordered_map<int, int> gave_up_;     //!< backtrack target tile index -> times given up by max_redirects
+  std::vector<int> expected_;  //!< the free 4-neighbours of the backtrack's target (what it is for), until a move
+  std::unordered_map<int, int> vanished_;  //!< tile index -> arrivals that found it an obstacle (noteVanished)
 };
 
 }  // namespace online_coverage

@@ -102,11 +102,12 @@ struct CoverageRosParams
   bool continuous_lanes = true;    //!< one goal per lane (false: one per tile, stop and go)
   int max_reoffers = 2;            //!< how often an unreachable tile is offered again
   // A changing world: the scans' end points watch the corridor ahead (ExecutorOptions).
-  double wait_for_clear = 10.0;     //!< [s] stopped for an obstacle in the way: wait this long, then replan
-  double lookahead = 0.6;           //!< [m] how far ahead along the goal's path the corridor is watched
-  double clearance = 0.1;           //!< [m] the watched corridor: the disc's sweep widened by this each side
-  int max_redirects = 8;            //!< replans of one backtrack target before it is given up (reported blocked)
-  double control_rate = 20.0;       //!< [Hz]
+  double wait_for_clear = 10.0;  //!< [s] stopped for an obstacle in the way: wait this long, then replan
+  double lookahead = 0.6;        //!< [m] how far ahead along the goal's path the corridor is watched
+  double clearance = 0.1;        //!< [m] the watched corridor: the disc's sweep widened by this each side
+  int max_redirects = 8;         //!< replans of one backtrack target before it is given up (reported blocked)
+  int max_vanished = 2;          //!< arrivals that found a tile seen free an obstacle, before it is no longer selected
+  double control_rate = 20.0;    //!< [Hz]
   double visualization_rate = 2.0;  //!< markers, tiles, paths [Hz]
   double plan_rate = 1.0;           //!< passive mode: plan preview [Hz]
   double tf_timeout = 0.2;          //!< [s]
@@ -193,6 +194,7 @@ struct CoverageRosParams
     f("lookahead", lookahead);
     f("clearance", clearance);
     f("max_redirects", max_redirects);
+    f("max_vanished", max_vanished);
     f("control_rate", control_rate);
     f("visualization_rate", visualization_rate);
     f("plan_rate", plan_rate);
