@@ -88,6 +88,58 @@ TEST(RangeNoise, ANoiseFreeLaserGivesNoNoiseCornersAndThePillarsEdgesIncluded)
   EXPECT_LT(estimated(0.0, false), 1e-6);
 }
 
+// A noise-free laser among round obstacles drawn in 5 cm pixels (discs of 0.5-3 m radius over about a tenth of a
+// 40 m square), as on nav2's 100by100_10 benchmark map: the pixel steps of the round faces put neighbouring hits
+// off one line by fractions of a millimetre, more the farther and the more grazing the beam, so the lower quartile
+// of a scan's triples is not 0. There the estimate was 1.1 mm, above kNoNoise, and the hit offset of 2.2 mm moved
+// hits that ended near a pixel's corner out of the pixel into a free tile (validate_run.py: 1-3 of 221212
+// reachable tiles never covered).
+double roundObstaclesEstimate(double sigma)
+{
+  constexpr int kSide = 800;
+  constexpr double kRes = 0.05;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> at(0.0, kSide * kRes), radius(0.5, 3.0);
+  std::vector<std::uint8_t> blocked(kSide * kSide, 0);
+  std::size_t filled = 0;
+  while (filled < blocked.size() / 10)
+  {
+    const double cx = at(rng), cy = at(rng), rr = radius(rng);
+    for (int r = std::max(0, static_cast<int>((cy - rr) / kRes)); r < std::min(kSide, static_cast<int>((cy + rr) / kRes) + 1); ++r)
+      for (int c = std::max(0, static_cast<int>((cx - rr) / kRes)); c < std::min(kSide, static_cast<int>((cx + rr) / kRes) + 1); ++c)
+      {
+        auto& b = blocked[static_cast<std::size_t>(r) * kSide + c];
+        if (!b && std::hypot((c + 0.5) * kRes - cx, (r + 0.5) * kRes - cy) <= rr)
+        {
+          b = 1;
+          ++filled;
+        }
+      }
+  }
+  ocm::LaserConfig config;
+  config.range_noise = sigma;
+  ocm::RayCastGrid grid(kSide, kSide, kRes, Eigen::Vector2d::Zero(), blocked);
+  ocm::SimulatedLaser laser(grid, config);
+  ocm::RangeNoiseEstimator e;
+  for (int k = 0; k < 400 && e.scans() < 60; ++k)  // poses on the tile centres of a 0.2 m grid, in free space
+  {
+    const double x = 4.1 + 0.2 * ((k * 37) % 160), y = 4.1 + 0.2 * ((k * 53) % 160);
+    if (!grid.blocked(x, y))
+      e.add(laser.scan({ x, y, 0.0 }));
+  }
+  EXPECT_EQ(e.scans(), 60u);
+  return e.sigma();
+}
+
+TEST(RangeNoise, ANoiseFreeLaserAmongRoundObstaclesGivesNoNoise)
+{
+  // 0.53 mm when every scan's quartile counted; 0.09 mm now (scans far from every flat face still count theirs).
+  EXPECT_LT(roundObstaclesEstimate(0.0), 0.2 * ocm::OnlineMap::kNoNoise);
+  // Real noise there is still seen as noise (the pixel steps add to it).
+  for (const double sigma : { 0.0005, 0.002, 0.01 })
+    EXPECT_GT(roundObstaclesEstimate(sigma), 0.8 * sigma) << "range noise " << sigma << " m";
+}
+
 TEST(RangeNoise, TheEstimateFollowsTheRangeNoise)
 {
   for (const double sigma : { 0.003, 0.01, 0.02, 0.04 })

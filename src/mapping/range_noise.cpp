@@ -45,6 +45,16 @@ bool RangeNoiseEstimator::add(const LaserScan& scan, const std::vector<Eigen::Ve
   }
   if (residuals_.size() < kMinTriples)
     return false;
+  // A scan with kExactShare of its triples collinear to within kExact comes from a noise-free laser on flat faces:
+  // range noise of 0.1 mm leaves under 1 % of the triples that close, so the scan counts 0. Its other triples
+  // are pixel steps (round obstacles drawn in pixels), not noise.
+  const auto exact = static_cast<std::size_t>(
+      std::count_if(residuals_.begin(), residuals_.end(), [](double r) { return r < kExact; }));
+  if (static_cast<double>(exact) >= kExactShare * static_cast<double>(residuals_.size()))
+  {
+    ++scans_;
+    return true;
+  }
   const auto quartile = residuals_.begin() + static_cast<std::ptrdiff_t>(residuals_.size() / 4);
   std::nth_element(residuals_.begin(), quartile, residuals_.end());
   sum_ += *quartile;

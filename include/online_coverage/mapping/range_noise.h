@@ -22,13 +22,22 @@ namespace mapping
  * surface the middle hit's distance from the outer two's line has the deviation s x sqrt(1.5), whose absolute
  * value's lower quartile is 0.390 s; the estimate is the mean of the scans' quartiles over 0.390. Direction
  * noise adds its share along the normal, which is what puts hits in front of a surface too. A noise-free laser
- * on straight walls gives 0. Deterministic: it depends only on the scans and their order.
+ * on straight walls gives 0. A scan in which at least kExactShare of the triples are collinear (kExact) counts 0
+ * as well: only a noise-free laser hits flat faces that exactly, and its other triples are the pixel steps of
+ * round obstacles, which gave 0.5-1.1 mm (nav2's 100by100_10 map: 1.1 mm, above OnlineMap::kNoNoise, and hits
+ * moved out of their pixel by the offset). Deterministic: it depends only on the scans and their order.
  */
 class RangeNoiseEstimator
 {
 public:
   /// Scans with fewer usable triples than this add nothing.
   static constexpr std::size_t kMinTriples = 20;
+  /// A triple whose middle hit is this close to the outer two's line is collinear [m] (a noise-free laser's
+  /// rounding is under 1e-9 m).
+  static constexpr double kExact = 1e-6;
+  /// A scan with at least this share of collinear triples counts 0 (a noise-free laser: the rest are pixel
+  /// steps, not noise). Gaussian noise of 0.1 mm makes about 0.6 % of the triples collinear, 1 mm 0.05 %.
+  static constexpr double kExactShare = 0.05;
 
   /// Adds one scan (sensor-frame ranges and angles; the mapper's reading convention); @return whether it counted.
   bool add(const LaserScan& scan);
