@@ -105,8 +105,10 @@ double roundObstaclesEstimate(double sigma)
   while (filled < blocked.size() / 10)
   {
     const double cx = at(rng), cy = at(rng), rr = radius(rng);
-    for (int r = std::max(0, static_cast<int>((cy - rr) / kRes)); r < std::min(kSide, static_cast<int>((cy + rr) / kRes) + 1); ++r)
-      for (int c = std::max(0, static_cast<int>((cx - rr) / kRes)); c < std::min(kSide, static_cast<int>((cx + rr) / kRes) + 1); ++c)
+    for (int r = std::max(0, static_cast<int>((cy - rr) / kRes));
+         r < std::min(kSide, static_cast<int>((cy + rr) / kRes) + 1); ++r)
+      for (int c = std::max(0, static_cast<int>((cx - rr) / kRes));
+           c < std::min(kSide, static_cast<int>((cx + rr) / kRes) + 1); ++c)
       {
         auto& b = blocked[static_cast<std::size_t>(r) * kSide + c];
         if (!b && std::hypot((c + 0.5) * kRes - cx, (r + 0.5) * kRes - cy) <= rr)
