@@ -346,6 +346,13 @@ TEST_F(BenchCli, StartInsideAnObstacle)
 
 TEST_F(BenchCli, StartMalformed) { expectOneError("--map " + room() + " --start 1.0", { "--start", "1.0" }); }
 
+TEST_F(BenchCli, MountOffsetMalformedOrOutsideTheRobot)
+{
+  expectOneError("--map " + room() + " --mount-offset 0.01", { "--mount-offset", "0.01", "X,Y" });
+  expectOneError("--map " + room() + " --mount-offset 0.01,y", { "--mount-offset", "'y'" });
+  expectOneError("--map " + room() + " --planner TWPS --mount-offset 2,0", { "mount offset", "within 1 m" });
+}
+
 TEST_F(BenchCli, UnknownPlanner)
 {
   expectOneError("--map " + room() + " --planner Dijkstra", { "Dijkstra", "TWPS", "AStar" });

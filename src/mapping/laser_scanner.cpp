@@ -37,6 +37,9 @@ void LaserConfig::validate() const
     bad("range noise " + std::to_string(range_noise) + " m must be finite and >= 0");
   if (!std::isfinite(mount_height))
     bad("mount height must be finite");
+  if (!mount_offset.allFinite() || mount_offset.norm() > 1.0)
+    bad("mount offset (" + std::to_string(mount_offset.x()) + ", " + std::to_string(mount_offset.y()) +
+        ") m must be finite and within 1 m of the robot's centre");
 }
 
 double LaserConfig::beamAngle(int k) const
@@ -174,9 +177,16 @@ LaserScan SimulatedLaser::scan(const Pose2D& pose, const ObstacleSnapshot& dynam
   return cast(pose, dynamic.empty() ? nullptr : &dynamic);
 }
 
-LaserScan SimulatedLaser::cast(const Pose2D& pose, const ObstacleSnapshot* dynamic)
+LaserScan SimulatedLaser::cast(const Pose2D& robot, const ObstacleSnapshot* dynamic)
 {
   LaserScan s;
+  Pose2D pose = robot;  // the scanner's
+  if (!config_.mount_offset.isZero())
+  {
+    const double c = std::cos(robot.yaw), sn = std::sin(robot.yaw);
+    pose.x += c * config_.mount_offset.x() - sn * config_.mount_offset.y();
+    pose.y += sn * config_.mount_offset.x() + c * config_.mount_offset.y();
+  }
   s.pose = pose;
   s.mount_height = config_.mount_height;
   s.min_range = config_.min_range;

@@ -37,7 +37,8 @@ bool parseSensorFlag(cli::Args& args, SensorOptions& options)
     "--voxel",         "--mount-height",    "--height-band",   "--free-fraction",
     "--save-octomap",  "--clear-obstacles", "--obstacle-rule", "--prob-hit",
     "--prob-miss",     "--hit-offset",      "--linear-update", "--angular-update",
-    "--confirm-scans", "--noise-offset",    "--noise-vote",    "--confirm-dense-scans"
+    "--confirm-scans", "--noise-offset",    "--noise-vote",    "--confirm-dense-scans",
+    "--mount-offset"
   };
   if (!kFlags.count(a))
     return false;
@@ -76,6 +77,13 @@ bool parseSensorFlag(cli::Args& args, SensorOptions& options)
   }
   else if (a == "--mount-height")
     c.laser.mount_height = cli::number(a, v);
+  else if (a == "--mount-offset")
+  {
+    const auto comma = v.find(',');
+    if (comma == std::string::npos)
+      cli::fail("--mount-offset: '" + v + "' is not X,Y");
+    c.laser.mount_offset = { cli::number(a, v.substr(0, comma)), cli::number(a, v.substr(comma + 1)) };
+  }
   else if (a == "--height-band")
   {
     const auto comma = v.find(',');
@@ -160,6 +168,9 @@ const char* sensorUsage()
          "                      tiles of 0.4 m and more, that divides the tile and puts the grid origin on a\n"
          "                      voxel edge, e.g. 0.05 m for 0.2 m tiles, 0.34 / 7 m for 0.34 m tiles)\n"
          "  --mount-height M    height of the scan plane [m] (default 0.15)\n"
+         "  --mount-offset X,Y  the laser's position on the robot [m], x forward, y left (default 0,0: the\n"
+         "                      robot's centre, on the tile centres and so on the pixel lattice; e.g.\n"
+         "                      0.0123,0.0071 takes it off, README \"The simulated laser's mount\")\n"
          "  --height-band A,B   robot height band [m] for the projection and for slicing .bt/.ot maps\n"
          "                      (default 0,0.5)\n"
          "  --free-fraction F   share of a tile's voxel columns that must be seen free (default 1)\n"

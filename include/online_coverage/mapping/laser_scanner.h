@@ -27,6 +27,12 @@ struct LaserConfig
   double range_noise = 0.0;                   //!< standard deviation of the range error of a hit [m], >= 0
   std::uint32_t seed = 1;                     //!< seed of the noise generator
   double mount_height = 0.15;                 //!< height of the scan plane above the floor [m]
+  /// The scanner's position in the robot frame [m] (x forward, y left; base_link -> laser): scans are cast from
+  /// the robot pose moved by it, and LaserScan::pose is the scanner's pose. At (0, 0), the default, the scanner
+  /// is at the robot's centre, which the coverage puts on tile centres: on 0.02-0.05 m pixel and voxel lattices,
+  /// so 45-degree beams pass exactly through pixel corners and axis-parallel beams run along pixel edges, and a
+  /// few hits per thousand end in a neighbouring free pixel or voxel (README, "The simulated laser's mount").
+  Eigen::Vector2d mount_offset{ 0.0, 0.0 };
 
   /// @throws std::invalid_argument naming the field at fault
   void validate() const;
@@ -43,7 +49,7 @@ struct LaserConfig
  */
 struct LaserScan
 {
-  Pose2D pose;                 //!< robot pose in the map frame [m, m, rad]
+  Pose2D pose;                 //!< the scanner's pose in the map frame [m, m, rad] (the robot's moved by the mount)
   double mount_height = 0.15;  //!< [m]
   double min_range = 0.05;     //!< [m]
   double max_range = 8.0;      //!< [m]
