@@ -97,6 +97,7 @@ add_library(online_coverage_core
   src/core/run.cpp
   src/core/run_json.cpp
   src/core/run_state.cpp
+  src/core/run_state_execution.cpp
   src/core/run_state_json.cpp
   src/core/scenario.cpp
   src/core/scenario_motion.cpp

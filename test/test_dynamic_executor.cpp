@@ -116,10 +116,14 @@ struct World
 struct Rig
 {
   Rig(const std::vector<std::string>& ascii, oc::ExecutorOptions options = {})
-    : world(ascii), model(oc::makeModel(world.truth)), planner(oc::makePlanner("TWPS")), engine(model, *planner)
+    : world(ascii),
+      model(oc::makeModel(world.truth)),
+      planner(oc::makePlanner("TWPS")),
+      engine(std::make_unique<oc::OnlineCoverage>(model, *planner)),
+      options(options)
   {
-    options.wait_for_scan = false;
-    exec = std::make_unique<oc::CoverageExecutor>(model, engine, *planner, options);
+    this->options.wait_for_scan = false;
+    exec = std::make_unique<oc::CoverageExecutor>(model, *engine, *planner, this->options);
     if (std::getenv("OC_TEST_TRACE"))
       exec->on_event = [this](const std::string& e) { std::printf("t=%.2f event: %s\n", now, e.c_str()); };
   }
@@ -168,10 +172,28 @@ struct Rig
     return k;
   }
 
+  /// A restart as the nodelet's ~resume_from does it: the model as saved, a fresh engine restored from the progress,
+  /// a fresh executor continuing from the robot's pose, with the executor's memory (ExecutionMemory) or without.
+  void restart(bool keep_memory)
+  {
+    const oc::OnlineCoverage::Progress progress = engine->progress();
+    const oc::ExecutionMemory memory = exec->memory();
+    exec.reset();
+    planner = oc::makePlanner("TWPS");
+    engine = std::make_unique<oc::OnlineCoverage>(model, *planner);
+    engine->restore(progress);
+    exec = std::make_unique<oc::CoverageExecutor>(model, *engine, *planner, options);
+    exec->resumeFromRobot();
+    if (keep_memory)
+      exec->restoreMemory(memory);
+    goal.reset();
+  }
+
   World world;
   oc::CoverageModel model;
   std::unique_ptr<oc::BacktrackingPlanner> planner;
-  oc::OnlineCoverage engine;
+  std::unique_ptr<oc::OnlineCoverage> engine;
+  oc::ExecutorOptions options;
   std::unique_ptr<oc::CoverageExecutor> exec;
   Eigen::Vector2d p{ 0, 0 };
   std::optional<Eigen::Vector2d> goal;
@@ -303,6 +325,34 @@ TEST(DynamicExecutor, AHitInTheCorridorTheMapDoesNotShowYetStopsTheRobotAtOnce)
   EXPECT_EQ(rig.exec->stats().replan_seconds.size(), 1u);
 }
 
+// The tile the execution marked blocked to replan around a person is the execution's mark, not sensing: a restart with
+// the executor's memory still holds it as borrowed (to give back once scans pass through it), and the corridor is
+// covered to its end. (This test's sensor frees the tile by itself too; the laser mapper of the nodelet does not
+// for a tile hit in ~confirm_scans scans, as a person standing there is, so without the memory it stayed an obstacle.)
+TEST(DynamicExecutor, ARestartKeepsTheTilesMarkedBlockedAsTheExecutionsOwn)
+{
+  oc::ExecutorOptions o;
+  o.wait_for_clear = 5.0;
+  Rig rig(kCorridor, o);
+  const Tile robot = personStepsInTwoTilesAhead(rig);
+  for (int k = 0; k < 160; ++k)
+    rig.tick();
+  ASSERT_EQ(rig.exec->stats().obstacle_replans, 1u);
+  const Tile marked{ 1, robot.j + 2 };
+  ASSERT_EQ(rig.model.state(marked), TileState::kObstacle);
+  const oc::ExecutionMemory before = rig.exec->memory();
+  ASSERT_EQ(before.borrowed.size(), 1u);
+  EXPECT_EQ(before.borrowed[0].tile, marked);
+  EXPECT_EQ(before.borrowed[0].before, TileState::kFree);
+  rig.restart(true);
+  EXPECT_TRUE(rig.exec->memory() == before);
+  rig.world.blocked.clear();
+  rig.runToEnd();
+  ASSERT_EQ(rig.exec->state(), ExecutionState::kComplete);
+  EXPECT_EQ(rig.model.count(TileState::kCovered), 12u);
+  EXPECT_TRUE(rig.exec->memory().borrowed.empty());
+}
+
 // A noisy laser: returns 1.5 cm in front of the wall the corridor ends at, inside the free tile the lane ends
 // on and inside the disc there. Without the range noise they stop the robot (someone might have stepped in);
 // told the noise (1 cm: 3 deviations), the executor takes them for the wall and the lane is swept to its end.
@@ -359,7 +409,7 @@ TEST(DynamicExecutor, AnObstacleThatLeavesLetsTheLaneContinue)
   EXPECT_GE(rig.exec->stats().cleared_waits, 1u);
   EXPECT_EQ(rig.exec->stats().obstacle_replans, 0u);
   // The lane went on: one region, every tile of the corridor covered, nothing blocked.
-  EXPECT_EQ(rig.engine.regions().size(), 1u);
+  EXPECT_EQ(rig.engine->regions().size(), 1u);
   EXPECT_EQ(rig.model.count(TileState::kCovered), 12u);
   EXPECT_TRUE(rig.exec->blockedTiles().empty());
 }
@@ -551,7 +601,7 @@ TEST(DynamicExecutor, WallTilesSeenFreeFromAfarAndBlockedOnEveryApproachDoNotKee
   rig.place({ 4, 3 });
   const int ticks = rig.runToEnd(60000);
   ASSERT_EQ(rig.exec->state(), ExecutionState::kComplete)
-      << "after " << ticks << " ticks, " << rig.engine.regions().size() << " regions";
+      << "after " << ticks << " ticks, " << rig.engine->regions().size() << " regions";
   // Every free tile covered; the two mirages are what is reported unreachable, nothing else.
   EXPECT_EQ(rig.model.count(TileState::kCovered), freeTiles(rig.world.truth));
   EXPECT_EQ(rig.exec->stats().vanished_on_arrival, rig.exec->stats().vanished_given_up * o.max_vanished);
@@ -559,7 +609,36 @@ TEST(DynamicExecutor, WallTilesSeenFreeFromAfarAndBlockedOnEveryApproachDoNotKee
   for (const Tile& m : { Tile{ 0, 3 }, Tile{ 9, 3 } })
     EXPECT_NE(rig.model.state(m), TileState::kFree) << m.i << ", " << m.j;
   // Bounded: a few futile trips to each mirage, not one every few seconds.
-  EXPECT_LE(rig.engine.regions().size(), 20u);
+  EXPECT_LE(rig.engine->regions().size(), 20u);
+}
+
+// A restart keeps what the executor learnt: resumed with its memory, the run does not count the mirage's first arrival
+// again (3 more arrivals for the two mirages' 4), and the memory it ends with holds both as vanished twice. Resumed
+// without it, as before the memory was saved, the mirage is tried from the start (4 more).
+TEST(DynamicExecutor, ARestartKeepsTheVanishedCountsWithTheExecutionMemory)
+{
+  for (const bool keep : { true, false })
+  {
+    Rig rig(kRoom);
+    rig.world.mirages = { { 0, 3 }, { 9, 3 } };
+    rig.place({ 4, 3 });
+    int k = 0;
+    for (; k < 60000 && rig.exec->stats().vanished_on_arrival < 1; ++k)
+      rig.tick();
+    ASSERT_EQ(rig.exec->stats().vanished_on_arrival, 1u) << "after " << k << " ticks";
+    const oc::ExecutionMemory before = rig.exec->memory();
+    ASSERT_EQ(before.vanished.size(), 1u);
+    rig.restart(keep);
+    EXPECT_EQ(rig.exec->memory() == before, keep);
+    rig.runToEnd(60000);
+    ASSERT_EQ(rig.exec->state(), ExecutionState::kComplete) << (keep ? "with" : "without") << " the memory";
+    EXPECT_EQ(rig.model.count(TileState::kCovered), freeTiles(rig.world.truth));
+    EXPECT_EQ(rig.exec->stats().vanished_on_arrival, keep ? 3u : 4u) << (keep ? "with" : "without") << " the memory";
+    const oc::ExecutionMemory after = rig.exec->memory();
+    ASSERT_EQ(after.vanished.size(), 2u);
+    EXPECT_EQ(after.vanished[0].count, 2);
+    EXPECT_EQ(after.vanished[1].count, 2);
+  }
 }
 
 // The bound does not give up a tile that something covered once as the robot came (a person stood there): found an
@@ -623,14 +702,14 @@ TEST(DynamicExecutor, ARobotPastTheNextTileOfItsLaneJoinsTheLaneFirst)
   Rig rig(kRoom, o);
   rig.place({ 1, 1 });
   // On the first lane, north along column 1, a person walks in at (1, 4): the lane is cut short, the robot stops.
-  for (int k = 0; k < 2000 && !(rig.engine.robot() == Tile{ 1, 2 }); ++k)
+  for (int k = 0; k < 2000 && !(rig.engine->robot() == Tile{ 1, 2 }); ++k)
     rig.tick();
-  ASSERT_EQ(rig.engine.peekMove(), (Tile{ 1, 3 }));
+  ASSERT_EQ(rig.engine->peekMove(), (Tile{ 1, 3 }));
   rig.world.blocked.insert({ 1, 4 });
   for (int k = 0; k < 100 && !rig.exec->waitingForClear(); ++k)
     rig.tick();
   ASSERT_TRUE(rig.exec->waitingForClear());
-  const Tile at = rig.engine.robot();
+  const Tile at = rig.engine->robot();
   ASSERT_EQ(at, (Tile{ 1, 2 }));
   // Moved while it waits (paused meanwhile, so that no join is planned on the way), without sweeping the next
   // tile: aside to column 3, north, back onto column 1 at the lane's last tile, (1, 6); the person walks on.
@@ -646,7 +725,7 @@ TEST(DynamicExecutor, ARobotPastTheNextTileOfItsLaneJoinsTheLaneFirst)
   rig.tick();
   ASSERT_TRUE(rig.exec->resume(rig.now, why)) << why;
   ASSERT_TRUE(rig.exec->waitingForClear());
-  ASSERT_EQ(rig.engine.robot(), at) << "the moves swept the next tile: the test does not test this";
+  ASSERT_EQ(rig.engine->robot(), at) << "the moves swept the next tile: the test does not test this";
   for (int k = 0; k < 3; ++k)
     rig.tick();
   ASSERT_FALSE(rig.exec->waitingForClear());

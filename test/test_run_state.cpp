@@ -419,6 +419,41 @@ TEST_F(Map1Run, AStateOfAnotherGridOrFrameDoesNotFit)
   EXPECT_NO_THROW(oc::checkRunStateFits(s, other, "f"));
 }
 
+// The executor's memory (give-ups, counts, blocked marks) travels with the state; a state without it (every state
+// written before it was kept, and every run without an executor) has no "execution" field and reads as empty.
+TEST_F(Map1Run, TheExecutionMemoryRoundTripsAndIsChecked)
+{
+  RunState s = capture();
+  EXPECT_TRUE(s.execution.empty());
+  EXPECT_EQ(oc::runStateToJson(s).find("\"execution\""), std::string::npos);
+  oc::ExecutionMemory& m = s.execution;
+  m.reoffers = { { { 3, 4 }, 2 } };
+  m.redirected = { { { 1, 1 }, 9 }, { { 5, 2 }, 3 } };
+  m.gave_up = { { { 5, 2 }, 1 } };
+  m.vanished = { { { 0, 7 }, 2 } };
+  m.given_up = { { 6, 2 }, { 7, 2 } };
+  m.borrowed = { { { 8, 8 }, TileState::kCovered }, { { 9, 8 }, TileState::kFree } };
+  m.final_releases = 1;
+  const std::string text = oc::runStateToJson(s);
+  const RunState back = oc::runStateFromJson(text, "state.json");
+  EXPECT_TRUE(back.execution == s.execution);
+  EXPECT_EQ(oc::runStateToJson(back), text);
+
+  const std::string path = dir_.file("state.json");
+  RunState outside = s;
+  outside.execution.vanished = { { { s.cols + 2, 1 }, 2 } };
+  writeText(path, oc::runStateToJson(outside));
+  expectLoadError(path, { path, "execution", "vanished", "outside the" });
+  RunState negative = s;
+  negative.execution.gave_up = { { { 2, 2 }, -1 } };
+  writeText(path, oc::runStateToJson(negative));
+  expectLoadError(path, { path, "execution", "gave_up", "-1", ">= 0" });
+  RunState wall = s;
+  wall.execution.borrowed = { { { 2, 2 }, TileState::kObstacle } };
+  writeText(path, oc::runStateToJson(wall));
+  expectLoadError(path, { path, "borrowed", "(2, 2)", "not covered" });
+}
+
 TEST(RunStateFixture, TheCommittedVersion1StateStillLoads)
 {
   // test/data/run_state_v1 was written by the first version of the format: it must keep loading, unchanged.

@@ -708,7 +708,9 @@ void coverBox(oc::CoverageModel& model, int i0, int i1, int j0, int j1)
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i)
       if (model.state({ i, j }) == TileState::kFree)
+      {
         ASSERT_TRUE(model.markCovered({ i, j }));
+      }
 }
 }  // namespace
 

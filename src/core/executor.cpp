@@ -110,6 +110,64 @@ CoverageExecutor::CoverageExecutor(CoverageModel& model, OnlineCoverage& engine,
 
 CoverageExecutor::~CoverageExecutor() { model_.removeListener(this); }
 
+namespace
+{
+template <typename Map>
+std::vector<ExecutionMemory::Count> countsOf(const Map& m, const CoverageModel& model)
+{
+  std::vector<std::pair<int, int>> sorted(m.begin(), m.end());
+  std::sort(sorted.begin(), sorted.end());  // by index: by row, then column
+  std::vector<ExecutionMemory::Count> out;
+  out.reserve(sorted.size());
+  for (const auto& [index, count] : sorted)
+    out.push_back({ model.tileAt(index), count });
+  return out;
+}
+}  // namespace
+
+ExecutionMemory CoverageExecutor::memory() const
+{
+  ExecutionMemory m;
+  m.reoffers = countsOf(reoffers_, model_);
+  m.redirected = countsOf(redirected_, model_);
+  m.gave_up = countsOf(gave_up_, model_);
+  m.vanished = countsOf(vanished_, model_);
+  for (const ExecutionMemory::Count& c : countsOf(given_up_, model_))
+    m.given_up.push_back(c.tile);
+  std::vector<int> borrowed;
+  borrowed.reserve(borrowed_.size());
+  for (const auto& entry : borrowed_)
+    borrowed.push_back(entry.first);
+  std::sort(borrowed.begin(), borrowed.end());
+  for (const int index : borrowed)
+    m.borrowed.push_back({ model_.tileAt(index), borrowed_.at(index).before });
+  m.final_releases = final_releases_;
+  return m;
+}
+
+void CoverageExecutor::restoreMemory(const ExecutionMemory& memory)
+{
+  const auto take = [&](const std::vector<ExecutionMemory::Count>& from, std::unordered_map<int, int>& to) {
+    to.clear();
+    for (const ExecutionMemory::Count& c : from)
+      if (model_.contains(c.tile) && c.count > 0)
+        to[model_.index(c.tile)] = c.count;
+  };
+  take(memory.reoffers, reoffers_);
+  take(memory.redirected, redirected_);
+  take(memory.gave_up, gave_up_);
+  take(memory.vanished, vanished_);
+  given_up_.clear();
+  for (const Tile& t : memory.given_up)
+    if (model_.contains(t))
+      given_up_[model_.index(t)] = 1;
+  borrowed_.clear();
+  for (const ExecutionMemory::Borrowed& b : memory.borrowed)
+    if (model_.contains(b.tile) && model_.state(b.tile) == TileState::kObstacle)
+      borrowed_[model_.index(b.tile)] = Borrowed{ b.before, 0 };
+  final_releases_ = std::max(0, memory.final_releases);
+}
+
 void CoverageExecutor::gridShifted(const GridShift& shift)
 {
   if (try_key_)

@@ -4,6 +4,8 @@
 
 #include <online_coverage/core/run_state.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdint>
 #include <cstring>
 #include <sstream>
@@ -35,6 +37,12 @@ inline bool isValidState(unsigned value)
 {
   throw RunStateError(where + ": " + what);
 }
+
+/// The manifest's "execution": counts as flat [i, j, count, ...], tiles as [i, j, ...], borrowed as [i, j, state, ...].
+nlohmann::json executionJson(const ExecutionMemory& m);
+/// Reads "execution" back: every tile inside the cols x rows grid, counts >= 0, borrowed tiles covered or free
+/// before. @throws RunStateError naming `where`, the list and the tile
+ExecutionMemory executionFrom(const nlohmann::json& v, int cols, int rows, const std::string& where);
 
 }  // namespace run_state_detail
 }  // namespace online_coverage

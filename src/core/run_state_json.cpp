@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace online_coverage
@@ -138,6 +139,8 @@ json payloadJson(const RunState& s)
     out["robot_pose"] = json::array({ s.robot_pose->x, s.robot_pose->y, s.robot_pose->yaw });
   else
     out["robot_pose"] = nullptr;
+  if (!s.execution.empty())  // only when an executor learnt something: a state without it keeps its bytes
+    out["execution"] = run_state_detail::executionJson(s.execution);
   if (s.octomap.empty())
     out["octomap"] = nullptr;
   else
@@ -438,6 +441,8 @@ RunState payloadFrom(const json& j, const std::string& where)
   backtracksFrom(j, where, s);
   s.metrics = metricsFrom(member(j, "metrics", where), where + ": metrics");
   poseAndOctomapFrom(j, where, s);
+  if (const auto it = j.find("execution"); it != j.end() && !it->is_null())  // absent in older states: empty
+    s.execution = run_state_detail::executionFrom(*it, s.cols, s.rows, where + ": execution");
   return s;
 }
 

@@ -217,6 +217,8 @@ CoverageRos::SaveJob CoverageRos::captureSave(bool full)
     RunState state = captureRunState(*shown, *model, mapName(), params_.map_frame, "ros", params_.robot_radius,
                                      startTile(*model), m);
     state.planner = params_.backtracking_planner;
+    if (params_.drive && executor_)
+      state.execution = executor_->memory();  // give-ups and blocked marks survive the restart too
     try
     {
       const auto tf = tf_buffer_.lookupTransform(params_.map_frame, params_.base_frame, ros::Time(0));
@@ -380,6 +382,7 @@ void CoverageRos::resumeFromState(const std::string& path)
     engine_->restore(state.progress);
     if (!state.progress.complete)
       executor_->resumeFromRobot();
+    executor_->restoreMemory(state.execution);
     resumed_seconds_ = state.metrics.total_seconds;
   }
   saved_journal_size_ = model_->journal().size();

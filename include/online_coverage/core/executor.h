@@ -146,6 +146,46 @@ struct ExecutorStats
  *
  * Not thread-safe: one owner calls everything (the ROS layer under its mutex).
  */
+/**
+ * What an executor has learnt about tiles it could not reach or had to mark, kept across a restart (the run state's
+ * "execution"): without it a resumed run tried every given-up target and vanished tile again from the start, and the
+ * covered tiles it had marked blocked to replan around something stayed obstacles for good. Tiles are grid
+ * coordinates; every list is sorted by row, then column, so that equal memories give equal bytes.
+ */
+struct ExecutionMemory
+{
+  struct Count
+  {
+    Tile tile;
+    int count = 0;
+    bool operator==(const Count& o) const { return tile == o.tile && count == o.count; }
+  };
+  struct Borrowed
+  {
+    Tile tile;
+    TileState before = TileState::kCovered;  //!< what the tile was before the execution marked it an obstacle
+    bool operator==(const Borrowed& o) const { return tile == o.tile && before == o.before; }
+  };
+  std::vector<Count> reoffers;     //!< tiles offered again after being unreachable (ExecutorOptions::max_reoffers)
+  std::vector<Count> redirected;   //!< backtrack targets -> replans of their backtrack (max_redirects)
+  std::vector<Count> gave_up;      //!< backtrack targets -> times given up
+  std::vector<Count> vanished;     //!< tiles -> arrivals that found them obstacles after being seen free (max_vanished)
+  std::vector<Tile> given_up;      //!< tiles marked unreachable when a target was given up
+  std::vector<Borrowed> borrowed;  //!< covered or free tiles the execution marked obstacles to replan around
+  int final_releases = 0;          //!< times the blocked marks went back before completion
+
+  bool empty() const
+  {
+    return reoffers.empty() && redirected.empty() && gave_up.empty() && vanished.empty() && given_up.empty() &&
+           borrowed.empty() && final_releases == 0;
+  }
+  bool operator==(const ExecutionMemory& o) const
+  {
+    return reoffers == o.reoffers && redirected == o.redirected && gave_up == o.gave_up && vanished == o.vanished &&
+           given_up == o.given_up && borrowed == o.borrowed && final_releases == o.final_releases;
+  }
+};
+
 class CoverageExecutor final : public GridListener
 {
 public:
@@ -194,6 +234,14 @@ public:
   /// The engine was restored (a saved run, or another planner): the next update continues it from the
   /// robot's tile with OnlineCoverage::resumeFrom, a backtrack to the nearest backtracking point.
   void resumeFromRobot() { resume_pending_ = true; }
+  /// What the execution has learnt about tiles (the run state's "execution").
+  ExecutionMemory memory() const;
+  /**
+   * Takes over a saved memory (after resumeFromRobot(), on the restored model): its counts, give-ups and blocked
+   * marks. Tiles outside the grid are left out; a borrowed tile counts only while the model still holds it as an
+   * obstacle (the mark the save kept).
+   */
+  void restoreMemory(const ExecutionMemory& memory);
 
   ExecutionState state() const;
   /// The goal to follow now; empty while waiting, holding for a scan, paused, stopped or complete.

@@ -11,6 +11,7 @@
 
 #include <online_coverage/core/coverage.h>
 #include <online_coverage/core/coverage_model.h>
+#include <online_coverage/core/executor.h>
 #include <online_coverage/core/run.h>
 
 #include <Eigen/Core>
@@ -59,6 +60,9 @@ struct RunState
   OnlineCoverage::Progress progress;  //!< regions, backtracks, robot tile, counters
   CoverageMetrics metrics;            //!< at the time of the save
   std::optional<Pose2D> robot_pose;   //!< the robot's last known pose [m, m, rad], if any
+  /// What the executor learnt about tiles (CoverageExecutor::memory()); empty when no executor ran. Optional in
+  /// the manifest ("execution"): a state written before it was saved reads as empty.
+  ExecutionMemory execution;
 
   std::string octomap;              //!< file name of the .bt beside the manifest; empty: none
   std::uint64_t octomap_bytes = 0;  //!< its size [bytes]
