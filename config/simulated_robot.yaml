@@ -16,6 +16,8 @@ angular_noise: 0.0       # double [rad]: standard deviation of the beam directio
 range_noise: 0.0         # double [m]: standard deviation of the range
 seed: 1                  # int: noise seed
 mount_height: 0.15       # double [m]: laser height above the floor
+mount_x: 0.0             # double [m]: the laser's position on the robot, forward (tf base_link -> laser)
+mount_y: 0.0             # double [m]: ... and to the left; 0, 0: at the centre, which tile centres put on the pixel lattice
 scan_rate: 10.0          # double [Hz] of simulated time
 max_speed: 0.5           # double [m/s]
 max_turn_rate: 2.0       # double [rad/s]

@@ -19,6 +19,8 @@
   <arg name="scan_rate" default="10.0" doc="scans per second of simulated time [Hz]"/>
   <arg name="range_noise" default="0.0" doc="the simulated laser's range noise, standard deviation [m]"/>
   <arg name="angular_noise" default="0.0" doc="the simulated laser's direction noise, standard deviation [rad]"/>
+  <arg name="mount_x" default="0.0" doc="the simulated laser's position on the robot, forward [m] (tf base_link -> laser)"/>
+  <arg name="mount_y" default="0.0" doc="the simulated laser's position on the robot, to the left [m]"/>
   <arg name="use_move_base" default="false" doc="drive the robot through its move_base action server instead of the goal topic"/>
   <arg name="robot_radius" default="0.1" doc="robot radius [m]; tiles are 2 x robot_radius"/>
   <arg name="max_speed" default="0.5" doc="the simulated robot's top speed [m/s]"/>
@@ -54,6 +56,8 @@
     <param name="scan_rate" value="$(arg scan_rate)"/>
     <param name="range_noise" value="$(arg range_noise)"/>
     <param name="angular_noise" value="$(arg angular_noise)"/>
+    <param name="mount_x" value="$(arg mount_x)"/>
+    <param name="mount_y" value="$(arg mount_y)"/>
     <param name="robot_radius" value="$(arg robot_radius)"/>
     <param name="max_speed" value="$(arg max_speed)"/>
     <param name="xy_goal_tolerance" value="$(arg xy_goal_tolerance)"/>

@@ -139,6 +139,9 @@ oc_add_demo_test(coverage_run_xy_tolerance use_move_base:=true xy_goal_tolerance
 oc_add_demo_test(coverage_run_abort_every use_move_base:=true abort_every:=5)
 oc_add_demo_test(coverage_run_pushed scenario:=push progress_timeout:=5.0)
 oc_add_demo_test(coverage_run_paused scenario:=pause)
+# The laser 8 cm ahead of base_link and 3 cm to the right, as on many robots: the scans' origin comes from the
+# tf base_link -> laser that the simulated robot publishes, and the coverage must be as complete as at the centre.
+oc_add_demo_test(coverage_run_laser_offset mount_x:=0.08 mount_y:=-0.03)
 # No grid arguments: the tile grid grows from the robot's tile, and every reachable tile of the TurtleBot3
 # world must be covered (a fixed 15 m grid at [-1, -1] would cut it: 227 of 417 tiles).
 oc_add_demo_test(coverage_run_turtlebot3_grow map:=${PROJECT_SOURCE_DIR}/test/data/turtlebot3_world.yaml

@@ -16,6 +16,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -200,6 +201,33 @@ TEST(RosParams, ReadmeTableHoldsEveryParameterWithItsDefault)
   });
   for (const auto& [name, d] : table)
     EXPECT_TRUE(seen.count(name)) << path << "'s table has ~" << name << ", which is no parameter";
+}
+
+TEST(RosParams, TheSimulatedLasersMountIsWithinAMetreOfTheRobotsCentre)
+{
+  oc::SimulatedRobotParams p;
+  p.map = "world.yaml";
+  p.mount_x = 0.08;
+  p.mount_y = -0.03;
+  EXPECT_NO_THROW(p.validate());
+  const auto message = [&]() -> std::string {
+    try
+    {
+      p.validate();
+    }
+    catch (const std::invalid_argument& e)
+    {
+      return e.what();
+    }
+    return "";
+  };
+  p.mount_x = 2.0;
+  EXPECT_NE(message().find("~mount_x = 2"), std::string::npos) << message();
+  p.mount_x = 0.8;
+  p.mount_y = 0.8;  // each within 1 m, together 1.13 m away
+  EXPECT_NE(message().find("within 1 m"), std::string::npos) << message();
+  p.mount_y = std::nan("");
+  EXPECT_NE(message().find("~mount_y = nan"), std::string::npos) << message();
 }
 
 TEST(RosParams, NamesAreTheFieldsOnce)

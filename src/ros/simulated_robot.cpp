@@ -42,6 +42,7 @@ SimulatedRobot::SimulatedRobot(ros::NodeHandle nh, ros::NodeHandle pnh)
   laser.range_noise = params_.range_noise;
   laser.seed = static_cast<std::uint32_t>(params_.seed);
   laser.mount_height = params_.mount_height;
+  laser.mount_offset = { params_.mount_x, params_.mount_y };
   laser_ = std::make_unique<mapping::SimulatedLaser>(truth_, laser);
   known_ = std::make_unique<CoverageModel>(makeModel(truth_));
   for (int j = 0; j < truth_.rows; ++j)
@@ -103,9 +104,9 @@ SimulatedRobot::SimulatedRobot(ros::NodeHandle nh, ros::NodeHandle pnh)
 
   sim_time_ = params_.publish_clock ? ros::Time(1.0) : ros::Time::now();
   const ros::Time t0 = simNow();
-  static_tf_pub_.sendTransform(
-      { makeTransform(params_.map_frame, params_.odom_frame, t0, 0, 0, 0, 0),
-        makeTransform(params_.base_frame, params_.laser_frame, t0, 0, 0, params_.mount_height, 0) });
+  static_tf_pub_.sendTransform({ makeTransform(params_.map_frame, params_.odom_frame, t0, 0, 0, 0, 0),
+                                 makeTransform(params_.base_frame, params_.laser_frame, t0, params_.mount_x,
+                                               params_.mount_y, params_.mount_height, 0) });
   ROS_INFO_STREAM_NAMED(kLogger, "simulated robot on " << params_.map << " at (" << pose_.x() << ", " << pose_.y()
                                                        << "), laser " << params_.beams << " beams, "
                                                        << params_.range_max << " m, speed x" << params_.speed);

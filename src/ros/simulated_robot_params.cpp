@@ -50,6 +50,12 @@ void SimulatedRobotParams::validate() const
     bad("abort_every", std::to_string(abort_every), "must be >= 0 (0: no injected aborts)");
   if (!(abort_delay >= 0.0) || !std::isfinite(abort_delay))
     bad("abort_delay", std::to_string(abort_delay), "must be >= 0 seconds");
+  for (const auto& [name, m] : { std::pair<const char*, double>{ "mount_x", mount_x }, { "mount_y", mount_y } })
+    if (!std::isfinite(m) || std::abs(m) > 1.0)
+      bad(name, std::to_string(m), "must be a distance from the robot's centre of at most 1 m");
+  if (std::hypot(mount_x, mount_y) > 1.0)
+    bad("mount_x", std::to_string(mount_x) + " with ~mount_y = " + std::to_string(mount_y),
+        "the laser must lie within 1 m of the robot's centre");
   if (!start.empty() && start.size() != 2)
     bad("start", std::to_string(start.size()) + " values", "must be [x, y] in metres");
 }

@@ -45,6 +45,8 @@ struct SimulatedRobotParams
   double range_noise = 0.0;    //!< [m], standard deviation
   int seed = 1;
   double mount_height = 0.15;      //!< [m]
+  double mount_x = 0.0;            //!< [m] the laser's position on the robot, forward (tf base_frame -> laser_frame)
+  double mount_y = 0.0;            //!< [m] ... and to the left
   double scan_rate = 10.0;         //!< [Hz] of simulated time
   double max_speed = 0.5;          //!< [m/s]
   double max_turn_rate = 2.0;      //!< [rad/s]
@@ -79,6 +81,8 @@ struct SimulatedRobotParams
     f("range_noise", range_noise);
     f("seed", seed);
     f("mount_height", mount_height);
+    f("mount_x", mount_x);
+    f("mount_y", mount_y);
     f("scan_rate", scan_rate);
     f("max_speed", max_speed);
     f("max_turn_rate", max_turn_rate);
