@@ -120,7 +120,8 @@ std::vector<ExecutionMemory::Count> countsOf(const Map& m, const CoverageModel& 
   std::vector<ExecutionMemory::Count> out;
   out.reserve(sorted.size());
   for (const auto& [index, count] : sorted)
-    out.push_back({ model.tileAt(index), count });
+    if (count > 0)  // operator[] leaves zeros behind: they say nothing
+      out.push_back({ model.tileAt(index), count });
   return out;
 }
 }  // namespace
