@@ -122,6 +122,45 @@ TEST(Redirect, BlockedTargetIsDroppedAndAnotherIsChosen)
     EXPECT_EQ(next.type, StepType::kComplete);
 }
 
+// Reproduces the end of the executor's ipa_intel_map run (17 wall contacts): a backtrack given up on its way, no other
+// target (complete), then the executor's last re-offer reopened the coverage. The next backtrack was planned from E_i,
+// 15 m behind the robot, and the robot drove there in a straight line through the map's clutter. It must start where
+// the robot is: E_i, the tiles it traveled, then the plan from its tile.
+TEST(Redirect, AReopenedCompletionAfterAnAbandonedBacktrackGoesOnFromTheRobot)
+{
+  Stepper s(kTwoRooms);
+  const oc::CoverageStep bt = s.untilBacktrack({ 1, 1 });
+  ASSERT_EQ(bt.type, StepType::kBacktrack);
+  const Tile e = bt.backtrack->from;
+  ASSERT_GE(bt.backtrack->waypoints.size(), 2u);
+  // The robot got half way along the first leg (7, 1) -> (5, 1), to (6, 1).
+  const Tile w1 = bt.backtrack->waypoints[1];
+  const Tile here{ (e.i + w1.i) / 2, (e.j + w1.j) / 2 };
+  ASSERT_NE(here, e);
+  ASSERT_NE(here, w1);
+  ASSERT_TRUE(s.model.traversable(here));
+  const std::vector<Tile> traveled = { e, here };
+  oc::CoverageStep step = s.engine.abandonBacktrack(here, traveled);
+  for (int k = 0; k < 100 && step.type == StepType::kBacktrack; ++k)
+    step = s.engine.abandonBacktrack(here, traveled);  // every target given up: complete
+  ASSERT_EQ(step.type, StepType::kComplete);
+  EXPECT_EQ(s.engine.regions().back().end, e);  // the record ends at E_i
+  EXPECT_FALSE(s.engine.peekMove());
+  ASSERT_GT(s.engine.reconsiderDropped(), 0u);  // the dropped points come back (the executor's last re-offer)
+  s.engine.reopenCompletion();
+  EXPECT_FALSE(s.engine.peekMove()) << "a move from E_i, where the robot is not";
+  const oc::CoverageStep next = s.engine.step();
+  ASSERT_EQ(next.type, StepType::kBacktrack);
+  const oc::Backtrack& b = *next.backtrack;
+  EXPECT_EQ(b.from, e);
+  ASSERT_GE(b.waypoints.size(), 3u);
+  EXPECT_EQ(b.waypoints[0], e);
+  EXPECT_EQ(b.waypoints[1], here) << "planned from E_i, not from the robot's tile";
+  EXPECT_NEAR(b.length, oc::polylineLength(b.waypoints), 1e-9);
+  EXPECT_EQ(s.engine.backtracks().size() + 1, s.engine.regions().size());
+  EXPECT_EQ(s.engine.regions().back().start, b.to);
+}
+
 // Reproduces a noisy-laser run of u_trap that ended at 104 of 290 tiles: the robot stood on a tile the noise had
 // just made an obstacle when its backtrack was replanned; no plan starts on an obstacle, so every target was
 // dropped as unreachable and the coverage was declared complete with free tiles left.

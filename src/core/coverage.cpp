@@ -165,6 +165,15 @@ CoverageStep OnlineCoverage::step()
     out.to = robot_;
     return out;
   }
+  if (!pending_lead_.empty())
+  {
+    // Reopened after a redirect or an abandoned backtrack had ended the coverage away from E_i: the robot is at the
+    // lead's end, so no move from E_i; the next backtrack starts there, with the lead as its first part.
+    const std::vector<Tile> lead = std::move(pending_lead_);
+    pending_lead_.clear();
+    detection_work_ += list_.update();
+    return backtrackFrom(lead.back(), lead);
+  }
 
   if (const std::optional<Tile> next = nextMove())
   {
@@ -229,6 +238,16 @@ CoverageStep OnlineCoverage::backtrackFrom(const Tile& origin, const std::vector
     const std::optional<Tile> target = nextBacktrackingPoint(from_fallback);
     if (!target)
     {
+      // The record ends at E_i; where the robot went since is kept for a reopened completion (step()).
+      pending_lead_.clear();
+      if (!lead.empty() || from != critical)
+      {
+        pending_lead_ = lead;
+        if (pending_lead_.empty() || pending_lead_.front() != critical)
+          pending_lead_.insert(pending_lead_.begin(), critical);
+        if (pending_lead_.back() != from)
+          pending_lead_.push_back(from);
+      }
       robot_ = critical;
       complete_ = true;
       out.type = StepType::kComplete;
@@ -295,7 +314,7 @@ std::optional<Tile> OnlineCoverage::moveAt(const Tile& p, const Tile& behind) co
 
 std::optional<Tile> OnlineCoverage::peekMove() const
 {
-  if (!started() || complete_)
+  if (!started() || complete_ || !pending_lead_.empty())
     return std::nullopt;
   return nextMove();
 }

@@ -69,6 +69,7 @@ CoverageStep OnlineCoverage::resumeFrom(const Tile& current)
                                 std::to_string(current.j) + ") is " + toString(model_.state(current)) +
                                 ", not free or covered (sense there first)");
   complete_ = false;
+  pending_lead_.clear();  // the robot's pose says where it is
   detection_work_ += list_.update();
   robot_ = current;
   if (model_.state(current) == TileState::kFree)

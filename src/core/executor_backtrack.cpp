@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace online_coverage
@@ -29,7 +30,22 @@ void CoverageExecutor::beginBacktrack(const CoverageStep& step, const Eigen::Vec
   // After a redirect the path starts with what was already traveled: continue from its last vertex.
   std::size_t first = traveled_.empty() ? 0 : std::min(traveled_.size() - 1, wps.size() - 1);
   if (traveled_.empty())
-    traveled_.push_back(wps.front());
+  {
+    // A path that does not start at the robot: the engine went on from where the robot is after a reopened
+    // completion, and the path begins with the way the robot went since E_i (its lead). Follow it from the vertex
+    // nearest the robot, never straight to E_i (ipa_intel_map: a 15 m leg through the clutter, 17 wall contacts).
+    if ((model_.tileCenter(wps.front()) - robot).norm() > model_.tileSize())
+    {
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < wps.size(); ++k)
+        if (const double d = (model_.tileCenter(wps[k]) - robot).norm(); d < best)
+        {
+          best = d;
+          first = k;
+        }
+    }
+    traveled_.assign(wps.begin(), wps.begin() + static_cast<long>(first) + 1);
+  }
   waypoints_.clear();
   for (std::size_t k = first; k < wps.size(); ++k)
     waypoints_.push_back(model_.tileCenter(wps[k]));

@@ -182,6 +182,30 @@ Result runOnce(const GroundTruth& truth, const Scenario& scenario, const std::st
     }
     return false;
   };
+  // What the model believes of the tiles whose wall the disc touches (a wall the mapping never showed, or cleared).
+  const auto wallTiles = [&](const Eigen::Vector2d& p) {
+    std::string out = "the wall's tiles in the model:";
+    std::vector<Tile> seen;
+    for (int k = -1; k < 16; ++k)
+    {
+      const double a = k * M_PI / 8.0, d = k < 0 ? 0.0 : 0.9 * r;
+      const Eigen::Vector2d q(p.x() + d * std::cos(a), p.y() + d * std::sin(a));
+      const auto t = model.worldToTile(q);
+      if (!sensor.laser().grid().blocked(q.x(), q.y()) || !t || std::count(seen.begin(), seen.end(), *t))
+        continue;
+      seen.push_back(*t);
+      out += " (" + std::to_string(t->i) + ", " + std::to_string(t->j) + ") " + toString(model.state(*t));
+    }
+    if (const auto& g = exec.goal())
+    {
+      char goal[160];
+      std::snprintf(goal, sizeof goal, "; goal (%.3f, %.3f), its path from (%.3f, %.3f), %zu vertices", g->position.x(),
+                    g->position.y(), g->path.empty() ? 0.0 : g->path.front().x(),
+                    g->path.empty() ? 0.0 : g->path.front().y(), g->path.size());
+      out += goal;
+    }
+    return out;
+  };
   while (now < options.max_seconds && exec.state() != ExecutionState::kComplete)
   {
     for (int k = 0; k < static_cast<int>(std::lround(control / sub)); ++k)
@@ -192,8 +216,8 @@ Result runOnce(const GroundTruth& truth, const Scenario& scenario, const std::st
       const bool hit_wall = wall(p);
       res.wall_collisions += hit_wall && !in_wall;
       if (hit_wall && !in_wall && options.verbose)
-        std::fprintf(stderr, "  t=%.2f s: hit a wall, robot at (%.3f, %.3f) heading %.2f rad at %.2f m/s, %s\n", t,
-                     p.x(), p.y(), robot.pose.z(), robot.v, toString(exec.state()));
+        std::fprintf(stderr, "  t=%.2f s: hit a wall, robot at (%.3f, %.3f) heading %.2f rad at %.2f m/s, %s; %s\n", t,
+                     p.x(), p.y(), robot.pose.z(), robot.v, toString(exec.state()), wallTiles(p).c_str());
       in_wall = hit_wall;
       people.advance(t, p, r);
       int which = 0;

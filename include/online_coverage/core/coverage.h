@@ -241,6 +241,10 @@ private:
   std::vector<Region> regions_;
   std::vector<Backtrack> backtracks_;
   Tile robot_;
+  /// The way the robot went after the last region's end when a redirect or an abandoned backtrack found no target
+  /// (E_i, the tiles it traveled, the tile it stands on): a completion reopened after that plans the next backtrack
+  /// from where the robot is, along this lead, not from E_i.
+  std::vector<Tile> pending_lead_;
   double heading_ = 0.0;
   bool complete_ = false;
   std::size_t bm_steps_ = 0;
