@@ -92,7 +92,12 @@ void CoverageExecutor::planJoin(const Eigen::Vector2d& robot, const Tile& to, do
       for (std::size_t k = 0; k < plan.waypoints.size(); ++k)
         if (k > 0 || (robot - model_.tileCenter(plan.waypoints[k])).norm() > options_.goal_tolerance)
           join_.push_back(model_.tileCenter(plan.waypoints[k]));
-      event("off the coverage: joining tile " + tileText(to) + " over " + std::to_string(join_.size()) + " waypoints");
+      // A plan that ends where the robot stands is the tile's centre alone (below): after most backtracks the robot
+      // arrives within goal_tolerance and is set on the lane's line first. That is no news (130 of the 200 INFO
+      // lines of a map1 demo said "over 0 waypoints").
+      if (!join_.empty())
+        event("off the coverage: joining tile " + tileText(to) + " over " + std::to_string(join_.size()) +
+              " waypoints");
     }
   }
   if (join_.empty())
