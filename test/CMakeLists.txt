@@ -135,6 +135,12 @@ oc_add_demo_test(coverage_run_TWPS_move_base planner:=online_coverage/TWPS use_m
 # short of most goals, which are retried and reported unreachable; the run must still end, accounted for.
 oc_add_demo_test(coverage_run_xy_tolerance use_move_base:=true xy_goal_tolerance:=0.25 max_unreachable:=-1
   min_rate:=0.0)
+# Through move_base at 100x (scripts/demo.sh's speed): the simulated clock steps 0.5 s per update, and a success
+# judged on the tf pose of before the step looked like a lane's end not swept ("stopped short"): the map1 demo drove
+# 2.4 times as far. A success now waits for a pose newer than itself, so no try may fail.
+# (0.25 m driven per update there, more than a tile: the driven path has 284-285 poses for 290 tiles.)
+oc_add_demo_test(coverage_run_move_base_100x use_move_base:=true speed:=100 max_goal_failures:=0
+  path_poses_per_tile:=0.8)
 # Injected aborts, a robot pushed off its path by someone else's goals, and a pause.
 oc_add_demo_test(coverage_run_abort_every use_move_base:=true abort_every:=5)
 oc_add_demo_test(coverage_run_pushed scenario:=push progress_timeout:=5.0)

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -220,7 +221,9 @@ CoverageOptions CoverageRos::coverageOptions() const
 
 void CoverageRos::makeExecutor()
 {
-  // The executor refers to model_, engine_ and planner_: made anew whenever one of them is.
+  // The executor refers to model_, engine_ and planner_: made anew whenever one of them is. Its goal ids start
+  // again, so a success still held for the old one must not reach it.
+  held_outcomes_.clear();
   ExecutorOptions exec;
   exec.robot_radius = params_.robot_radius;
   exec.goal_tolerance = params_.goal_tolerance;
@@ -409,12 +412,21 @@ void CoverageRos::logSummary()
   {
     const ExecutorStats& x = executor_->stats();
     const double end = x.completed_at > 0.0 ? x.completed_at : ros::Time::now().toSec();
+    // Outcomes come from move_base's action only; goals on the topic alone are reached by distance.
+    const auto goalOutcomes = [this](const ExecutorStats& s) {
+      std::ostringstream o;
+      if (params_.use_move_base)
+        o << " (" << s.succeeded << " succeeded, " << s.aborted << " aborted, " << s.rejected << " rejected, "
+          << s.preempted << " preempted)";
+      else
+        o << " on the goal topic (reached by distance; no move_base outcomes)";
+      return o.str();
+    };
     ROS_INFO_STREAM_NAMED(
         kLogger, "execution: " << toString(executor_->state()) << " after " << end - x.started_at << " s of ROS time, "
                                << x.travelled << " m driven, " << m.unreachable_tiles << " tiles unreachable, "
-                               << x.goals_sent << " goals (" << x.succeeded << " succeeded, " << x.aborted
-                               << " aborted, " << x.rejected << " rejected, " << x.preempted << " preempted), "
-                               << x.timeouts << " progress timeouts, " << x.retries << " retries, " << x.stopped_short
+                               << x.goals_sent << " goals" << goalOutcomes(x) << ", " << x.timeouts
+                               << " progress timeouts, " << x.retries << " retries, " << x.stopped_short
                                << " stopped short, " << x.redirects << " redirects");
   }
 }

@@ -11,6 +11,8 @@ namespace online_coverage
 namespace coverage_ros_detail
 {
 constexpr const char* kLogger = "coverage";
+/// How long a move_base success waits for a robot pose as new as itself [s of ROS time] (deliverOutcomes).
+constexpr double kSuccessPoseWait = 2.0;
 using SteadyClock = std::chrono::steady_clock;
 
 /// "a, b, c"

@@ -20,12 +20,14 @@ namespace online_coverage
 {
 using coverage_ros_detail::kLogger;
 
-std::optional<Eigen::Vector3d> CoverageRos::robotPose()
+std::optional<Eigen::Vector3d> CoverageRos::robotPose(ros::Time* stamp)
 {
   try
   {
     const auto tf = tf_buffer_.lookupTransform(params_.map_frame, params_.base_frame, ros::Time(0),
                                                ros::Duration(params_.tf_timeout));
+    if (stamp)
+      *stamp = tf.header.stamp;
     return Eigen::Vector3d(tf.transform.translation.x, tf.transform.translation.y, tf2::getYaw(tf.transform.rotation));
   }
   catch (const tf2::TransformException& e)
@@ -119,24 +121,39 @@ void CoverageRos::onMoveBaseDone(std::uint64_t id, const actionlib::SimpleClient
                                          << id << " " << toString(*outcome)
                                          << (state.getText().empty() ? "" : " (" + state.getText() + ")"));
     std::lock_guard<std::mutex> lock(outcome_mutex_);
-    outcomes_.emplace_back(id, *outcome);
+    outcomes_.push_back({ id, *outcome, ros::Time::now() });
   });
 }
 
-void CoverageRos::deliverOutcomes()
+void CoverageRos::deliverOutcomes(const ros::Time& pose_stamp)
 {
-  std::vector<std::pair<std::uint64_t, MotionOutcome>> outcomes;
   {
     std::lock_guard<std::mutex> lock(outcome_mutex_);
-    outcomes.swap(outcomes_);
+    held_outcomes_.insert(held_outcomes_.end(), outcomes_.begin(), outcomes_.end());
+    outcomes_.clear();
   }
-  for (const auto& [id, outcome] : outcomes)
+  const ros::Time now = ros::Time::now();
+  std::vector<QueuedOutcome> still_held;
+  for (const QueuedOutcome& o : held_outcomes_)
   {
-    if (id != sent_goal_id_)
+    if (o.id != sent_goal_id_)
       continue;  // a goal we replaced ourselves
+    // The base stops within its tolerance and says so at once; the pose from tf may be older than that (a
+    // simulation run faster than real time lags by tenths of a simulated second, a real localisation by a
+    // cycle). Judged on that pose, a lane's end tile looks unswept ("stopped short"): the demo at 100x through
+    // move_base drove 2.4 times as far, 262 such retries on map1. A pose newer than the success settles it:
+    // strictly newer, since a simulated clock steps (0.5 s a step at 100x) and the success may be read before
+    // this node's clock has taken the step in which it happened, when the tf of the same stamp is the old pose.
+    if (o.outcome == MotionOutcome::kSucceeded && pose_stamp <= o.received &&
+        (now - o.received).toSec() < coverage_ros_detail::kSuccessPoseWait)
+    {
+      still_held.push_back(o);
+      continue;
+    }
     action_goal_active_ = false;
-    executor_->reportOutcome(id, outcome, ros::Time::now().toSec());
+    executor_->reportOutcome(o.id, o.outcome, now.toSec());
   }
+  held_outcomes_.swap(still_held);
 }
 
 void CoverageRos::syncGoal(const Eigen::Vector3d& pose)
@@ -175,7 +192,8 @@ void CoverageRos::onControl(const ros::TimerEvent&)
 {
   guardCallback(kLogger, "the control timer", [&] {
     // The pose first: the tf lookup may wait up to ~tf_timeout, and mutex_ is not held through it.
-    const auto pose = robotPose();
+    ros::Time pose_stamp;
+    const auto pose = robotPose(&pose_stamp);
     if (!pose)
       return;
     std::lock_guard<std::mutex> lock(mutex_);
@@ -212,7 +230,7 @@ void CoverageRos::onControl(const ros::TimerEvent&)
       return;
     }
     const bool was_started = engine_->started();
-    deliverOutcomes();
+    deliverOutcomes(pose_stamp);
     try
     {
       executor_->update({ robot.x(), robot.y(), pose->z() }, ros::Time::now().toSec());

@@ -1,6 +1,9 @@
 // rostest node: follows a simulated coverage (demo.launch) to completion and checks its topics.
 // Parameters: ~map (the simulated world), ~expected_planner, ~robot_radius (0.1), ~min_rate (0.97),
 // ~timeout (wall seconds, 240), ~max_unreachable (tiles reported unreachable allowed at the end; -1: any),
+// ~max_goal_failures (failed tries allowed, the status's goal_failures: aborted, stopped short, ...; -1: any),
+// ~path_poses_per_tile (poses of ~coverage_path per covered tile at least, 1; less when the simulation is so fast
+// that the robot moves more than a tile between two poses),
 // ~scenario: "area" (with ~coverage_polygon: no covered tile outside it), "" (none), "push" (someone else publishes
 // goals to /coverage/goal for ~push_seconds of ROS time, from ~push_at of the ground truth's reachable tiles covered),
 // "pause" (~pause for ~pause_seconds of ROS time at ~push_at, then ~resume, checking the services' answers).
@@ -44,6 +47,8 @@ protected:
     pnh.param("range_noise", range_noise_, 0.0);
     pnh.param("timeout", timeout_, 240.0);
     pnh.param("max_unreachable", max_unreachable_, 0);
+    pnh.param("max_goal_failures", max_goal_failures_, -1);
+    pnh.param("path_poses_per_tile", path_poses_per_tile_, 1.0);
     XmlRpc::XmlRpcValue polygon;
     if (pnh.getParam("coverage_polygon", polygon) && polygon.getType() == XmlRpc::XmlRpcValue::TypeArray &&
         polygon.size() > 0)
@@ -182,9 +187,9 @@ protected:
   }
 
   std::string map_, expected_planner_, scenario_;
-  int max_unreachable_ = 0;
+  int max_unreachable_ = 0, max_goal_failures_ = -1;
   double push_at_ = 0.3, push_seconds_ = 20.0, pause_seconds_ = 10.0;
-  double robot_radius_ = 0.1, min_rate_ = 0.97, timeout_ = 240.0;
+  double robot_radius_ = 0.1, min_rate_ = 0.97, timeout_ = 240.0, path_poses_per_tile_ = 1.0;
   double range_noise_ = 0.0;  //!< the simulated laser's range noise, which the nodelet estimates
   ros::Subscriber status_sub_, markers_sub_, tiles_sub_, path_sub_, bt_sub_, collisions_sub_;
   oc::CoverageStatus::ConstPtr status_;
@@ -232,6 +237,12 @@ TEST_F(CoverageRunTest, CompletesWithTheNamedPlannerAndReportsItsTopics)
   if (max_unreachable_ >= 0)
   {
     EXPECT_LE(status_->unreachable_tiles, static_cast<std::uint32_t>(max_unreachable_));
+  }
+  if (max_goal_failures_ >= 0)
+  {
+    EXPECT_LE(status_->goal_failures, static_cast<std::uint32_t>(max_goal_failures_))
+        << "failed tries (the log names them: aborted, stopped short of a tile, ...); " << status_->goal_retries
+        << " retries";
   }
   std::string message;
   EXPECT_FALSE(call("/coverage/pause", message)) << "pause when complete: " << message;
@@ -340,7 +351,9 @@ TEST_F(CoverageRunTest, CompletesWithTheNamedPlannerAndReportsItsTopics)
       10.0);
   EXPECT_EQ(covered_cells, status_->covered_tiles);
   EXPECT_EQ(coverage_path_->header.frame_id, "map");
-  EXPECT_GE(coverage_path_->poses.size(), status_->covered_tiles);
+  // The driven path keeps a pose per 5 cm moved, so at least one per tile covered; but the simulated robot moves
+  // ~max_speed x speed / update_rate per update (0.25 m at 100x, more than a 0.2 m tile): ~path_poses_per_tile.
+  EXPECT_GE(static_cast<double>(coverage_path_->poses.size()), path_poses_per_tile_ * status_->covered_tiles);
   EXPECT_EQ(backtracking_path_->header.frame_id, "map");
   EXPECT_EQ(collisions_, 0u) << "the simulated robot collided";
 }

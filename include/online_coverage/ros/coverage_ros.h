@@ -303,12 +303,15 @@ private:
   /// Takes snapshot_mutex_, captures under mutex_, renders and writes without it. @return the PNG's path
   std::string writeSnapshotPng();
 
-  std::optional<Eigen::Vector3d> robotPose();  //!< x, y, yaw in the map frame
+  /// x, y, yaw in the map frame, the latest tf has; its stamp into *stamp when given.
+  std::optional<Eigen::Vector3d> robotPose(ros::Time* stamp = nullptr);
   void sendGoal(const MotionGoal& goal);
   void sendActionGoal();
   void onMoveBaseDone(std::uint64_t id, const actionlib::SimpleClientGoalState& state);
-  /// Hands the queued move_base outcomes to the executor (under mutex_).
-  void deliverOutcomes();
+  /// Hands the queued move_base outcomes to the executor (under mutex_). A success waits (up to
+  /// kSuccessPoseWait of ROS time) for a robot pose stamped later than the success came in: the executor
+  /// judges the arrival on that pose, and an older one lags behind the robot.
+  void deliverOutcomes(const ros::Time& pose_stamp);
   /// Sends the executor's goal when it is new, and cancels when it was withdrawn.
   void syncGoal(const Eigen::Vector3d& pose);
   /// ~pause, ~resume, ~stop: the executor's action under mutex_, then the goal synced and the status sent.
@@ -379,9 +382,16 @@ private:
   std::mutex save_mutex_;      //!< serialises saves (~save and autosave); taken before mutex_, never while holding it
   std::mutex snapshot_mutex_;  //!< serialises snapshots (~snapshot and the timer); taken before mutex_, as save_mutex_
 
+  struct QueuedOutcome
+  {
+    std::uint64_t id;
+    MotionOutcome outcome;
+    ros::Time received;  //!< ROS time the done callback ran
+  };
   std::mutex outcome_mutex_;  //!< protects outcomes_ only (taken by actionlib's done callback)
-  std::vector<std::pair<std::uint64_t, MotionOutcome>> outcomes_;
-  std::mutex mutex_;  //!< protects everything below
+  std::vector<QueuedOutcome> outcomes_;
+  std::vector<QueuedOutcome> held_outcomes_;  //!< successes waiting for a new enough pose (control thread only)
+  std::mutex mutex_;                          //!< protects everything below
   std::unique_ptr<CoverageModel> model_;
   std::unique_ptr<mapping::ScanMapper> mapper_;
   std::unique_ptr<OnlineCoverage> engine_;
