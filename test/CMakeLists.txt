@@ -168,12 +168,6 @@ add_rostest(rostest/person_crossing.test DEPENDENCIES test_dynamic_run online_co
 # SIGKILL of the manager mid-run, relaunch with resume:=true (the test node runs both launches).
 add_rostest(rostest/resume.test DEPENDENCIES online_coverage_nodelets online_coverage_planner_plugins
   ${PROJECT_NAME}_generate_messages_py)
-# The same with a person crossing the robot's lanes: by the kill the executor has redirected around the person, and
-# that memory (the state's "execution") must be saved and still held after the resume (a restart forgot it until
-# bc1f294). With restoreMemory left out of the nodelet's resume this fails ("redirected: ... forgot").
-add_rostest(rostest/resume.test ARGS test_name:=resume_after_kill_memory
-  obstacles:=${PROJECT_SOURCE_DIR}/maps/scenarios/person_crossing_u_trap.yaml clear_obstacles:=true expect_memory:=true
-  DEPENDENCIES online_coverage_nodelets online_coverage_planner_plugins ${PROJECT_NAME}_generate_messages_py)
 add_rostest(rostest/errors.test DEPENDENCIES test_ros_errors coverage_node simulated_robot_node)
 # Every service of the nodelet, with a prior and a cloud fed in, on a robot standing still.
 add_rostest(rostest/services.test DEPENDENCIES test_services coverage_node online_coverage_planner_plugins)

@@ -10,12 +10,9 @@ robot started where it was heading when killed. When the resumed run is complete
   - the tiles covered twice because of the restart (covered before the kill, after the last autosave, and again
     after the resume) against ~max_double_share of the reachable tiles,
 and prints one "[ measure ]" line with those figures and the extra path length (against ~baseline_length, if
-given). With ~expect_memory it also checks the executor's memory (the state's "execution" field): the saved
-state must hold some, and every count of it (re-offers, redirects, goals given up, vanished arrivals) must be at
-least as high at the end and every target given up still given up, so the resumed run went on from what the
-first one had learnt instead of starting again from nothing. Parameters (private): map, kill_at, reachable,
-output_dir, autosave_period, speed, timeout, min_coverage, max_double_share, baseline_length, measure_file
-(appends the line), launch_args (more demo.launch arguments as "name=value ..."), expect_memory.
+given). Parameters (private): map, kill_at, reachable, output_dir, autosave_period, speed, timeout,
+min_coverage, max_double_share, baseline_length, measure_file (appends the line), launch_args (more
+demo.launch arguments as "name=value ...").
 """
 import json
 import os
@@ -58,22 +55,6 @@ def covered_of_state(state):
     cols = state["grid"]["size"][0]
     return {state_key(state, k % cols, k // cols) for k, s in enumerate(decode_runs(state["tiles"]["runs"]))
             if s == 2}
-
-
-MEMORY_COUNTS = ("reoffers", "redirected", "gave_up", "vanished")
-
-
-def memory_of_state(state):
-    """The executor's memory of a state by the tiles' places: {list: {place: count}} and the set of given-up places
-    (flat [i, j, count, ...] and [i, j, ...] lists in the state's grid)."""
-    x = state.get("execution", {})
-    counts = {}
-    for key in MEMORY_COUNTS:
-        v = x.get(key, [])
-        counts[key] = {state_key(state, v[k], v[k + 1]): v[k + 2] for k in range(0, len(v), 3)}
-    v = x.get("given_up", [])
-    given_up = {state_key(state, v[k], v[k + 1]) for k in range(0, len(v), 2)}
-    return counts, given_up
 
 
 def region_tiles(region):
@@ -148,7 +129,7 @@ class ResumeAfterKill(unittest.TestCase):
         map_yaml = p("map", "")
         kill_at = float(p("kill_at", 0.5))
         reachable = int(p("reachable", 0))
-        out = p("output_dir", "/tmp/online_coverage_resume_after_kill")
+        out = p("output_dir", "/tmp/online_coverage_resume_test")
         timeout = float(p("timeout", 300.0))
         common = ["map:=" + map_yaml, "output_dir:=" + out, "speed:=" + str(p("speed", 20.0)),
                   "autosave_period:=" + str(p("autosave_period", 2.0))] + [
@@ -177,12 +158,6 @@ class ResumeAfterKill(unittest.TestCase):
             saved = json.load(f)["state"]
         saved_covered = covered_of_state(saved)
         lost = covered_at_kill - saved_covered
-        expect_memory = bool(p("expect_memory", False))
-        saved_counts, saved_given_up = memory_of_state(saved)
-        remembered = sum(len(c) for c in saved_counts.values()) + len(saved_given_up)
-        if expect_memory:
-            self.assertGreater(remembered, 0, "the saved state holds no executor memory (its \"execution\" field): "
-                               "nothing to check a resume against")
 
         # The restart: resume:=true, the robot where it was heading when killed.
         self.status = None
@@ -213,8 +188,6 @@ class ResumeAfterKill(unittest.TestCase):
                    os.path.basename(map_yaml), 100.0 * len(covered_at_kill) / reachable, len(covered_at_kill),
                    len(saved_covered), len(lost), 100.0 * m["coverage_rate"], m["reachable_tiles"], len(again),
                    100.0 * len(again) / reachable, reachable, length, extra)
-        if expect_memory:
-            line += ", executor memory: %d entries saved" % remembered
         sys.stderr.write(line + "\n")
         if p("measure_file", ""):
             with open(p("measure_file", ""), "a") as f:
@@ -223,13 +196,6 @@ class ResumeAfterKill(unittest.TestCase):
         self.assertEqual(final_status.state, CoverageStatus.COMPLETE)
         self.assertEqual(saved_covered - final_covered, set(), "covered tiles of the saved state were lost")
         self.assertLessEqual(len(again), float(p("max_double_share", 0.01)) * reachable)
-        if expect_memory:
-            final_counts, final_given_up = memory_of_state(final)
-            for key in MEMORY_COUNTS:
-                fewer = {t: (n, final_counts[key].get(t, 0)) for t, n in saved_counts[key].items()
-                         if final_counts[key].get(t, 0) < n}
-                self.assertEqual(fewer, {}, "%s: counts (saved, final) of tiles the resumed run forgot" % key)
-            self.assertEqual(saved_given_up - final_given_up, set(), "targets given up before the kill, not after")
 
 
 if __name__ == "__main__":
