@@ -89,6 +89,7 @@ add_library(online_coverage_core
   src/core/ground_truth.cpp
   src/core/limits.cpp
   src/core/map_generator.cpp
+  src/core/map_image_checks.cpp
   src/core/map_io.cpp
   src/core/offline_detail.cpp
   src/core/offline_reference.cpp

@@ -33,7 +33,8 @@ mkdir -p "$corpus" "$artifacts"
 seed() { [ -f "$1" ] && cp -n "$1" "$corpus/" 2>/dev/null; return 0; }
 case "$target" in
   map)      for f in "$OC_ROOT"/maps/test/* "$OC_ROOT"/test/data/*.yaml "$OC_ROOT"/test/data/*.pgm \
-                     "$OC_ROOT"/test/data/*.png "$OC_ROOT"/test/data/hostile/*.yaml "$OC_ROOT"/test/data/hostile/*.pgm; do
+                     "$OC_ROOT"/test/data/*.png "$OC_ROOT"/test/data/hostile/*.yaml "$OC_ROOT"/test/data/hostile/*.pgm \
+                     "$OC_ROOT"/test/fuzz/seeds/map/*; do
               seed "$f"; done ;;
   octomap)  for f in "$OC_ROOT"/test/data/hostile/*.bt "$OC_ROOT"/test/data/hostile/*.ot; do seed "$f"; done ;;
   run_json) for f in "$OC_ROOT"/test/data/hostile/*.json; do seed "$f"; done ;;

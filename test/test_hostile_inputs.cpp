@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <string>
 
@@ -139,6 +140,34 @@ TEST(HostileMaps, PngDataInflatingBeyondItsPixelsIsRefused)
   // Real PNGs (grey with alpha, RGB) still load.
   EXPECT_NO_THROW(oc::loadGroundTruth(std::string(MAPS_DIR) + "/test/grey_alpha_room.yaml", 0.1));
   EXPECT_NO_THROW(oc::loadGroundTruth(std::string(MAPS_DIR) + "/test/rgb_room.yaml", 0.1));
+}
+
+// A fuzzing finding (CI, fuzz_map): a 9 KB PNG whose IDAT chunk declared 1970039808 bytes; stb_image allocated the
+// declared length before reading it (1.97 GB). Here a real map's first IDAT says the same: refused, named.
+TEST(HostileMaps, APngChunkDeclaringMoreThanTheFileHoldsIsRefused)
+{
+  std::ifstream in(std::string(MAPS_DIR) + "/test/grey_alpha_room.png", std::ios::binary);
+  std::string png((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t idat = png.find("IDAT");
+  ASSERT_NE(idat, std::string::npos);
+  ASSERT_GE(idat, 4u);
+  TempDir dir;
+  const auto write = [&](const std::string& bytes) {
+    std::ofstream(dir.file("m.png"), std::ios::binary) << bytes;
+    std::ofstream(dir.file("m.yaml")) << "image: m.png\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\n"
+                                         "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  };
+  write(png);
+  ASSERT_NO_THROW(oc::loadGroundTruth(dir.file("m.yaml"), 0.1));  // the untouched copy loads
+  std::string bad = png;
+  bad.replace(idat - 4, 4, std::string("\x75\x6c\x6c\x00", 4));  // 1970039808
+  write(bad);
+  const std::string m = errorOf([&] { oc::loadGroundTruth(dir.file("m.yaml"), 0.1); });
+  EXPECT_ERROR_MENTIONING(m, "m.png", "chunk IDAT at byte " + std::to_string(idat - 4) + " declares 1970039808 bytes");
+  // Cut short: the last chunks' declared lengths run past the end.
+  write(png.substr(0, idat + 40));
+  EXPECT_ERROR_MENTIONING(errorOf([&] { oc::loadGroundTruth(dir.file("m.yaml"), 0.1); }), "m.png",
+                          "truncated or corrupt PNG: chunk IDAT");
 }
 
 TEST(HostileMaps, OnlyPngAndBinaryPnmAreDecoded)

@@ -2,9 +2,10 @@
 
 #include <online_coverage/core/limits.h>
 
+#include "map_image_checks.h"
+
 #include <stb/stb_image.h>
 #include <yaml-cpp/yaml.h>
-#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
@@ -20,6 +21,10 @@ namespace online_coverage
 namespace
 {
 namespace fs = std::filesystem;
+using map_io_detail::pngChunkPastEnd;
+using map_io_detail::pngDataWithin;
+using map_io_detail::pngSamples;
+using map_io_detail::pnmLayout;
 
 // Slack for the floating-point tiling arithmetic [m]; the same as the independent validator's.
 constexpr double kTilingEpsilon = 1e-9;
@@ -48,149 +53,6 @@ std::string num(double v)
   std::ostringstream out;
   out << std::setprecision(6) << v;
   return out.str();
-}
-
-/// Where the pixel data of a binary PNM (P5/P6) starts, and its bytes per sample: stb_image's own header
-/// walk (stbi__pnm_info), repeated byte for byte, because stb does not report a short read of the data.
-struct PnmLayout
-{
-  std::uint64_t data_offset = 0;
-  int bytes_per_sample = 1;
-};
-
-std::optional<PnmLayout> pnmLayout(std::istream& in)
-{
-  std::uint64_t pos = 0;
-  bool eof = false;
-  auto get = [&]() -> char {  // stbi__get8: 0 at the end, without moving on
-    const int c = in.get();
-    if (c == std::char_traits<char>::eof())
-    {
-      eof = true;
-      return 0;
-    }
-    ++pos;
-    return static_cast<char>(c);
-  };
-  auto atEof = [&]() { return eof || in.peek() == std::char_traits<char>::eof(); };
-  auto space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\v' || c == '\f' || c == '\r'; };
-  auto skip = [&](char& c) {
-    for (;;)
-    {
-      while (!atEof() && space(c))
-        c = get();
-      if (atEof() || c != '#')
-        break;
-      while (!atEof() && c != '\n' && c != '\r')
-        c = get();
-    }
-  };
-  auto integer = [&](char& c) {
-    std::uint64_t v = 0;
-    while (!atEof() && c >= '0' && c <= '9')
-    {
-      v = std::min<std::uint64_t>(v * 10 + static_cast<std::uint64_t>(c - '0'), 1u << 30);
-      c = get();
-    }
-    return v;
-  };
-  const char p = get(), t = get();
-  if (p != 'P' || (t != '5' && t != '6'))
-    return std::nullopt;
-  char c = get();
-  skip(c);
-  integer(c);
-  skip(c);
-  integer(c);
-  skip(c);
-  const std::uint64_t maxv = integer(c);
-  PnmLayout layout;
-  layout.data_offset = pos;
-  layout.bytes_per_sample = maxv > 255 ? 2 : 1;
-  return layout;
-}
-
-/**
- * Inflates a PNG's image data (its IDAT chunks) into a small scratch buffer, only counting: false when it
- * would expand beyond `limit` bytes. stb_image inflates the whole stream into memory, growing the buffer as
- * long as the stream goes on, so a few kilobytes of deflate could otherwise take gigabytes.
- */
-bool pngDataWithin(std::istream& in, std::uint64_t limit)
-{
-  in.clear();
-  in.seekg(8);  // after the signature
-  z_stream z{};
-  if (inflateInit(&z) != Z_OK)
-    return false;
-  std::vector<unsigned char> chunk, out(1 << 16);
-  std::uint64_t total = 0;
-  bool ok = true, done = false;
-  while (ok && !done)
-  {
-    unsigned char head[8];
-    if (!in.read(reinterpret_cast<char*>(head), 8))
-      break;  // stb reports the missing end itself
-    const std::uint32_t length =
-        (std::uint32_t{ head[0] } << 24) | (std::uint32_t{ head[1] } << 16) | (std::uint32_t{ head[2] } << 8) | head[3];
-    const bool idat = std::equal(head + 4, head + 8, "IDAT");
-    if (std::equal(head + 4, head + 8, "IEND"))
-      break;
-    if (!idat)
-    {
-      in.seekg(static_cast<std::streamoff>(length) + 4, std::ios::cur);
-      continue;
-    }
-    std::uint32_t left = length;
-    while (ok && !done && left > 0)
-    {
-      chunk.resize(std::min<std::uint32_t>(left, 1 << 16));
-      if (!in.read(reinterpret_cast<char*>(chunk.data()), static_cast<std::streamsize>(chunk.size())))
-      {
-        done = true;
-        break;
-      }
-      left -= static_cast<std::uint32_t>(chunk.size());
-      z.next_in = chunk.data();
-      z.avail_in = static_cast<uInt>(chunk.size());
-      while (z.avail_in > 0)
-      {
-        z.next_out = out.data();
-        z.avail_out = static_cast<uInt>(out.size());
-        const int rc = inflate(&z, Z_NO_FLUSH);
-        total += out.size() - z.avail_out;
-        if (total > limit)
-        {
-          ok = false;
-          break;
-        }
-        if (rc == Z_STREAM_END || (rc != Z_OK && rc != Z_BUF_ERROR))
-        {
-          done = true;  // the end, or an error stb will report
-          break;
-        }
-        if (rc == Z_BUF_ERROR && z.avail_out > 0)
-          break;
-      }
-    }
-    in.seekg(static_cast<std::streamoff>(left) + 4, std::ios::cur);  // the rest (if done early) and the CRC
-  }
-  inflateEnd(&z);
-  return ok;
-}
-
-/// Channels and bit depth of a PNG from its IHDR; nothing when the header is not there.
-std::optional<std::pair<int, int>> pngSamples(std::istream& in)
-{
-  in.clear();
-  in.seekg(8);
-  unsigned char ihdr[8 + 13];
-  if (!in.read(reinterpret_cast<char*>(ihdr), sizeof ihdr) || !std::equal(ihdr + 4, ihdr + 8, "IHDR"))
-    return std::nullopt;
-  const int depth = ihdr[8 + 8], colour = ihdr[8 + 9];
-  const int channels = colour == 0 ? 1 : colour == 2 ? 3 : colour == 3 ? 1 : colour == 4 ? 2 : colour == 6 ? 4 : 0;
-  if (channels == 0 || depth < 1 || depth > 16)
-    return std::nullopt;
-  return std::make_pair(channels, depth);
 }
 
 }  // namespace
@@ -327,6 +189,8 @@ OccupancyImage loadOccupancyImage(const MapMetadata& m)
   if (png)
   {
     // The filtered rows of every pass (Adam7 adds at most a few bytes per row and pass), with slack.
+    if (const auto past = pngChunkPastEnd(in, *file_bytes))
+      throw MapLoadError(path + ": truncated or corrupt PNG: " + *past);
     const auto samples = pngSamples(in);
     if (!samples)
       throw MapLoadError(path + ": cannot decode image (bad PNG header)");
