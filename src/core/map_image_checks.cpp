@@ -132,8 +132,8 @@ std::optional<std::string> pngChunkPastEnd(std::istream& in, std::uint64_t file_
   unsigned char head[8];
   while (pos + 8 <= file_bytes && in.read(reinterpret_cast<char*>(head), 8))
   {
-    const std::uint64_t length = (std::uint64_t{ head[0] } << 24) | (std::uint64_t{ head[1] } << 16) |
-                                 (std::uint64_t{ head[2] } << 8) | head[3];
+    const std::uint64_t length =
+        (std::uint64_t{ head[0] } << 24) | (std::uint64_t{ head[1] } << 16) | (std::uint64_t{ head[2] } << 8) | head[3];
     const std::string type(reinterpret_cast<const char*>(head + 4), 4);
     const std::uint64_t left = file_bytes - pos - 8;
     if (length + 4 > left)  // the data and its CRC
