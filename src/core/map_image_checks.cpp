@@ -61,74 +61,20 @@ std::optional<PnmLayout> pnmLayout(std::istream& in)
   return layout;
 }
 
-bool pngDataWithin(std::istream& in, std::uint64_t limit)
+PngDataCheck checkPngData(std::istream& in, std::uint64_t file_bytes, std::uint64_t limit)
 {
+  PngDataCheck out;
   in.clear();
   in.seekg(8);  // after the signature
   z_stream z{};
   if (inflateInit(&z) != Z_OK)
-    return false;
-  std::vector<unsigned char> chunk, out(1 << 16);
-  std::uint64_t total = 0;
-  bool ok = true, done = false;
-  while (ok && !done)
   {
-    unsigned char head[8];
-    if (!in.read(reinterpret_cast<char*>(head), 8))
-      break;  // stb reports the missing end itself
-    const std::uint32_t length =
-        (std::uint32_t{ head[0] } << 24) | (std::uint32_t{ head[1] } << 16) | (std::uint32_t{ head[2] } << 8) | head[3];
-    const bool idat = std::equal(head + 4, head + 8, "IDAT");
-    if (std::equal(head + 4, head + 8, "IEND"))
-      break;
-    if (!idat)
-    {
-      in.seekg(static_cast<std::streamoff>(length) + 4, std::ios::cur);
-      continue;
-    }
-    std::uint32_t left = length;
-    while (ok && !done && left > 0)
-    {
-      chunk.resize(std::min<std::uint32_t>(left, 1 << 16));
-      if (!in.read(reinterpret_cast<char*>(chunk.data()), static_cast<std::streamsize>(chunk.size())))
-      {
-        done = true;
-        break;
-      }
-      left -= static_cast<std::uint32_t>(chunk.size());
-      z.next_in = chunk.data();
-      z.avail_in = static_cast<uInt>(chunk.size());
-      while (z.avail_in > 0)
-      {
-        z.next_out = out.data();
-        z.avail_out = static_cast<uInt>(out.size());
-        const int rc = inflate(&z, Z_NO_FLUSH);
-        total += out.size() - z.avail_out;
-        if (total > limit)
-        {
-          ok = false;
-          break;
-        }
-        if (rc == Z_STREAM_END || (rc != Z_OK && rc != Z_BUF_ERROR))
-        {
-          done = true;  // the end, or an error stb will report
-          break;
-        }
-        if (rc == Z_BUF_ERROR && z.avail_out > 0)
-          break;
-      }
-    }
-    in.seekg(static_cast<std::streamoff>(left) + 4, std::ios::cur);  // the rest (if done early) and the CRC
+    out.within = false;
+    return out;
   }
-  inflateEnd(&z);
-  return ok;
-}
-
-std::optional<std::string> pngChunkPastEnd(std::istream& in, std::uint64_t file_bytes)
-{
-  in.clear();
-  in.seekg(8);  // after the signature
-  std::uint64_t pos = 8;
+  std::vector<unsigned char> chunk, buf(1 << 16);
+  std::uint64_t pos = 8, total = 0;
+  bool inflating = true;  // until the stream ends, fails or passes the limit; the chunk lengths are checked on
   unsigned char head[8];
   while (pos + 8 <= file_bytes && in.read(reinterpret_cast<char*>(head), 8))
   {
@@ -137,14 +83,48 @@ std::optional<std::string> pngChunkPastEnd(std::istream& in, std::uint64_t file_
     const std::string type(reinterpret_cast<const char*>(head + 4), 4);
     const std::uint64_t left = file_bytes - pos - 8;
     if (length + 4 > left)  // the data and its CRC
-      return "chunk " + type + " at byte " + std::to_string(pos) + " declares " + std::to_string(length) +
-             " bytes of data, the file has " + std::to_string(left > 4 ? left - 4 : 0) + " left";
+    {
+      out.past_end = "chunk " + type + " at byte " + std::to_string(pos) + " declares " + std::to_string(length) +
+                     " bytes of data, the file has " + std::to_string(left > 4 ? left - 4 : 0) + " left";
+      break;
+    }
     if (type == "IEND")
       break;
+    for (std::uint64_t rest = type == "IDAT" ? length : 0; inflating && rest > 0;)
+    {
+      chunk.resize(static_cast<std::size_t>(std::min<std::uint64_t>(rest, 1 << 16)));
+      if (!in.read(reinterpret_cast<char*>(chunk.data()), static_cast<std::streamsize>(chunk.size())))
+        break;  // the file changed under us; stb reports it
+      rest -= chunk.size();
+      z.next_in = chunk.data();
+      z.avail_in = static_cast<uInt>(chunk.size());
+      while (z.avail_in > 0)
+      {
+        z.next_out = buf.data();
+        z.avail_out = static_cast<uInt>(buf.size());
+        const int rc = inflate(&z, Z_NO_FLUSH);
+        total += buf.size() - z.avail_out;
+        if (total > limit)
+        {
+          out.within = false;
+          inflating = false;
+          break;
+        }
+        if (rc == Z_STREAM_END || (rc != Z_OK && rc != Z_BUF_ERROR))
+        {
+          inflating = false;  // the end, or an error stb will report
+          break;
+        }
+        if (rc == Z_BUF_ERROR && z.avail_out > 0)
+          break;
+      }
+    }
     pos += 8 + length + 4;
+    in.clear();
     in.seekg(static_cast<std::streamoff>(pos));
   }
-  return std::nullopt;
+  inflateEnd(&z);
+  return out;
 }
 
 std::optional<std::pair<int, int>> pngSamples(std::istream& in)

@@ -22,20 +22,22 @@ struct PnmLayout
 
 std::optional<PnmLayout> pnmLayout(std::istream& in);
 
-/**
- * Inflates a PNG's image data (its IDAT chunks) into a small scratch buffer, only counting: false when it
- * would expand beyond `limit` bytes. stb_image inflates the whole stream into memory, growing the buffer as
- * long as the stream goes on, so a few kilobytes of deflate could otherwise take gigabytes.
- */
-bool pngDataWithin(std::istream& in, std::uint64_t limit);
+/// What checkPngData found: the first chunk that runs past the end of the file, and whether the image data
+/// inflates within the limit.
+struct PngDataCheck
+{
+  std::optional<std::string> past_end;  //!< "chunk IDAT at byte B declares N bytes of data, the file has M left"
+  bool within = true;                   //!< false: the IDAT stream inflates to more than `limit` bytes
+};
 
 /**
- * The first PNG chunk whose declared length runs past the end of the file, as "chunk IDAT at byte B declares N
- * bytes of data, the file has M left"; nothing when every chunk up to IEND (or the end) fits. stb_image
- * allocates a chunk's declared length before it reads it: a 9 KB file whose IDAT declared 1970039808 bytes
- * took 1.97 GB (a fuzzing finding).
+ * One walk over a PNG's chunks (after the signature, up to IEND or the end of the file). Each chunk's declared
+ * length must fit the file: stb_image allocates that length before it reads the chunk, and a 9 KB file whose
+ * IDAT declared 1970039808 bytes took 1.97 GB (a fuzzing finding). The IDAT stream is inflated into a small
+ * scratch buffer, only counting: stb_image inflates the whole stream into memory, growing the buffer as long as
+ * the stream goes on, so a few kilobytes of deflate could otherwise take gigabytes.
  */
-std::optional<std::string> pngChunkPastEnd(std::istream& in, std::uint64_t file_bytes);
+PngDataCheck checkPngData(std::istream& in, std::uint64_t file_bytes, std::uint64_t limit);
 
 /// Channels and bit depth of a PNG from its IHDR; nothing when the header is not there.
 std::optional<std::pair<int, int>> pngSamples(std::istream& in);

@@ -21,8 +21,7 @@ namespace online_coverage
 namespace
 {
 namespace fs = std::filesystem;
-using map_io_detail::pngChunkPastEnd;
-using map_io_detail::pngDataWithin;
+using map_io_detail::checkPngData;
 using map_io_detail::pngSamples;
 using map_io_detail::pnmLayout;
 
@@ -188,15 +187,16 @@ OccupancyImage loadOccupancyImage(const MapMetadata& m)
   }
   if (png)
   {
-    // The filtered rows of every pass (Adam7 adds at most a few bytes per row and pass), with slack.
-    if (const auto past = pngChunkPastEnd(in, *file_bytes))
-      throw MapLoadError(path + ": truncated or corrupt PNG: " + *past);
     const auto samples = pngSamples(in);
     if (!samples)
       throw MapLoadError(path + ": cannot decode image (bad PNG header)");
+    // The filtered rows of every pass (Adam7 adds at most a few bytes per row and pass), with slack.
     const std::uint64_t row = (static_cast<std::uint64_t>(w) * samples->first * samples->second + 7) / 8 + 1;
     const std::uint64_t limit = row * static_cast<std::uint64_t>(h) + 16 * (static_cast<std::uint64_t>(h) + 8) + 1024;
-    if (!pngDataWithin(in, limit))
+    const auto check = checkPngData(in, *file_bytes, limit);
+    if (check.past_end)
+      throw MapLoadError(path + ": truncated or corrupt PNG: " + *check.past_end);
+    if (!check.within)
       throw MapLoadError(path + ": the PNG's image data inflates to more than its " + std::to_string(w) + " x " +
                          std::to_string(h) + " pixels need (" + count(limit) + " bytes)");
   }
