@@ -133,11 +133,8 @@ bool parseNumberFlag(cli::Args& args, const std::string& a, BenchOptions& o)
   }
   else if (a == "--start")
   {
-    const std::string v = args.value();
-    const auto comma = v.find(',');
-    if (comma == std::string::npos)
-      cli::fail("--start: '" + v + "' is not X,Y");
-    o.start = Eigen::Vector2d(cli::number(a, v.substr(0, comma)), cli::number(a, v.substr(comma + 1)));
+    const auto [x, y] = cli::numberPair(a, args.value(), "X,Y");
+    o.start = Eigen::Vector2d(x, y);
   }
   else if (a == "--max-pixels" || a == "--max-tiles")
   {

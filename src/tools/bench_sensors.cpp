@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 namespace online_coverage
 {
@@ -79,19 +80,11 @@ bool parseSensorFlag(cli::Args& args, SensorOptions& options)
     c.laser.mount_height = cli::number(a, v);
   else if (a == "--mount-offset")
   {
-    const auto comma = v.find(',');
-    if (comma == std::string::npos)
-      cli::fail("--mount-offset: '" + v + "' is not X,Y");
-    c.laser.mount_offset = { cli::number(a, v.substr(0, comma)), cli::number(a, v.substr(comma + 1)) };
+    const auto [x, y] = cli::numberPair(a, v, "X,Y");
+    c.laser.mount_offset = { x, y };
   }
   else if (a == "--height-band")
-  {
-    const auto comma = v.find(',');
-    if (comma == std::string::npos)
-      cli::fail("--height-band: '" + v + "' is not ZMIN,ZMAX");
-    c.projection.z_min = cli::number(a, v.substr(0, comma));
-    c.projection.z_max = cli::number(a, v.substr(comma + 1));
-  }
+    std::tie(c.projection.z_min, c.projection.z_max) = cli::numberPair(a, v, "ZMIN,ZMAX");
   else if (a == "--free-fraction")
     c.projection.free_fraction = cli::number(a, v);
   else if (a == "--save-octomap")

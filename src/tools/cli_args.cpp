@@ -56,6 +56,14 @@ double number(const std::string& flag, const std::string& value)
   fail(flag + ": '" + value + "' is not a number");
 }
 
+std::pair<double, double> numberPair(const std::string& flag, const std::string& value, const std::string& form)
+{
+  const auto comma = value.find(',');
+  if (comma == std::string::npos)
+    fail(flag + ": '" + value + "' is not " + form);
+  return { number(flag, value.substr(0, comma)), number(flag, value.substr(comma + 1)) };
+}
+
 long integer(const std::string& flag, const std::string& value)
 {
   long n = 0;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 
 namespace online_coverage
 {
@@ -16,6 +17,9 @@ void setProgramName(const std::string& name);
 
 /// value as a finite number (all of it); else fails with "<flag>: '<value>' is not a number".
 double number(const std::string& flag, const std::string& value);
+
+/// value as two numbers "A,B" (each as number()); else fails with "<flag>: '<value>' is not <form>" (form: "X,Y").
+std::pair<double, double> numberPair(const std::string& flag, const std::string& value, const std::string& form);
 
 /// value as a whole number (all of it); else fails with "<flag>: '<value>' is not an integer".
 long integer(const std::string& flag, const std::string& value);
