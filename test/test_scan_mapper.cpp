@@ -11,6 +11,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <random>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -172,6 +173,14 @@ std::map<std::tuple<unsigned, unsigned, unsigned>, float> leaves(const octomap::
 namespace
 {
 /// The same scan through octomap::OcTree::insertPointCloud (a no-return beam as a point beyond max_range).
+// The whole tree as OctoMap writes it (.ot): every node, inner ones too, with its log-odds, and which are pruned.
+std::string wholeTree(const octomap::OcTree& tree)
+{
+  std::ostringstream out;
+  tree.write(out);
+  return out.str();
+}
+
 void insertAsPointCloud(octomap::OcTree& ref, const ocm::LaserScan& scan)
 {
   octomap::Pointcloud cloud;
@@ -242,6 +251,7 @@ TEST(RangeLimit, SkippedClampedUpdatesLeaveOctoMapsTree)
     map.insertScan(scan);
     insertAsPointCloud(ref, scan);
     ASSERT_EQ(leaves(map.tree()), leaves(ref)) << "after scan " << s;
+    ASSERT_EQ(wholeTree(map.tree()), wholeTree(ref)) << "inner nodes differ after scan " << s;
   }
   EXPECT_EQ(map.tree().size(), ref.size());
   EXPECT_GT(map.skippedUpdates(), 0u) << "no update was skipped: the test does not exercise the ClampIndex";
@@ -337,6 +347,38 @@ TEST(ClampIndex, RemembersStatesPerVoxelAcrossPages)
   index.clear();
   EXPECT_EQ(index.get(c), ocm::ClampIndex::kUnknown);
   EXPECT_EQ(index.pages(), 0u);
+}
+
+TEST(ClampIndex, PageCacheAgreesWithAMapOfEveryState)
+{
+  // The index caches the pages last asked for, absent ones too, in slots that pages 8 apart share: states set
+  // and read in a random order over 24 x 24 pages of three z levels (slots reused, absent pages created) must
+  // read back as a plain map of every state says.
+  ocm::ClampIndex index;
+  std::map<std::tuple<unsigned, unsigned, unsigned>, ocm::ClampIndex::State> truth;
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<unsigned> xy(32768 - 12 * 64, 32768 + 12 * 64 - 1), zs(32769, 32771), st(0, 2);
+  for (int n = 0; n < 200000; ++n)
+  {
+    const octomap::OcTreeKey k(static_cast<octomap::key_type>(xy(rng)), static_cast<octomap::key_type>(xy(rng)),
+                               static_cast<octomap::key_type>(zs(rng)));
+    const auto at = std::make_tuple(unsigned(k[0]), unsigned(k[1]), unsigned(k[2]));
+    if (n % 3 == 0)
+    {
+      const auto s = static_cast<ocm::ClampIndex::State>(st(rng));
+      index.set(k, s);
+      truth[at] = s;
+    }
+    const auto it = truth.find(at);
+    ASSERT_EQ(index.get(k), it == truth.end() ? ocm::ClampIndex::kUnknown : it->second) << "step " << n;
+  }
+  EXPECT_GT(index.pages(), 24u * 24u * 2u);
+  index.clear();
+  for (const auto& [at, s] : truth)
+    ASSERT_EQ(index.get(octomap::OcTreeKey(static_cast<octomap::key_type>(std::get<0>(at)),
+                                           static_cast<octomap::key_type>(std::get<1>(at)),
+                                           static_cast<octomap::key_type>(std::get<2>(at)))),
+              ocm::ClampIndex::kUnknown);
 }
 
 TEST(ClampIndex, KnowsABlockWhoseVoxelsAreAllClampedFree)

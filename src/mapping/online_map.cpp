@@ -29,8 +29,7 @@ void ClampIndex::set(const octomap::OcTreeKey& k, State s)
     auto fresh = std::make_unique<std::uint8_t[]>(kCounts + kBlocks);  // value-initialised: kUnknown, counts 0
     page = fresh.get();
     pages_.emplace(key, std::move(fresh));
-    last_key_ = key;
-    last_page_ = page;
+    slots_[slotOf(key)] = Slot{ key, page };  // it may have cached the page's absence
   }
   std::uint8_t& state = page[offset(k)];
   if (state == s)
@@ -45,7 +44,7 @@ void ClampIndex::set(const octomap::OcTreeKey& k, State s)
 void ClampIndex::clear()
 {
   pages_.clear();
-  last_page_ = nullptr;
+  slots_.fill(Slot{});
 }
 
 void OnlineMapConfig::validate() const

@@ -125,12 +125,13 @@ void OnlineMap::castBeams(const octomap::point3d& origin, InsertStats& st)
   // planar_ray.h): no KeyRay, no call per key.
   const std::uint32_t cleared = 2 * generation_;
   std::size_t plane = 0;  // the offset of the beam's z level in the window
+  // A block of keys all clamped free is crossed without a mark: a miss would change none of them.
+  const auto block_at_min = [&](const octomap::OcTreeKey& k) {
+    const bool at_min = clamped_.blockAtMin(k);
+    skipped_blocks_ += at_min ? 1 : 0;
+    return at_min;
+  };
   const auto mark_planar = [&](const octomap::OcTreeKey& k) {
-    if (clamped_.blockAtMin(k))  // all of its 8 x 8 block clamped free: a miss would change none of them
-    {
-      ++skipped_updates_;
-      return;
-    }
     const std::size_t at = plane + static_cast<std::size_t>(k[1] - win_lo_[1]) * win_dx_ + (k[0] - win_lo_[0]);
     std::uint32_t& m = marks_[at];
     if (m < cleared)
@@ -150,7 +151,8 @@ void OnlineMap::castBeams(const octomap::point3d& origin, InsertStats& st)
     {
       const octomap::key_type z = tree_->coordToKey(b.start.z());
       plane = static_cast<std::size_t>(z - win_lo_[2]) * win_dy_ * win_dx_;
-      walked = forEachPlanarRayKey(*tree_, b.start, b.end, mark_planar);
+      walked = forEachPlanarRayKeySkipping<ClampIndex::kBlockBits>(*tree_, b.start, b.end, ray_times_, block_at_min,
+                                                                   mark_planar);
     }
     if (!walked && tree_->computeRayKeys(b.start, b.end, ray_))
       for (const octomap::OcTreeKey& k : ray_)

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <online_coverage/mapping/laser_scanner.h>
+#include <online_coverage/mapping/planar_ray.h>
 #include <online_coverage/mapping/range_noise.h>
 #include <online_coverage/mapping/tile_projection.h>
 
@@ -11,6 +12,7 @@
 
 #include <Eigen/Geometry>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -115,6 +117,8 @@ public:
     return page && page[kCounts + blockOf(k)] == kBlock * kBlock;
   }
   void clear();
+  /// log2 of a block's side in keys (blockAtMin).
+  static constexpr unsigned kBlockBits = 3;
   std::size_t pages() const { return pages_.size(); }
   std::size_t bytes() const { return pages_.size() * (kCounts + kBlocks + 48); }
 
@@ -122,7 +126,6 @@ private:
   static constexpr unsigned kBits = 6;
   static constexpr unsigned kSide = 1u << kBits;
   // A page holds kSide x kSide states, then one count of kAtMin states per block of kBlock x kBlock keys.
-  static constexpr unsigned kBlockBits = 3;
   static constexpr unsigned kBlock = 1u << kBlockBits;
   static constexpr unsigned kCounts = kSide * kSide;
   static constexpr unsigned kBlocks = (kSide / kBlock) * (kSide / kBlock);
@@ -139,20 +142,34 @@ private:
   {
     return ((k[1] & (kSide - 1)) << kBits) | (k[0] & (kSide - 1));
   }
+  // The pages last asked for, absent ones too, in a direct-mapped cache of kSlots (8 x 8 pages of a z level in
+  // distinct slots): a scan's beams cross a few pages each, and a hash lookup per page crossed was a tenth of
+  // a laser run. set() keeps the cache right when it adds a page, clear() empties it.
+  static constexpr unsigned kSlots = 64;
+  static unsigned slotOf(std::uint64_t key)
+  {
+    const auto x = static_cast<unsigned>(key), y = static_cast<unsigned>(key >> 16),
+               z = static_cast<unsigned>(key >> 32);
+    return ((x ^ (z * 5u)) & 7u) | ((y & 7u) << 3);
+  }
   std::uint8_t* find(std::uint64_t key) const  // a page found is writable (set() uses it)
   {
-    if (key == last_key_ && last_page_)
-      return last_page_;
-    const auto it = pages_.find(key);
-    if (it == pages_.end())
-      return nullptr;
-    last_key_ = key;
-    last_page_ = it->second.get();
-    return last_page_;
+    Slot& slot = slots_[slotOf(key)];
+    if (slot.key != key)
+    {
+      const auto it = pages_.find(key);
+      slot.key = key;
+      slot.page = it == pages_.end() ? nullptr : it->second.get();
+    }
+    return slot.page;
   }
+  struct Slot
+  {
+    std::uint64_t key = ~std::uint64_t(0);  // no page key: x and y pages fit in 10 bits, z in 16
+    std::uint8_t* page = nullptr;
+  };
   std::unordered_map<std::uint64_t, std::unique_ptr<std::uint8_t[]>> pages_;
-  mutable std::uint64_t last_key_ = 0;
-  mutable std::uint8_t* last_page_ = nullptr;
+  mutable std::array<Slot, kSlots> slots_{};
 };
 
 /**
@@ -224,8 +241,11 @@ public:
   bool memoryFull() const { return memory_full_; }
   std::size_t scansInserted() const { return scans_; }
   std::size_t raysInserted() const { return rays_; }
-  /// Voxel updates skipped because the ClampIndex knew the voxel was at the bound the update points to.
+  /// Voxel updates skipped because the ClampIndex knew the voxel was at the bound the update points to (keys a
+  /// beam crossed in a block all clamped free are not counted: skippedBlocks()).
   std::size_t skippedUpdates() const { return skipped_updates_; }
+  /// Blocks of keys all clamped free that a beam crossed without a step per voxel (planar beams).
+  std::size_t skippedBlocks() const { return skipped_blocks_; }
   /// Hits cleared by the noise vote so far (OnlineMapConfig::noise_vote).
   std::size_t votedFree() const { return voted_free_; }
   /// The range noise estimated from the scans inserted so far (config noise_offset > 0 only).
@@ -301,6 +321,7 @@ private:
   // small enough (a planar scan: (2 x range / voxel)^2 cells), marked with the scan's generation (2 gen: cleared,
   // 2 gen + 1: hit) so that the window is never cleared; else in hash sets, as OctoMap does.
   std::vector<std::uint32_t> marks_;
+  PlanarRayTimes ray_times_;  //!< the planar walk's crossing times
   /// With the noise vote (OnlineMapConfig::noise_vote): per window cell, the beams of this scan that crossed it
   /// (valid while its mark is this scan's) and, at the hits, the beams that ended in it.
   std::vector<std::uint16_t> crossed_, ended_;
@@ -315,6 +336,7 @@ private:
   unsigned z_lo_ = 65536, z_hi_ = 0;  //!< the z keys the tree's leaves cover (none: lo > hi); see hints()
   ClampIndex clamped_;                //!< the voxels at a clamping bound (see ClampIndex); cleared with the tree
   std::size_t skipped_updates_ = 0;
+  std::size_t skipped_blocks_ = 0;
   std::size_t voted_free_ = 0;
   octomap::KeyRay ray_;
   std::size_t memory_bytes_ = 0;

@@ -4,8 +4,11 @@
 
 #include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
+#include <vector>
 
 namespace online_coverage
 {
@@ -83,6 +86,159 @@ bool forEachPlanarRayKey(const octomap::OcTree& tree, const octomap::point3d& or
     key[0] = static_cast<octomap::key_type>(k_x);
     key[1] = static_cast<octomap::key_type>(k_y);
     visit(key);
+  }
+}
+
+/// The crossing times of a ray's two axes (forEachPlanarRayKeySkipping's scratch, kept from ray to ray).
+struct PlanarRayTimes
+{
+  std::vector<double> x, y;
+};
+
+/**
+ * forEachPlanarRayKey with whole blocks of keys left out: calls visit(key) for every key of that walk (the keys
+ * of computeRayKeys, in order) that lies outside the blocks skip() names, and crosses such a block in one step
+ * instead of one per voxel. A block is the 2^BlockBits x 2^BlockBits keys of one z level whose x and y keys
+ * agree above their low BlockBits bits; skip(key) is asked with a key of the block (any: the answer must hold
+ * for all of them), once each time the walk enters a block.
+ *
+ * Exact, not an approximation of the walk: the DDA's x crossing times are the running sums t_x, t_x + d_x, ...
+ * (and so for y), computed here by the same additions in the same order as the voxel walk, but first, as two
+ * arrays (two independent chains of additions, with no branch between them). The walk is a merge of the two
+ * arrays (an x step when the next x time is below the next y time, a tie to y), so the step that leaves a block
+ * is found by comparing the crossing that would leave it along x with the one along y, and the steps of the
+ * other axis before it by counting its times below that one.
+ *
+ * @return as forEachPlanarRayKey
+ */
+template <unsigned BlockBits, typename Skip, typename Visit>
+bool forEachPlanarRayKeySkipping(const octomap::OcTree& tree, const octomap::point3d& origin,
+                                 const octomap::point3d& end, PlanarRayTimes& times, Skip&& skip, Visit&& visit)
+{
+  if (origin.z() != end.z())
+    return false;
+  octomap::OcTreeKey key, key_end;
+  if (!tree.coordToKeyChecked(origin, key) || !tree.coordToKeyChecked(end, key_end))
+    return false;
+  if (key == key_end)
+    return true;
+  octomap::point3d direction = end - origin;
+  const float length = static_cast<float>(direction.norm());
+  direction /= length;
+  const double resolution = tree.getResolution();
+  const double limit = length;
+  int step[2];
+  double t_first[2], t_delta[2];
+  for (int i = 0; i < 2; ++i)  // as forEachPlanarRayKey, operation for operation
+  {
+    step[i] = direction(i) > 0.0 ? 1 : (direction(i) < 0.0 ? -1 : 0);
+    if (step[i] != 0)
+    {
+      double border = tree.keyToCoord(key[i]);
+      border += static_cast<float>(step[i] * resolution * 0.5);
+      t_first[i] = (border - origin(i)) / direction(i);
+      t_delta[i] = resolution / std::fabs(direction(i));
+    }
+    else
+    {
+      t_first[i] = std::numeric_limits<double>::max();
+      t_delta[i] = 0.0;  // one time, the largest double: that axis is never chosen
+    }
+  }
+  // The crossing times of each axis, at least up to the first beyond the ray's length (the walk never takes a
+  // step past it; a ray in the key range crosses at most 65536 borders of an axis), in one loop.
+  std::size_t count[2];
+  for (int a = 0; a < 2; ++a)
+  {
+    const double crossings = step[a] == 0 ? 0.0 : std::floor((limit - t_first[a]) / t_delta[a]);
+    count[a] = crossings > 0.0 ? static_cast<std::size_t>(std::min(crossings, 65536.0)) + 3 : 3;  // a margin
+  }
+  const std::size_t longer = std::max(count[0], count[1]);
+  if (times.x.size() < longer)
+  {
+    times.x.resize(longer);
+    times.y.resize(longer);
+  }
+  double* const xs = times.x.data();
+  double* const ys = times.y.data();
+  double t_x = t_first[0], t_y = t_first[1];
+  for (std::size_t n = 0; n < longer; ++n)
+  {
+    xs[n] = t_x;
+    ys[n] = t_y;
+    t_x += t_delta[0];
+    t_y += t_delta[1];
+  }
+  if (xs[count[0] - 1] <= limit || ys[count[1] - 1] <= limit)  // not seen: the margin covers the rounding
+    return forEachPlanarRayKey(tree, origin, end, [&](const octomap::OcTreeKey& k) {
+      if (!skip(k))
+        visit(k);
+    });
+  constexpr double kBeyond = std::numeric_limits<double>::infinity();
+  constexpr int kBlock = 1 << BlockBits;
+  const int s_x = step[0], s_y = step[1];
+  int k_x = key[0], k_y = key[1];
+  const int e_x = key_end[0], e_y = key_end[1];
+  std::size_t i = 0, j = 0;  // the next crossing of each axis
+  // The block of the current voxel: whether it is skipped, and whether the walk may end in it (the end key's).
+  int b_x = k_x >> BlockBits, b_y = k_y >> BlockBits;
+  bool skipped = skip(key);
+  bool holds_end = (e_x >> BlockBits) == b_x && (e_y >> BlockBits) == b_y;
+  if (!skipped)
+    visit(key);
+  while (true)
+  {
+    if (skipped && !holds_end)
+    {
+      // Across the block in one step: the crossings of each axis that leave it, the earlier one taken (a tie to
+      // y), and the other axis' crossings before it.
+      const std::size_t i_out =
+          s_x == 0 ? count[0]
+                   : i + static_cast<std::size_t>(s_x > 0 ? (b_x + 1) * kBlock - k_x : k_x - b_x * kBlock + 1) - 1;
+      const std::size_t j_out =
+          s_y == 0 ? count[1]
+                   : j + static_cast<std::size_t>(s_y > 0 ? (b_y + 1) * kBlock - k_y : k_y - b_y * kBlock + 1) - 1;
+      const double t_x = i_out < count[0] ? xs[i_out] : kBeyond, t_y = j_out < count[1] ? ys[j_out] : kBeyond;
+      if (std::min(t_x, t_y) > limit)
+        return true;  // the walk ends in this block, whose keys are skipped
+      if (t_x < t_y)
+      {
+        k_x += s_x * static_cast<int>(i_out - i + 1);
+        i = i_out + 1;
+        for (; ys[j] <= t_x; ++j)  // (the times end above the limit, so this stops)
+          k_y += s_y;
+      }
+      else
+      {
+        k_y += s_y * static_cast<int>(j_out - j + 1);
+        j = j_out + 1;
+        for (; xs[i] < t_y; ++i)
+          k_x += s_x;
+      }
+    }
+    else if (xs[i] < ys[j])
+    {
+      k_x += s_x;
+      ++i;
+    }
+    else
+    {
+      k_y += s_y;
+      ++j;
+    }
+    if ((k_x == e_x && k_y == e_y) || std::min(xs[i], ys[j]) > limit)
+      return true;
+    key[0] = static_cast<octomap::key_type>(k_x);
+    key[1] = static_cast<octomap::key_type>(k_y);
+    if ((k_x >> BlockBits) != b_x || (k_y >> BlockBits) != b_y)
+    {
+      b_x = k_x >> BlockBits;
+      b_y = k_y >> BlockBits;
+      skipped = skip(key);
+      holds_end = (e_x >> BlockBits) == b_x && (e_y >> BlockBits) == b_y;
+    }
+    if (!skipped)
+      visit(key);
   }
 }
 
