@@ -116,6 +116,7 @@ add_library(online_coverage_mapping
   src/mapping/laser_scanner.cpp
   src/mapping/laser_sensor.cpp
   src/mapping/octomap_io.cpp
+  src/mapping/octree_access.cpp
   src/mapping/online_map.cpp
   src/mapping/online_map_beams.cpp
   src/mapping/range_noise.cpp

@@ -5,6 +5,8 @@
 #include <online_coverage/core/map_io.h>
 #include <online_coverage/mapping/laser_sensor.h>
 
+#include "../src/mapping/octree_access.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -325,6 +327,54 @@ TEST(RangeLimit, ScansWithTheSameYawAndOtherAnglesAreInsertedAlongTheirOwnBeams)
     insertAsPointCloud(ref, scans[s]);
     ASSERT_EQ(leaves(map.tree()), leaves(ref)) << "after scan " << s;
   }
+}
+
+TEST(OctreeAccess, AncestorsSettledAfterLazyUpdatesAreThoseOfUpdatesOneByOne)
+{
+  // Batches of updates in a small box of voxels, so that siblings reach the same clamped value and their parents
+  // are pruned, and later hits expand them again: updated lazily and settled once per batch, the tree (every node,
+  // inner ones too) and the changed keys are those of updateNode one update at a time.
+  octomap::OcTree one_by_one(0.05), batched(0.05);
+  one_by_one.enableChangeDetection(true);
+  batched.enableChangeDetection(true);
+  const float miss = one_by_one.getProbMissLog(), hit = one_by_one.getProbHitLog();
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<unsigned> x(32760, 32775), z(32766, 32769), coin(0, 99);
+  std::vector<octomap::OcTreeKey> keys;
+  std::size_t pruned_max = 0, pruned_before = 0;
+  bool expanded_seen = false;
+  for (int batch = 0; batch < 60; ++batch)
+  {
+    keys.clear();
+    const unsigned hits = batch % 4 == 3 ? 30 : 2;  // now and then many hits, which expand pruned parents
+    for (int n = 0; n < 400; ++n)
+    {
+      const octomap::OcTreeKey k(static_cast<octomap::key_type>(x(rng)), static_cast<octomap::key_type>(x(rng)),
+                                 static_cast<octomap::key_type>(z(rng)));
+      const float update = coin(rng) < hits ? hit : miss;
+      one_by_one.updateNode(k, update, false);
+      online_coverage::mapping::octree_access::updateLazy(batched, k, update);
+      keys.push_back(k);
+    }
+    online_coverage::mapping::octree_access::updateAncestors(batched, keys);
+    ASSERT_EQ(wholeTree(batched), wholeTree(one_by_one)) << "after batch " << batch;
+    std::map<std::tuple<unsigned, unsigned, unsigned>, bool> changed_a, changed_b;
+    for (auto it = one_by_one.changedKeysBegin(); it != one_by_one.changedKeysEnd(); ++it)
+      changed_a[{ it->first[0], it->first[1], it->first[2] }] = it->second;
+    for (auto it = batched.changedKeysBegin(); it != batched.changedKeysEnd(); ++it)
+      changed_b[{ it->first[0], it->first[1], it->first[2] }] = it->second;
+    ASSERT_EQ(changed_b, changed_a) << "after batch " << batch;
+    one_by_one.resetChangeDetection();
+    batched.resetChangeDetection();
+    std::size_t pruned = 0;  // leaves above the voxel level: parents pruned from 8 equal children
+    for (auto it = one_by_one.begin_leafs(), end = one_by_one.end_leafs(); it != end; ++it)
+      pruned += it.getDepth() < one_by_one.getTreeDepth() ? 1 : 0;
+    pruned_max = std::max(pruned_max, pruned);
+    expanded_seen = expanded_seen || pruned < pruned_before;
+    pruned_before = pruned;
+  }
+  EXPECT_GT(pruned_max, 0u) << "nothing was pruned: the test does not exercise it";
+  EXPECT_TRUE(expanded_seen) << "no pruned parent was expanded again";
 }
 
 TEST(ClampIndex, RemembersStatesPerVoxelAcrossPages)

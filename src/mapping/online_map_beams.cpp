@@ -184,8 +184,10 @@ void OnlineMap::updateTree()
 {
   // OctoMap's rule: a voxel that holds a hit of this scan is not also cleared by it. An update towards the
   // bound a voxel is at changes nothing (updateNode's own early abort): the ClampIndex skips it unsearched, and
-  // the others are updated without that search (octree_access::updateUnsearched).
+  // the others are updated without that search and lazily (octree_access::updateLazy), their ancestors after
+  // all of them.
   touched_.clear();
+  updated_.clear();
   const float min_log = tree_->getClampingThresMinLog(), max_log = tree_->getClampingThresMaxLog();
   const float miss = tree_->getProbMissLog(), hit = tree_->getProbHitLog();
   // The z keys of the updates bound those the tree's leaves cover: a leaf is an updated voxel, a copy made by
@@ -204,7 +206,8 @@ void OnlineMap::updateTree()
         ++skipped_updates_;
         continue;
       }
-      const octomap::OcTreeNode* n = octree_access::updateUnsearched(*tree_, k, miss);
+      const octomap::OcTreeNode* n = octree_access::updateLazy(*tree_, k, miss);
+      updated_.push_back(k);
       clamped_.set(k, n && n->getLogOdds() <= min_log ? ClampIndex::kAtMin : ClampIndex::kUnknown);
     }
   for (const octomap::OcTreeKey& k : hit_list_)
@@ -216,9 +219,13 @@ void OnlineMap::updateTree()
       ++skipped_updates_;
       continue;
     }
-    const octomap::OcTreeNode* n = octree_access::updateUnsearched(*tree_, k, hit);
+    const octomap::OcTreeNode* n = octree_access::updateLazy(*tree_, k, hit);
+    updated_.push_back(k);
     clamped_.set(k, n && n->getLogOdds() >= max_log ? ClampIndex::kAtMax : ClampIndex::kUnknown);
   }
+  // The voxels' ancestors once each, as the updates one by one would have left them (pruned or their children's
+  // maximum): OctoMap's way back up costs 16 levels per update, most of them shared by the scan's updates.
+  octree_access::updateAncestors(*tree_, updated_);
 }
 
 void OnlineMap::markHits(std::uint32_t cleared)

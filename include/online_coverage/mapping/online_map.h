@@ -331,7 +331,7 @@ private:
   octomap::OcTreeKey win_lo_;
   std::size_t win_dx_ = 0, win_dy_ = 0, win_dz_ = 0;
   octomap::KeySet free_keys_, hit_keys_;
-  std::vector<octomap::OcTreeKey> free_list_, hit_list_, touched_;
+  std::vector<octomap::OcTreeKey> free_list_, hit_list_, touched_, updated_;
   RangeNoiseEstimator noise_;
   unsigned z_lo_ = 65536, z_hi_ = 0;  //!< the z keys the tree's leaves cover (none: lo > hi); see hints()
   ClampIndex clamped_;                //!< the voxels at a clamping bound (see ClampIndex); cleared with the tree
