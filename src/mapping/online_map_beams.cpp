@@ -85,6 +85,8 @@ void OnlineMap::castBeams(const octomap::point3d& origin, InsertStats& st)
   unsigned lo[3] = { 65535, 65535, 65535 }, hi[3] = { 0, 0, 0 };
   const std::size_t beams = beams_.size();  // counted as inserted rays, clipped away or not (as before)
   std::size_t kept = 0;
+  octomap::OcTreeKey origin_key;
+  const bool origin_keyed = tree_->coordToKeyChecked(origin, origin_key);
   for (Beam& b : beams_)
   {
     b.start = origin;
@@ -99,9 +101,18 @@ void OnlineMap::castBeams(const octomap::point3d& origin, InsertStats& st)
       }
       st.clipped += (was_hit != b.hit || !(was_end == b.end) || !(b.start == origin)) ? 1 : 0;
     }
-    beams_[kept++] = b;
-    octomap::OcTreeKey ks, ke;
-    if (!tree_->coordToKeyChecked(b.start, ks) || !tree_->coordToKeyChecked(b.end, ke))
+    Beam& kept_beam = beams_[kept++];
+    kept_beam = b;
+    const octomap::OcTreeKey& ks = kept_beam.key_start;
+    const octomap::OcTreeKey& ke = kept_beam.key_end;
+    // The origin's key once per scan: every beam starts there unless the extent clipped it.
+    bool start_keyed = origin_keyed;
+    if (b.start == origin)
+      kept_beam.key_start = origin_key;
+    else
+      start_keyed = tree_->coordToKeyChecked(b.start, kept_beam.key_start);
+    kept_beam.keyed = start_keyed && tree_->coordToKeyChecked(b.end, kept_beam.key_end);
+    if (!kept_beam.keyed)
     {
       lo[0] = 0;  // outside the key range: no window (computeRayKeys refuses such rays anyway)
       hi[0] = 65535;
@@ -147,12 +158,11 @@ void OnlineMap::castBeams(const octomap::point3d& origin, InsertStats& st)
   for (const Beam& b : beams_)
   {
     bool walked = false;
-    if (windowed_)
+    if (windowed_ && b.keyed && b.start.z() == b.end.z())
     {
-      const octomap::key_type z = tree_->coordToKey(b.start.z());
-      plane = static_cast<std::size_t>(z - win_lo_[2]) * win_dy_ * win_dx_;
-      walked = forEachPlanarRayKeySkipping<ClampIndex::kBlockBits>(*tree_, b.start, b.end, ray_times_, block_at_min,
-                                                                   mark_planar);
+      plane = static_cast<std::size_t>(b.key_start[2] - win_lo_[2]) * win_dy_ * win_dx_;
+      walked = forEachPlanarRayKeySkipping<ClampIndex::kBlockBits>(*tree_, b.start, b.end, b.key_start, b.key_end,
+                                                                   ray_times_, block_at_min, mark_planar);
     }
     if (!walked && tree_->computeRayKeys(b.start, b.end, ray_))
       for (const octomap::OcTreeKey& k : ray_)
@@ -166,9 +176,9 @@ void OnlineMap::castBeams(const octomap::point3d& origin, InsertStats& st)
           c = first ? 1 : static_cast<std::uint16_t>(std::min(65535, c + 1));
         }
       }
-    octomap::OcTreeKey key;
-    if (b.hit && tree_->coordToKeyChecked(b.end, key))
-      hit_list_.push_back(key);
+    octomap::OcTreeKey key;  // (an end may lie in the key range though its beam's start does not)
+    if (b.hit && (b.keyed || tree_->coordToKeyChecked(b.end, key)))
+      hit_list_.push_back(b.keyed ? b.key_end : key);
   }
   // Hits after the clearing marks: a hit mark replaces a free one (then the key is not cleared).
   const std::size_t voted_before = voted_free_;

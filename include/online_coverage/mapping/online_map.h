@@ -289,6 +289,8 @@ private:
     octomap::point3d end;
     bool hit;
     octomap::point3d start{};  //!< where casting starts: the origin, or where the beam enters the extent
+    octomap::OcTreeKey key_start, key_end;  //!< their keys, when keyed
+    bool keyed = false;                     //!< both lie in the tree's key range
   };
   /// Casts the beams from origin into the tree (free space first, hits win) and counts the memory.
   void castBeams(const octomap::point3d& origin, InsertStats& st);

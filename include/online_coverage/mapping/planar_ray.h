@@ -115,11 +115,20 @@ template <unsigned BlockBits, typename Skip, typename Visit>
 bool forEachPlanarRayKeySkipping(const octomap::OcTree& tree, const octomap::point3d& origin,
                                  const octomap::point3d& end, PlanarRayTimes& times, Skip&& skip, Visit&& visit)
 {
-  if (origin.z() != end.z())
-    return false;
   octomap::OcTreeKey key, key_end;
-  if (!tree.coordToKeyChecked(origin, key) || !tree.coordToKeyChecked(end, key_end))
+  if (origin.z() != end.z() || !tree.coordToKeyChecked(origin, key) || !tree.coordToKeyChecked(end, key_end))
     return false;
+  return forEachPlanarRayKeySkipping<BlockBits>(tree, origin, end, key, key_end, times, skip, visit);
+}
+
+/// The same, with the end points' keys known (tree.coordToKeyChecked of origin and end, both true), and the ray
+/// planar (origin.z() == end.z()).
+template <unsigned BlockBits, typename Skip, typename Visit>
+bool forEachPlanarRayKeySkipping(const octomap::OcTree& tree, const octomap::point3d& origin,
+                                 const octomap::point3d& end, octomap::OcTreeKey key,
+                                 const octomap::OcTreeKey& key_end, PlanarRayTimes& times, Skip&& skip,
+                                 Visit&& visit)
+{
   if (key == key_end)
     return true;
   octomap::point3d direction = end - origin;
