@@ -288,7 +288,7 @@ private:
   {
     octomap::point3d end;
     bool hit;
-    octomap::point3d start{};  //!< where casting starts: the origin, or where the beam enters the extent
+    octomap::point3d start{};               //!< where casting starts: the origin, or where the beam enters the extent
     octomap::OcTreeKey key_start, key_end;  //!< their keys, when keyed
     bool keyed = false;                     //!< both lie in the tree's key range
   };

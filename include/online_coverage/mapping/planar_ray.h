@@ -125,9 +125,8 @@ bool forEachPlanarRayKeySkipping(const octomap::OcTree& tree, const octomap::poi
 /// planar (origin.z() == end.z()).
 template <unsigned BlockBits, typename Skip, typename Visit>
 bool forEachPlanarRayKeySkipping(const octomap::OcTree& tree, const octomap::point3d& origin,
-                                 const octomap::point3d& end, octomap::OcTreeKey key,
-                                 const octomap::OcTreeKey& key_end, PlanarRayTimes& times, Skip&& skip,
-                                 Visit&& visit)
+                                 const octomap::point3d& end, octomap::OcTreeKey key, const octomap::OcTreeKey& key_end,
+                                 PlanarRayTimes& times, Skip&& skip, Visit&& visit)
 {
   if (key == key_end)
     return true;
