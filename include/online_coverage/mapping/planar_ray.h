@@ -113,6 +113,17 @@ struct PlanarRayTimes
  */
 template <unsigned BlockBits, typename Skip, typename Visit>
 bool forEachPlanarRayKeySkipping(const octomap::OcTree& tree, const octomap::point3d& origin,
+                                 const octomap::point3d& end, PlanarRayTimes& times, Skip&& skip, Visit&& visit);
+
+/// The same, with the end points' keys known (tree.coordToKeyChecked of origin and end, both true), and the ray
+/// planar (origin.z() == end.z()).
+template <unsigned BlockBits, typename Skip, typename Visit>
+bool forEachPlanarRayKeySkipping(const octomap::OcTree& tree, const octomap::point3d& origin,
+                                 const octomap::point3d& end, octomap::OcTreeKey key, const octomap::OcTreeKey& key_end,
+                                 PlanarRayTimes& times, Skip&& skip, Visit&& visit);
+
+template <unsigned BlockBits, typename Skip, typename Visit>
+bool forEachPlanarRayKeySkipping(const octomap::OcTree& tree, const octomap::point3d& origin,
                                  const octomap::point3d& end, PlanarRayTimes& times, Skip&& skip, Visit&& visit)
 {
   octomap::OcTreeKey key, key_end;
@@ -121,8 +132,6 @@ bool forEachPlanarRayKeySkipping(const octomap::OcTree& tree, const octomap::poi
   return forEachPlanarRayKeySkipping<BlockBits>(tree, origin, end, key, key_end, times, skip, visit);
 }
 
-/// The same, with the end points' keys known (tree.coordToKeyChecked of origin and end, both true), and the ray
-/// planar (origin.z() == end.z()).
 template <unsigned BlockBits, typename Skip, typename Visit>
 bool forEachPlanarRayKeySkipping(const octomap::OcTree& tree, const octomap::point3d& origin,
                                  const octomap::point3d& end, octomap::OcTreeKey key, const octomap::OcTreeKey& key_end,
