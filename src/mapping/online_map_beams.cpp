@@ -137,11 +137,7 @@ void OnlineMap::castBeams(const octomap::point3d& origin, InsertStats& st)
   const std::uint32_t cleared = 2 * generation_;
   std::size_t plane = 0;  // the offset of the beam's z level in the window
   // A block of keys all clamped free is crossed without a mark: a miss would change none of them.
-  const auto block_at_min = [&](const octomap::OcTreeKey& k) {
-    const bool at_min = clamped_.blockAtMin(k);
-    skipped_blocks_ += at_min ? 1 : 0;
-    return at_min;
-  };
+  const auto block_at_min = [&](const octomap::OcTreeKey& k) { return clamped_.blockAtMin(k); };
   const auto mark_planar = [&](const octomap::OcTreeKey& k) {
     const std::size_t at = plane + static_cast<std::size_t>(k[1] - win_lo_[1]) * win_dx_ + (k[0] - win_lo_[0]);
     std::uint32_t& m = marks_[at];

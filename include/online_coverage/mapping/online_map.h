@@ -241,11 +241,9 @@ public:
   bool memoryFull() const { return memory_full_; }
   std::size_t scansInserted() const { return scans_; }
   std::size_t raysInserted() const { return rays_; }
-  /// Voxel updates skipped because the ClampIndex knew the voxel was at the bound the update points to (keys a
-  /// beam crossed in a block all clamped free are not counted: skippedBlocks()).
+  /// Voxel updates skipped because the ClampIndex knew the voxel was at the bound the update points to (not
+  /// counted: the keys a planar beam crosses in a block all clamped free, which are never marked).
   std::size_t skippedUpdates() const { return skipped_updates_; }
-  /// Blocks of keys all clamped free that a beam crossed without a step per voxel (planar beams).
-  std::size_t skippedBlocks() const { return skipped_blocks_; }
   /// Hits cleared by the noise vote so far (OnlineMapConfig::noise_vote).
   std::size_t votedFree() const { return voted_free_; }
   /// The range noise estimated from the scans inserted so far (config noise_offset > 0 only).
@@ -338,7 +336,6 @@ private:
   unsigned z_lo_ = 65536, z_hi_ = 0;  //!< the z keys the tree's leaves cover (none: lo > hi); see hints()
   ClampIndex clamped_;                //!< the voxels at a clamping bound (see ClampIndex); cleared with the tree
   std::size_t skipped_updates_ = 0;
-  std::size_t skipped_blocks_ = 0;
   std::size_t voted_free_ = 0;
   octomap::KeyRay ray_;
   std::size_t memory_bytes_ = 0;

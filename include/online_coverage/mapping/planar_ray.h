@@ -14,6 +14,48 @@ namespace online_coverage
 {
 namespace mapping
 {
+namespace planar_ray_detail
+{
+/// The DDA's start along x and y, set up as computeRayKeys does it (with its float and double arithmetic): the
+/// step of each axis (0 when the ray runs along the other), the time of its first border crossing (the largest
+/// double for an axis without steps, so that it is never chosen) and the time between two crossings, and the
+/// ray's length, where the walk ends.
+struct Start
+{
+  int step[2];
+  double t_first[2], t_delta[2];
+  double limit;
+};
+
+inline Start start(const octomap::OcTree& tree, const octomap::point3d& origin, const octomap::point3d& end,
+                   const octomap::OcTreeKey& key)
+{
+  Start s{};
+  octomap::point3d direction = end - origin;
+  const float length = static_cast<float>(direction.norm());
+  direction /= length;
+  const double resolution = tree.getResolution();
+  for (int i = 0; i < 2; ++i)
+  {
+    s.step[i] = direction(i) > 0.0 ? 1 : (direction(i) < 0.0 ? -1 : 0);
+    if (s.step[i] != 0)
+    {
+      double border = tree.keyToCoord(key[i]);  // the voxel's centre, then its border in the ray's direction
+      border += static_cast<float>(s.step[i] * resolution * 0.5);
+      s.t_first[i] = (border - origin(i)) / direction(i);
+      s.t_delta[i] = resolution / std::fabs(direction(i));
+    }
+    else
+    {
+      s.t_first[i] = std::numeric_limits<double>::max();
+      s.t_delta[i] = 0.0;  // (never added: the axis is never chosen)
+    }
+  }
+  s.limit = length;
+  return s;
+}
+}  // namespace planar_ray_detail
+
 /**
  * Calls visit(key) for every key octomap::OcTreeBaseImpl::computeRayKeys(origin, end) would put in its KeyRay,
  * in the same order, when the ray lies in one z plane (origin.z() == end.z(): every beam of a planar laser).
@@ -40,33 +82,12 @@ bool forEachPlanarRayKey(const octomap::OcTree& tree, const octomap::point3d& or
   if (key == key_end)
     return true;  // one voxel: OctoMap's ray is empty
   visit(key);
-  octomap::point3d direction = end - origin;
-  const float length = static_cast<float>(direction.norm());
-  direction /= length;
-  const double resolution = tree.getResolution();
-  int step[2];
-  double t_max[2], t_delta[2];
-  for (int i = 0; i < 2; ++i)
-  {
-    step[i] = direction(i) > 0.0 ? 1 : (direction(i) < 0.0 ? -1 : 0);
-    if (step[i] != 0)
-    {
-      double border = tree.keyToCoord(key[i]);  // the voxel's centre, then its border in the ray's direction
-      border += static_cast<float>(step[i] * resolution * 0.5);
-      t_max[i] = (border - origin(i)) / direction(i);
-      t_delta[i] = resolution / std::fabs(direction(i));
-    }
-    else
-    {
-      t_max[i] = std::numeric_limits<double>::max();
-      t_delta[i] = std::numeric_limits<double>::max();
-    }
-  }
+  const planar_ray_detail::Start start = planar_ray_detail::start(tree, origin, end, key);
   // The walk in scalars (not indexed by the axis, which kept them in memory): a tie goes to y, as in OctoMap,
   // whose z is never smaller here.
-  double t_x = t_max[0], t_y = t_max[1];
-  const double d_x = t_delta[0], d_y = t_delta[1], limit = length;
-  const int s_x = step[0], s_y = step[1];
+  double t_x = start.t_first[0], t_y = start.t_first[1];
+  const double d_x = start.t_delta[0], d_y = start.t_delta[1], limit = start.limit;
+  const int s_x = start.step[0], s_y = start.step[1];
   int k_x = key[0], k_y = key[1];
   const int e_x = key_end[0], e_y = key_end[1];
   while (true)
@@ -139,29 +160,11 @@ bool forEachPlanarRayKeySkipping(const octomap::OcTree& tree, const octomap::poi
 {
   if (key == key_end)
     return true;
-  octomap::point3d direction = end - origin;
-  const float length = static_cast<float>(direction.norm());
-  direction /= length;
-  const double resolution = tree.getResolution();
-  const double limit = length;
-  int step[2];
-  double t_first[2], t_delta[2];
-  for (int i = 0; i < 2; ++i)  // as forEachPlanarRayKey, operation for operation
-  {
-    step[i] = direction(i) > 0.0 ? 1 : (direction(i) < 0.0 ? -1 : 0);
-    if (step[i] != 0)
-    {
-      double border = tree.keyToCoord(key[i]);
-      border += static_cast<float>(step[i] * resolution * 0.5);
-      t_first[i] = (border - origin(i)) / direction(i);
-      t_delta[i] = resolution / std::fabs(direction(i));
-    }
-    else
-    {
-      t_first[i] = std::numeric_limits<double>::max();
-      t_delta[i] = 0.0;  // one time, the largest double: that axis is never chosen
-    }
-  }
+  const planar_ray_detail::Start start = planar_ray_detail::start(tree, origin, end, key);
+  const int* const step = start.step;
+  const double* const t_first = start.t_first;
+  const double* const t_delta = start.t_delta;
+  const double limit = start.limit;
   // The crossing times of each axis, at least up to the first beyond the ray's length (the walk never takes a
   // step past it; a ray in the key range crosses at most 65536 borders of an axis), in one loop.
   std::size_t count[2];
